@@ -1,0 +1,12 @@
+# Benchmarks print figures; they are never timed tests. Run: cmake --build build --target bench
+file(GLOB TOWSIM_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+foreach(src ${TOWSIM_BENCH_SOURCES})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE towsim_core)
+  list(APPEND TOWSIM_BENCHES ${name})
+endforeach()
+add_custom_target(bench DEPENDS ${TOWSIM_BENCHES})
+foreach(b ${TOWSIM_BENCHES})
+  add_custom_command(TARGET bench POST_BUILD COMMAND $<TARGET_FILE:${b}> WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+endforeach()

@@ -1,0 +1,14 @@
+# towsim_core: the engine library (model, physics, coupling, integrators, I/O, studies).
+file(GLOB_RECURSE TOWSIM_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/towsim/*.cpp)
+add_library(towsim_core STATIC ${TOWSIM_CORE_SOURCES})
+target_include_directories(towsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(towsim_core PUBLIC
+  TOWSIM_VERSION="${PROJECT_VERSION}" TOWSIM_GIT_COMMIT="${TOWSIM_GIT_COMMIT}"
+  TOWSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${HDF5_DEFINITIONS})
+target_link_libraries(towsim_core PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb OpenMP::OpenMP_CXX
+  ${HDF5_CXX_LIBRARIES} ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})
+target_compile_options(towsim_core PRIVATE -Wall -Wextra)
+
+add_executable(towsim cli/main.cpp)
+target_link_libraries(towsim PRIVATE towsim_core CLI11::CLI11)
+set_target_properties(towsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
