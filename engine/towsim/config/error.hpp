@@ -1,0 +1,28 @@
+// Configuration errors: each names file, line, key and value; all of a file's errors travel together.
+#pragma once
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace towsim::config {
+
+struct Problem {
+  std::string file;
+  int line = 0;  // 1-based; 0 when the value has no line (a --set override)
+  std::string key;
+  std::string value;
+  std::string message;
+  std::string str() const;
+};
+
+class ConfigError : public std::runtime_error {
+ public:
+  explicit ConfigError(std::vector<Problem> problems);
+  const std::vector<Problem>& problems() const { return problems_; }
+
+ private:
+  std::vector<Problem> problems_;
+  static std::string join(const std::vector<Problem>& problems);
+};
+
+}  // namespace towsim::config

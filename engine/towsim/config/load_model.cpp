@@ -1,0 +1,239 @@
+#include "towsim/config/load_model.hpp"
+
+#include <cmath>
+
+#include "towsim/physics/tow_point.hpp"
+
+namespace towsim::config {
+
+namespace {
+
+void read_environment(Section s, Environment& env) {
+  env.rho = s.number("water_density_kg_m3", 1025.0, Limits::positive());
+  env.g = s.number("gravity_m_s2", 9.81, Limits::positive());
+  env.current_n = s.vec3("current_m_s", Eigen::Vector3d::Zero());
+  env.fluid_loads = s.boolean("fluid_loads", true);
+  s.finish();
+}
+
+void read_cable(Section s, Cable& c) {
+  if (s.has("link_lengths_m")) {
+    c.link_length = s.numbers("link_lengths_m", Limits::positive());
+    if (s.has("length_m") || s.has("links") || s.has("end_link_m"))
+      s.problem("link_lengths_m", "give either link_lengths_m or length_m with links, not both");
+  } else {
+    const double length = s.number("length_m", Limits::positive());
+    const long n = s.integer("links", 1, 100000);
+    const bool has_end = s.has("end_link_m");
+    const double end = s.number("end_link_m", 0.0, Limits::positive());
+    if (has_end && n >= 3 && 2.0 * end < length) {
+      // A shorter first and last link, the rest equal.
+      c.link_length.assign(n, (length - 2.0 * end) / static_cast<double>(n - 2));
+      c.link_length.front() = c.link_length.back() = end;
+    } else {
+      if (has_end) s.problem("end_link_m", "needs links >= 3 and 2 * end_link_m < length_m");
+      c.link_length.assign(n, length / static_cast<double>(n));
+    }
+  }
+  c.diameter = s.number("diameter_m", Limits::positive());
+  c.mass_per_length = s.number("mass_kg_m", Limits::positive());
+  c.wet_weight_per_length = s.number("wet_weight_N_m", Limits::any());
+  c.added_mass_per_length = s.number("added_mass_kg_m", Limits::non_negative());
+  Section ld = s.sub("loading");
+  const std::string law = ld.choice("law", {"bare", "faired"});
+  c.loading.law = law == "bare" ? CableLoading::Law::bare : CableLoading::Law::faired;
+  c.loading.normal_drag_coeff = ld.number("normal_drag_coeff", Limits::non_negative());
+  c.loading.tangential_drag_coeff = ld.number("tangential_drag_coeff", Limits::non_negative());
+  if (c.loading.law == CableLoading::Law::faired) {
+    c.loading.side_force_coeff = ld.number("side_force_coeff", Limits::any());
+    c.loading.reference_diameter = ld.number("thickness_m", Limits::positive());
+  } else {
+    c.loading.reference_diameter = c.diameter;
+  }
+  ld.finish();
+  s.finish();
+}
+
+void read_end_body(Section s, Model& m, Section& root) {
+  const std::string type = s.choice("type", {"none", "sphere", "towfish", "fixed"});
+  EndBody& b = m.end;
+  if (type == "sphere") {
+    b.type = EndBody::Type::sphere;
+    Section sp = s.sub("sphere");
+    b.sphere.mass = sp.number("mass_kg", Limits::positive());
+    b.sphere.added_mass = sp.number("added_mass_kg", Limits::non_negative());
+    b.sphere.wet_weight = sp.number("wet_weight_N", Limits::any());
+    b.sphere.drag_coeff = sp.number("drag_coeff", Limits::non_negative());
+    const double d = sp.number("diameter_m", Limits::positive());
+    b.sphere.area = 0.25 * 3.14159265358979323846 * d * d;
+    sp.finish();
+  } else if (type == "fixed") {
+    b.type = EndBody::Type::fixed;
+    Section fx = s.sub("fixed");
+    b.fixed_position_n = fx.vec3("position_m");
+    fx.finish();
+  } else if (type == "towfish") {
+    b.type = EndBody::Type::towfish;
+    read_towfish(root.sub("towfish"), b.towfish, m.env);
+  } else {
+    b.type = EndBody::Type::none;
+  }
+  s.finish();
+}
+
+void read_tow_point(Section s, TowPointMotion& tow) {
+  const std::string motion = s.choice("motion", {"straight", "turn", "table"});
+  tow.kind = motion == "straight" ? TowPointMotion::Kind::straight
+             : motion == "turn"   ? TowPointMotion::Kind::turn
+                                  : TowPointMotion::Kind::table;
+  if (tow.kind != TowPointMotion::Kind::table) {
+    if (s.has("speed_kn") == s.has("speed_m_s"))
+      s.problem(s.has("speed_kn") ? "speed_m_s" : "speed_kn", "give exactly one of speed_kn and speed_m_s");
+    tow.speed = s.has("speed_kn") ? s.number("speed_kn", Limits::non_negative()) * kKnot
+                                  : s.number("speed_m_s", 0.0, Limits::non_negative());
+    tow.heading = s.number("heading_deg", 0.0, Limits::any()) * kDeg;
+    tow.start_n = Eigen::Vector3d(0.0, 0.0, s.number("depth_m", 0.0, Limits::any()));
+  }
+  if (tow.kind == TowPointMotion::Kind::turn) {
+    Section t = s.sub("turn");
+    tow.turn_radius = 0.5 * t.number("diameter_m", Limits::positive());
+    tow.turn_sign = t.choice("direction", {"starboard", "port"}, "starboard") == "starboard" ? 1.0 : -1.0;
+    tow.turn_start = t.number("start_s", Limits::non_negative());
+    tow.turn_angle = t.number("angle_deg", 0.0, Limits::non_negative()) * kDeg;
+    t.finish();
+    if (tow.speed <= 0.0) s.problem("speed_kn", "a turn needs a positive tow speed");
+  }
+  if (tow.kind == TowPointMotion::Kind::table) {
+    Section tb = s.sub("table");
+    tow.table_t = tb.numbers("time_s", Limits::any(), 2);
+    for (std::size_t i = 1; i < tow.table_t.size(); ++i)
+      if (!(tow.table_t[i] > tow.table_t[i - 1])) {
+        tb.problem("time_s", "times must increase strictly");
+        break;
+      }
+    auto points = [&](const std::string& key) {
+      std::vector<double> flat = tb.numbers(key, Limits::any(), 3);
+      std::vector<Eigen::Vector3d> out;
+      if (flat.size() != 3 * tow.table_t.size()) {
+        tb.problem(key, "must hold 3 numbers (x, y, z) per time, flattened: expected " +
+                            std::to_string(3 * tow.table_t.size()) + ", got " + std::to_string(flat.size()));
+        return std::vector<Eigen::Vector3d>(tow.table_t.size(), Eigen::Vector3d::Zero());
+      }
+      for (std::size_t i = 0; i < tow.table_t.size(); ++i) out.emplace_back(flat[3 * i], flat[3 * i + 1], flat[3 * i + 2]);
+      return out;
+    };
+    tow.table_p = points("position_m");
+    tow.table_has_velocity = tb.has("velocity_m_s");
+    tow.table_v = tow.table_has_velocity ? points("velocity_m_s") : natural_spline_slopes(tow.table_t, tow.table_p);
+    tb.finish();
+  }
+  s.finish();
+}
+
+void read_initial(std::optional<Section> s, Initial& in) {
+  if (!s) return;
+  const std::string shape = s->choice("shape", {"trim", "straight", "arc"}, "trim");
+  in.shape = shape == "trim" ? Initial::Shape::trim : shape == "straight" ? Initial::Shape::straight : Initial::Shape::arc;
+  in.straight_angle = s->number("angle_deg", 90.0, Limits::closed(-90.0, 90.0)) * kDeg;
+  s->finish();
+}
+
+void read_simulation(Section s, Simulation& sim) {
+  sim.duration = s.number("duration_s", Limits::positive());
+  const std::string method = s.choice("integrator", {"rk4", "dopri5"}, "rk4");
+  sim.method = method == "rk4" ? Simulation::Method::rk4 : Simulation::Method::dopri5;
+  sim.step = s.number("step_s", 0.01, Limits::positive());
+  sim.rel_tol = s.number("relative_tolerance", 1e-6, Limits::open_above(0.0, 1.0));
+  sim.abs_tol = s.number("absolute_tolerance", 1e-6, Limits::positive());
+  sim.max_step = s.number("max_step_s", 1.0, Limits::positive());
+  sim.constraint_rate = s.number("constraint_rate_per_s", 5.0, Limits::non_negative());
+  sim.drift_limit = s.number("drift_limit", 1e-3, Limits::positive());
+  s.finish();
+}
+
+void read_output(std::optional<Section> s, Simulation& sim) {
+  if (!s) return;
+  sim.output_rate = s->number("rate_hz", 10.0, Limits::positive());
+  sim.shape_interval = s->number("shape_interval_s", 10.0, Limits::positive());
+  s->finish();
+}
+
+StateLayout make_layout(const Model& m) {
+  StateLayout L;
+  L.links = m.cable.links();
+  L.joint_offset = 0;
+  const bool point_end = m.end.type == EndBody::Type::none || m.end.type == EndBody::Type::sphere;
+  L.free_joints = L.links - 1 + (point_end ? 1 : 0);
+  int o = 6 * L.free_joints;
+  if (m.end.type == EndBody::Type::towfish) {
+    L.towfish_offset = o;
+    o += StateLayout::kTowfishSize;
+    L.surfaces = static_cast<int>(m.end.towfish.surfaces.size());
+  }
+  L.actuator_offset = o;
+  o += 2 * L.surfaces;
+  L.control_offset = o;
+  if (L.towfish_offset >= 0) o += StateLayout::kControlSize;
+  L.size = o;
+  return L;
+}
+
+// Checks that need several keys at once.
+void cross_check(Model& m, Section& root) {
+  const double scope = m.cable.scope();
+  if (m.end.type == EndBody::Type::towfish) {
+    const double reach = m.tow.start_n.z() + scope;
+    if (m.end.towfish.control.depth_setpoint > reach) {
+      Section t = root.sub("towfish").sub("control");
+      t.problem("depth_setpoint_m", "deeper than the tow point depth plus the cable scope (" +
+                                        std::to_string(reach) + " m): no cable shape can reach it");
+    }
+  }
+  if (m.end.type == EndBody::Type::fixed) {
+    const double span = (m.end.fixed_position_n - m.tow.start_n).norm();
+    if (span >= scope) root.sub("end_body").sub("fixed").problem("position_m", "farther from the tow point than the cable scope");
+    if (m.cable.links() < 2) root.sub("cable").problem("links", "a cable fixed at both ends needs at least 2 links");
+    if (m.tow.speed != 0.0 || m.tow.kind != TowPointMotion::Kind::straight)
+      root.sub("tow_point").problem("motion", "a cable fixed at both ends needs a tow point at rest");
+  }
+  if (m.tow.kind == TowPointMotion::Kind::table && !m.tow.table_t.empty() &&
+      (m.tow.table_t.front() > 0.0 || m.tow.table_t.back() < m.sim.duration))
+    root.sub("tow_point").sub("table").problem("time_s", "the table must cover t = 0 to simulation.duration_s");
+  if (m.initial.shape == Initial::Shape::arc && m.end.type != EndBody::Type::fixed)
+    root.sub("initial").problem("shape", "'arc' is for a cable fixed at both ends");
+  if (m.initial.shape == Initial::Shape::trim && m.end.type == EndBody::Type::fixed)
+    root.sub("initial").problem("shape", "a cable fixed at both ends has no tow trim: use 'arc'");
+}
+
+}  // namespace
+
+Model load_model(const Source& source) {
+  Reader reader(source);
+  Section root = reader.root();
+  Model m;
+  m.name = root.has("name") ? root.text("name") : source.name();
+  if (root.has("environment")) read_environment(root.sub("environment"), m.env);
+  read_cable(root.sub("cable"), m.cable);
+  read_end_body(root.sub("end_body"), m, root);
+  read_tow_point(root.sub("tow_point"), m.tow);
+  read_initial(root.optional_sub("initial"), m.initial);
+  read_simulation(root.sub("simulation"), m.sim);
+  read_output(root.optional_sub("output"), m.sim);
+  root.finish();
+  reader.throw_if_any();
+  cross_check(m, root);
+  reader.throw_if_any();
+  m.layout = make_layout(m);
+  m.config_text = source.resolved_text();
+  return m;
+}
+
+Model load_model_file(const std::string& path, const std::vector<std::string>& overrides) {
+  return load_model(Source::from_file(path, overrides));
+}
+
+Model load_model_string(const std::string& yaml, const std::string& name, const std::vector<std::string>& overrides) {
+  return load_model(Source::from_string(yaml, name, overrides));
+}
+
+}  // namespace towsim::config

@@ -1,0 +1,281 @@
+#include "towsim/config/reader.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace towsim::config {
+
+namespace {
+std::string scalar_text(const YAML::Node& n) {
+  if (!n) return "";
+  if (n.IsScalar()) return n.Scalar();
+  if (n.IsMap()) return "(mapping)";
+  if (n.IsSequence()) return "(sequence)";
+  return "(null)";
+}
+std::string fmt(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+}  // namespace
+
+bool Limits::contains(double v) const {
+  if (!std::isfinite(v)) return false;
+  if (lo_open ? !(v > lo) : !(v >= lo)) return false;
+  if (hi_open ? !(v < hi) : !(v <= hi)) return false;
+  return true;
+}
+
+std::string Limits::describe() const {
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (has_lo && has_hi)
+    return std::string("must be in ") + (lo_open ? "(" : "[") + fmt(lo) + ", " + fmt(hi) + (hi_open ? ")" : "]");
+  if (has_lo) return std::string("must be ") + (lo_open ? "> " : ">= ") + fmt(lo);
+  if (has_hi) return std::string("must be ") + (hi_open ? "< " : "<= ") + fmt(hi);
+  return "must be a finite number";
+}
+
+double Limits::safe_value() const {
+  const bool has_lo = std::isfinite(lo), has_hi = std::isfinite(hi);
+  if (has_lo && has_hi) return 0.5 * (lo + hi);
+  if (has_lo) return lo + 1.0;
+  if (has_hi) return hi - 1.0;
+  return 0.0;
+}
+
+Section Reader::root() { return Section(*this, source_.root(), ""); }
+
+void Reader::add(const std::string& key_path, const YAML::Node& at, const std::string& value,
+                 const std::string& message) {
+  const std::string file = source_.file_of(key_path);
+  const int line = (file == "--set" || !at || at.Mark().is_null()) ? 0 : at.Mark().line + 1;
+  problems_.push_back({file, line, key_path, value, message});
+}
+
+void Reader::throw_if_any() const {
+  if (!problems_.empty()) throw ConfigError(problems_);
+}
+
+Section::Section(Reader& reader, YAML::Node node, std::string path)
+    : reader_(&reader), node_(std::move(node)), path_(std::move(path)) {}
+
+bool Section::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+
+YAML::Node Section::get(const std::string& key) {
+  used_.insert(key);
+  if (!node_.IsMap()) return YAML::Node();
+  return node_[key];
+}
+
+void Section::missing(const std::string& key, const std::string& what) {
+  reader_->add(key_path(key), node_, "", "required key is missing (" + what + ")");
+}
+
+void Section::problem(const std::string& key, const std::string& message) {
+  const YAML::Node n = node_.IsMap() && node_[key] ? node_[key] : node_;
+  reader_->add(key_path(key), n, scalar_text(n == node_ ? YAML::Node() : n), message);
+}
+
+std::optional<double> Section::scalar_number(const YAML::Node& n, const std::string& key, Limits lim) {
+  if (!n.IsScalar()) {
+    reader_->add(key_path(key), n, scalar_text(n), "must be a number");
+    return std::nullopt;
+  }
+  double v;
+  try {
+    std::size_t pos = 0;
+    v = std::stod(n.Scalar(), &pos);
+    if (pos != n.Scalar().size()) throw std::invalid_argument("trailing");
+  } catch (const std::exception&) {
+    reader_->add(key_path(key), n, n.Scalar(), "must be a number");
+    return std::nullopt;
+  }
+  if (!lim.contains(v)) {
+    reader_->add(key_path(key), n, n.Scalar(), lim.describe());
+    return std::nullopt;
+  }
+  return v;
+}
+
+double Section::number(const std::string& key, Limits lim) {
+  const YAML::Node n = get(key);
+  if (!n) {
+    missing(key, "a number");
+    return lim.safe_value();
+  }
+  return scalar_number(n, key, lim).value_or(lim.safe_value());
+}
+
+double Section::number(const std::string& key, double fallback, Limits lim) {
+  const YAML::Node n = get(key);
+  if (!n) return fallback;
+  return scalar_number(n, key, lim).value_or(fallback);
+}
+
+long Section::integer(const std::string& key, long lo, long hi) {
+  const YAML::Node n = get(key);
+  if (!n) {
+    missing(key, "an integer");
+    return lo;
+  }
+  return integer(key, lo, lo, hi);
+}
+
+long Section::integer(const std::string& key, long fallback, long lo, long hi) {
+  const YAML::Node n = get(key);
+  if (!n) return fallback;
+  long v = 0;
+  bool good = n.IsScalar();
+  if (good) {
+    try {
+      std::size_t pos = 0;
+      v = std::stol(n.Scalar(), &pos);
+      good = pos == n.Scalar().size();
+    } catch (const std::exception&) {
+      good = false;
+    }
+  }
+  if (!good) {
+    reader_->add(key_path(key), n, scalar_text(n), "must be an integer");
+    return fallback;
+  }
+  if (v < lo || v > hi) {
+    reader_->add(key_path(key), n, n.Scalar(), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return fallback;
+  }
+  return v;
+}
+
+bool Section::boolean(const std::string& key, bool fallback) {
+  const YAML::Node n = get(key);
+  if (!n) return fallback;
+  if (n.IsScalar() && (n.Scalar() == "true" || n.Scalar() == "false")) return n.Scalar() == "true";
+  reader_->add(key_path(key), n, scalar_text(n), "must be true or false");
+  return fallback;
+}
+
+std::string Section::text(const std::string& key) {
+  const YAML::Node n = get(key);
+  if (!n) {
+    missing(key, "a string");
+    return "";
+  }
+  if (!n.IsScalar()) {
+    reader_->add(key_path(key), n, scalar_text(n), "must be a string");
+    return "";
+  }
+  return n.Scalar();
+}
+
+std::string Section::choice(const std::string& key, const std::vector<std::string>& allowed) {
+  if (!has(key)) {
+    used_.insert(key);
+    std::string all;
+    for (const auto& a : allowed) all += (all.empty() ? "" : ", ") + a;
+    missing(key, "one of: " + all);
+    return allowed.front();
+  }
+  return choice(key, allowed, allowed.front());
+}
+
+std::string Section::choice(const std::string& key, const std::vector<std::string>& allowed,
+                            const std::string& fallback) {
+  const YAML::Node n = get(key);
+  if (!n) return fallback;
+  if (n.IsScalar())
+    for (const auto& a : allowed)
+      if (n.Scalar() == a) return a;
+  std::string all;
+  for (const auto& a : allowed) all += (all.empty() ? "" : ", ") + a;
+  reader_->add(key_path(key), n, scalar_text(n), "must be one of: " + all);
+  return fallback;
+}
+
+std::vector<double> Section::numbers(const std::string& key, Limits lim, std::size_t min_count) {
+  const YAML::Node n = get(key);
+  if (!n) {
+    missing(key, "a list of numbers");
+    return std::vector<double>(min_count, lim.safe_value());
+  }
+  if (!n.IsSequence() || n.size() < min_count) {
+    reader_->add(key_path(key), n, scalar_text(n),
+                 "must be a list of at least " + std::to_string(min_count) + " numbers");
+    return std::vector<double>(min_count, lim.safe_value());
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < n.size(); ++i)
+    out.push_back(scalar_number(n[i], key + "." + std::to_string(i), lim).value_or(lim.safe_value()));
+  return out;
+}
+
+Eigen::Vector3d Section::vec3(const std::string& key) {
+  if (!has(key)) {
+    used_.insert(key);
+    missing(key, "a list of 3 numbers");
+    return Eigen::Vector3d::Zero();
+  }
+  return vec3(key, Eigen::Vector3d::Zero());
+}
+
+Eigen::Vector3d Section::vec3(const std::string& key, const Eigen::Vector3d& fallback) {
+  const YAML::Node n = get(key);
+  if (!n) return fallback;
+  if (!n.IsSequence() || n.size() != 3) {
+    reader_->add(key_path(key), n, scalar_text(n), "must be a list of 3 numbers");
+    return fallback;
+  }
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) v[i] = scalar_number(n[i], key + "." + std::to_string(i), {}).value_or(fallback[i]);
+  return v;
+}
+
+Section Section::sub(const std::string& key) {
+  const YAML::Node n = get(key);
+  if (!n) {
+    missing(key, "a mapping");
+    return Section(*reader_, YAML::Node(YAML::NodeType::Map), key_path(key));
+  }
+  if (!n.IsMap()) {
+    reader_->add(key_path(key), n, scalar_text(n), "must be a mapping");
+    return Section(*reader_, YAML::Node(YAML::NodeType::Map), key_path(key));
+  }
+  return Section(*reader_, n, key_path(key));
+}
+
+std::optional<Section> Section::optional_sub(const std::string& key) {
+  if (!has(key)) return std::nullopt;
+  return sub(key);
+}
+
+std::vector<Section> Section::list(const std::string& key) {
+  const YAML::Node n = get(key);
+  std::vector<Section> out;
+  if (!n) {
+    missing(key, "a list of mappings");
+    return out;
+  }
+  if (!n.IsSequence() || n.size() == 0) {
+    reader_->add(key_path(key), n, scalar_text(n), "must be a non-empty list of mappings");
+    return out;
+  }
+  for (std::size_t i = 0; i < n.size(); ++i) {
+    const std::string p = key_path(key) + "." + std::to_string(i);
+    if (!n[i].IsMap()) {
+      reader_->add(p, n[i], scalar_text(n[i]), "must be a mapping");
+      continue;
+    }
+    out.emplace_back(*reader_, n[i], p);
+  }
+  return out;
+}
+
+void Section::finish() {
+  if (!node_.IsMap()) return;
+  for (const auto& kv : node_) {
+    const std::string key = kv.first.as<std::string>();
+    if (!used_.count(key)) reader_->add(key_path(key), kv.first, "", "unknown key (not used by towsim; check its spelling)");
+  }
+}
+
+}  // namespace towsim::config

@@ -1,0 +1,34 @@
+// A YAML configuration as loaded from disk: includes resolved, `--set key.path=value` overrides applied,
+// and for every key path the file it came from, so that every validation error can name file and line.
+//
+// Includes: a mapping that holds `include: relative/path.yaml` takes the included file's mapping as its
+// base; the mapping's own keys override it (mappings merge recursively, anything else replaces).
+#pragma once
+#include <map>
+#include <string>
+#include <vector>
+#include <yaml-cpp/yaml.h>
+
+namespace towsim::config {
+
+class Source {
+ public:
+  static Source from_file(const std::string& path, const std::vector<std::string>& overrides = {});
+  static Source from_string(const std::string& text, const std::string& name,
+                            const std::vector<std::string>& overrides = {});
+
+  const YAML::Node& root() const { return root_; }
+  const std::string& name() const { return name_; }
+  // The file a key path ("cable.diameter_m") came from: the longest recorded prefix wins.
+  std::string file_of(const std::string& key_path) const;
+  // The resolved configuration (includes merged, overrides applied) as YAML text.
+  std::string resolved_text() const;
+
+ private:
+  YAML::Node root_;
+  std::string name_;
+  std::map<std::string, std::string> file_of_path_;
+  void apply_override(const std::string& assignment);
+};
+
+}  // namespace towsim::config

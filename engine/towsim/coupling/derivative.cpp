@@ -1,0 +1,284 @@
+#include "towsim/coupling/derivative.hpp"
+
+#include <Eigen/Cholesky>
+#include <Eigen/LU>
+
+#include "towsim/physics/actuator.hpp"
+#include "towsim/physics/cable_loads.hpp"
+#include "towsim/physics/tow_point.hpp"
+#include "towsim/physics/towfish_control.hpp"
+#include "towsim/physics/towfish_loads.hpp"
+
+namespace towsim {
+
+using Eigen::Matrix3d;
+using Eigen::Vector3d;
+
+namespace {
+
+using Mat36 = Eigen::Matrix<double, 3, 6>;
+
+struct TowfishPose {
+  Vector3d r_o;
+  Eigen::Quaterniond q;
+  Vec6 nu;
+  Matrix3d R;
+};
+
+TowfishPose towfish_pose(const Model& m, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  const int o = m.layout.towfish_offset;
+  TowfishPose p;
+  p.r_o = x.segment<3>(o);
+  p.q = Eigen::Quaterniond(x[o + 3], x[o + 4], x[o + 5], x[o + 6]).normalized();
+  p.nu = x.segment<6>(o + 7);
+  p.R = p.q.toRotationMatrix();
+  return p;
+}
+
+// Fills r, v of every joint from the tow point, the state and the end body.
+void joint_kinematics(const Model& m, const TowPointState& tp, const Eigen::Ref<const Eigen::VectorXd>& x,
+                      const TowfishPose* pose, Scratch& s) {
+  const int N = m.layout.links;
+  s.r[0] = tp.p;
+  s.v[0] = tp.v;
+  for (int j = 1; j <= m.layout.free_joints; ++j) {
+    s.r[j] = x.segment<3>(m.layout.joint(j));
+    s.v[j] = x.segment<3>(m.layout.joint(j) + 3);
+  }
+  if (pose) {
+    const Vector3d& rt = m.end.towfish.tow_point_b;
+    s.r[N] = pose->r_o + pose->R * rt;
+    s.v[N] = pose->R * (pose->nu.head<3>() + pose->nu.tail<3>().cross(rt));
+  } else if (m.end.type == EndBody::Type::fixed) {
+    s.r[N] = m.end.fixed_position_n;
+    s.v[N].setZero();
+  }
+}
+
+// Half of each adjacent link's mass and normal added mass, lumped at joint j.
+Matrix3d lumped_mass(const Model& m, const Scratch& s, int j) {
+  const int N = m.layout.links;
+  const Cable& c = m.cable;
+  const double ma = m.env.fluid_loads ? c.added_mass_per_length : 0.0;
+  Matrix3d M = Matrix3d::Zero();
+  for (int k : {j, j + 1}) {
+    if (k < 1 || k > N) continue;
+    const double L = c.link_length[k - 1];
+    const Vector3d& e = s.e[k - 1];
+    M += 0.5 * L * (c.mass_per_length * Matrix3d::Identity() + ma * (Matrix3d::Identity() - e * e.transpose()));
+  }
+  return M;
+}
+
+}  // namespace
+
+Eigen::Vector3d joint_position(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x, int j) {
+  if (j == 0) return tow_point(m.tow, t).p;
+  if (j <= m.layout.free_joints) return x.segment<3>(m.layout.joint(j));
+  if (m.end.type == EndBody::Type::fixed) return m.end.fixed_position_n;
+  const TowfishPose p = towfish_pose(m, x);
+  return p.r_o + p.R * m.end.towfish.tow_point_b;
+}
+
+double link_drift(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  double worst = 0.0;
+  Vector3d prev = joint_position(m, t, x, 0);
+  for (int k = 1; k <= m.layout.links; ++k) {
+    const Vector3d cur = joint_position(m, t, x, k);
+    const double L = m.cable.link_length[k - 1];
+    worst = std::max(worst, std::abs((cur - prev).norm() - L) / L);
+    prev = cur;
+  }
+  return worst;
+}
+
+void normalize_state(const Model& m, Eigen::Ref<Eigen::VectorXd> x) {
+  if (m.layout.towfish_offset < 0) return;
+  auto q = x.segment<4>(m.layout.towfish_offset + 3);
+  q /= q.norm();
+}
+
+double mechanical_energy(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  Scratch s(m);
+  const TowPointState tp = tow_point(m.tow, t);
+  TowfishPose pose;
+  const bool fish = m.layout.towfish_offset >= 0;
+  if (fish) pose = towfish_pose(m, x);
+  joint_kinematics(m, tp, x, fish ? &pose : nullptr, s);
+  const int N = m.layout.links;
+  const Cable& c = m.cable;
+  double E = 0.0;
+  for (int j = 0; j <= N; ++j) {
+    double mass = 0.0, weight = 0.0;
+    for (int k : {j, j + 1})
+      if (k >= 1 && k <= N) {
+        mass += 0.5 * c.mass_per_length * c.link_length[k - 1];
+        weight += 0.5 * c.wet_weight_per_length * c.link_length[k - 1];
+      }
+    if (j == N && m.end.type == EndBody::Type::sphere) {
+      mass += m.end.sphere.mass;
+      weight += m.end.sphere.wet_weight;
+    }
+    E += 0.5 * mass * s.v[j].squaredNorm() - weight * s.r[j].z();
+  }
+  if (fish) {
+    const Towfish& f = m.end.towfish;
+    E += 0.5 * pose.nu.dot(f.mass_rb * pose.nu);
+    E -= f.mass * m.env.g * (pose.r_o + pose.R * f.cg_b).z();
+    E += m.env.rho * m.env.g * f.displaced_volume * pose.r_o.z();
+  }
+  return E;
+}
+
+void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s,
+                     Eigen::Ref<Eigen::VectorXd> xdot) {
+  const StateLayout& L = m.layout;
+  const int N = L.links;
+  const Cable& c = m.cable;
+  const bool fish = L.towfish_offset >= 0;
+  xdot.setZero();
+
+  // 1. Tow point (prescribed) and towfish pose.
+  const TowPointState tp = tow_point(m.tow, t);
+  s.tow_accel_n = tp.a;
+  TowfishPose pose;
+  if (fish) {
+    pose = towfish_pose(m, x);
+    s.R_nb = pose.R;
+  }
+  joint_kinematics(m, tp, x, fish ? &pose : nullptr, s);
+
+  // 2. Towfish controller and actuators (derivatives of deflections, rates and error integrals).
+  if (fish) {
+    const Towfish& f = m.end.towfish;
+    const ControlMeasurement meas = measure_towfish(f, pose.r_o, pose.R, pose.nu, m.env.current_n);
+    const ControlOutput u = towfish_control(f.control, meas, x.data() + L.control_offset);
+    for (int i = 0; i < StateLayout::kControlSize; ++i) xdot[L.control_offset + i] = u.d_integral[i];
+    s.surface_command[0] = u.wing;
+    for (int i = 0; i < f.fins(); ++i) s.surface_command[i + 1] = f.fin_mixing.row(i).dot(u.channel);
+    for (int i = 0; i < L.surfaces; ++i) {
+      const int o = L.actuator(i);
+      actuator_derivative(f.surfaces[i].actuator, s.surface_command[i], x[o], x[o + 1], xdot[o], xdot[o + 1]);
+    }
+  }
+
+  // 3. Link geometry and distributed loads (wet weight, drag, side force), mid-point velocity.
+  for (int k = 1; k <= N; ++k) {
+    const Vector3d d = s.r[k] - s.r[k - 1];
+    s.len[k - 1] = d.norm();
+    s.e[k - 1] = d / s.len[k - 1];
+    s.f[k - 1] = link_load(c, m.env, s.e[k - 1], 0.5 * (s.v[k] + s.v[k - 1]), c.link_length[k - 1]);
+  }
+
+  // 4. Joint mobilities W_j and tension-free accelerations b_j.
+  for (int j = 0; j <= N; ++j) {
+    s.M[j] = lumped_mass(m, s, j);
+    s.F[j] = Vector3d::Zero();
+    if (j >= 1) s.F[j] += 0.5 * s.f[j - 1];
+    if (j < N) s.F[j] += 0.5 * s.f[j];
+  }
+  s.W[0].setZero();
+  s.b[0] = tp.a;
+  for (int j = 1; j < N; ++j) {
+    s.W[j] = s.M[j].inverse();
+    s.b[j] = s.W[j] * s.F[j];
+  }
+  Mat36 J;
+  Eigen::LLT<Mat6> A_llt;
+  Vec6 nudot_free = Vec6::Zero();
+  switch (m.end.type) {
+    case EndBody::Type::fixed:
+      s.W[N].setZero();
+      s.b[N].setZero();
+      break;
+    case EndBody::Type::none:
+    case EndBody::Type::sphere: {
+      Matrix3d M = s.M[N];
+      Vector3d F = s.F[N];
+      if (m.end.type == EndBody::Type::sphere) {
+        const SphereBody& b = m.end.sphere;
+        M += (b.mass + (m.env.fluid_loads ? b.added_mass : 0.0)) * Matrix3d::Identity();
+        F.z() += b.wet_weight;
+        if (m.env.fluid_loads) {
+          const Vector3d u = s.v[N] - m.env.current_n;
+          F -= 0.5 * m.env.rho * b.drag_coeff * b.area * u.norm() * u;
+        }
+      }
+      s.W[N] = M.inverse();
+      s.b[N] = s.W[N] * F;
+      break;
+    }
+    case EndBody::Type::towfish: {
+      const Towfish& f = m.end.towfish;
+      const Vector3d& rt = f.tow_point_b;
+      const Vector3d w = pose.nu.tail<3>();
+      J.leftCols<3>() = pose.R;
+      J.rightCols<3>() = -pose.R * skew(rt);
+      const Vector3d bias = pose.R * w.cross(pose.nu.head<3>() + w.cross(rt));
+      const Mat6 A = f.mass_total + J.transpose() * s.M[N] * J;
+      A_llt.compute(A);
+      const Vec6 tau = towfish_loads(f, m.env, pose.R, pose.nu, x.data() + L.actuator_offset);
+      nudot_free = A_llt.solve(tau + J.transpose() * (s.F[N] - s.M[N] * bias));
+      s.W[N] = J * A_llt.solve(J.transpose());
+      s.b[N] = J * nudot_free + bias;
+      break;
+    }
+  }
+
+  // 5. Tridiagonal tension system, one row per link, and its solution (Thomas algorithm).
+  for (int j = 1; j <= N; ++j) s.W_e_self[j] = s.W[j] * s.e[j - 1];
+  for (int j = 0; j < N; ++j) s.W_e_next[j] = s.W[j] * s.e[j];
+  const double beta = m.sim.constraint_rate;
+  for (int k = 1; k <= N; ++k) {
+    const Vector3d& e = s.e[k - 1];
+    const Vector3d dv = s.v[k] - s.v[k - 1];
+    const double edv = e.dot(dv), l = s.len[k - 1];
+    s.diag[k - 1] = -(e.dot(s.W_e_self[k]) + e.dot(s.W_e_next[k - 1]));
+    s.lower[k - 1] = k >= 2 ? e.dot(s.W_e_self[k - 1]) : 0.0;
+    s.upper[k - 1] = k < N ? e.dot(s.W_e_next[k]) : 0.0;
+    s.rhs[k - 1] = -(dv.squaredNorm() - edv * edv) / l - 2.0 * beta * edv -
+                   beta * beta * (l - c.link_length[k - 1]) - e.dot(s.b[k] - s.b[k - 1]);
+  }
+  for (int k = 0; k < N; ++k) {
+    const double den = s.diag[k] - (k > 0 ? s.lower[k] * s.cprime[k - 1] : 0.0);
+    s.cprime[k] = s.upper[k] / den;
+    s.tension[k] = (s.rhs[k] - (k > 0 ? s.lower[k] * s.tension[k - 1] : 0.0)) / den;
+  }
+  for (int k = N - 2; k >= 0; --k) s.tension[k] -= s.cprime[k] * s.tension[k + 1];
+
+  // 6. Joint accelerations and the cable's forces on the two bodies.
+  auto accel = [&](int j) {
+    Vector3d a = s.b[j];
+    if (j >= 1) a -= s.tension[j - 1] * s.W_e_self[j];
+    if (j < N) a += s.tension[j] * s.W_e_next[j];
+    return a;
+  };
+  for (int j = 1; j <= L.free_joints; ++j) {
+    const int o = L.joint(j);
+    xdot.segment<3>(o) = s.v[j];
+    xdot.segment<3>(o + 3) = accel(j);
+  }
+  s.tow_force_n = s.tension[0] * s.e[0] + 0.5 * s.f[0] - s.M[0] * tp.a;
+  const Vector3d a_end = accel(N);
+  Matrix3d M_half = s.M[N];
+  s.end_force_n = 0.5 * s.f[N - 1] - M_half * a_end - s.tension[N - 1] * s.e[N - 1];
+
+  // 7. Towfish rigid-body derivatives.
+  if (fish) {
+    const int o = L.towfish_offset;
+    s.towfish_nudot = nudot_free - A_llt.solve(J.transpose() * s.e[N - 1]) * s.tension[N - 1];
+    xdot.segment<3>(o) = pose.R * pose.nu.head<3>();
+    const Vector3d w = pose.nu.tail<3>();
+    const Eigen::Quaterniond& q = pose.q;
+    // qdot = 1/2 q (x) (0, w), plus a pull back to |q| = 1.
+    const double qn2 = x.segment<4>(o + 3).squaredNorm();
+    const double k = 1.0 * (1.0 - qn2);
+    xdot[o + 3] = 0.5 * (-q.x() * w.x() - q.y() * w.y() - q.z() * w.z()) + k * x[o + 3];
+    xdot[o + 4] = 0.5 * (q.w() * w.x() + q.y() * w.z() - q.z() * w.y()) + k * x[o + 4];
+    xdot[o + 5] = 0.5 * (q.w() * w.y() + q.z() * w.x() - q.x() * w.z()) + k * x[o + 5];
+    xdot[o + 6] = 0.5 * (q.w() * w.z() + q.x() * w.y() - q.y() * w.x()) + k * x[o + 6];
+    xdot.segment<6>(o + 7) = s.towfish_nudot;
+  }
+}
+
+}  // namespace towsim

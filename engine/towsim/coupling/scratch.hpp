@@ -1,0 +1,30 @@
+// Per-thread work arrays of calc_derivative, sized once from the model (nothing allocates in a step),
+// plus the quantities of the last evaluation that the recorder reads (tensions, tow forces, controls).
+#pragma once
+#include <Eigen/Core>
+#include <vector>
+
+#include "towsim/model/model.hpp"
+#include "towsim/physics/rigid_body.hpp"
+
+namespace towsim {
+
+struct Scratch {
+  // Joints 0..N
+  std::vector<Eigen::Vector3d> r, v, b, W_e_self, W_e_next, F;
+  std::vector<Eigen::Matrix3d> W, M;
+  // Links 1..N at [k-1]
+  std::vector<Eigen::Vector3d> e, f;
+  std::vector<double> len, tension, lower, diag, upper, rhs, cprime;
+  // Results of the last evaluation
+  Eigen::Vector3d tow_force_n = Eigen::Vector3d::Zero();   ///< force of the cable on the tow vehicle [N]
+  Eigen::Vector3d end_force_n = Eigen::Vector3d::Zero();   ///< force of the cable on the end body [N]
+  Eigen::Vector3d tow_accel_n = Eigen::Vector3d::Zero();
+  Vec6 towfish_nudot = Vec6::Zero();
+  std::vector<double> surface_command;                     ///< per towfish surface [rad]
+  Eigen::Matrix3d R_nb = Eigen::Matrix3d::Identity();
+
+  explicit Scratch(const Model& model);
+};
+
+}  // namespace towsim

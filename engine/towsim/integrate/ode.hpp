@@ -1,0 +1,44 @@
+// What an integrator sees of a system: a state size, a derivative, and an optional projection after each
+// accepted step. Integrators know nothing else of the physics.
+#pragma once
+#include <Eigen/Core>
+
+namespace towsim {
+
+class OdeSystem {
+ public:
+  virtual ~OdeSystem() = default;
+  virtual int size() const = 0;
+  virtual void derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) = 0;
+  virtual void project(Eigen::Ref<Eigen::VectorXd>) {}
+  long evaluations = 0;
+};
+
+/// Classic fixed-step fourth-order Runge-Kutta. Workspace is allocated once.
+class Rk4 {
+ public:
+  explicit Rk4(int n) : k1_(n), k2_(n), k3_(n), k4_(n), tmp_(n) {}
+  void step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h);
+
+ private:
+  Eigen::VectorXd k1_, k2_, k3_, k4_, tmp_;
+};
+
+/// Dormand-Prince 5(4) embedded pair with FSAL and a PI step-size controller (Hairer, Norsett & Wanner,
+/// Solving ODEs I, II.4). Error norm: RMS of err_i / (atol + rtol max(|x_i|, |x_new_i|)).
+class Dopri5 {
+ public:
+  Dopri5(int n, double rtol, double atol);
+  /// Attempts one step of size h from (t, x). On acceptance x is advanced and true returned; h_next is the
+  /// proposed next step either way.
+  bool try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h, double& h_next);
+  double last_error() const { return err_; }
+  void reset() { fsal_valid_ = false; }
+
+ private:
+  double rtol_, atol_, err_ = 0.0, err_prev_ = 1e-4;
+  bool fsal_valid_ = false;
+  Eigen::VectorXd k1_, k2_, k3_, k4_, k5_, k6_, k7_, tmp_, xnew_;
+};
+
+}  // namespace towsim

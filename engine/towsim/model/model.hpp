@@ -1,0 +1,171 @@
+// The immutable model: every parameter of one run, in SI units and radians, built once from a validated
+// configuration (towsim/config/load_model.hpp) and const afterwards. Components read it; none stores state.
+//
+// Frames: NED inertial axes (x north, y east, z down); body axes x forward, y starboard, z down.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "towsim/model/state_layout.hpp"
+
+namespace towsim {
+
+struct Environment {
+  double rho = 1025.0;                                 ///< water density [kg/m^3]
+  double g = 9.81;                                     ///< gravity [m/s^2]
+  Eigen::Vector3d current_n = Eigen::Vector3d::Zero();  ///< uniform current, NED [m/s]
+  bool fluid_loads = true;                             ///< false: no drag, lift or added mass (energy tests)
+};
+
+/// Cable loading law. Bare: normal drag 1/2 rho C_n d |u_n| u_n, tangential 1/2 rho C_t (pi d) |u_t| u_t
+/// (the WHOI Cable convention). Faired: the same forms with C_n on the fairing thickness and a side force
+/// 1/2 rho C_s d |u_n| (e x u_n) normal to both the link and the cross-flow.
+struct CableLoading {
+  enum class Law { bare, faired } law = Law::bare;
+  double normal_drag_coeff = 1.5;      ///< C_n [-]
+  double tangential_drag_coeff = 0.01;  ///< C_t [-]
+  double side_force_coeff = 0.0;        ///< C_s [-], faired only
+  double reference_diameter = 0.0;      ///< d for normal drag and side force [m]
+};
+
+struct Cable {
+  std::vector<double> link_length;  ///< L_k, k = 1..N stored at [k-1] [m]
+  double diameter = 0.0;            ///< [m]
+  double mass_per_length = 0.0;     ///< [kg/m]
+  double added_mass_per_length = 0.0;  ///< normal to the link [kg/m]
+  double wet_weight_per_length = 0.0;  ///< weight minus buoyancy [N/m]
+  CableLoading loading;
+  int links() const { return static_cast<int>(link_length.size()); }
+  double scope() const;
+};
+
+/// Second-order actuator: delta'' = wn^2 (delta_c - delta) - 2 zeta wn delta', with rate and deflection limits.
+struct Actuator {
+  double natural_frequency = 8.0;  ///< wn [rad/s]
+  double damping = 0.8;            ///< zeta [-]
+  double rate_limit = 0.5;         ///< [rad/s]
+  double deflection_limit = 0.4;   ///< [rad]
+};
+
+/// A lifting surface (wing or fin) whose force comes from the local relative flow at its centre of pressure.
+/// Positive deflection turns the lift along `normal_b` (lift direction at zero flow angle): alpha = alpha_flow + delta.
+struct LiftingSurface {
+  std::string name;
+  Eigen::Vector3d position_b = Eigen::Vector3d::Zero();  ///< centre of pressure, body [m]
+  Eigen::Vector3d normal_b = Eigen::Vector3d::UnitZ();   ///< unit lift direction at positive incidence, body
+  Eigen::Vector3d span_b = Eigen::Vector3d::UnitY();     ///< unit span axis = x_b x normal_b
+  double area = 0.0;               ///< planform [m^2]
+  double aspect_ratio = 1.0;       ///< effective [-]
+  double lift_slope = 2.5;         ///< dC_L/dalpha [1/rad]
+  double crossflow_drag_coeff = 0.56;  ///< C_Dc for the alpha|alpha| term [-]
+  double stall_angle = 0.3;        ///< [rad]
+  double drag_coeff_zero = 0.01;   ///< C_D0 [-]
+  double oswald = 0.8;             ///< span efficiency e in C_D = C_D0 + C_L^2/(pi e A) [-]
+  Actuator actuator;
+};
+
+/// PID + feed-forward on one channel: u = ff + kp e + ki int(e) - kd d(y)/dt, clamped by the actuators.
+struct Pid {
+  double kp = 0.0, ki = 0.0, kd = 0.0;  ///< SI per channel [rad per unit of the measured quantity]
+  double feed_forward = 0.0;            ///< [rad]
+  double integrator_limit = 1.0;        ///< |ki * int(e)| bound (anti-windup) [rad]
+};
+
+struct TowfishControl {
+  double depth_setpoint = 0.0;  ///< [m]
+  double pitch_setpoint = 0.0;  ///< [rad]
+  double roll_setpoint = 0.0;   ///< [rad]
+  Pid depth;  ///< -> depressor wing
+  Pid pitch;  ///< -> tail fins, pitch channel
+  Pid roll;   ///< -> tail fins, roll channel
+  Pid yaw;    ///< sideslip hold -> tail fins, yaw channel (kp on beta, kd on r)
+  bool enabled = true;
+};
+
+/// Rigid towfish (Aurora class). Body origin at the centre of buoyancy.
+struct Towfish {
+  double mass = 0.0;                                    ///< rigid-body mass [kg]
+  double displaced_volume = 0.0;                        ///< [m^3]
+  Eigen::Vector3d cg_b = Eigen::Vector3d::Zero();        ///< centre of gravity, body [m]
+  Eigen::Matrix3d inertia_cg = Eigen::Matrix3d::Zero();  ///< about the CG, body axes [kg m^2]
+  Eigen::Matrix<double, 6, 1> added_mass = Eigen::Matrix<double, 6, 1>::Zero();  ///< diag, positive [kg, kg m^2]
+  Eigen::Vector3d tow_point_b = Eigen::Vector3d::Zero();  ///< [m]
+  // Hull
+  double length = 0.0, diameter = 0.0;  ///< [m]
+  double axial_drag_coeff = 0.0;        ///< on the frontal area [-]
+  double hull_crossflow_drag_coeff = 1.1;
+  double body_lift_coeff = 0.0;         ///< viscous body lift per rad on frontal area [-], acting at body_lift_x
+  double body_lift_x = 0.0;             ///< [m]
+  std::vector<double> strip_x, strip_weight_diameter;  ///< Gauss points for cross-flow drag: x [m], w * D(x) [m^2]
+  double roll_damping = 0.0;            ///< hull roll damping K_pp [N m s^2]
+  std::vector<LiftingSurface> surfaces;  ///< surface 0 is the depressor wing
+  Eigen::Matrix<double, Eigen::Dynamic, 3> fin_mixing;  ///< fin deflection per unit (roll, pitch, yaw) command
+  TowfishControl control;
+  // Derived in the loader
+  Eigen::Matrix<double, 6, 6> mass_rb = Eigen::Matrix<double, 6, 6>::Zero();  ///< about the origin
+  Eigen::Matrix<double, 6, 6> mass_total = Eigen::Matrix<double, 6, 6>::Zero();
+  int fins() const { return static_cast<int>(surfaces.size()) - 1; }
+};
+
+/// A point body at the cable's end (the oracle's sphere): mass, added mass, wet weight, isotropic drag.
+struct SphereBody {
+  double mass = 0.0, added_mass = 0.0;  ///< [kg]
+  double wet_weight = 0.0;              ///< [N]
+  double drag_coeff = 0.0, area = 0.0;  ///< C_d [-] on A [m^2]
+};
+
+struct EndBody {
+  enum class Type { none, sphere, towfish, fixed } type = Type::none;
+  SphereBody sphere;
+  Towfish towfish;
+  Eigen::Vector3d fixed_position_n = Eigen::Vector3d::Zero();  ///< anchor for Type::fixed [m]
+};
+
+/// Prescribed tow-point motion (the infinitely large tow vehicle).
+struct TowPointMotion {
+  enum class Kind { straight, turn, table } kind = Kind::straight;
+  Eigen::Vector3d start_n = Eigen::Vector3d::Zero();  ///< position at t = 0 [m]
+  double speed = 0.0;        ///< [m/s]
+  double heading = 0.0;      ///< initial course [rad]
+  double turn_start = 0.0;   ///< straight until this time [s]
+  double turn_radius = 0.0;  ///< [m]
+  double turn_sign = 1.0;    ///< +1 starboard (clockwise seen from above), -1 port
+  double turn_angle = 0.0;   ///< turn this many rad, then straight again (0: keep turning)
+  // Table: times and positions; velocities if given, otherwise a natural cubic spline.
+  std::vector<double> table_t;
+  std::vector<Eigen::Vector3d> table_p, table_v;
+  bool table_has_velocity = false;
+};
+
+struct Initial {
+  enum class Shape { trim, straight, arc } shape = Shape::trim;
+  double straight_angle = 0.0;  ///< straight: angle below the horizontal, trailing aft [rad]
+  double arc_sag_side = 1.0;    ///< arc: +1 bows downward
+};
+
+struct Simulation {
+  enum class Method { rk4, dopri5, ros2 } method = Method::rk4;
+  double duration = 0.0;        ///< [s]
+  double step = 0.01;           ///< fixed step, or initial step for adaptive [s]
+  double rel_tol = 1e-6, abs_tol = 1e-6;
+  double max_step = 1.0;        ///< [s]
+  double constraint_rate = 5.0;  ///< Baumgarte rate for link-length drift [1/s]
+  double drift_limit = 1e-3;    ///< largest |length error| / L before the run is stopped [-]
+  double output_rate = 10.0;    ///< [Hz]
+  double shape_interval = 10.0;  ///< cable shape snapshots every [s]
+};
+
+struct Model {
+  std::string name;
+  Environment env;
+  Cable cable;
+  EndBody end;
+  TowPointMotion tow;
+  Initial initial;
+  Simulation sim;
+  StateLayout layout;
+  std::string config_text;  ///< the resolved configuration, stored with every output
+};
+
+}  // namespace towsim

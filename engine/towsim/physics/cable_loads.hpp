@@ -1,0 +1,36 @@
+// Distributed fluid load on one straight cable link, integrated over its length.
+//
+// u = v_water - v_link (flow relative to the link), split into tangential u_t = (u.e) e and normal
+// u_n = u - u_t. Per unit length (WHOI Cable convention, see ORACLES.md 1):
+//   normal      1/2 rho C_n d      |u_n| u_n
+//   tangential  1/2 rho C_t (pi d) |u_t| u_t
+//   side force  1/2 rho C_s d      |u_n| (e x u_n)     (faired cable only)
+// plus the wet weight w (NED +z). The link's load is evaluated at its mid-point velocity.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "towsim/model/model.hpp"
+
+namespace towsim {
+
+/// Total fluid + wet-weight force on a link of length L with unit vector e and mid-point velocity v_mid.
+inline Eigen::Vector3d link_load(const Cable& c, const Environment& env, const Eigen::Vector3d& e,
+                                 const Eigen::Vector3d& v_mid, double L) {
+  Eigen::Vector3d f(0.0, 0.0, c.wet_weight_per_length);
+  if (env.fluid_loads) {
+    const Eigen::Vector3d u = env.current_n - v_mid;
+    const Eigen::Vector3d u_t = u.dot(e) * e;
+    const Eigen::Vector3d u_n = u - u_t;
+    const double un = u_n.norm();
+    const double q = 0.5 * env.rho;
+    const auto& ld = c.loading;
+    f += q * ld.normal_drag_coeff * ld.reference_diameter * un * u_n;
+    f += q * ld.tangential_drag_coeff * (3.14159265358979323846 * c.diameter) * u_t.norm() * u_t;
+    if (ld.law == CableLoading::Law::faired)
+      f += q * ld.side_force_coeff * ld.reference_diameter * un * e.cross(u_n);
+  }
+  return f * L;
+}
+
+}  // namespace towsim

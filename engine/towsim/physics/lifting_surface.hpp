@@ -1,0 +1,26 @@
+// Force of a wing or fin from the local relative flow at its centre of pressure, with stall.
+//
+// Flow angle alpha_flow = atan2(w_p . n, -w_p . x), w_p the water velocity relative to the surface with its
+// spanwise part removed, n the lift direction at positive incidence; alpha = alpha_flow + delta.
+// Attached flow (Whicker & Fehlner): C_L = C_La alpha + (C_Dc / A) alpha |alpha|, C_D = C_D0 + C_L^2/(pi e A).
+// Past stall the coefficients blend (logistic, width 0.03 rad) into a flat plate: C_L = C_N sin a cos a,
+// C_D = C_D0 + C_N sin^2 a, C_N = 1.2. Lift acts along w_p x span, drag along w_p.
+#pragma once
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "towsim/model/model.hpp"
+
+namespace towsim {
+
+struct SurfaceCoefficients {
+  double lift, drag;
+};
+
+SurfaceCoefficients surface_coefficients(const LiftingSurface& s, double alpha);
+
+/// Force on the surface in body axes for deflection delta [rad] and the surface's velocity through the
+/// water u_b (body axes) [m/s].
+Eigen::Vector3d surface_force(const LiftingSurface& s, double delta, const Eigen::Vector3d& u_b, double rho);
+
+}  // namespace towsim

@@ -1,0 +1,48 @@
+#include "towsim/physics/towfish_control.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace towsim {
+
+ControlMeasurement measure_towfish(const Towfish&, const Eigen::Vector3d& r_n, const Eigen::Matrix3d& R_nb,
+                                   const Vec6& nu, const Eigen::Vector3d& current_n) {
+  ControlMeasurement m;
+  const Eigen::Vector3d euler = euler_zyx(R_nb);
+  const Eigen::Vector3d v_n = R_nb * nu.head<3>();
+  const Eigen::Vector3d v_r = nu.head<3>() - R_nb.transpose() * current_n;
+  m.depth = r_n.z();
+  m.depth_rate = v_n.z();
+  m.roll = euler.x();
+  m.pitch = euler.y();
+  m.sideslip = std::atan2(v_r.y(), std::max(std::abs(v_r.x()), 1e-6));
+  m.rates = nu.tail<3>();
+  return m;
+}
+
+namespace {
+// One loop: u = ff + kp e + ki I - kd rate; returns dI/dt = e unless the integral term is saturated.
+double loop(const Pid& k, double error, double rate, double integral, double& d_integral) {
+  const double i_term = k.ki * integral;
+  const bool saturated = (i_term >= k.integrator_limit && error * k.ki > 0) ||
+                         (i_term <= -k.integrator_limit && error * k.ki < 0);
+  d_integral = saturated ? 0.0 : error;
+  return k.feed_forward + k.kp * error + std::clamp(i_term, -k.integrator_limit, k.integrator_limit) - k.kd * rate;
+}
+}  // namespace
+
+ControlOutput towfish_control(const TowfishControl& c, const ControlMeasurement& m, const double* I) {
+  ControlOutput out;
+  out.wing = loop(c.depth, c.depth_setpoint - m.depth, m.depth_rate, I[0], out.d_integral[0]);
+  out.channel[1] = loop(c.pitch, c.pitch_setpoint - m.pitch, m.rates.y(), I[1], out.d_integral[1]);
+  out.channel[0] = loop(c.roll, c.roll_setpoint - m.roll, m.rates.x(), I[2], out.d_integral[2]);
+  out.channel[2] = loop(c.yaw, m.sideslip, m.rates.z(), I[3], out.d_integral[3]);
+  if (!c.enabled) {
+    out.wing = c.depth.feed_forward;
+    out.channel = Eigen::Vector3d(c.roll.feed_forward, c.pitch.feed_forward, c.yaw.feed_forward);
+    for (double& d : out.d_integral) d = 0.0;
+  }
+  return out;
+}
+
+}  // namespace towsim

@@ -1,0 +1,42 @@
+// One simulation run: integrate the coupled model from an initial state, record time histories at the
+// output rate and cable shapes at the shape interval, and stop a diverging run with its time, component and
+// reason (non-finite state, link-length drift past the limit, runaway velocity, step-size underflow).
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "towsim/model/model.hpp"
+
+namespace towsim {
+
+struct TimeHistory {
+  std::vector<std::string> names, units;
+  std::vector<std::vector<double>> columns;  ///< columns[c][sample]
+  std::vector<double> shape_time;            ///< [s]
+  std::vector<double> shapes;                ///< [snapshot][joint 0..N][xyz] NED [m]
+  std::size_t samples() const { return columns.empty() ? 0 : columns[0].size(); }
+  int column(const std::string& name) const;  ///< -1 if absent
+};
+
+struct RunStatus {
+  enum class Code { ok, diverged } code = Code::ok;
+  double time = 0.0;
+  std::string component, reason;
+  std::string str() const;
+};
+
+struct RunResult {
+  RunStatus status;
+  TimeHistory history;
+  Eigen::VectorXd final_state;
+  long steps = 0, rejected = 0, evaluations = 0;
+  double wall_seconds = 0.0, max_drift = 0.0;
+};
+
+RunResult run_simulation(const Model& model, const Eigen::VectorXd& x0);
+
+/// Names the part of the model that state index i belongs to ("cable joint 12", "towfish", ...).
+std::string state_component(const Model& model, int i);
+
+}  // namespace towsim

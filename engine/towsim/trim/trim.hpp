@@ -1,0 +1,42 @@
+// Initial states. trim() computes the steady straight tow directly: everything moves at the tow velocity,
+// the towfish holds its pitch set point with roll zero and its nose into the relative flow, and the
+// autopilot's wing and pitch-fin commands are found so that (a) the towfish's pitch moment about its tow
+// point vanishes and (b) its depth equals the depth set point. For each candidate, the discrete cable
+// (the same lumped links as the dynamics) is marched up from the end body: link k's direction solves
+//   T_k e_k = T_{k+1} e_{k+1} + 1/2 f_{k+1}(e_{k+1}) L_{k+1} + 1/2 f_k(e_k) L_k,
+// so the result is an exact equilibrium of the dynamic model, not of the continuous cable.
+// When the depth set point lies outside what the wing can reach, TrimError says so with the range.
+#pragma once
+#include <Eigen/Core>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "towsim/model/model.hpp"
+
+namespace towsim {
+
+class TrimError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct SteadyState {
+  Eigen::VectorXd x;
+  double tension_top = 0.0, tension_bottom = 0.0;  ///< [N]
+  double depth = 0.0;                              ///< end body depth (towfish origin) [m]
+  double layback = 0.0;                            ///< horizontal tow point -> cable end [m]
+  double top_angle = 0.0;                          ///< tow force below the horizontal [rad]
+  double pitch = 0.0;                              ///< towfish pitch [rad]
+  double wing = 0.0, pitch_command = 0.0;          ///< [rad]
+  std::vector<double> deflections;                 ///< per towfish surface [rad]
+  std::vector<double> link_tension;                ///< [N]
+  std::string warning;                             ///< e.g. an autopilot that cannot hold the trim
+};
+
+SteadyState trim(const Model& model);
+
+/// The state at t = 0 chosen by model.initial (trim, straight line, or arc).
+Eigen::VectorXd initial_state(const Model& model);
+
+}  // namespace towsim
