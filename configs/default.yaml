@@ -2,7 +2,7 @@
 # 100 m depth set point, a steady tow and then one 250 m diameter turn to starboard.
 name: default-aurora-turn
 cable:
-  include: cables/bare-17mm.yaml
+  include: cables/faired-17mm.yaml
   length_m: 250
   links: 50
 end_body: {type: towfish}

@@ -1,10 +1,10 @@
 // Study engine: random streams, inverse normal CDF, distributions, Sobol points and designs.
+#include <algorithm>
 #include <boost/random/sobol.hpp>
 #include <catch2/catch.hpp>
-
-#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <numeric>
 #include <set>
 
@@ -76,8 +76,8 @@ TEST_CASE("Stream: documented key/counter layout, reproducible, order independen
       for (int lane = 0; lane < 4; ++lane) CHECK(s.next_u64() == expected[lane]);
     }
     Stream u(2024, 7, 3);
-    CHECK(u.uniform() == static_cast<double>(philox4x64_block({3, 0, 0, 0}, {2024, 7})[0] >> 11) *
-                             0x1.0p-53);
+    CHECK(u.uniform() ==
+          static_cast<double>(philox4x64_block({3, 0, 0, 0}, {2024, 7})[0] >> 11) * 0x1.0p-53);
   }
   SECTION("interleaving streams does not change them") {
     std::vector<std::uint64_t> alone;
@@ -122,13 +122,13 @@ TEST_CASE("Stream: documented key/counter layout, reproducible, order independen
 TEST_CASE("inverse normal CDF (AS 241) against high-precision values", "[study]") {
   // Phi^-1 of the double p, computed with mpmath at 420 digits.
   const std::vector<std::pair<double, double>> known = {
-      {0.975, 1.9599639845400538556},      {1e-10, -6.3613409024040561991},
-      {0.025, -1.9599639845400542118},     {1e-300, -37.047096299361199237},
-      {0.999999, 4.7534243088170877657},   {0.1, -1.2815515655446004353},
-      {0.3, -0.52440051270804081597},      {0.6, 0.25334710313579974132},
-      {0.02425, -1.9729610513118848376},   {0.97575, 1.9729610513118849594},
-      {1e-50, -14.933337534788488981},     {0.925, 1.4395314709384562291},
-      {0.075, -1.4395314709384559349},     {1.3887943864964021e-11, -6.6579046435011035837},
+      {0.975, 1.9599639845400538556},        {1e-10, -6.3613409024040561991},
+      {0.025, -1.9599639845400542118},       {1e-300, -37.047096299361199237},
+      {0.999999, 4.7534243088170877657},     {0.1, -1.2815515655446004353},
+      {0.3, -0.52440051270804081597},        {0.6, 0.25334710313579974132},
+      {0.02425, -1.9729610513118848376},     {0.97575, 1.9729610513118849594},
+      {1e-50, -14.933337534788488981},       {0.925, 1.4395314709384562291},
+      {0.075, -1.4395314709384559349},       {1.3887943864964021e-11, -6.6579046435011035837},
       {0.5000001, 2.5066282733116483012e-7}, {1e-05, -4.2648907939228246102},
   };
   for (const auto& [p, z] : known) {
@@ -165,7 +165,7 @@ TEST_CASE("distributions: median, mean, bounds, quantile/CDF consistency", "[stu
     CHECK(Distribution::truncated_normal(1.0, 2.0, -3.0, 5.0).mean() == Approx(1.0));
     const double inf = std::numeric_limits<double>::infinity();
     CHECK(Distribution::truncated_normal(0.0, 1.0, 0.0, inf).mean() ==
-          Approx(std::sqrt(2.0 / M_PI)).epsilon(1e-14));
+          Approx(std::sqrt(2.0 / std::numbers::pi)).epsilon(1e-14));
     CHECK(Distribution::discrete({1.0, 2.0, 4.0}, {1.0, 0.0, 3.0}).mean() == 3.25);
   }
   SECTION("truncated normal stays in bounds, also for far-tail intervals") {
@@ -196,11 +196,12 @@ TEST_CASE("distributions: median, mean, bounds, quantile/CDF consistency", "[stu
     }
   }
   SECTION("quantile and cdf are inverse") {
-    for (const Distribution& d : {Distribution::uniform(-1.0, 3.0), Distribution::normal(2.0, 0.5),
-                                  Distribution::lognormal(1.5, 0.8),
-                                  Distribution::truncated_normal(1.0, 1.0, 0.0, 4.0)}) {
+    for (const Distribution& d :
+         {Distribution::uniform(-1.0, 3.0), Distribution::normal(2.0, 0.5),
+          Distribution::lognormal(1.5, 0.8), Distribution::truncated_normal(1.0, 1.0, 0.0, 4.0)}) {
       INFO(d.describe());
-      for (double u : {0.001, 0.05, 0.3, 0.5, 0.77, 0.999}) CHECK(d.cdf(d.quantile(u)) == Approx(u).epsilon(1e-12));
+      for (double u : {0.001, 0.05, 0.3, 0.5, 0.77, 0.999})
+        CHECK(d.cdf(d.quantile(u)) == Approx(u).epsilon(1e-12));
       CHECK(d.quantile(0.2) < d.quantile(0.7));
     }
   }
@@ -228,7 +229,8 @@ TEST_CASE("distributions: median, mean, bounds, quantile/CDF consistency", "[stu
 TEST_CASE("distributions: validate() rejects bad parameters with a clear message", "[study]") {
   const double inf = std::numeric_limits<double>::infinity();
   CHECK_NOTHROW(Distribution::normal(0.0, 1.0).validate());
-  CHECK_THROWS_WITH(Distribution::normal(0.0, 0.0).validate(), Contains("sd must be finite and > 0"));
+  CHECK_THROWS_WITH(Distribution::normal(0.0, 0.0).validate(),
+                    Contains("sd must be finite and > 0"));
   CHECK_THROWS_WITH(Distribution::normal(0.0, -1.0).validate(), Contains("normal(mean=0, sd=-1)"));
   CHECK_THROWS_WITH(Distribution::uniform(2.0, 2.0).validate(), Contains("lo must be < hi"));
   CHECK_THROWS_WITH(Distribution::uniform(0.0, inf).validate(), Contains("finite"));
@@ -242,7 +244,8 @@ TEST_CASE("distributions: validate() rejects bad parameters with a clear message
   CHECK_THROWS_WITH(Distribution::lognormal(1.0, 0.0).validate(), Contains("sigma must be"));
   CHECK_THROWS_WITH(Distribution::discrete({}).validate(), Contains("at least one value"));
   CHECK_THROWS_WITH(Distribution::discrete({1.0, 2.0}, {1.0, -1.0}).validate(), Contains(">= 0"));
-  CHECK_THROWS_WITH(Distribution::discrete({1.0, 2.0}, {0.0, 0.0}).validate(), Contains("positive"));
+  CHECK_THROWS_WITH(Distribution::discrete({1.0, 2.0}, {0.0, 0.0}).validate(),
+                    Contains("positive"));
   CHECK_THROWS_WITH(Distribution::discrete({1.0, 2.0}, {1.0}).validate(),
                     Contains("2 values but 1 weights"));
   CHECK_THROWS_WITH(Distribution::discrete({1.0, std::nan("")}).validate(), Contains("finite"));
@@ -357,7 +360,8 @@ TEST_CASE("full grid: Cartesian product, last factor fastest", "[study]") {
 }
 
 TEST_CASE("one-at-a-time: base first, then each factor through its other levels", "[study]") {
-  const std::vector<Factor> f = {{"a", {1, 2, 3}, {}}, {"b", {10, 20}, {}}, {"c", {5, 6, 7, 8}, {}}};
+  const std::vector<Factor> f = {
+      {"a", {1, 2, 3}, {}}, {"b", {10, 20}, {}}, {"c", {5, 6, 7, 8}, {}}};
   const CaseTable t = one_at_a_time(f, {2, 10, 8});
   REQUIRE(t.rows.size() == 1 + 2 + 1 + 3);
   const std::vector<std::vector<double>> expected = {{2, 10, 8}, {1, 10, 8}, {3, 10, 8}, {2, 20, 8},
@@ -371,7 +375,9 @@ TEST_CASE("sampled designs: sizes, reproducibility, seeds", "[study]") {
   const std::vector<Factor> f = sampled_factors();
   using DesignFn = CaseTable (*)(const std::vector<Factor>&, std::size_t, std::uint64_t);
   const std::vector<std::pair<std::string, DesignFn>> designs = {
-      {"monte_carlo", monte_carlo}, {"latin_hypercube", latin_hypercube}, {"sobol_design", sobol_design}};
+      {"monte_carlo", monte_carlo},
+      {"latin_hypercube", latin_hypercube},
+      {"sobol_design", sobol_design}};
   for (const auto& [name, design] : designs) {
     INFO(name);
     const CaseTable t = design(f, 64, 7);
@@ -389,7 +395,8 @@ TEST_CASE("sampled designs: sizes, reproducibility, seeds", "[study]") {
       CHECK(row[3] >= 10.0);
       CHECK(row[3] <= 60.0);
     }
-    CHECK_THROWS_WITH(design({{"x", {1, 2}, {}}}, 4, 1), Contains("factor 'x' has no distribution"));
+    CHECK_THROWS_WITH(design({{"x", {1, 2}, {}}}, 4, 1),
+                      Contains("factor 'x' has no distribution"));
     CHECK_THROWS_WITH(design({{"x", {}, Distribution::normal(0, -1)}}, 4, 1),
                       Contains("factor 'x': normal(mean=0, sd=-1): sd must be"));
     CHECK_THROWS_WITH(design(f, 0, 1), Contains("n > 0"));
@@ -426,7 +433,8 @@ TEST_CASE("Latin hypercube: each factor hits each of its n strata exactly once",
   const CaseTable t = latin_hypercube(f, n, 11);
   std::vector<std::vector<long>> strata(2);
   for (std::size_t j = 0; j < 2; ++j)
-    for (double x : column(t, j)) strata[j].push_back(std::lround(std::floor(f[j].dist->cdf(x) * n)));
+    for (double x : column(t, j))
+      strata[j].push_back(std::lround(std::floor(f[j].dist->cdf(x) * n)));
   CHECK(strata[0] != strata[1]);
   CHECK_FALSE(std::is_sorted(strata[0].begin(), strata[0].end()));
 }

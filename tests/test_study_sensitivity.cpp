@@ -1,8 +1,8 @@
 // Study engine: Sobol sensitivity indices from Saltelli designs, percentiles and exceedance.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 #include <limits>
+#include <numbers>
 
 #include "towsim/study/design.hpp"
 #include "towsim/study/sensitivity.hpp"
@@ -27,7 +27,8 @@ double linear(const std::vector<double>& x) { return 2.0 * x[0] + x[1]; }
 
 std::vector<Factor> uniform_factors(std::size_t d, double lo, double hi) {
   std::vector<Factor> f;
-  for (std::size_t i = 0; i < d; ++i) f.push_back({"x" + std::to_string(i + 1), {}, Distribution::uniform(lo, hi)});
+  for (std::size_t i = 0; i < d; ++i)
+    f.push_back({"x" + std::to_string(i + 1), {}, Distribution::uniform(lo, hi)});
   return f;
 }
 
@@ -37,7 +38,7 @@ bool contains(const Interval& ci, double v) { return ci.lo <= v && v <= ci.hi; }
 
 TEST_CASE("Sobol indices of the Ishigami function", "[study]") {
   // Analytic values for a = 7, b = 0.1 (Ishigami and Homma 1990; Saltelli et al. 2010).
-  const double pi = M_PI, a = 7.0, b = 0.1;
+  const double pi = std::numbers::pi, a = 7.0, b = 0.1;
   const double v1 = 0.5 * std::pow(1.0 + b * std::pow(pi, 4) / 5.0, 2);
   const double v2 = a * a / 8.0;
   const double v13 = b * b * std::pow(pi, 8) * (1.0 / 18.0 - 1.0 / 50.0);
@@ -56,8 +57,8 @@ TEST_CASE("Sobol indices of the Ishigami function", "[study]") {
   int covered = 0;
   for (std::size_t i = 0; i < 3; ++i) {
     const FactorSensitivity& f = s.factors[i];
-    INFO(f.key << ": S = " << f.first << " [" << f.first_ci.lo << ", " << f.first_ci.hi << "], ST = "
-                << f.total << " [" << f.total_ci.lo << ", " << f.total_ci.hi << "]");
+    INFO(f.key << ": S = " << f.first << " [" << f.first_ci.lo << ", " << f.first_ci.hi
+               << "], ST = " << f.total << " [" << f.total_ci.lo << ", " << f.total_ci.hi << "]");
     CHECK(f.key == "x" + std::to_string(i + 1));
     CHECK(std::fabs(f.first - first[i]) < 0.02);
     CHECK(std::fabs(f.total - total[i]) < 0.02);
@@ -68,7 +69,8 @@ TEST_CASE("Sobol indices of the Ishigami function", "[study]") {
   CHECK(covered >= 5);
 }
 
-TEST_CASE("Sobol indices of an additive model; shift invariance; reproducible bootstrap", "[study]") {
+TEST_CASE("Sobol indices of an additive model; shift invariance; reproducible bootstrap",
+          "[study]") {
   // y = 2 x1 + x2, x ~ U(0, 1): S1 = ST1 = 4/5, S2 = ST2 = 1/5.
   const CaseTable t = saltelli_design(uniform_factors(2, 0.0, 1.0), 1024, 9);
   const std::vector<double> y = evaluate(t, linear);
@@ -142,5 +144,6 @@ TEST_CASE("exceedance: fraction strictly above the threshold", "[study]") {
   CHECK(exceedance(v, 2.5) == 0.6);
   CHECK(exceedance(v, 0.0) == 1.0);
   CHECK(exceedance(v, 4.0) == 0.0);
-  CHECK_THROWS_WITH(exceedance(std::vector<double>{1.0, std::nan("")}, 0.5), Contains("1 of 2 values are NaN"));
+  CHECK_THROWS_WITH(exceedance(std::vector<double>{1.0, std::nan("")}, 0.5),
+                    Contains("1 of 2 values are NaN"));
 }

@@ -20,8 +20,8 @@ hull:
   tail_diameter_m: 0.15
   axial_drag_coeff: 0.15         # on the frontal area, with sonar and fittings
   crossflow_drag_coeff: 1.1
-  body_lift_coeff: 0.0
-  body_lift_x_m: -1.0
+  body_lift_coeff: 1.5
+  body_lift_x_m: -1.2
   roll_damping_N_m_s2: 50
 wing:                            # active depressor: positive deflection = more downforce
   position_m: [0.0, 0.0, 0.0]
@@ -53,6 +53,6 @@ control:
   pitch_setpoint_deg: 0
   roll_setpoint_deg: 0
   depth: {kp: 0.02, ki: 0.002, kd: 0.05, integrator_limit_deg: 15}
-  pitch: {kp: 1.0, ki: 0.3, kd: 0.3, integrator_limit_deg: 20}
-  roll: {kp: 1.0, ki: 0.2, kd: 0.2, integrator_limit_deg: 20}
-  yaw: {kp: 0.5, kd: 0.3}
+  pitch: {kp: 2.0, ki: 0.5, kd: 0.5, integrator_limit_deg: 20}
+  roll: {kp: 1.5, ki: 0.3, kd: 0.3, integrator_limit_deg: 20}
+  yaw: {kp: 2.0, kd: 0.5}

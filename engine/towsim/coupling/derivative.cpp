@@ -217,7 +217,8 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
       const Vector3d bias = pose.R * w.cross(pose.nu.head<3>() + w.cross(rt));
       const Mat6 A = f.mass_total + J.transpose() * s.M[N] * J;
       A_llt.compute(A);
-      const Vec6 tau = towfish_loads(f, m.env, pose.R, pose.nu, x.data() + L.actuator_offset);
+      for (int i = 0; i < L.surfaces; ++i) s.deflection[i] = x[L.actuator(i)];
+      const Vec6 tau = towfish_loads(f, m.env, pose.R, pose.nu, s.deflection.data());
       nudot_free = A_llt.solve(tau + J.transpose() * (s.F[N] - s.M[N] * bias));
       s.W[N] = J * A_llt.solve(J.transpose());
       s.b[N] = J * nudot_free + bias;

@@ -11,6 +11,7 @@ Scratch::Scratch(const Model& model) {
   f.assign(n, Eigen::Vector3d::Zero());
   for (auto* a : {&len, &tension, &lower, &diag, &upper, &rhs, &cprime}) a->assign(n, 0.0);
   surface_command.assign(model.layout.surfaces, 0.0);
+  deflection.assign(model.layout.surfaces, 0.0);
 }
 
 }  // namespace towsim

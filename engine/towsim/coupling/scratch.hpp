@@ -22,6 +22,7 @@ struct Scratch {
   Eigen::Vector3d tow_accel_n = Eigen::Vector3d::Zero();
   Vec6 towfish_nudot = Vec6::Zero();
   std::vector<double> surface_command;                     ///< per towfish surface [rad]
+  std::vector<double> deflection;                          ///< per towfish surface, from the state [rad]
   Eigen::Matrix3d R_nb = Eigen::Matrix3d::Identity();
 
   explicit Scratch(const Model& model);

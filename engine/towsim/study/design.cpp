@@ -106,8 +106,8 @@ CaseTable full_grid(const std::vector<Factor>& factors) {
   std::size_t total = 1;
   for (const Factor& f : factors) {
     if (total > kMaxCases / f.levels.size())
-      fail(name, "the product of the level counts exceeds the limit of " + std::to_string(kMaxCases) +
-                     " cases");
+      fail(name, "the product of the level counts exceeds the limit of " +
+                     std::to_string(kMaxCases) + " cases");
     total *= f.levels.size();
   }
   // Mixed-radix decomposition of the case index, last factor the fastest digit.
@@ -132,7 +132,8 @@ CaseTable one_at_a_time(const std::vector<Factor>& factors, const std::vector<do
     fail(name, "base point has " + std::to_string(base.size()) + " values for " +
                    std::to_string(factors.size()) + " factors");
   for (std::size_t j = 0; j < factors.size(); ++j)
-    if (!std::isfinite(base[j])) fail(name, "base value of factor '" + factors[j].key + "' is not finite");
+    if (!std::isfinite(base[j]))
+      fail(name, "base value of factor '" + factors[j].key + "' is not finite");
   t.rows.push_back(base);
   for (std::size_t j = 0; j < factors.size(); ++j)
     for (double level : factors[j].levels) {
@@ -174,8 +175,8 @@ CaseTable latin_hypercube(const std::vector<Factor>& factors, std::size_t n, std
     for (std::size_t i = n; i-- > 1;) std::swap(stratum[i], stratum[shuffle.below(i + 1)]);
     // Uniform position inside the stratum; rounding of (n - 1 + u) / n can reach 1, kept below it.
     for (std::size_t k = 0; k < n; ++k) {
-      const double u = (static_cast<double>(stratum[k]) + Stream(seed, k, j).uniform()) /
-                       static_cast<double>(n);
+      const double u =
+          (static_cast<double>(stratum[k]) + Stream(seed, k, j).uniform()) / static_cast<double>(n);
       t.rows[k][j] = factors[j].dist->quantile(std::min(u, largest_below_one));
     }
   }

@@ -16,9 +16,9 @@
 //                   two keeps the net property
 //   saltelli_design A. Saltelli et al., "Variance based sensitivity analysis of model output.
 //                   Design and estimator for the total sensitivity index", Comput. Phys. Commun.
-//                   181 (2010) 259-270: a 2d-dimensional scrambled Sobol sequence gives A (its first
-//                   d coordinates) and B (the last d); A_B^(i) is A with column i taken from B.
-//                   Rows: n of A (role "A"), n of B ("B"), then for i = 0..d-1 n of A_B^(i)
+//                   181 (2010) 259-270: a 2d-dimensional scrambled Sobol sequence gives A (its
+//                   first d coordinates) and B (the last d); A_B^(i) is A with column i taken from
+//                   B. Rows: n of A (role "A"), n of B ("B"), then for i = 0..d-1 n of A_B^(i)
 //                   ("AB:i", i the 0-based factor index): n (d + 2) cases.
 //
 // Level designs use Factor::levels, sampled designs Factor::dist (validated first). Case ids are
@@ -45,10 +45,10 @@ struct Factor {
 };
 
 struct CaseTable {
-  std::vector<std::string> keys;              ///< one per factor, in factor order
-  std::vector<std::vector<double>> rows;      ///< rows[case][factor]
-  std::vector<std::uint64_t> case_id;         ///< 0..rows-1
-  std::vector<std::string> role;              ///< "" or, for Saltelli, "A", "B", "AB:<i>"
+  std::vector<std::string> keys;          ///< one per factor, in factor order
+  std::vector<std::vector<double>> rows;  ///< rows[case][factor]
+  std::vector<std::uint64_t> case_id;     ///< 0..rows-1
+  std::vector<std::string> role;          ///< "" or, for Saltelli, "A", "B", "AB:<i>"
 };
 
 CaseTable list_design(const std::vector<Factor>& factors);

@@ -82,8 +82,9 @@ Distribution Distribution::lognormal(double median, double sigma) {
 Distribution Distribution::discrete(std::vector<double> values, std::vector<double> weights) {
   if (weights.empty()) weights.assign(values.size(), 1.0);
   // Sort by value (weights follow) when that is well defined; validate() reports the rest.
-  const bool sortable = weights.size() == values.size() &&
-                        std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
+  const bool sortable =
+      weights.size() == values.size() &&
+      std::all_of(values.begin(), values.end(), [](double v) { return std::isfinite(v); });
   if (sortable) {
     std::vector<std::size_t> order(values.size());
     std::iota(order.begin(), order.end(), std::size_t{0});
@@ -105,8 +106,8 @@ std::string Distribution::describe() const {
           [](const Uniform& p) { return "uniform(lo=" + num(p.lo) + ", hi=" + num(p.hi) + ")"; },
           [](const Normal& p) { return "normal(mean=" + num(p.mean) + ", sd=" + num(p.sd) + ")"; },
           [](const TruncatedNormal& p) {
-            return "truncated_normal(mean=" + num(p.mean) + ", sd=" + num(p.sd) + ", lo=" + num(p.lo) +
-                   ", hi=" + num(p.hi) + ")";
+            return "truncated_normal(mean=" + num(p.mean) + ", sd=" + num(p.sd) +
+                   ", lo=" + num(p.lo) + ", hi=" + num(p.hi) + ")";
           },
           [](const LogNormal& p) {
             return "lognormal(median=" + num(p.median) + ", sigma=" + num(p.sigma) + ")";
@@ -155,7 +156,8 @@ void Distribution::validate() const {
               require(std::isfinite(w) && w >= 0.0, d, "weights must be finite and >= 0");
               total += w;
             }
-            require(total > 0.0 && std::isfinite(total), d, "weights must have a positive finite sum");
+            require(total > 0.0 && std::isfinite(total), d,
+                    "weights must have a positive finite sum");
           },
       },
       params_);
@@ -173,8 +175,8 @@ double Distribution::quantile(double u) const {
             // probability is below 1/2 so the inverse sees a well-resolved tail probability.
             const Truncation t = truncation(p);
             const double lower = t.phi_a + u * t.mass;
-            const double z =
-                lower <= 0.5 ? inverse_normal_cdf(lower) : -inverse_normal_cdf(t.q_b + (1.0 - u) * t.mass);
+            const double z = lower <= 0.5 ? inverse_normal_cdf(lower)
+                                          : -inverse_normal_cdf(t.q_b + (1.0 - u) * t.mass);
             return std::clamp(p.mean + p.sd * z, p.lo, p.hi);
           },
           [&](const LogNormal& p) { return p.median * std::exp(p.sigma * inverse_normal_cdf(u)); },
@@ -205,8 +207,8 @@ double Distribution::cdf(double x) const {
             if (x >= p.hi) return 1.0;
             const Truncation t = truncation(p);
             const double s = (x - p.mean) / p.sd;
-            const double f =
-                s <= 0.0 ? (normal_cdf(s) - t.phi_a) / t.mass : 1.0 - (upper_tail(s) - t.q_b) / t.mass;
+            const double f = s <= 0.0 ? (normal_cdf(s) - t.phi_a) / t.mass
+                                      : 1.0 - (upper_tail(s) - t.q_b) / t.mass;
             return std::clamp(f, 0.0, 1.0);
           },
           [&](const LogNormal& p) {

@@ -6,9 +6,9 @@
 //   normal(mean, sd)                      sd > 0
 //   truncated_normal(mean, sd, lo, hi)    normal(mean, sd) conditioned on [lo, hi]; lo or hi may be
 //                                         infinite; the interval must hold >= 1e-10 of the mass
-//   lognormal(median, sigma)              X = median * exp(sigma Z), Z standard normal: sigma is the
-//                                         sd of log X and median = exp(mean of log X). Its mean is
-//                                         median * exp(sigma^2 / 2).
+//   lognormal(median, sigma)              X = median * exp(sigma Z), Z standard normal: sigma is
+//                                         the sd of log X and median = exp(mean of log X). Its
+//                                         mean is median * exp(sigma^2 / 2).
 //   discrete(values, weights)             values with probabilities weights / sum(weights); no
 //                                         weights = equally likely. Stored sorted by value, so
 //                                         quantile is monotone.
@@ -62,7 +62,8 @@ class Distribution {
   const Params& params() const { return params_; }
 
  private:
-  explicit Distribution(Params params) : params_(std::move(params)) {}
+  template <class Alternative>
+  explicit Distribution(Alternative a) : params_(std::in_place_type<Alternative>, std::move(a)) {}
   Params params_;
 };
 

@@ -14,9 +14,9 @@
 // implementation-defined.
 //
 // Stream-id namespaces used by the study engine (case id kDesignCase never names a real case):
-//   Stream(seed, k, j)                                     draw of factor j for case k (MC, LHS)
+//   Stream(seed, k, j)                                     factor j of case k (MC, LHS)
 //   Stream(seed, kDesignCase, kLhsPermutationStreams + j)  LHS stratum permutation of factor j
-//   Stream(seed, kDesignCase, kSobolScrambleStreams + d)   Owen scrambling seeds of Sobol dimension d
+//   Stream(seed, kDesignCase, kSobolScrambleStreams + d)   Owen scrambling of Sobol dimension d
 //   Stream(seed, kDesignCase, kBootstrapStreams + b)       rows of bootstrap resample b
 #pragma once
 #include <array>

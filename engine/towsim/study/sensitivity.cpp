@@ -25,7 +25,8 @@ Blocks split(const CaseTable& design, std::span<const double> y) {
   const std::size_t rows = design.rows.size();
   if (d == 0 || rows == 0 || rows % (d + 2) != 0 || design.role.size() != rows)
     throw std::invalid_argument(name + ": the case table is not a saltelli_design (" +
-                                std::to_string(rows) + " rows for " + std::to_string(d) + " factors)");
+                                std::to_string(rows) + " rows for " + std::to_string(d) +
+                                " factors)");
   if (y.size() != rows)
     throw std::invalid_argument(name + ": " + std::to_string(y.size()) + " outputs for " +
                                 std::to_string(rows) + " cases");
@@ -42,8 +43,8 @@ Blocks split(const CaseTable& design, std::span<const double> y) {
     }
   if (bad > 0)
     throw std::invalid_argument(name + ": " + std::to_string(bad) + " of " + std::to_string(rows) +
-                                " outputs are NaN or infinite (failed cases; case ids " + first_ids +
-                                (bad > 5 ? ", ..." : "") +
+                                " outputs are NaN or infinite (failed cases; case ids " +
+                                first_ids + (bad > 5 ? ", ..." : "") +
                                 "); the Saltelli estimators need every case");
 
   Blocks blocks;
@@ -115,7 +116,8 @@ Interval percentile_interval(std::vector<double> values, double level) {
 
 void reject_nan(const std::string& name, std::span<const double> values) {
   if (values.empty()) throw std::invalid_argument(name + ": no values");
-  const auto nan = std::count_if(values.begin(), values.end(), [](double v) { return std::isnan(v); });
+  const auto nan =
+      std::count_if(values.begin(), values.end(), [](double v) { return std::isnan(v); });
   if (nan > 0)
     throw std::invalid_argument(name + ": " + std::to_string(nan) + " of " +
                                 std::to_string(values.size()) + " values are NaN (failed cases)");
@@ -134,8 +136,9 @@ SobolIndices sobol_indices(const CaseTable& design, std::span<const double> y,
   for (std::size_t r = 0; r < n; ++r) identity[r] = r;
   const Estimate point = estimate(blocks, identity);
   if (!(point.variance > 0.0))
-    throw std::invalid_argument("sobol_indices: the A and B outputs are all equal (zero variance); "
-                                "sensitivity indices are undefined");
+    throw std::invalid_argument(
+        "sobol_indices: the A and B outputs are all equal (zero variance); "
+        "sensitivity indices are undefined");
 
   // Bootstrap: the estimators on resampled base rows, resample b from its own stream.
   std::vector<std::vector<double>> first_boot(d), total_boot(d);

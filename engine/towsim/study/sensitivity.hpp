@@ -38,17 +38,17 @@ struct SensitivityOptions {
 
 struct FactorSensitivity {
   std::string key;
-  double first;  ///< S_i
-  double total;  ///< ST_i
-  Interval first_ci, total_ci;
+  double first = 0.0;  ///< S_i
+  double total = 0.0;  ///< ST_i
+  Interval first_ci{}, total_ci{};
 };
 
 struct SobolIndices {
   std::vector<FactorSensitivity> factors;  ///< in design key order
-  std::size_t n;                           ///< base rows
-  double mean, variance;                   ///< of the A and B outputs
-  std::size_t bootstrap;                   ///< resamples used for the intervals
-  double level;
+  std::size_t n = 0;                       ///< base rows
+  double mean = 0.0, variance = 0.0;       ///< of the A and B outputs
+  std::size_t bootstrap = 0;               ///< resamples used for the intervals
+  double level = 0.0;
 };
 
 /// y[k] is the output of case k of `design`, a saltelli_design table (roles checked).
