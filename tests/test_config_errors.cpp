@@ -313,7 +313,7 @@ simulation: {duration_s: 10}
     const auto ps = problems_of_text(text);
     INFO(dump(ps));
     CHECK(ps.size() == 2);
-    check(ps, "towfish.wing.stall_angle_deg", kInline, line_of(text, "95"), "95", "must be in [0, 90)");
+    check(ps, "towfish.wing.stall_angle_deg", kInline, line_of(text, "95"), "95", "must be in (0, 90)");
     check(ps, "cable.links", kInline, 1, "0", "must be in [1, 100000]");
   }
 }

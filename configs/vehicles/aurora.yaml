@@ -4,13 +4,13 @@ mass_kg: 530                     # 400 kg dry + entrained water
 displaced_volume_m3: 0.4878      # wet weight +300 N (slightly heavy)
 cg_m: [0.0, 0.0, 0.04]           # BG 0.04 m
 inertia_kg_m2: [150, 350, 350]   # about the CG; Ixx includes the 2.4 m wing
-added_mass:
+added_mass:                      # hull only (strip theory); see aurora.md on the wing's share
   surge_kg: 22
   sway_kg: 460
-  heave_kg: 770
+  heave_kg: 460
   roll_kg_m2: 150
-  pitch_kg_m2: 720
-  yaw_kg_m2: 600
+  pitch_kg_m2: 440
+  yaw_kg_m2: 440
 tow_point_m: [0.05, 0.0, -0.35]
 hull:
   length_m: 3.2

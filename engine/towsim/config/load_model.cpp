@@ -54,11 +54,16 @@ void read_cable(Section s, Cable& c) {
   s.finish();
 }
 
+// Variant sections (sphere, fixed) are validated whenever present, so that switching the type with
+// --set keeps every key checked; only the chosen one is used.
 void read_end_body(Section s, Model& m, Section& root) {
   const std::string type = s.choice("type", {"none", "sphere", "towfish", "fixed"});
   EndBody& b = m.end;
-  if (type == "sphere") {
-    b.type = EndBody::Type::sphere;
+  b.type = type == "sphere"    ? EndBody::Type::sphere
+           : type == "fixed"   ? EndBody::Type::fixed
+           : type == "towfish" ? EndBody::Type::towfish
+                               : EndBody::Type::none;
+  if (b.type == EndBody::Type::sphere || s.has("sphere")) {
     Section sp = s.sub("sphere");
     b.sphere.mass = sp.number("mass_kg", Limits::positive());
     b.sphere.added_mass = sp.number("added_mass_kg", Limits::non_negative());
@@ -67,17 +72,13 @@ void read_end_body(Section s, Model& m, Section& root) {
     const double d = sp.number("diameter_m", Limits::positive());
     b.sphere.area = 0.25 * 3.14159265358979323846 * d * d;
     sp.finish();
-  } else if (type == "fixed") {
-    b.type = EndBody::Type::fixed;
+  }
+  if (b.type == EndBody::Type::fixed || s.has("fixed")) {
     Section fx = s.sub("fixed");
     b.fixed_position_n = fx.vec3("position_m");
     fx.finish();
-  } else if (type == "towfish") {
-    b.type = EndBody::Type::towfish;
-    read_towfish(root.sub("towfish"), b.towfish, m.env);
-  } else {
-    b.type = EndBody::Type::none;
   }
+  if (b.type == EndBody::Type::towfish || root.has("towfish")) read_towfish(root.sub("towfish"), b.towfish, m.env);
   s.finish();
 }
 
@@ -87,23 +88,25 @@ void read_tow_point(Section s, TowPointMotion& tow) {
              : motion == "turn"   ? TowPointMotion::Kind::turn
                                   : TowPointMotion::Kind::table;
   if (tow.kind != TowPointMotion::Kind::table) {
-    if (s.has("speed_kn") == s.has("speed_m_s"))
-      s.problem(s.has("speed_kn") ? "speed_m_s" : "speed_kn", "give exactly one of speed_kn and speed_m_s");
-    tow.speed = s.has("speed_kn") ? s.number("speed_kn", Limits::non_negative()) * kKnot
-                                  : s.number("speed_m_s", 0.0, Limits::non_negative());
+    const bool kn = s.has("speed_kn"), ms = s.has("speed_m_s");
+    if (kn == ms) s.problem(kn ? "speed_m_s" : "speed_kn", "give exactly one of speed_kn and speed_m_s");
+    const double speed_kn = s.number("speed_kn", 0.0, Limits::non_negative());
+    const double speed_ms = s.number("speed_m_s", 0.0, Limits::non_negative());
+    tow.speed = kn ? speed_kn * kKnot : speed_ms;
     tow.heading = s.number("heading_deg", 0.0, Limits::any()) * kDeg;
     tow.start_n = Eigen::Vector3d(0.0, 0.0, s.number("depth_m", 0.0, Limits::any()));
   }
-  if (tow.kind == TowPointMotion::Kind::turn) {
+  if (tow.kind == TowPointMotion::Kind::turn || s.has("turn")) {
     Section t = s.sub("turn");
     tow.turn_radius = 0.5 * t.number("diameter_m", Limits::positive());
     tow.turn_sign = t.choice("direction", {"starboard", "port"}, "starboard") == "starboard" ? 1.0 : -1.0;
     tow.turn_start = t.number("start_s", Limits::non_negative());
     tow.turn_angle = t.number("angle_deg", 0.0, Limits::non_negative()) * kDeg;
     t.finish();
-    if (tow.speed <= 0.0) s.problem("speed_kn", "a turn needs a positive tow speed");
+    if (tow.kind == TowPointMotion::Kind::turn && tow.speed <= 0.0)
+      s.problem("speed_kn", "a turn needs a positive tow speed");
   }
-  if (tow.kind == TowPointMotion::Kind::table) {
+  if (tow.kind == TowPointMotion::Kind::table || s.has("table")) {
     Section tb = s.sub("table");
     tow.table_t = tb.numbers("time_s", Limits::any(), 2);
     for (std::size_t i = 1; i < tow.table_t.size(); ++i)

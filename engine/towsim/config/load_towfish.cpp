@@ -16,7 +16,7 @@ Actuator read_actuator(Section s) {
   a.natural_frequency = s.number("natural_frequency_rad_s", Limits::positive());
   a.damping = s.number("damping", Limits::positive());
   a.rate_limit = s.number("rate_limit_deg_s", Limits::positive()) * kDeg;
-  a.deflection_limit = s.number("deflection_limit_deg", Limits::open_above(0.0, 90.0)) * kDeg;
+  a.deflection_limit = s.number("deflection_limit_deg", Limits::open(0.0, 90.0)) * kDeg;
   s.finish();
   return a;
 }
@@ -27,9 +27,9 @@ void read_foil(Section& s, LiftingSurface& ls) {
   ls.aspect_ratio = s.number("aspect_ratio", Limits::positive());
   ls.lift_slope = s.number("lift_slope_per_rad", Limits::positive());
   ls.crossflow_drag_coeff = s.number("crossflow_drag_coeff", 0.56, Limits::non_negative());
-  ls.stall_angle = s.number("stall_angle_deg", Limits::open_above(0.0, 90.0)) * kDeg;
+  ls.stall_angle = s.number("stall_angle_deg", Limits::open(0.0, 90.0)) * kDeg;
   ls.drag_coeff_zero = s.number("drag_coeff_zero", Limits::non_negative());
-  ls.oswald = s.number("oswald", 0.8, Limits::open_above(0.0, 1.0));
+  ls.oswald = s.number("oswald", 0.8, {0.0, 1.0, true, false});
   ls.actuator = read_actuator(s.sub("actuator"));
 }
 

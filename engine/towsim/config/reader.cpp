@@ -60,21 +60,31 @@ void Reader::throw_if_any() const {
 Section::Section(Reader& reader, YAML::Node node, std::string path)
     : reader_(&reader), node_(std::move(node)), path_(std::move(path)) {}
 
-bool Section::has(const std::string& key) const { return node_.IsMap() && node_[key]; }
+bool Section::has(const std::string& key) const {
+  const YAML::Node& map = node_;
+  return map.IsMap() && map[key];
+}
 
 YAML::Node Section::get(const std::string& key) {
   used_.insert(key);
   if (!node_.IsMap()) return YAML::Node();
-  return node_[key];
+  const YAML::Node& map = node_;  // const lookup: never inserts the key
+  return map[key];
 }
 
 void Section::missing(const std::string& key, const std::string& what) {
-  reader_->add(key_path(key), node_, "", "required key is missing (" + what + ")");
+  // A block mapping may carry no mark of its own: point at its first key instead.
+  const YAML::Node& map = node_;
+  YAML::Node at;
+  at.reset(map);  // yaml-cpp: operator= would write into the referenced node; reset rebinds
+  if (map.IsMap() && map.Mark().is_null() && map.begin() != map.end()) at.reset(map.begin()->first);
+  reader_->add(key_path(key), at, "", "required key is missing (" + what + ")");
 }
 
 void Section::problem(const std::string& key, const std::string& message) {
-  const YAML::Node n = node_.IsMap() && node_[key] ? node_[key] : node_;
-  reader_->add(key_path(key), n, scalar_text(n == node_ ? YAML::Node() : n), message);
+  const bool present = node_.IsMap() && node_[key];
+  const YAML::Node n = present ? node_[key] : node_;
+  reader_->add(key_path(key), n, present ? scalar_text(n) : "", message);
 }
 
 std::optional<double> Section::scalar_number(const YAML::Node& n, const std::string& key, Limits lim) {
@@ -274,7 +284,9 @@ void Section::finish() {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
-    if (!used_.count(key)) reader_->add(key_path(key), kv.first, "", "unknown key (not used by towsim; check its spelling)");
+    if (!used_.count(key))
+      reader_->add(key_path(key), kv.first.Mark().is_null() ? kv.second : kv.first, scalar_text(kv.second),
+                   "unknown key (not used by towsim; check its spelling)");
   }
 }
 

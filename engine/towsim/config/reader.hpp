@@ -24,6 +24,7 @@ struct Limits {
   static Limits non_negative() { return {0.0, std::numeric_limits<double>::infinity(), false, false}; }
   static Limits closed(double a, double b) { return {a, b, false, false}; }
   static Limits open_above(double a, double b) { return {a, b, false, true}; }
+  static Limits open(double a, double b) { return {a, b, true, true}; }
   bool contains(double v) const;
   std::string describe() const;
   double safe_value() const;

@@ -31,34 +31,51 @@ std::string join_path(const std::string& prefix, const std::string& key) {
   return prefix.empty() ? key : prefix + "." + key;
 }
 
-// Resolves `include:` keys below `node` (a file's own tree), recording the file of every path.
-YAML::Node resolve(const YAML::Node& node, const std::string& path, const fs::path& dir,
-                   const std::string& file, std::map<std::string, std::string>& file_of, int depth) {
+// Deep merge: mappings merge key by key, anything else replaces.
+void merge_into(YAML::Node base, const YAML::Node& over) {
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>();
+    if (base[key] && base[key].IsMap() && kv.second.IsMap())
+      merge_into(base[key], kv.second);
+    else
+      base[key] = kv.second;
+  }
+}
+
+// Forgets the recorded files of every path below `path` (its value is being replaced).
+void forget_below(std::map<std::string, std::string>& file_of, const std::string& path) {
+  const std::string prefix = path + ".";
+  for (auto it = file_of.lower_bound(prefix); it != file_of.end() && it->first.rfind(prefix, 0) == 0;)
+    it = file_of.erase(it);
+}
+
+// Resolves `include:` keys below `node` (a file's own tree), recording the file of every path. Nodes
+// without includes are kept as they are, so that their line marks survive for error messages.
+YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir, const std::string& file,
+                   std::map<std::string, std::string>& file_of, int depth) {
   if (depth > 16) throw ConfigError({{file, node.Mark().line + 1, path, "", "includes nest deeper than 16"}});
   if (!node.IsMap()) return node;
-  YAML::Node out(YAML::NodeType::Map);
+  YAML::Node base;
   if (const auto inc = node["include"]) {
     if (!inc.IsScalar())
       throw ConfigError({{file, inc.Mark().line + 1, join_path(path, "include"), "", "must be a file path"}});
     const fs::path inc_path = dir / inc.as<std::string>();
     const std::string inc_file = inc_path.lexically_normal().string();
-    const YAML::Node base = parse(read_text(inc_file, file), inc_file);
-    out = resolve(base, path, inc_path.parent_path(), inc_file, file_of, depth + 1);
-    if (!out.IsMap()) throw ConfigError({{inc_file, 1, path, "", "an included file must hold a mapping"}});
+    base = resolve(parse(read_text(inc_file, file), inc_file), path, inc_path.parent_path(), inc_file, file_of,
+                   depth + 1);
+    if (!base.IsMap()) throw ConfigError({{inc_file, 1, path, "", "an included file must hold a mapping"}});
+    node.remove("include");
   }
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
-    if (key == "include") continue;
     const std::string sub = join_path(path, key);
+    if (!(base && base[key] && base[key].IsMap() && kv.second.IsMap())) forget_below(file_of, sub);
     file_of[sub] = file;
-    YAML::Node child = resolve(kv.second, sub, dir, file, file_of, depth);
-    if (out[key] && out[key].IsMap() && child.IsMap()) {
-      for (const auto& c : child) out[key][c.first.as<std::string>()] = c.second;
-    } else {
-      out[key] = child;
-    }
+    node[key] = resolve(kv.second, sub, dir, file, file_of, depth);
   }
-  return out;
+  if (!base) return node;
+  merge_into(base, node);
+  return base;
 }
 
 }  // namespace

@@ -14,15 +14,21 @@ class OdeSystem {
   long evaluations = 0;
 };
 
-/// Classic fixed-step fourth-order Runge-Kutta. Workspace is allocated once.
+/// Classic fixed-step fourth-order Runge-Kutta. Workspace is allocated once. The caller passes
+/// f(t, x), which it usually has from the previous step's end (dense output needs it anyway).
 class Rk4 {
  public:
-  explicit Rk4(int n) : k1_(n), k2_(n), k3_(n), k4_(n), tmp_(n) {}
-  void step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h);
+  explicit Rk4(int n) : k2_(n), k3_(n), k4_(n), tmp_(n) {}
+  void step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h, const Eigen::VectorXd& k1);
 
  private:
-  Eigen::VectorXd k1_, k2_, k3_, k4_, tmp_;
+  Eigen::VectorXd k2_, k3_, k4_, tmp_;
 };
+
+/// Cubic Hermite interpolation on [t0, t0 + h] from both ends' states and derivatives, theta in [0, 1]
+/// (third-order dense output for any one-step method).
+void hermite(const Eigen::VectorXd& x0, const Eigen::VectorXd& f0, const Eigen::VectorXd& x1,
+             const Eigen::VectorXd& f1, double h, double theta, Eigen::VectorXd& out);
 
 /// Dormand-Prince 5(4) embedded pair with FSAL and a PI step-size controller (Hairer, Norsett & Wanner,
 /// Solving ODEs I, II.4). Error norm: RMS of err_i / (atol + rtol max(|x_i|, |x_new_i|)).
@@ -33,6 +39,8 @@ class Dopri5 {
   /// proposed next step either way.
   bool try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h, double& h_next);
   double last_error() const { return err_; }
+  /// f at the end of the last accepted step (first-same-as-last).
+  const Eigen::VectorXd& end_derivative() const { return k1_; }
   void reset() { fsal_valid_ = false; }
 
  private:

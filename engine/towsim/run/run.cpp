@@ -151,38 +151,48 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
   RunResult res;
   CoupledSystem sys(m);
   Recorder rec(m, res.history);
-  Eigen::VectorXd x = x0;
+  const int n = m.layout.size;
+  Eigen::VectorXd x = x0, x_new(n), f0(n), f1(n), x_out(n);
   const double T = m.sim.duration, dt_out = 1.0 / m.sim.output_rate;
-  double t = 0.0, h = std::min(m.sim.step, m.sim.max_step);
-  long k_out = 0, k_shape = 0;
-  auto next_out = [&] { return std::min(T, static_cast<double>(k_out) * dt_out); };
-  auto next_shape = [&] { return static_cast<double>(k_shape) * m.sim.shape_interval; };
-
-  Rk4 rk4(m.layout.size);
-  Dopri5 dp(m.layout.size, m.sim.rel_tol, m.sim.abs_tol);
-  const bool adaptive = m.sim.method == Simulation::Method::dopri5;
   const double eps = 1e-9 * std::max(1.0, T);
-  while (true) {
-    const double drift = link_drift(m, t, x);
-    res.max_drift = std::max(res.max_drift, drift);
-    if (!healthy(m, t, x, drift, res.status)) break;
-    if (t >= next_out() - eps) {
-      rec.record(t, x, sys.scratch(), drift);
+  long k_out = 0, k_shape = 0;
+  auto t_out = [&] { return std::min(T, static_cast<double>(k_out) * dt_out); };
+  auto t_shape = [&] { return static_cast<double>(k_shape) * m.sim.shape_interval; };
+
+  // Output at the times in (t, t + h], by Hermite interpolation between the step's ends.
+  auto emit = [&](double t, double h, bool last) {
+    while (k_out * dt_out <= T + eps && t_out() <= t + h + eps) {
+      const double th = h > 0 ? std::clamp((t_out() - t) / h, 0.0, 1.0) : 1.0;
+      hermite(x, f0, x_new, f1, h, th, x_out);
+      rec.record(t_out(), x_out, sys.scratch(), link_drift(m, t_out(), x_out));
+      if (last && t_out() >= T - eps) k_out = std::numeric_limits<long>::max() / 2;
       ++k_out;
     }
-    if (t >= next_shape() - eps) {
-      rec.shape(t, x);
+    while (t_shape() <= std::min(T, t + h) + eps) {
+      const double th = h > 0 ? std::clamp((t_shape() - t) / h, 0.0, 1.0) : 1.0;
+      hermite(x, f0, x_new, f1, h, th, x_out);
+      rec.shape(t_shape(), x_out);
       ++k_shape;
     }
-    if (t >= T - eps) break;
-    // Steps end exactly on output times.
-    const double t_stop = std::min(next_out(), T);
+  };
+
+  double t = 0.0, h = std::min(m.sim.step, m.sim.max_step);
+  sys.derivative(t, x, f0);
+  ++sys.evaluations;
+  x_new = x;
+  f1 = f0;
+  res.max_drift = link_drift(m, t, x);
+  if (healthy(m, t, x, res.max_drift, res.status)) emit(t, 0.0, false);
+  Rk4 rk4(n);
+  Dopri5 dp(n, m.sim.rel_tol, m.sim.abs_tol);
+  const bool adaptive = m.sim.method == Simulation::Method::dopri5;
+  while (res.status.code == RunStatus::Code::ok && t < T - eps) {
+    double h_step;
+    x_new = x;
     if (adaptive) {
-      const double h_want = std::min(h, m.sim.max_step);
-      const bool truncated = t_stop - t < h_want;
-      double h_try = truncated ? t_stop - t : h_want, h_next = h_try;
+      double h_try = std::min({h, m.sim.max_step, T - t}), h_next = h_try;
       bool accepted = false;
-      while (!(accepted = dp.try_step(sys, t, x, h_try, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
+      while (!(accepted = dp.try_step(sys, t, x_new, h_try, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
         ++res.rejected;
         h_try = h_next;
       }
@@ -190,16 +200,24 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
         res.status = {RunStatus::Code::diverged, t, "integrator", "step size underflow (error control failed)"};
         break;
       }
-      const bool reached = h_try >= t_stop - t - eps;
-      t = reached ? t_stop : t + h_try;
-      // A step cut short to land on an output time says nothing against the longer step.
-      h = (truncated && reached) ? std::max(h_want, h_next) : h_next;
+      h_step = h_try;
+      f1 = dp.end_derivative();
+      if (h_try < T - t - eps || h_next < h) h = h_next;
     } else {
-      const double hs = std::min(m.sim.step, t_stop - t);
-      rk4.step(sys, t, x, hs);
-      t = (t_stop - t - hs <= eps) ? t_stop : t + hs;
+      h_step = std::min(m.sim.step, T - t);
+      rk4.step(sys, t, x_new, h_step, f0);
+      sys.derivative(t + h_step, x_new, f1);
+      ++sys.evaluations;
     }
     ++res.steps;
+    const double t_new = (T - t - h_step <= eps) ? T : t + h_step;
+    const double drift = link_drift(m, t_new, x_new);
+    res.max_drift = std::max(res.max_drift, drift);
+    if (!healthy(m, t_new, x_new, drift, res.status)) break;
+    emit(t, t_new - t, t_new >= T);
+    x = x_new;
+    f0 = f1;
+    t = t_new;
   }
   res.final_state = x;
   res.evaluations = sys.evaluations;
