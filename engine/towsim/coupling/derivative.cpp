@@ -55,18 +55,25 @@ void joint_kinematics(const Model& m, const TowPointState& tp, const Eigen::Ref<
   }
 }
 
-// Half of each adjacent link's mass and normal added mass, lumped at joint j.
+// Half of each adjacent link's mass and normal added mass, lumped at joint j:
+// M_j = m_j I + sum_k a_k (I - e_k e_k^T), written out by coefficient (this is the hot loop).
 Matrix3d lumped_mass(const Model& m, const Scratch& s, int j) {
   const int N = m.layout.links;
   const Cable& c = m.cable;
   const double ma = m.env.fluid_loads ? c.added_mass_per_length : 0.0;
-  Matrix3d M = Matrix3d::Zero();
-  for (int k : {j, j + 1}) {
+  Matrix3d M;
+  M.setZero();
+  double diag = 0.0;
+  for (int k = j; k <= j + 1; ++k) {
     if (k < 1 || k > N) continue;
-    const double L = c.link_length[k - 1];
+    const double L = 0.5 * c.link_length[k - 1];
+    const double a = ma * L;
+    diag += (c.mass_per_length + ma) * L;
     const Vector3d& e = s.e[k - 1];
-    M += 0.5 * L * (c.mass_per_length * Matrix3d::Identity() + ma * (Matrix3d::Identity() - e * e.transpose()));
+    for (int r = 0; r < 3; ++r)
+      for (int q = 0; q < 3; ++q) M(r, q) -= a * e[r] * e[q];
   }
+  for (int r = 0; r < 3; ++r) M(r, r) += diag;
   return M;
 }
 

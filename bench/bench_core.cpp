@@ -1,0 +1,74 @@
+// Engine-core benchmark: real-time factor (simulated s per wall s, one core) and the accuracy reached for
+//   (a) the ORACLES.md 1000 m cable, 100 links, 6 kn, 1200 s, released from a straight 30 deg start;
+//   (b) the default Aurora tow, 250 m scope, 50 links, through one 250 m diameter turn (300 s),
+//       accuracy against a run at a quarter of the step;
+// plus the peak resident memory of the process. Prints figures; asserts nothing.
+#include <sys/resource.h>
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "towsim/config/load_model.hpp"
+#include "towsim/run/run.hpp"
+#include "towsim/trim/trim.hpp"
+
+using namespace towsim;
+
+namespace {
+
+Model load(const std::string& rel, std::vector<std::string> sets) {
+  return config::load_model_file(std::string(TOWSIM_SOURCE_DIR) + "/configs/" + rel, sets);
+}
+
+const std::vector<double>& col(const RunResult& r, const char* n) { return r.history.columns[r.history.column(n)]; }
+
+RunResult best_of(const Model& m, int repeats) {
+  RunResult best;
+  for (int i = 0; i < repeats; ++i) {
+    RunResult r = run_simulation(m, initial_state(m));
+    if (i == 0 || r.wall_seconds < best.wall_seconds) best = std::move(r);
+  }
+  return best;
+}
+
+}  // namespace
+
+int main() {
+  std::printf("towsim %s (%s) engine-core benchmark, one core\n", TOWSIM_VERSION, TOWSIM_GIT_COMMIT);
+
+  // (a) oracle cable
+  for (const char* step : {"0.02", "0.03"}) {
+    const Model m = load("oracles/steady_tow_1000m.yaml", {"initial.shape=straight", "initial.angle_deg=30",
+                                                           std::string("simulation.step_s=") + step,
+                                                           "output.rate_hz=1"});
+    const RunResult r = best_of(m, 3);
+    const double top = col(r, "tension_top").back();
+    std::printf("(a) 1000 m / 100 links / 6 kn / 1200 s, RK4 h = %s s: %s, %.0fx real time (%.3f s wall, %ld evals), "
+                "top tension %.2f N vs oracle 12113.22 N (%.4f %%), depth %.2f m vs 329.44 m\n",
+                step, r.status.str().c_str(), m.sim.duration / r.wall_seconds, r.wall_seconds, r.evaluations, top,
+                100.0 * (top - 12113.22) / 12113.22, col(r, "depth").back());
+  }
+
+  // (b) Aurora turn
+  const Model ref_m = load("default.yaml", {"simulation.step_s=0.005"});
+  const RunResult ref = run_simulation(ref_m, initial_state(ref_m));
+  for (const char* step : {"0.02", "0.04"}) {
+    const Model m = load("default.yaml", {std::string("simulation.step_s=") + step});
+    const RunResult r = best_of(m, 3);
+    double dT = 0.0, dz = 0.0, dphi = 0.0;
+    for (std::size_t i = 0; i < r.history.samples(); ++i) {
+      dT = std::max(dT, std::abs(col(r, "tension_top")[i] - col(ref, "tension_top")[i]));
+      dz = std::max(dz, std::abs(col(r, "depth")[i] - col(ref, "depth")[i]));
+      dphi = std::max(dphi, std::abs(col(r, "roll")[i] - col(ref, "roll")[i]));
+    }
+    std::printf("(b) Aurora 250 m / 50 links / 250 m turn / 300 s, RK4 h = %s s: %s, %.0fx real time (%.3f s wall), "
+                "max deviation from h = 0.005 s: tension %.3f N, depth %.2e m, roll %.2e rad\n",
+                step, r.status.str().c_str(), m.sim.duration / r.wall_seconds, r.wall_seconds, dT, dz, dphi);
+  }
+
+  rusage ru{};
+  getrusage(RUSAGE_SELF, &ru);
+  std::printf("peak resident memory of this process: %.1f MB\n", ru.ru_maxrss / 1024.0);
+  return 0;
+}

@@ -1,0 +1,74 @@
+// The towsim command line: trim --json, check on bad input, and run writing a readable HDF5 file.
+#include <catch2/catch.hpp>
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <sys/wait.h>
+
+#include "towsim/io/h5_file.hpp"
+
+namespace {
+
+struct Result {
+  int code;
+  std::string out;
+};
+
+Result sh(const std::string& args) {
+  const std::string cmd = std::string(TOWSIM_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
+}
+
+std::string cfg(const std::string& rel) { return std::string(TOWSIM_CONFIG_DIR) + "/" + rel; }
+
+}  // namespace
+
+TEST_CASE("towsim trim --json prints the steady state", "[cli]") {
+  const Result r = sh("trim " + cfg("oracles/steady_tow_1000m.yaml") + " --json");
+  REQUIRE(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("\"tension_top_N\": 12111.9"));
+  CHECK_THAT(r.out, Catch::Contains("\"layback_m\": 928.2"));
+  CHECK_THAT(r.out, Catch::Contains("\"cable_top_angle_deg\": 15.12"));
+  const Result f = sh("trim " + cfg("default.yaml") + " --json");
+  REQUIRE(f.code == 0);
+  CHECK_THAT(f.out, Catch::Contains("\"towfish_depth_m\": 100"));
+  CHECK_THAT(f.out, Catch::Contains("\"wing\": "));
+}
+
+TEST_CASE("towsim check and trim fail with the error text on bad input", "[cli]") {
+  const Result bad = sh("check " + cfg("default.yaml") + " --set cable.diameter_m=-1");
+  CHECK(bad.code == 2);
+  CHECK_THAT(bad.out, Catch::Contains("--set: key 'cable.diameter_m' = '-1': must be > 0"));
+  const Result deep = sh("trim " + cfg("default.yaml") + " --set towfish.control.depth_setpoint_m=240");
+  CHECK(deep.code == 4);
+  CHECK_THAT(deep.out, Catch::Contains("cannot be reached"));
+  CHECK(sh("check " + cfg("default.yaml")).code == 0);
+  CHECK(sh("run --help").code == 0);
+}
+
+TEST_CASE("towsim run writes time histories with units, the config and the version", "[cli][h5]") {
+  const auto out = std::filesystem::temp_directory_path() / "towsim-cli-run.h5";
+  const Result r = sh("run " + cfg("default.yaml") + " --set simulation.duration_s=5 -o " + out.string());
+  REQUIRE(r.code == 0);
+  auto f = towsim::io::H5File::open_read(out.string());
+  CHECK(f.attr_string("/", "version") == TOWSIM_VERSION);
+  CHECK(f.attr_string("/", "status") == "ok");
+  CHECK(f.attr_string("/time", "units") == "s");
+  CHECK(f.attr_string("/history/tension_top", "units") == "N");
+  CHECK(f.attr_string("/history/deflection_wing", "units") == "rad");
+  const auto t = f.read_doubles("/time");
+  CHECK(t.size() == 51);  // 10 Hz over 5 s, both ends
+  const auto depth = f.read_doubles("/history/depth");
+  CHECK(depth.back() == Approx(100.0).margin(0.01));
+  CHECK_THAT(f.read_strings("/config").at(0), Catch::Contains("depth_setpoint_m"));
+  std::vector<std::size_t> dims;
+  (void)f.read_doubles("/shapes/position", &dims);
+  CHECK(dims == std::vector<std::size_t>{1, 51, 3});
+  std::filesystem::remove(out);
+}
