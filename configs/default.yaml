@@ -1,4 +1,4 @@
-# The built-in default: the Aurora towfish on 250 m of bare cable behind a prescribed tow point at 10 kn,
+# The built-in default: the Aurora towfish on 250 m of faired cable behind a prescribed tow point at 10 kn,
 # 100 m depth set point, a steady tow and then one 250 m diameter turn to starboard.
 name: default-aurora-turn
 cable:

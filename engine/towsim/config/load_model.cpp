@@ -87,15 +87,15 @@ void read_tow_point(Section s, TowPointMotion& tow) {
   tow.kind = motion == "straight" ? TowPointMotion::Kind::straight
              : motion == "turn"   ? TowPointMotion::Kind::turn
                                   : TowPointMotion::Kind::table;
-  if (tow.kind != TowPointMotion::Kind::table) {
-    const bool kn = s.has("speed_kn"), ms = s.has("speed_m_s");
-    if (kn == ms) s.problem(kn ? "speed_m_s" : "speed_kn", "give exactly one of speed_kn and speed_m_s");
-    const double speed_kn = s.number("speed_kn", 0.0, Limits::non_negative());
-    const double speed_ms = s.number("speed_m_s", 0.0, Limits::non_negative());
-    tow.speed = kn ? speed_kn * kKnot : speed_ms;
-    tow.heading = s.number("heading_deg", 0.0, Limits::any()) * kDeg;
-    tow.start_n = Eigen::Vector3d(0.0, 0.0, s.number("depth_m", 0.0, Limits::any()));
-  }
+  // Speed, heading and start depth: required for straight and turn, validated if given with a table.
+  const bool kn = s.has("speed_kn"), ms = s.has("speed_m_s");
+  if (tow.kind != TowPointMotion::Kind::table && kn == ms)
+    s.problem(kn ? "speed_m_s" : "speed_kn", "give exactly one of speed_kn and speed_m_s");
+  const double speed_kn = s.number("speed_kn", 0.0, Limits::non_negative());
+  const double speed_ms = s.number("speed_m_s", 0.0, Limits::non_negative());
+  tow.speed = kn ? speed_kn * kKnot : speed_ms;
+  tow.heading = s.number("heading_deg", 0.0, Limits::any()) * kDeg;
+  tow.start_n = Eigen::Vector3d(0.0, 0.0, s.number("depth_m", 0.0, Limits::any()));
   if (tow.kind == TowPointMotion::Kind::turn || s.has("turn")) {
     Section t = s.sub("turn");
     tow.turn_radius = 0.5 * t.number("diameter_m", Limits::positive());
