@@ -123,4 +123,7 @@ TEST_CASE("trim reports a depth set point it cannot reach", "[towfish][trim]") {
     CHECK(msg.find("240.00 m cannot be reached") != std::string::npos);
     CHECK(msg.find("the wing reaches") != std::string::npos);
   }
+  // A stall angle past which the fins saturate at full wing: trim searches only the balanced wing range.
+  const Model stall = load("default.yaml", {"towfish.wing.stall_angle_deg=14.5"});
+  CHECK(trim(stall).depth == Approx(100.0).margin(1e-6));
 }

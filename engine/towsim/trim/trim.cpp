@@ -242,18 +242,33 @@ SteadyState trim(const Model& m) {
       return (r0 + mc.end_offset - ft.R * f.tow_point_b).z();
     };
     const double z_ref = f.control.depth_setpoint;
-    const double za = depth_of(-wing_lim), zb = depth_of(wing_lim);
+    // The wing range over which the fins can balance pitch: shrink each end toward the middle
+    // (bisection on the boundary of the balanced range) when the fins saturate at the wing's limit.
+    double lo = -wing_lim, hi = wing_lim;
+    const double mid_z = depth_of(0.0);
+    auto shrink = [&](double end) {
+      if (std::isfinite(depth_of(end))) return end;
+      if (!std::isfinite(mid_z)) return std::numeric_limits<double>::quiet_NaN();
+      double good = 0.0, bad = end;
+      for (int it = 0; it < 40; ++it) {
+        const double m = 0.5 * (good + bad);
+        (std::isfinite(depth_of(m)) ? good : bad) = m;
+      }
+      return good;
+    };
+    lo = shrink(lo);
+    hi = shrink(hi);
+    const double za = std::isfinite(lo) ? depth_of(lo) : lo, zb = std::isfinite(hi) ? depth_of(hi) : hi;
     if (!std::isfinite(za) || !std::isfinite(zb))
       throw TrimError("no pitch equilibrium: the tail fins cannot balance the towfish at its pitch set point of " +
                       fmt(f.control.pitch_setpoint * 180.0 / kPi) + " deg within +-" +
-                      fmt(pitch_lim * 180.0 / kPi) + " deg at the wing's deflection limits");
+                      fmt(pitch_lim * 180.0 / kPi) + " deg");
     if ((za - z_ref) * (zb - z_ref) > 0.0)
       throw TrimError("no equilibrium: depth set point " + fmt(z_ref) + " m cannot be reached at " +
                       fmt(m.tow.speed) + " m/s with " + fmt(m.cable.scope(), 1) + " m of cable; the wing reaches " +
-                      fmt(std::min(za, zb)) + " to " + fmt(std::max(za, zb)) + " m within +-" +
-                      fmt(wing_lim * 180.0 / kPi, 1) + " deg");
-    const double wing = find_root([&](double w) { return depth_of(w) - z_ref; }, -wing_lim, wing_lim, za - z_ref,
-                                  zb - z_ref, 1e-12);
+                      fmt(std::min(za, zb)) + " to " + fmt(std::max(za, zb)) + " m with the fins balancing pitch (wing " +
+                      fmt(lo * 180.0 / kPi, 1) + " to " + fmt(hi * 180.0 / kPi, 1) + " deg)");
+    const double wing = find_root([&](double w) { return depth_of(w) - z_ref; }, lo, hi, za - z_ref, zb - z_ref, 1e-12);
     pitch_cmd = solve_pitch(wing);
     const FishTrim ft = fish_loads(m, p, wing, pitch_cmd);
     cab = march(m, p, ft.F_n);
