@@ -98,7 +98,7 @@ TEST_CASE("towfish in still water hangs in hydrostatic equilibrium", "[towfish]"
   // No flow, autopilot off: the towfish hangs below the vertical cable; the tow point carries the cable's
   // wet weight plus the towfish's (m g - rho g V), and the body settles level under its tow point.
   const Model m = load("default.yaml", {"tow_point.motion=straight", "tow_point.speed_kn=0", "towfish.control.enabled=false",
-                                        "initial.shape=straight", "initial.angle_deg=90", "simulation.duration_s=200"});
+                                        "initial.shape=straight", "initial.angle_deg=90", "simulation.duration_s=300"});
   const RunResult r = run_simulation(m, initial_state(m));
   REQUIRE(r.status.code == RunStatus::Code::ok);
   const Towfish& f = m.end.towfish;
@@ -106,11 +106,17 @@ TEST_CASE("towfish in still water hangs in hydrostatic equilibrium", "[towfish]"
   const double expect = m.cable.wet_weight_per_length * m.cable.scope() + wet;
   CHECK(channel(r, "tension_top").back() == Approx(expect).epsilon(2e-3));
   CHECK(channel(r, "tension_bottom").back() == Approx(wet).epsilon(1e-2));
-  // Tow point (0.05, 0, -0.35) above the CG (0, 0, 0.04): pitch = atan(0.05 / 0.39) nose-down balances them
-  // (the cable's force acts at the tow point, the net weight at the CG... only the line through both matters).
-  const double pitch = channel(r, "pitch").back();
+  // Moments about the tow point of weight (at the CG) and buoyancy (at the origin) balance when
+  // tan(theta) = (W - B) x_tp / (W z_g - (W - B) z_tp). The lightly damped pitch pendulum still swings
+  // by a few mrad at 300 s, so compare its mean over the last 100 s (many periods) within 1 mrad.
+  const double W = f.mass * m.env.g, net = wet;
+  const double theta = std::atan(net * f.tow_point_b.x() / (W * f.cg_b.z() - net * f.tow_point_b.z()));
+  const auto& pitch = channel(r, "pitch");
+  double mean = 0.0;
+  for (std::size_t i = pitch.size() - 1000; i < pitch.size(); ++i) mean += pitch[i] / 1000.0;
+  CHECK(mean == Approx(theta).margin(1e-3));
   CHECK(std::abs(channel(r, "roll").back()) < 1e-3);
-  CHECK(std::isfinite(pitch));
+  CHECK(channel(r, "layback").back() < 0.5);
 }
 
 TEST_CASE("trim reports a depth set point it cannot reach", "[towfish][trim]") {
