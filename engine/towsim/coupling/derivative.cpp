@@ -268,8 +268,7 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
   }
   s.tow_force_n = s.tension[0] * s.e[0] + 0.5 * s.f[0] - s.M[0] * tp.a;
   const Vector3d a_end = accel(N);
-  Matrix3d M_half = s.M[N];
-  s.end_force_n = 0.5 * s.f[N - 1] - M_half * a_end - s.tension[N - 1] * s.e[N - 1];
+  s.end_force_n = 0.5 * s.f[N - 1] - s.M[N] * a_end - s.tension[N - 1] * s.e[N - 1];
 
   // 7. Towfish rigid-body derivatives.
   if (fish) {

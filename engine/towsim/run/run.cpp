@@ -155,17 +155,18 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
   Eigen::VectorXd x = x0, x_new(n), f0(n), f1(n), x_out(n);
   const double T = m.sim.duration, dt_out = 1.0 / m.sim.output_rate;
   const double eps = 1e-9 * std::max(1.0, T);
+  // Output times: every 1/rate before the end, and the end itself.
+  const long n_regular = static_cast<long>(std::floor((T - eps) / dt_out)) + 1, n_out = n_regular + 1;
   long k_out = 0, k_shape = 0;
-  auto t_out = [&] { return std::min(T, static_cast<double>(k_out) * dt_out); };
+  auto t_out = [&] { return k_out < n_regular ? static_cast<double>(k_out) * dt_out : T; };
   auto t_shape = [&] { return static_cast<double>(k_shape) * m.sim.shape_interval; };
 
-  // Output at the times in (t, t + h], by Hermite interpolation between the step's ends.
-  auto emit = [&](double t, double h, bool last) {
-    while (k_out * dt_out <= T + eps && t_out() <= t + h + eps) {
+  // Output at the times in [t, t + h], by Hermite interpolation between the step's ends.
+  auto emit = [&](double t, double h) {
+    while (k_out < n_out && t_out() <= t + h + eps) {
       const double th = h > 0 ? std::clamp((t_out() - t) / h, 0.0, 1.0) : 1.0;
       hermite(x, f0, x_new, f1, h, th, x_out);
       rec.record(t_out(), x_out, sys.scratch(), link_drift(m, t_out(), x_out));
-      if (last && t_out() >= T - eps) k_out = std::numeric_limits<long>::max() / 2;
       ++k_out;
     }
     while (t_shape() <= std::min(T, t + h) + eps) {
@@ -182,7 +183,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
   x_new = x;
   f1 = f0;
   res.max_drift = link_drift(m, t, x);
-  if (healthy(m, t, x, res.max_drift, res.status)) emit(t, 0.0, false);
+  if (healthy(m, t, x, res.max_drift, res.status)) emit(t, 0.0);
   Rk4 rk4(n);
   Dopri5 dp(n, m.sim.rel_tol, m.sim.abs_tol);
   const bool adaptive = m.sim.method == Simulation::Method::dopri5;
@@ -214,7 +215,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
     const double drift = link_drift(m, t_new, x_new);
     res.max_drift = std::max(res.max_drift, drift);
     if (!healthy(m, t_new, x_new, drift, res.status)) break;
-    emit(t, t_new - t, t_new >= T);
+    emit(t, t_new - t);
     x = x_new;
     f0 = f1;
     t = t_new;
