@@ -1,5 +1,6 @@
 // Engine-core benchmark: real-time factor (simulated s per wall s, one core) and the accuracy reached for
-//   (a) the ORACLES.md 1000 m cable, 100 links, 6 kn, 1200 s, released from a straight 30 deg start;
+//   (a) the ORACLES.md 1000 m cable, 100 links, 6 kn, 1200 s, released from a straight 30 deg start
+//       (accuracy: the final top tension against the oracle);
 //   (b) the default Aurora tow, 250 m scope, 50 links, through one 250 m diameter turn (300 s),
 //       accuracy against a run at a quarter of the step;
 // plus the peak resident memory of the process. Prints figures; asserts nothing.
@@ -37,25 +38,31 @@ RunResult best_of(const Model& m, int repeats) {
 int main() {
   std::printf("towsim %s (%s) engine-core benchmark, one core\n", TOWSIM_VERSION, TOWSIM_GIT_COMMIT);
 
-  // (a) oracle cable
-  for (const char* step : {"0.02", "0.03"}) {
-    const Model m = load("oracles/steady_tow_1000m.yaml", {"initial.shape=straight", "initial.angle_deg=30",
-                                                           std::string("simulation.step_s=") + step,
-                                                           "output.rate_hz=1"});
-    const RunResult r = best_of(m, 3);
+  // (a) oracle cable: RK4 at its stability limit, and ROS2 with the implicit drag (frozen 4 steps).
+  struct Method {
+    const char* integrator;
+    const char* step;
+    const char* refresh;
+  };
+  for (const Method& me : {Method{"rk4", "0.05", "1"}, Method{"ros2", "0.1", "1"}, Method{"ros2", "0.1", "8"}}) {
+    const Model m = load("oracles/steady_tow_1000m.yaml",
+                         {"initial.shape=straight", "initial.angle_deg=30", std::string("simulation.integrator=") + me.integrator,
+                          std::string("simulation.step_s=") + me.step,
+                          std::string("simulation.jacobian_refresh_steps=") + me.refresh, "output.rate_hz=1"});
+    const RunResult r = best_of(m, 5);
     const double top = col(r, "tension_top").back();
-    std::printf("(a) 1000 m / 100 links / 6 kn / 1200 s, RK4 h = %s s: %s, %.0fx real time (%.3f s wall, %ld evals), "
-                "top tension %.2f N vs oracle 12113.22 N (%.4f %%), depth %.2f m vs 329.44 m\n",
-                step, r.status.str().c_str(), m.sim.duration / r.wall_seconds, r.wall_seconds, r.evaluations, top,
-                100.0 * (top - 12113.22) / 12113.22, col(r, "depth").back());
+    std::printf("(a) 1000 m / 100 links / 6 kn / 1200 s, %s h = %s s (refresh %s): %s, %.0fx real time (%.3f s wall, "
+                "%ld evals), top tension %.2f N vs oracle 12113.22 N (%+.4f %%), depth %.2f m vs 329.44 m\n",
+                me.integrator, me.step, me.refresh, r.status.str().c_str(), m.sim.duration / r.wall_seconds,
+                r.wall_seconds, r.evaluations, top, 100.0 * (top - 12113.22) / 12113.22, col(r, "depth").back());
   }
 
   // (b) Aurora turn
   const Model ref_m = load("default.yaml", {"simulation.step_s=0.005"});
   const RunResult ref = run_simulation(ref_m, initial_state(ref_m));
-  for (const char* step : {"0.02", "0.04"}) {
+  for (const char* step : {"0.04", "0.1"}) {
     const Model m = load("default.yaml", {std::string("simulation.step_s=") + step});
-    const RunResult r = best_of(m, 3);
+    const RunResult r = best_of(m, 5);
     double dT = 0.0, dz = 0.0, dphi = 0.0;
     for (std::size_t i = 0; i < r.history.samples(); ++i) {
       dT = std::max(dT, std::abs(col(r, "tension_top")[i] - col(ref, "tension_top")[i]));

@@ -45,7 +45,71 @@ double energy_drift(double step) {
   return std::abs(mechanical_energy(m, m.sim.duration, r.final_state) - mechanical_energy(m, 0.0, x0));
 }
 
+// Stiff linear system y' = A y, A = [-1000 999; 0 -1], y(0) = (1, 1): exact y1 = y2 = exp(-t).
+// It offers J~ = Jt (any 2x2) through prepare_solve / solve.
+struct StiffLinear : OdeSystem {
+  Eigen::Matrix2d A, Jt;
+  double gh = 0.0;
+  StiffLinear() {
+    A << -1000.0, 999.0, 0.0, -1.0;
+    Jt = A;
+  }
+  int size() const override { return 2; }
+  void derivative(double, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> d) override {
+    d = A * x;
+  }
+  void prepare_solve(double, const Eigen::Ref<const Eigen::VectorXd>&, double g) override { gh = g; }
+  void solve(Eigen::Ref<Eigen::VectorXd> r) override {
+    r = (Eigen::Matrix2d::Identity() - gh * Jt).lu().solve(Eigen::Vector2d(r));
+  }
+};
+
+double ros2_error(OdeSystem& sys, Eigen::VectorXd x, double h, double T, double exact) {
+  Ros2 ros(sys.size());
+  Eigen::VectorXd f(sys.size());
+  const int n = static_cast<int>(std::lround(T / h));
+  for (int i = 0; i < n; ++i) {
+    sys.derivative(i * h, x, f);
+    ros.step(sys, i * h, x, h, f);
+  }
+  return std::abs(x[0] - exact);
+}
+
 }  // namespace
+
+TEST_CASE("ROS2 is second order for any J~ and stable far past the explicit limit", "[integrator]") {
+  // J~ = 0 is Heun's method: on the oscillator the error falls 4-fold when the step halves.
+  Oscillator osc;
+  const Eigen::Vector2d x_osc(1.0, 0.0);
+  const double a = ros2_error(osc, x_osc, 0.02, 10.0, std::cos(10.0)), b = ros2_error(osc, x_osc, 0.01, 10.0, std::cos(10.0));
+  CHECK(a / b == Approx(4.0).margin(0.3));
+  // Stiff system at lambda h = 100: explicit (J~ = 0) blows up, the exact J~ is accurate and second order.
+  StiffLinear s;
+  const Eigen::Vector2d x0(1.0, 1.0);
+  const double exact = std::exp(-2.0);
+  s.Jt.setZero();
+  CHECK(!(ros2_error(s, x0, 0.1, 2.0, exact) < 1.0));
+  s.Jt = s.A;
+  const double e1 = ros2_error(s, x0, 0.1, 2.0, exact), e2 = ros2_error(s, x0, 0.05, 2.0, exact);
+  CHECK(e1 < 5e-3);  // second order at h = 0.1: about 2 % of y(2) = 0.135
+  CHECK(e1 / e2 == Approx(4.0).margin(0.6));
+  // Only the stiff diagonal term, and at half its size (the cable's local drag Jacobian is of this kind):
+  // still stable and within a few times the exact-J~ error.
+  s.Jt << -500.0, 0.0, 0.0, 0.0;
+  CHECK(ros2_error(s, x0, 0.1, 2.0, exact) < 1e-2);
+}
+
+TEST_CASE("ROS2 with implicit cable drag settles the perturbed tow on the oracle at h = 0.1 s", "[integrator][oracle]") {
+  // RK4 is unstable on this cable above h ~ 0.07 s (the drag time constant of the light bottom joints).
+  const Model m = load("oracles/steady_tow_1000m.yaml",
+                       {"initial.shape=straight", "initial.angle_deg=30", "simulation.integrator=ros2",
+                        "simulation.step_s=0.1", "simulation.jacobian_refresh_steps=8", "output.rate_hz=0.1"});
+  const RunResult r = run_simulation(m, initial_state(m));
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  CHECK(channel(r, "tension_top").back() == Approx(12113.22).epsilon(1e-3));
+  CHECK(channel(r, "depth").back() == Approx(329.44).epsilon(5e-3));
+  CHECK(r.max_drift < 1e-9);  // the post-step projection holds every link of a point-ended cable exactly
+}
 
 TEST_CASE("RK4 error falls 16-fold when the step halves", "[integrator]") {
   const double e1 = rk4_error(0.1), e2 = rk4_error(0.05), e3 = rk4_error(0.025);
@@ -83,9 +147,11 @@ TEST_CASE("with fluid loads off, cable + body energy is conserved at RK4's order
 }
 
 TEST_CASE("link lengths stay constant under constraint stabilisation", "[oracle][cable]") {
-  // A violent start: straight at 30 deg released into a 6 kn tow. Bound: 1e-5 of a link length.
-  const Model m = load("oracles/steady_tow_1000m.yaml",
-                       {"initial.shape=straight", "initial.angle_deg=30", "simulation.duration_s=120"});
+  // A violent start: the towfish released from a straight 20 deg cable into a 10 kn tow and a turn. The
+  // projection holds the links from the tow point down; the last link (its end is the body) relies on the
+  // Baumgarte terms. Bound: 1e-5 of a link length.
+  const Model m = load("default.yaml", {"initial.shape=straight", "initial.angle_deg=20", "simulation.duration_s=120",
+                                        "tow_point.turn.start_s=20"});
   const RunResult r = run_simulation(m, initial_state(m));
   REQUIRE(r.status.code == RunStatus::Code::ok);
   CHECK(r.max_drift < 1e-5);

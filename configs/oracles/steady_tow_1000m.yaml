@@ -6,5 +6,5 @@ end_body:
   type: sphere
   sphere: {mass_kg: 1135, added_mass_kg: 107, wet_weight_N: 6686.35, drag_coeff: 0.77, diameter_m: 0.736}
 tow_point: {motion: straight, speed_m_s: 3.084}
-simulation: {duration_s: 1200, integrator: rk4, step_s: 0.02}
+simulation: {duration_s: 1200, integrator: ros2, step_s: 0.1, jacobian_refresh_steps: 8}
 output: {rate_hz: 1, shape_interval_s: 100}

@@ -99,10 +99,22 @@ double link_drift(const Model& m, double t, const Eigen::Ref<const Eigen::Vector
   return worst;
 }
 
-void normalize_state(const Model& m, Eigen::Ref<Eigen::VectorXd> x) {
-  if (m.layout.towfish_offset < 0) return;
-  auto q = x.segment<4>(m.layout.towfish_offset + 3);
-  q /= q.norm();
+void project_state(const Model& m, double t, Eigen::Ref<Eigen::VectorXd> x) {
+  if (m.layout.towfish_offset >= 0) {
+    auto q = x.segment<4>(m.layout.towfish_offset + 3);
+    q /= q.norm();
+  }
+  const TowPointState tp = tow_point(m.tow, t);
+  Vector3d r_prev = tp.p, v_prev = tp.v;
+  for (int j = 1; j <= m.layout.free_joints; ++j) {
+    auto r = x.segment<3>(m.layout.joint(j));
+    auto v = x.segment<3>(m.layout.joint(j) + 3);
+    const Vector3d e = (r - r_prev).normalized();
+    r = r_prev + m.cable.link_length[j - 1] * e;
+    v -= e.dot(v - v_prev) * e;
+    r_prev = r;
+    v_prev = v;
+  }
 }
 
 double mechanical_energy(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
@@ -135,6 +147,49 @@ double mechanical_energy(const Model& m, double t, const Eigen::Ref<const Eigen:
     E += m.env.rho * m.env.g * f.displaced_volume * pose.r_o.z();
   }
   return E;
+}
+
+void prepare_drag_solve(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x, double gh,
+                        Scratch& s) {
+  const int N = m.layout.links;
+  const TowPointState tp = tow_point(m.tow, t);
+  TowfishPose pose;
+  const bool fish = m.layout.towfish_offset >= 0;
+  if (fish) pose = towfish_pose(m, x);
+  joint_kinematics(m, tp, x, fish ? &pose : nullptr, s);
+  for (int k = 1; k <= N; ++k) {
+    const Vector3d d = s.r[k] - s.r[k - 1];
+    s.e[k - 1] = d / d.norm();
+  }
+  Matrix3d D_prev = link_drag_damping(m.cable, m.env, s.e[0], 0.5 * (s.v[1] + s.v[0]), m.cable.link_length[0]);
+  for (int j = 1; j <= m.layout.free_joints; ++j) {
+    Matrix3d M = lumped_mass(m, s, j);
+    Matrix3d D = 0.5 * D_prev;
+    if (j < N) {
+      const Matrix3d D_next = link_drag_damping(m.cable, m.env, s.e[j], 0.5 * (s.v[j + 1] + s.v[j]), m.cable.link_length[j]);
+      D += 0.5 * D_next;
+      D_prev = D_next;
+    } else if (m.end.type == EndBody::Type::sphere) {
+      const SphereBody& b = m.end.sphere;
+      M += (b.mass + (m.env.fluid_loads ? b.added_mass : 0.0)) * Matrix3d::Identity();
+      if (m.env.fluid_loads) {
+        const Vector3d u = s.v[N] - m.env.current_n;
+        const double un = u.norm(), k = 0.5 * m.env.rho * b.drag_coeff * b.area;
+        D += k * un * Matrix3d::Identity();
+        if (un > 1e-12) D += k * u * u.transpose() / un;
+      }
+    }
+    s.G[j] = (M + gh * D).inverse() * M;  // (I + gh M^-1 D)^-1
+  }
+}
+
+void apply_drag_solve(const Model& m, const Scratch& s, double gh, Eigen::Ref<Eigen::VectorXd> rhs) {
+  for (int j = 1; j <= m.layout.free_joints; ++j) {
+    const int o = m.layout.joint(j);
+    const Vector3d dv = s.G[j] * rhs.segment<3>(o + 3);
+    rhs.segment<3>(o + 3) = dv;
+    rhs.segment<3>(o) += gh * dv;
+  }
 }
 
 void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s,
@@ -177,18 +232,34 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
     s.f[k - 1] = link_load(c, m.env, s.e[k - 1], 0.5 * (s.v[k] + s.v[k - 1]), c.link_length[k - 1]);
   }
 
-  // 4. Joint mobilities W_j and tension-free accelerations b_j.
+  // 4. Joint mobilities and tension-free accelerations b_j. An interior joint's mass matrix is
+  //    M = c I - a e e^T - b f f^T (e, f its two links, a, b their half normal added masses), whose
+  //    inverse applied to v is (v + a z1 e + b z2 f) / c with K z = (e.v, f.v), K = [c-a, -g b; -g a, c-b],
+  //    g = e.f (Woodbury). Only the products W e_j, W e_{j+1} and W F_j are needed; ends use full matrices.
+  const double ma = m.env.fluid_loads ? c.added_mass_per_length : 0.0;
   for (int j = 0; j <= N; ++j) {
-    s.M[j] = lumped_mass(m, s, j);
     s.F[j] = Vector3d::Zero();
     if (j >= 1) s.F[j] += 0.5 * s.f[j - 1];
     if (j < N) s.F[j] += 0.5 * s.f[j];
   }
+  s.M[0] = lumped_mass(m, s, 0);
+  s.M[N] = lumped_mass(m, s, N);
   s.W[0].setZero();
   s.b[0] = tp.a;
   for (int j = 1; j < N; ++j) {
-    s.W[j] = s.M[j].inverse();
-    s.b[j] = s.W[j] * s.F[j];
+    const double La = 0.5 * c.link_length[j - 1], Lb = 0.5 * c.link_length[j];
+    const double a = ma * La, bb = ma * Lb, cc = (c.mass_per_length + ma) * (La + Lb);
+    const Vector3d &e = s.e[j - 1], &f = s.e[j];
+    const double g = e.dot(f);
+    const double k11 = cc - a, k12 = -g * bb, k21 = -g * a, k22 = cc - bb, det = k11 * k22 - k12 * k21;
+    auto mobility = [&](const Vector3d& v) {
+      const double p1 = e.dot(v), p2 = f.dot(v);
+      const double z1 = (k22 * p1 - k12 * p2) / det, z2 = (k11 * p2 - k21 * p1) / det;
+      return Vector3d((v + a * z1 * e + bb * z2 * f) / cc);
+    };
+    s.b[j] = mobility(s.F[j]);
+    s.W_e_self[j] = mobility(e);
+    s.W_e_next[j] = mobility(f);
   }
   Mat36 J;
   Eigen::LLT<Mat6> A_llt;
@@ -234,8 +305,8 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
   }
 
   // 5. Tridiagonal tension system, one row per link, and its solution (Thomas algorithm).
-  for (int j = 1; j <= N; ++j) s.W_e_self[j] = s.W[j] * s.e[j - 1];
-  for (int j = 0; j < N; ++j) s.W_e_next[j] = s.W[j] * s.e[j];
+  s.W_e_next[0].setZero();
+  s.W_e_self[N] = s.W[N] * s.e[N - 1];
   const double beta = m.sim.constraint_rate;
   for (int k = 1; k <= N; ++k) {
     const Vector3d& e = s.e[k - 1];
@@ -248,9 +319,9 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
                    beta * beta * (l - c.link_length[k - 1]) - e.dot(s.b[k] - s.b[k - 1]);
   }
   for (int k = 0; k < N; ++k) {
-    const double den = s.diag[k] - (k > 0 ? s.lower[k] * s.cprime[k - 1] : 0.0);
-    s.cprime[k] = s.upper[k] / den;
-    s.tension[k] = (s.rhs[k] - (k > 0 ? s.lower[k] * s.tension[k - 1] : 0.0)) / den;
+    const double inv = 1.0 / (s.diag[k] - (k > 0 ? s.lower[k] * s.cprime[k - 1] : 0.0));
+    s.cprime[k] = s.upper[k] * inv;
+    s.tension[k] = (s.rhs[k] - (k > 0 ? s.lower[k] * s.tension[k - 1] : 0.0)) * inv;
   }
   for (int k = N - 2; k >= 0; --k) s.tension[k] -= s.cprime[k] * s.tension[k + 1];
 

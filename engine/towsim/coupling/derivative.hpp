@@ -29,7 +29,18 @@ double link_drift(const Model& model, double t, const Eigen::Ref<const Eigen::Ve
 /// Kinetic + potential energy of cable and end body (rigid-body mass only; for runs with fluid loads off).
 double mechanical_energy(const Model& model, double t, const Eigen::Ref<const Eigen::VectorXd>& x);
 
-/// Renormalises the towfish quaternion (a post-step projection the integrators may call).
-void normalize_state(const Model& model, Eigen::Ref<Eigen::VectorXd> x);
+/// Linearly implicit drag (for W-methods): prepares, for every cable joint held in x, the block
+/// G_j = (I + gh W_j D_j)^-1 of (I - gh J~)^-1, where J~ keeps only each joint's own drag damping
+/// D_j = 1/2 (D_j + D_{j+1}) (link damping matrices of its two links, plus a point end body's) acting
+/// through its mobility W_j. Every other state is treated explicitly.
+void prepare_drag_solve(const Model& model, double t, const Eigen::Ref<const Eigen::VectorXd>& x, double gh,
+                        Scratch& s);
+/// rhs <- (I - gh J~)^-1 rhs with the blocks of prepare_drag_solve: dv = G_j b_v, dr = b_r + gh dv.
+void apply_drag_solve(const Model& model, const Scratch& s, double gh, Eigen::Ref<Eigen::VectorXd> rhs);
+
+/// Post-step projection: renormalises the towfish quaternion and, marching down from the tow point, puts
+/// every joint held in x back at its link's exact length and removes the relative velocity along each
+/// link. The last link of a towfish (whose end is the body) is left to the Baumgarte terms.
+void project_state(const Model& model, double t, Eigen::Ref<Eigen::VectorXd> x);
 
 }  // namespace towsim

@@ -7,6 +7,7 @@ Scratch::Scratch(const Model& model) {
   for (auto* a : {&r, &v, &b, &W_e_self, &W_e_next, &F}) a->assign(n + 1, Eigen::Vector3d::Zero());
   W.assign(n + 1, Eigen::Matrix3d::Zero());
   M.assign(n + 1, Eigen::Matrix3d::Zero());
+  G.assign(n + 1, Eigen::Matrix3d::Identity());
   e.assign(n, Eigen::Vector3d::Zero());
   f.assign(n, Eigen::Vector3d::Zero());
   for (auto* a : {&len, &tension, &lower, &diag, &upper, &rhs, &cprime}) a->assign(n, 0.0);

@@ -13,6 +13,7 @@ struct Scratch {
   // Joints 0..N
   std::vector<Eigen::Vector3d> r, v, b, W_e_self, W_e_next, F;
   std::vector<Eigen::Matrix3d> W, M;
+  std::vector<Eigen::Matrix3d> G;  ///< implicit-drag blocks per joint (prepare_drag_solve)
   // Links 1..N at [k-1]
   std::vector<Eigen::Vector3d> e, f;
   std::vector<double> len, tension, lower, diag, upper, rhs, cprime;

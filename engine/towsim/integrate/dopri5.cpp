@@ -53,7 +53,7 @@ bool Dopri5::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, d
     h_next = h * std::clamp(fac, 0.2, 10.0);
     err_prev_ = std::max(err_, 1e-4);
     x = xnew_;
-    sys.project(x);
+    sys.project(t + h, x);
     k1_ = k7_;
     return true;
   }

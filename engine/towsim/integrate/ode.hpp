@@ -10,8 +10,31 @@ class OdeSystem {
   virtual ~OdeSystem() = default;
   virtual int size() const = 0;
   virtual void derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) = 0;
-  virtual void project(Eigen::Ref<Eigen::VectorXd>) {}
+  virtual void project(double /*t*/, Eigen::Ref<Eigen::VectorXd> /*x*/) {}
+  /// For linearly implicit methods: prepare (I - gh J~) at (t, x) for an approximation J~ of the
+  /// Jacobian that the system chooses, then solve with it in place. Systems without one use J~ = 0.
+  virtual void prepare_solve(double, const Eigen::Ref<const Eigen::VectorXd>&, double) {}
+  virtual void solve(Eigen::Ref<Eigen::VectorXd>) {}
   long evaluations = 0;
+};
+
+/// ROS2, the two-stage second-order L-stable Rosenbrock W-method of Verwer, Spee, Blom & Hundsdorfer
+/// (SIAM J. Sci. Comput. 20, 1999), gamma = 1 + 1/sqrt(2). Second order for any J~, so the system may
+/// offer only the stiff part of its Jacobian:
+///   (I - gamma h J~) k1 = f(t, x),  (I - gamma h J~) k2 = f(t + h, x + h k1) - 2 k1,
+///   x_new = x + 3/2 h k1 + 1/2 h k2.
+/// With J~ = 0 it is Heun's method. Two evaluations per step when the caller passes f(t, x). Because the
+/// order holds for any J~, the prepared solve may be kept for `refresh` steps of the same size (a frozen
+/// W-matrix); it is rebuilt when h changes.
+class Ros2 {
+ public:
+  Ros2(int n, int refresh = 1) : refresh_(refresh < 1 ? 1 : refresh), k1_(n), k2_(n), tmp_(n) {}
+  void step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h, const Eigen::VectorXd& f0);
+
+ private:
+  int refresh_, age_ = 0;
+  double h_prepared_ = -1.0;
+  Eigen::VectorXd k1_, k2_, tmp_;
 };
 
 /// Classic fixed-step fourth-order Runge-Kutta. Workspace is allocated once. The caller passes

@@ -11,7 +11,7 @@ void Rk4::step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h
   sys.derivative(t + h, tmp_, k4_);
   x += (h / 6.0) * (k1_ + 2.0 * k2_ + 2.0 * k3_ + k4_);
   sys.evaluations += 3;
-  sys.project(x);
+  sys.project(t + h, x);
 }
 
 void hermite(const Eigen::VectorXd& x0, const Eigen::VectorXd& f0, const Eigen::VectorXd& x1,

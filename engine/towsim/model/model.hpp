@@ -150,6 +150,7 @@ struct Simulation {
   double step = 0.01;           ///< fixed step, or initial step for adaptive [s]
   double rel_tol = 1e-6, abs_tol = 1e-6;
   double max_step = 1.0;        ///< [s]
+  int jacobian_refresh = 1;     ///< ros2: rebuild the implicit-drag solve every this many steps
   double constraint_rate = 5.0;  ///< Baumgarte rate for link-length drift [1/s]
   double drift_limit = 1e-3;    ///< largest |length error| / L before the run is stopped [-]
   double output_rate = 10.0;    ///< [Hz]

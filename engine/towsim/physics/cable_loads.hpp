@@ -33,4 +33,23 @@ inline Eigen::Vector3d link_load(const Cable& c, const Environment& env, const E
   return f * L;
 }
 
+/// D = -d(link_load)/d(v_mid), the link's drag damping matrix (symmetric part used by linearly implicit
+/// integrators): with P_n = I - e e^T, d(|u_n| u_n)/du = |u_n| P_n + u_n u_n^T / |u_n| and
+/// d(|u_t| u_t)/du = 2 |u_t| e e^T. The side force is left out (it does no work against the cross-flow).
+inline Eigen::Matrix3d link_drag_damping(const Cable& c, const Environment& env, const Eigen::Vector3d& e,
+                                         const Eigen::Vector3d& v_mid, double L) {
+  Eigen::Matrix3d D = Eigen::Matrix3d::Zero();
+  if (!env.fluid_loads) return D;
+  const Eigen::Vector3d u = env.current_n - v_mid;
+  const double ut = u.dot(e);
+  const Eigen::Vector3d u_n = u - ut * e;
+  const double un = u_n.norm();
+  const double q = 0.5 * env.rho * L;
+  const double kn = q * c.loading.normal_drag_coeff * c.loading.reference_diameter;
+  const double kt = q * c.loading.tangential_drag_coeff * 3.14159265358979323846 * c.diameter;
+  D = kn * un * (Eigen::Matrix3d::Identity() - e * e.transpose()) + 2.0 * kt * std::abs(ut) * e * e.transpose();
+  if (un > 1e-12) D += kn * u_n * u_n.transpose() / un;
+  return D;
+}
+
 }  // namespace towsim

@@ -20,12 +20,18 @@ class CoupledSystem : public OdeSystem {
   void derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) override {
     calc_derivative(m_, t, x, s_, xdot);
   }
-  void project(Eigen::Ref<Eigen::VectorXd> x) override { normalize_state(m_, x); }
+  void project(double t, Eigen::Ref<Eigen::VectorXd> x) override { project_state(m_, t, x); }
+  void prepare_solve(double t, const Eigen::Ref<const Eigen::VectorXd>& x, double gh) override {
+    gh_ = gh;
+    prepare_drag_solve(m_, t, x, gh, s_);
+  }
+  void solve(Eigen::Ref<Eigen::VectorXd> rhs) override { apply_drag_solve(m_, s_, gh_, rhs); }
   Scratch& scratch() { return s_; }
 
  private:
   const Model& m_;
   Scratch s_;
+  double gh_ = 0.0;
 };
 
 // Channels recorded at every output time, computed from a derivative evaluation at that state.
@@ -98,11 +104,12 @@ class Recorder {
 
 // Checks an accepted step; fills status and returns false when the run must stop.
 bool healthy(const Model& m, double t, const Eigen::VectorXd& x, double drift, RunStatus& st) {
-  for (int i = 0; i < x.size(); ++i)
-    if (!std::isfinite(x[i])) {
-      st = {RunStatus::Code::diverged, t, state_component(m, i), "state is not finite"};
-      return false;
-    }
+  if (!x.allFinite())
+    for (int i = 0; i < x.size(); ++i)
+      if (!std::isfinite(x[i])) {
+        st = {RunStatus::Code::diverged, t, state_component(m, i), "state is not finite"};
+        return false;
+      }
   if (drift > m.sim.drift_limit) {
     std::ostringstream os;
     os << "link length drift " << drift << " exceeds simulation.drift_limit " << m.sim.drift_limit;
@@ -112,7 +119,7 @@ bool healthy(const Model& m, double t, const Eigen::VectorXd& x, double drift, R
   const Eigen::Vector3d v_tow = tow_point(m.tow, t).v;
   constexpr double kRunawaySpeed = 100.0;  // m/s relative to the tow point: far beyond any towed cable
   for (int j = 1; j <= m.layout.free_joints; ++j)
-    if ((x.segment<3>(m.layout.joint(j) + 3) - v_tow).norm() > kRunawaySpeed) {
+    if ((x.segment<3>(m.layout.joint(j) + 3) - v_tow).squaredNorm() > kRunawaySpeed * kRunawaySpeed) {
       st = {RunStatus::Code::diverged, t, "cable joint " + std::to_string(j), "runaway velocity (> 100 m/s)"};
       return false;
     }
@@ -151,6 +158,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
   RunResult res;
   CoupledSystem sys(m);
   Recorder rec(m, res.history);
+  Scratch rec_scratch(m);  // the recorder's own, so the stepper's scratch keeps the last step's state
   const int n = m.layout.size;
   Eigen::VectorXd x = x0, x_new(n), f0(n), f1(n), x_out(n);
   const double T = m.sim.duration, dt_out = 1.0 / m.sim.output_rate;
@@ -166,7 +174,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
     while (k_out < n_out && t_out() <= t + h + eps) {
       const double th = h > 0 ? std::clamp((t_out() - t) / h, 0.0, 1.0) : 1.0;
       hermite(x, f0, x_new, f1, h, th, x_out);
-      rec.record(t_out(), x_out, sys.scratch(), link_drift(m, t_out(), x_out));
+      rec.record(t_out(), x_out, rec_scratch, link_drift(m, t_out(), x_out));
       ++k_out;
     }
     while (t_shape() <= std::min(T, t + h) + eps) {
@@ -185,6 +193,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
   res.max_drift = link_drift(m, t, x);
   if (healthy(m, t, x, res.max_drift, res.status)) emit(t, 0.0);
   Rk4 rk4(n);
+  Ros2 ros2(n, m.sim.jacobian_refresh);
   Dopri5 dp(n, m.sim.rel_tol, m.sim.abs_tol);
   const bool adaptive = m.sim.method == Simulation::Method::dopri5;
   while (res.status.code == RunStatus::Code::ok && t < T - eps) {
@@ -206,7 +215,10 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
       if (h_try < T - t - eps || h_next < h) h = h_next;
     } else {
       h_step = std::min(m.sim.step, T - t);
-      rk4.step(sys, t, x_new, h_step, f0);
+      if (m.sim.method == Simulation::Method::ros2)
+        ros2.step(sys, t, x_new, h_step, f0);
+      else
+        rk4.step(sys, t, x_new, h_step, f0);
       sys.derivative(t + h_step, x_new, f1);
       ++sys.evaluations;
     }
