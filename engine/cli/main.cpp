@@ -86,8 +86,9 @@ int main(int argc, char** argv) {
     const Eigen::VectorXd x0 = towsim::initial_state(model);
     const towsim::RunResult r = towsim::run_simulation(model, x0);
     towsim::io::write_run(out, model, r);
-    std::cout << model.name << ": " << r.status.str() << "; " << model.sim.duration << " s simulated in "
-              << r.wall_seconds << " s wall (" << model.sim.duration / r.wall_seconds << "x real time), "
+    const double simulated = r.status.code == towsim::RunStatus::Code::ok ? model.sim.duration : r.status.time;
+    std::cout << model.name << ": " << r.status.str() << "; " << simulated << " s simulated in "
+              << r.wall_seconds << " s wall (" << simulated / r.wall_seconds << "x real time), "
               << r.steps << " steps; max link drift " << r.max_drift << "\n"
               << "wrote " << out << "\n";
     return r.status.code == towsim::RunStatus::Code::ok ? 0 : 3;
