@@ -18,7 +18,7 @@ tow_point:
 simulation:
   duration_s: 300
   integrator: rk4
-  step_s: 0.01
+  step_s: 0.05
 output:
   rate_hz: 10
   shape_interval_s: 10

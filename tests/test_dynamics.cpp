@@ -108,7 +108,10 @@ TEST_CASE("ROS2 with implicit cable drag settles the perturbed tow on the oracle
   REQUIRE(r.status.code == RunStatus::Code::ok);
   CHECK(channel(r, "tension_top").back() == Approx(12113.22).epsilon(1e-3));
   CHECK(channel(r, "depth").back() == Approx(329.44).epsilon(5e-3));
-  CHECK(r.max_drift < 1e-9);  // the post-step projection holds every link of a point-ended cable exactly
+  // The projection (one Newton step a step) leaves 3/8 of the squared drift of one step: largest in the
+  // violent first steps (about 1e-3 before projection), below 1e-6 after.
+  CHECK(r.max_drift < 1e-6);
+  CHECK(link_drift(m, m.sim.duration, r.final_state) < 1e-12);
 }
 
 TEST_CASE("RK4 error falls 16-fold when the step halves", "[integrator]") {

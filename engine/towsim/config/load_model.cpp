@@ -230,6 +230,7 @@ Model load_model(const Source& source) {
   cross_check(m, root);
   reader.throw_if_any();
   m.layout = make_layout(m);
+  for (double L : m.cable.link_length) m.cable.inv_length_sq.push_back(1.0 / (L * L));
   m.config_text = source.resolved_text();
   return m;
 }

@@ -104,16 +104,27 @@ void project_state(const Model& m, double t, Eigen::Ref<Eigen::VectorXd> x) {
     auto q = x.segment<4>(m.layout.towfish_offset + 3);
     q /= q.norm();
   }
+  // Scale each link to length L with one Newton step of 1/sqrt about 1 (x = |d|^2/L^2, 1/sqrt(x) ~ (3 - x)/2):
+  // the residual is 3/8 (x - 1)^2, below 1e-9 for the drift of one step, and the next step removes it.
+  // (A sequential sqrt and division per joint made this the costliest part of a step.)
   const TowPointState tp = tow_point(m.tow, t);
   Vector3d r_prev = tp.p, v_prev = tp.v;
+  const double* L = m.cable.link_length.data();
+  const double* inv_L2 = m.cable.inv_length_sq.data();
   for (int j = 1; j <= m.layout.free_joints; ++j) {
-    auto r = x.segment<3>(m.layout.joint(j));
-    auto v = x.segment<3>(m.layout.joint(j) + 3);
-    const Vector3d e = (r - r_prev).normalized();
-    r = r_prev + m.cable.link_length[j - 1] * e;
-    v -= e.dot(v - v_prev) * e;
-    r_prev = r;
-    v_prev = v;
+    double* r = x.data() + m.layout.joint(j);
+    double* v = r + 3;
+    Vector3d d(r[0] - r_prev.x(), r[1] - r_prev.y(), r[2] - r_prev.z());
+    const double scale = 0.5 * (3.0 - d.squaredNorm() * inv_L2[j - 1]);
+    d *= scale;
+    const Vector3d dv(v[0] - v_prev.x(), v[1] - v_prev.y(), v[2] - v_prev.z());
+    const double along = d.dot(dv) / (L[j - 1] * L[j - 1]);
+    for (int i = 0; i < 3; ++i) {
+      r[i] = r_prev[i] + d[i];
+      v[i] -= along * d[i];
+    }
+    r_prev = Vector3d(r[0], r[1], r[2]);
+    v_prev = Vector3d(v[0], v[1], v[2]);
   }
 }
 

@@ -31,6 +31,7 @@ struct CableLoading {
 
 struct Cable {
   std::vector<double> link_length;  ///< L_k, k = 1..N stored at [k-1] [m]
+  std::vector<double> inv_length_sq;  ///< 1 / L_k^2, derived [1/m^2]
   double diameter = 0.0;            ///< [m]
   double mass_per_length = 0.0;     ///< [kg/m]
   double added_mass_per_length = 0.0;  ///< normal to the link [kg/m]
