@@ -2,12 +2,16 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <filesystem>
+#include <cstdio>
+#include <fstream>
 #include <iostream>
 
 #include "towsim/config/error.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/io/run_output.hpp"
 #include "towsim/run/run.hpp"
+#include "towsim/study/executor.hpp"
+#include "towsim/study/summaries.hpp"
 #include "towsim/trim/trim.hpp"
 
 namespace {
@@ -38,6 +42,62 @@ void print_trim_json(const towsim::Model& m, const towsim::SteadyState& s) {
   std::cout << "},\n  \"warning\": \"" << s.warning << "\"\n}\n";
 }
 
+int run_study_command(const std::string& file, std::string out, int jobs, const std::string& shard, bool list,
+                      bool resume, bool fail_fast, bool quiet) {
+  const towsim::study::StudyDef def = towsim::study::load_study(file);
+  const towsim::study::CaseTable t = towsim::study::expand(def);
+  if (list) {
+    std::cout << "case";
+    for (const auto& k : t.keys) std::cout << "," << k;
+    std::cout << (t.role.empty() ? "" : ",role") << "\n";
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      std::cout << t.case_id[r];
+      for (double v : t.rows[r]) std::cout << "," << json_number(v);
+      if (!t.role.empty()) std::cout << "," << t.role[r];
+      std::cout << "\n";
+    }
+    return 0;
+  }
+  towsim::study::ExecOptions o;
+  o.output = out.empty() ? "results/" + def.name + ".h5" : out;
+  o.jobs = jobs;
+  o.resume = resume;
+  o.fail_fast = fail_fast;
+  o.progress = !quiet;
+  if (std::sscanf(shard.c_str(), "%d/%d", &o.shard, &o.shards) != 2 || o.shards < 1 || o.shard < 1 || o.shard > o.shards)
+    throw std::runtime_error("--shard wants K/N with 1 <= K <= N, got '" + shard + "'");
+  if (const auto dir = std::filesystem::path(o.output).parent_path(); !dir.empty()) std::filesystem::create_directories(dir);
+  const towsim::study::ExecReport r = towsim::study::run_study(def, o);
+  std::cout << def.name << ": " << r.cases << " cases (" << r.skipped << " already done, " << r.ran << " run, " << r.failed
+            << " failed) in " << r.wall_seconds << " s wall; " << r.case_seconds << " s of simulation\n";
+  if (r.complete) std::cout << "wrote " << o.output << "\n";
+  return r.failed > 0 && fail_fast ? 5 : 0;
+}
+
+int envelope_command(const std::string& file, const std::string& x, const std::string& y, const std::string& z,
+                     const std::string& reduce, const std::string& out, const std::string& png) {
+  const auto r = towsim::study::read_study_results(file);
+  const auto e = towsim::study::envelope(r, x, y, z, reduce);
+  std::string csv_path = out;
+  if (out.empty()) {
+    towsim::study::write_envelope_csv(e, std::cout);
+    if (png.empty()) return 0;
+    csv_path = png + ".csv";
+  }
+  {
+    std::ofstream os(csv_path);
+    if (!os) throw std::runtime_error("cannot write " + csv_path);
+    towsim::study::write_envelope_csv(e, os);
+  }
+  if (!png.empty()) {
+    const std::string script = std::string(TOWSIM_SOURCE_DIR) + "/postprocess/heatmap.py";
+    const std::string cmd = "/usr/bin/python3 '" + script + "' '" + csv_path + "' '" + png + "'";
+    if (std::system(cmd.c_str()) != 0) throw std::runtime_error("heat map failed: " + cmd);
+    std::cout << "wrote " << png << "\n";
+  }
+  return 0;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -61,8 +121,84 @@ int main(int argc, char** argv) {
   check->add_option("config", config, "Run configuration (YAML)")->required()->check(CLI::ExistingFile);
   check->add_option("--set", sets, "Override a configuration key: key.path=value (repeatable)");
 
+  auto* study = app.add_subcommand("study", "Run a study: expand its cases and run them on all cores");
+  std::string study_file, shard = "1/1";
+  int jobs = 0;
+  bool list = false, resume = false, fail_fast = false, quiet = false;
+  study->add_option("study", study_file, "Study definition (YAML)")->required()->check(CLI::ExistingFile);
+  study->add_option("-j,--jobs", jobs, "Worker threads (default: all cores)")->check(CLI::NonNegativeNumber);
+  study->add_option("-o,--output", out, "Study HDF5 file (default results/<study name>.h5)");
+  study->add_option("--shard", shard, "Run slice K of N (K/N, 1-based) for job arrays; join with 'towsim merge'");
+  study->add_flag("--list", list, "Print the case table and exit");
+  study->add_flag("--resume", resume, "Keep the cases an interrupted run finished; run the rest");
+  study->add_flag("--fail-fast", fail_fast, "Stop at the first failed case");
+  study->add_flag("-q,--quiet", quiet, "No progress output");
+
+  auto* merge = app.add_subcommand("merge", "Join the shard outputs of one study into one file");
+  std::vector<std::string> shard_files;
+  merge->add_option("output", out, "Merged study HDF5 file")->required();
+  merge->add_option("shards", shard_files, "Shard output files (their .d case directories must exist)")->required();
+
+  auto* table = app.add_subcommand("table", "Print the Table 1 style summary of a study file");
+  std::string study_h5;
+  bool csv = false, stats = false;
+  std::vector<std::string> thresholds;
+  table->add_option("file", study_h5, "Study HDF5 file")->required()->check(CLI::ExistingFile);
+  table->add_flag("--csv", csv, "Comma-separated values, full precision");
+  table->add_flag("--stats", stats, "Percentiles and exceedance over the cases (Monte Carlo studies)");
+  table->add_option("--exceed", thresholds, "With --stats: QUANTITY=VALUE, print P(quantity > value)");
+
+  auto* env = app.add_subcommand("envelope", "Map a quantity over two factors (CSV, and a PNG heat map)");
+  std::string ex, ey, ez, reduce = "max", png;
+  env->add_option("file", study_h5, "Study HDF5 file")->required()->check(CLI::ExistingFile);
+  env->add_option("--x", ex, "Factor key on the x axis")->required();
+  env->add_option("--y", ey, "Factor key on the y axis")->required();
+  env->add_option("--z", ez, "Quantity (e.g. tension_top_turn_max, speed_turn_min, roll_turn_max_abs)")->required();
+  env->add_option("--reduce", reduce, "max or min over the other factors at each cell");
+  env->add_option("-o,--output", out, "CSV file (default: standard output)");
+  env->add_option("--png", png, "Also draw a heat map (Debian python3-matplotlib)");
+
+  auto* sob = app.add_subcommand("sobol", "First-order and total Sobol indices of a Saltelli study");
+  std::size_t bootstrap = 1000;
+  sob->add_option("file", study_h5, "Study HDF5 file")->required()->check(CLI::ExistingFile);
+  sob->add_option("--z", ez, "Quantity")->required();
+  sob->add_option("--bootstrap", bootstrap, "Bootstrap resamples for the 95 % intervals");
+
   CLI11_PARSE(app, argc, argv);
   try {
+    if (*study) return run_study_command(study_file, out, jobs, shard, list, resume, fail_fast, quiet);
+    if (*merge) {
+      towsim::study::merge_shards(shard_files, out);
+      std::cout << "merged " << shard_files.size() << " shards into " << out << "\n";
+      return 0;
+    }
+    if (*table) {
+      const auto r = towsim::study::read_study_results(study_h5);
+      if (stats) {
+        std::vector<std::pair<std::string, double>> th;
+        for (const auto& t : thresholds) {
+          const auto eq = t.find('=');
+          if (eq == std::string::npos) throw std::runtime_error("--exceed wants QUANTITY=VALUE, got '" + t + "'");
+          th.emplace_back(t.substr(0, eq), std::stod(t.substr(eq + 1)));
+        }
+        towsim::study::print_statistics(r, th, std::cout);
+      } else {
+        towsim::study::print_table(r, csv, std::cout);
+      }
+      return 0;
+    }
+    if (*env) return envelope_command(study_h5, ex, ey, ez, reduce, out, png);
+    if (*sob) {
+      const auto r = towsim::study::read_study_results(study_h5);
+      const auto idx = towsim::study::study_sobol(r, ez, bootstrap);
+      std::printf("Sobol indices of %s over %zu base samples (%zu bootstrap resamples, %.0f %% intervals)\n", ez.c_str(),
+                  idx.n, idx.bootstrap, idx.level * 100);
+      std::printf("%-40s %8s %20s %8s %20s\n", "factor", "S1", "interval", "ST", "interval");
+      for (const auto& f : idx.factors)
+        std::printf("%-40s %8.4f [%8.4f, %8.4f] %8.4f [%8.4f, %8.4f]\n", f.key.c_str(), f.first, f.first_ci.lo,
+                    f.first_ci.hi, f.total, f.total_ci.lo, f.total_ci.hi);
+      return 0;
+    }
     const towsim::Model model = towsim::config::load_model_file(config, sets);
     if (*check) {
       std::cout << config << ": ok (" << model.cable.links() << " links, state size " << model.layout.size << ")\n";

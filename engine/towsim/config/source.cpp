@@ -134,6 +134,15 @@ void Source::apply_override(const std::string& assignment) {
   file_of_path_[key] = "--set";
 }
 
+Source Source::with_overrides(const std::vector<std::string>& overrides) const {
+  Source s;
+  s.name_ = name_;
+  s.file_of_path_ = file_of_path_;
+  s.root_ = YAML::Clone(root_);
+  for (const auto& o : overrides) s.apply_override(o);
+  return s;
+}
+
 std::string Source::file_of(const std::string& key_path) const {
   std::string p = key_path;
   while (true) {

@@ -17,6 +17,9 @@ class Source {
   static Source from_string(const std::string& text, const std::string& name,
                             const std::vector<std::string>& overrides = {});
 
+  /// A deep copy with more `--set` overrides applied (this one is left unchanged).
+  Source with_overrides(const std::vector<std::string>& overrides) const;
+
   const YAML::Node& root() const { return root_; }
   const std::string& name() const { return name_; }
   // The file a key path ("cable.diameter_m") came from: the longest recorded prefix wins.

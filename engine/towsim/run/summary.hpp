@@ -1,0 +1,34 @@
+// What a study keeps of one run: its status, the paper's Table 1 style quantities (level flight before
+// the turn, extremes in the turn) and the extremes of each recorded channel with their times.
+//
+// "Level" is the value at the start of the turn (the end of the straight leg; the end of the run for a
+// straight tow); "turn" ranges over t >= turn start (the whole run for a straight tow).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "towsim/model/model.hpp"
+#include "towsim/run/run.hpp"
+
+namespace towsim {
+
+struct Quantity {
+  std::string name, units;
+};
+
+/// The Table 1 quantities, in the order CaseSummary::values holds them.
+const std::vector<Quantity>& summary_quantities();
+/// The channels whose extremes a study keeps (also their time histories, if asked).
+const std::vector<Quantity>& summary_channels();
+
+struct CaseSummary {
+  std::string status = "ok";  ///< ok | diverged | no_trim | error
+  std::string reason;
+  double failure_time = 0.0;  ///< [s], 0 unless diverged
+  std::vector<double> values;   ///< summary_quantities(), NaN where not available
+  std::vector<double> extrema;  ///< per summary channel: min, t_min, max, t_max
+};
+
+CaseSummary summarize(const Model& model, const RunResult& run);
+
+}  // namespace towsim

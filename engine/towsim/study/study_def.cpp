@@ -1,0 +1,183 @@
+#include "towsim/study/study_def.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "towsim/config/reader.hpp"
+
+namespace towsim::study {
+
+using config::Limits;
+using config::Section;
+
+namespace {
+
+// Levels of a factor: an explicit list, or a range by step or by count.
+std::vector<double> read_levels(Section& f) {
+  if (f.has("values")) return f.numbers("values", Limits::any(), 1);
+  Section r = f.sub("range");
+  const double from = r.number("from", Limits::any()), to = r.number("to", Limits::any());
+  std::vector<double> v;
+  if (r.has("step") == r.has("count")) {
+    r.problem("step", "give exactly one of step and count");
+  } else if (r.has("step")) {
+    const double step = r.number("step", Limits::positive());
+    if (to < from) r.problem("to", "must be >= from");
+    const long n = static_cast<long>(std::floor((to - from) / step + 1e-9)) + 1;
+    if (n > 1000000) r.problem("step", "gives more than a million levels");
+    else
+      for (long i = 0; i < n; ++i) v.push_back(from + static_cast<double>(i) * step);
+  } else {
+    const long n = r.integer("count", 2, 1000000);
+    for (long i = 0; i < n; ++i) v.push_back(n == 1 ? from : from + (to - from) * static_cast<double>(i) / (n - 1));
+  }
+  r.finish();
+  if (v.empty()) v.push_back(from);
+  return v;
+}
+
+Distribution read_distribution(Section d) {
+  const std::string type = d.choice("type", {"uniform", "normal", "truncated_normal", "lognormal", "discrete"});
+  Distribution out = Distribution::uniform(0.0, 1.0);
+  if (type == "uniform") {
+    out = Distribution::uniform(d.number("low", Limits::any()), d.number("high", Limits::any()));
+  } else if (type == "normal") {
+    out = Distribution::normal(d.number("mean", Limits::any()), d.number("sd", Limits::positive()));
+  } else if (type == "truncated_normal") {
+    out = Distribution::truncated_normal(d.number("mean", Limits::any()), d.number("sd", Limits::positive()),
+                                         d.number("low", Limits::any()), d.number("high", Limits::any()));
+  } else if (type == "lognormal") {
+    out = Distribution::lognormal(d.number("median", Limits::positive()), d.number("sigma_log", Limits::positive()));
+  } else {
+    std::vector<double> w;
+    const std::vector<double> v = d.numbers("values", Limits::any(), 1);
+    if (d.has("weights")) w = d.numbers("weights", Limits::non_negative(), 1);
+    out = Distribution::discrete(v, w);
+  }
+  try {
+    out.validate();
+  } catch (const std::exception& e) {
+    d.problem("type", e.what());
+  }
+  d.finish();
+  return out;
+}
+
+StudyDef parse(const config::Source& src, const std::string& text) {
+  config::Reader reader(src);
+  Section root = reader.root();
+  StudyDef s;
+  s.file = src.name();
+  s.text = text;
+  s.name = root.has("name") ? root.text("name") : std::filesystem::path(src.name()).stem().string();
+  const std::string base = root.text("base");
+  s.base_path = (std::filesystem::path(src.name()).parent_path() / base).lexically_normal().string();
+  if (!base.empty() && !std::filesystem::exists(s.base_path)) root.problem("base", "file not found: " + s.base_path);
+  if (auto fixed = root.optional_sub("set")) {
+    for (const auto& kv : src.root()["set"]) {
+      const std::string key = kv.first.as<std::string>();
+      s.fixed.push_back(key + "=" + fixed->text(key));
+    }
+    fixed->finish();
+  }
+  s.design = root.choice("design", {"list", "grid", "one_at_a_time", "monte_carlo", "latin_hypercube", "sobol", "saltelli"});
+  const bool sampled = s.design == "monte_carlo" || s.design == "latin_hypercube" || s.design == "sobol" ||
+                       s.design == "saltelli";
+  s.samples = sampled ? static_cast<std::size_t>(root.integer("samples", 1, 10000000)) : 0;
+  if (!sampled && root.has("samples")) root.problem("samples", "only sampled designs take samples");
+  s.seed = static_cast<std::uint64_t>(root.integer("seed", 0, 0, 9007199254740991L));
+  for (Section f : root.list("factors")) {
+    const std::string key = f.text("key");
+    if (f.has("tie")) {
+      Section t = f.sub("tie");
+      s.ties.push_back({key, t.text("to"), t.number("scale", 1.0, Limits::any()), t.number("offset", 0.0, Limits::any())});
+      t.finish();
+    } else if (sampled) {
+      Factor fac{key, {}, read_distribution(f.sub("distribution"))};
+      s.factors.push_back(fac);
+    } else {
+      Factor fac{key, read_levels(f), std::nullopt};
+      if (s.design == "one_at_a_time") s.base_point.push_back(f.number("base", Limits::any()));
+      s.factors.push_back(fac);
+    }
+    f.finish();
+  }
+  for (std::size_t i = 0; i < s.factors.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (s.factors[i].key == s.factors[j].key) root.problem("factors", "key '" + s.factors[i].key + "' appears twice");
+  for (const Tie& t : s.ties) {
+    bool found = false;
+    for (const Factor& f : s.factors) found = found || f.key == t.to;
+    if (!found) root.problem("factors", "tie of '" + t.key + "' refers to '" + t.to + "', which is not a design factor");
+  }
+  if (s.factors.empty()) root.problem("factors", "needs at least one factor that is not tied");
+  if (auto out = root.optional_sub("output")) {
+    s.output_rate = out->number("rate_hz", 2.0, Limits::positive());
+    s.histories = out->boolean("histories", true);
+    out->finish();
+  }
+  root.finish();
+  reader.throw_if_any();
+  return s;
+}
+
+std::string fmt(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+}  // namespace
+
+StudyDef load_study(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw config::ConfigError({{path, 0, "(file)", "", "cannot open the study file"}});
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return load_study_string(ss.str(), path);
+}
+
+StudyDef load_study_string(const std::string& text, const std::string& name) {
+  // The study file is read without include resolution of its own content, but through the same strict reader.
+  return parse(config::Source::from_string(text, name), text);
+}
+
+CaseTable expand(const StudyDef& s) {
+  CaseTable t;
+  if (s.design == "list") t = list_design(s.factors);
+  else if (s.design == "grid") t = full_grid(s.factors);
+  else if (s.design == "one_at_a_time") t = one_at_a_time(s.factors, s.base_point);
+  else if (s.design == "monte_carlo") t = monte_carlo(s.factors, s.samples, s.seed);
+  else if (s.design == "latin_hypercube") t = latin_hypercube(s.factors, s.samples, s.seed);
+  else if (s.design == "sobol") t = sobol_design(s.factors, s.samples, s.seed);
+  else t = saltelli_design(s.factors, s.samples, s.seed);
+  for (const Tie& tie : s.ties) {
+    std::size_t col = 0;
+    while (t.keys[col] != tie.to) ++col;
+    for (auto& row : t.rows) row.push_back(tie.scale * row[col] + tie.offset);
+    t.keys.push_back(tie.key);
+  }
+  return t;
+}
+
+std::vector<std::string> case_overrides(const StudyDef& s, const CaseTable& t, std::size_t r) {
+  std::vector<std::string> o = s.fixed;
+  o.push_back("output.rate_hz=" + fmt(s.output_rate));
+  for (std::size_t c = 0; c < t.keys.size(); ++c) o.push_back(t.keys[c] + "=" + fmt(t.rows[r][c]));
+  return o;
+}
+
+std::string key_units(const std::string& key) {
+  static const std::vector<std::pair<std::string, std::string>> suffix = {
+      {"_m_s", "m/s"}, {"_kn", "kn"},     {"_deg_s", "deg/s"}, {"_deg", "deg"}, {"_kg_m3", "kg/m^3"},
+      {"_kg_m2", "kg m^2"}, {"_kg_m", "kg/m"}, {"_N_m", "N/m"}, {"_kg", "kg"}, {"_m2", "m^2"}, {"_m3", "m^3"},
+      {"_hz", "Hz"}, {"_N", "N"}, {"_s", "s"}, {"_m", "m"}};
+  for (const auto& [suf, u] : suffix)
+    if (key.size() > suf.size() && key.compare(key.size() - suf.size(), suf.size(), suf) == 0) return u;
+  return "1";
+}
+
+}  // namespace towsim::study

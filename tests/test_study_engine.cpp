@@ -1,0 +1,236 @@
+// Study engine end to end: study files (validation, expansion with ties), execution on 1 and 2 threads
+// (identical results), shard + merge, resume after kill -9 at random moments, failed cases recorded, and
+// the envelope map marking infeasible cells.
+#include <catch2/catch.hpp>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdio>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <thread>
+
+#include "towsim/config/error.hpp"
+#include "towsim/io/h5_file.hpp"
+#include "towsim/study/executor.hpp"
+#include "towsim/study/summaries.hpp"
+
+using namespace towsim::study;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path temp_dir(const std::string& tag) {
+  const fs::path d = fs::temp_directory_path() / ("towsim-study-" + tag + "-" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+// A study file in `dir` over the default Aurora case, with short runs.
+std::string write_study(const fs::path& dir, const std::string& body, const std::string& duration = "20") {
+  const std::string text = "name: t\nbase: " + std::string(TOWSIM_CONFIG_DIR) + "/default.yaml\n" +
+                           "set: {simulation.duration_s: " + duration +
+                           ", simulation.step_s: 0.05, tow_point.turn.start_s: 5}\n" + body;
+  const fs::path p = dir / "study.yaml";
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+const std::string kGrid =
+    "design: grid\nfactors:\n"
+    "  - {key: towfish.control.depth_setpoint_m, values: [60, 80]}\n"
+    "  - {key: tow_point.speed_kn, values: [9, 10]}\n"
+    "  - {key: cable.length_m, tie: {to: towfish.control.depth_setpoint_m, scale: 2.5}}\n";
+
+// Every dataset of a study file except the wall times, as raw doubles or strings.
+void require_same_results(const std::string& a, const std::string& b) {
+  const auto fa = towsim::io::H5File::open_read(a), fb = towsim::io::H5File::open_read(b);
+  REQUIRE(fa.read_ints("/case") == fb.read_ints("/case"));
+  REQUIRE(fa.read_strings("/results/status") == fb.read_strings("/results/status"));
+  REQUIRE(fa.read_strings("/results/reason") == fb.read_strings("/results/reason"));
+  for (const auto& k : fa.read_strings("/factor_keys"))
+    REQUIRE(fa.read_doubles("/factors/" + k) == fb.read_doubles("/factors/" + k));
+  for (const char* q : {"tension_top_level", "tension_top_turn_min", "tension_top_turn_max", "depth_turn_max",
+                        "speed_turn_min", "roll_turn_max_abs"}) {
+    const auto va = fa.read_doubles(std::string("/results/") + q), vb = fb.read_doubles(std::string("/results/") + q);
+    REQUIRE(va.size() == vb.size());
+    for (std::size_t i = 0; i < va.size(); ++i)  // bit-identical (NaN for failed cases on both sides)
+      REQUIRE((va[i] == vb[i] || (std::isnan(va[i]) && std::isnan(vb[i]))));
+  }
+  for (const char* c : {"tension_top", "depth", "roll"})
+    REQUIRE(fa.read_doubles(std::string("/extrema/") + c) == fb.read_doubles(std::string("/extrema/") + c));
+}
+
+ExecOptions options(const std::string& out, int jobs) {
+  ExecOptions o;
+  o.output = out;
+  o.jobs = jobs;
+  o.progress = false;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("study files expand into a stable case table with tied factors", "[study][engine]") {
+  const fs::path d = temp_dir("expand");
+  const StudyDef s = load_study(write_study(d, kGrid));
+  const CaseTable t = expand(s);
+  REQUIRE(t.rows.size() == 4);
+  REQUIRE(t.keys == std::vector<std::string>{"towfish.control.depth_setpoint_m", "tow_point.speed_kn", "cable.length_m"});
+  CHECK(t.rows[0] == std::vector<double>{60, 9, 150});
+  CHECK(t.rows[1] == std::vector<double>{60, 10, 150});
+  CHECK(t.rows[3] == std::vector<double>{80, 10, 200});
+  const auto o = case_overrides(s, t, 3);
+  CHECK(o.back() == "cable.length_m=200");
+  CHECK(key_units("cable.length_m") == "m");
+  CHECK(key_units("tow_point.speed_kn") == "kn");
+  CHECK(key_units("cable.loading.normal_drag_coeff") == "1");
+  // A range by step and by count.
+  const StudyDef r = load_study(write_study(d, "design: grid\nfactors:\n  - {key: tow_point.speed_kn, range: {from: 6, to: 10, step: 0.5}}\n"
+                                               "  - {key: towfish.mass_kg, range: {from: 500, to: 560, count: 4}}\n"));
+  const CaseTable tr = expand(r);
+  CHECK(tr.rows.size() == 36);
+  CHECK(tr.rows[35] == std::vector<double>{10, 560});
+  CHECK(tr.rows[1][1] == Approx(520.0));
+}
+
+TEST_CASE("bad study files: one error per class, naming file, line and key", "[study][engine][config]") {
+  const fs::path d = temp_dir("bad");
+  struct Bad {
+    std::string body, key, message;
+  };
+  const std::vector<Bad> bad = {
+      {"desing: grid\nfactors:\n  - {key: a.b, values: [1]}\n", "desing", "unknown key"},
+      {"design: mesh\nfactors:\n  - {key: a.b, values: [1]}\n", "design", "must be one of"},
+      {"design: grid\nsamples: 10\nfactors:\n  - {key: a.b, values: [1]}\n", "samples", "only sampled designs"},
+      {"design: monte_carlo\nsamples: 10\nfactors:\n  - {key: a.b, distribution: {type: normal, mean: 1, sd: -1}}\n",
+       "factors.0.distribution.sd", "must be > 0"},
+      {"design: grid\nfactors:\n  - {key: a.b, range: {from: 1, to: 2, step: 1, count: 3}}\n", "factors.0.range.step",
+       "exactly one of step and count"},
+      {"design: grid\nfactors:\n  - {key: a.b, values: [1]}\n  - {key: c.d, tie: {to: x.y}}\n", "factors", "not a design factor"},
+      {"design: grid\nfactors:\n  - {key: a.b, values: [1]}\n  - {key: a.b, values: [2]}\n", "factors", "appears twice"},
+      {"design: grid\nfactors:\n  - {key: a.b, values: [one]}\n", "factors.0.values.0", "must be a number"},
+  };
+  for (const Bad& b : bad) {
+    const std::string path = write_study(d, b.body);
+    INFO(b.body);
+    try {
+      (void)load_study(path);
+      FAIL("accepted a bad study file");
+    } catch (const towsim::config::ConfigError& e) {
+      bool found = false;
+      for (const auto& p : e.problems())
+        if (p.key == b.key && p.message.find(b.message) != std::string::npos) {
+          found = true;
+          CHECK(p.file == path);
+        }
+      INFO(e.what());
+      CHECK(found);
+    }
+  }
+  // A missing base file.
+  std::ofstream(d / "nobase.yaml") << "base: nowhere.yaml\ndesign: grid\nfactors:\n  - {key: a.b, values: [1]}\n";
+  CHECK_THROWS_WITH(load_study((d / "nobase.yaml").string()), Catch::Contains("file not found"));
+}
+
+TEST_CASE("a study gives the same results on 1 and 2 threads, and from shards merged", "[study][engine]") {
+  const fs::path d = temp_dir("threads");
+  const StudyDef s = load_study(write_study(d, kGrid));
+  const auto r1 = run_study(s, options((d / "j1.h5").string(), 1));
+  const auto r2 = run_study(s, options((d / "j2.h5").string(), 2));
+  REQUIRE(r1.complete);
+  REQUIRE(r2.complete);
+  CHECK(r1.failed == 0);
+  require_same_results((d / "j1.h5").string(), (d / "j2.h5").string());
+  // Two shards, then merge; a merge with a shard missing is refused with the missing case ids.
+  ExecOptions a = options((d / "s1.h5").string(), 1), b = options((d / "s2.h5").string(), 1);
+  a.shard = 1;
+  a.shards = 2;
+  b.shard = 2;
+  b.shards = 2;
+  REQUIRE(run_study(s, a).complete);
+  CHECK_THROWS_WITH(merge_shards({(d / "s1.h5").string()}, (d / "m.h5").string()), Catch::Contains("cases are not finished"));
+  REQUIRE(run_study(s, b).complete);
+  merge_shards({(d / "s1.h5").string(), (d / "s2.h5").string()}, (d / "m.h5").string());
+  require_same_results((d / "j1.h5").string(), (d / "m.h5").string());
+  // The study file reads back: table quantities and histories with units.
+  const auto res = read_study_results((d / "m.h5").string());
+  CHECK(res.cases() == 4);
+  CHECK(res.q.at("depth_level")[0] == Approx(60.0).margin(1e-6));
+  const auto f = towsim::io::H5File::open_read((d / "m.h5").string());
+  CHECK(f.attr_string("/results/tension_top_turn_max", "units") == "N");
+  CHECK(f.attr_string("/factors/cable.length_m", "units") == "m");
+  CHECK(f.exists("/histories/case_00000003/channels/tension_top"));
+}
+
+TEST_CASE("a failing case is recorded with its reason and the study goes on", "[study][engine][failure]") {
+  const fs::path d = temp_dir("fail");
+  const StudyDef s = load_study(write_study(
+      d, "design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 5.0, 0.05]}\n"
+         "  - {key: towfish.control.depth_setpoint_m, values: [80, 80, 240]}\n"));
+  const auto r = run_study(s, options((d / "f.h5").string(), 2));
+  REQUIRE(r.complete);
+  CHECK(r.failed == 2);
+  const auto res = read_study_results((d / "f.h5").string());
+  CHECK(res.status == std::vector<std::string>{"ok", "diverged", "no_trim"});
+  CHECK_THAT(res.reason[1], Catch::Contains("cable"));
+  CHECK_THAT(res.reason[2], Catch::Contains("cannot be reached"));
+  const auto f = towsim::io::H5File::open_read((d / "f.h5").string());
+  CHECK(f.read_doubles("/results/failure_time")[1] > 0.0);
+  // Fail-fast stops before running everything (one thread, the diverging case second).
+  ExecOptions ff = options((d / "ff.h5").string(), 1);
+  ff.fail_fast = true;
+  const auto rf = run_study(s, ff);
+  CHECK(!rf.complete);
+  CHECK(rf.failed >= 1);
+  // The envelope marks the infeasible cell.
+  const auto e = envelope(res, "simulation.step_s", "towfish.control.depth_setpoint_m", "tension_top_level", "max");
+  CHECK(e.state[0][1] == "diverged");
+  CHECK(e.state[1][0] == "no_trim");
+  CHECK(e.state[0][0] == "ok");
+}
+
+TEST_CASE("a study killed at random moments resumes to the uninterrupted result", "[study][engine][resume]") {
+  const fs::path d = temp_dir("resume");
+  const std::string study =
+      write_study(d, "design: grid\nfactors:\n  - {key: towfish.control.depth_setpoint_m, values: [50, 60, 70, 80]}\n"
+                     "  - {key: tow_point.speed_kn, values: [8, 9, 10]}\n", "400");
+  const std::string ref = (d / "ref.h5").string(), out = (d / "out.h5").string();
+  REQUIRE(run_study(load_study(study), options(ref, 2)).complete);
+  std::mt19937 rng(12345);
+  std::uniform_int_distribution<int> delay_ms(100, 700);
+  int kills = 0;  // runs actually ended by SIGKILL (not ones that had finished already)
+  for (int attempt = 0; attempt < 6 && !fs::exists(out); ++attempt) {
+    const pid_t pid = fork();
+    REQUIRE(pid >= 0);
+    if (pid == 0) {
+      if (!std::freopen("/dev/null", "w", stdout)) _exit(126);
+      execl(TOWSIM_BINARY, TOWSIM_BINARY, "study", study.c_str(), "-j", "2", "-q", "-o", out.c_str(),
+            attempt == 0 ? "-q" : "--resume", static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
+    kill(pid, SIGKILL);
+    int st = 0;
+    waitpid(pid, &st, 0);
+    if (WIFSIGNALED(st) && WTERMSIG(st) == SIGKILL) ++kills;
+  }
+  // Finish whatever is left.
+  ExecOptions o = options(out, 2);
+  o.resume = true;
+  const auto r = run_study(load_study(study), o);
+  REQUIRE(r.complete);
+  INFO("kills: " << kills << ", cases run by the final resume: " << r.ran);
+  CHECK(kills >= 2);
+  // Nothing a killed run left behind is half-written: every case file in the directory opens.
+  for (const auto& e : fs::directory_iterator(case_dir(out)))
+    if (e.path().extension() == ".h5") CHECK_NOTHROW(towsim::io::H5File::open_read(e.path().string()));
+  require_same_results(ref, out);
+  const auto ids = towsim::io::H5File::open_read(out).read_ints("/case");
+  CHECK(ids == std::vector<long long>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
+}
