@@ -165,7 +165,13 @@ TEST_CASE("a study gives the same results on 1 and 2 threads, and from shards me
   const auto f = towsim::io::H5File::open_read((d / "m.h5").string());
   CHECK(f.attr_string("/results/tension_top_turn_max", "units") == "N");
   CHECK(f.attr_string("/factors/cable.length_m", "units") == "m");
-  CHECK(f.exists("/histories/case_00000003/channels/tension_top"));
+  std::vector<std::size_t> dims;
+  const auto hist = f.read_doubles("/histories/tension_top", &dims);
+  REQUIRE(dims.size() == 2);
+  CHECK(dims[0] == 4);
+  CHECK(dims[1] == f.read_doubles("/histories/time").size());
+  CHECK(f.attr_string("/histories/tension_top", "units") == "N");
+  CHECK(hist[3 * dims[1]] == Approx(res.q.at("tension_top_level")[3]).epsilon(0.05));
 }
 
 TEST_CASE("a failing case is recorded with its reason and the study goes on", "[study][engine][failure]") {

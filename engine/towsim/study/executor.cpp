@@ -154,15 +154,33 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
   out.write_strings("/factor_keys", t.keys);
   out.set_attr("/", "design_factors", static_cast<long long>(s.factors.size()));
 
-  // Per-case results.
+  // Per-case results, case files opened in table order; the paths are found once.
   const std::size_t nq = summary_quantities().size(), nc = summary_channels().size();
-  std::vector<std::string> status(n), reason(n);
-  std::vector<double> failure_time(n), wall(n), values(n * nq), extrema(n * nc * 4);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::string path;
+  std::vector<std::string> path(n);
+  for (std::size_t i = 0; i < n; ++i)
     for (const auto& dir : dirs)
-      if (case_done(dir, ids[i])) path = case_file(dir, ids[i]);
-    io::H5File f = io::H5File::open_read(path);
+      if (case_done(dir, ids[i])) path[i] = case_file(dir, ids[i]);
+  // Time histories: one [case, time] table per channel, rows appended case by case (memory stays flat),
+  // NaN after the end of a shorter (failed) run. The longest run gives the time axis.
+  std::size_t samples = 0;
+  std::vector<double> time_axis;
+  if (s.histories)
+    for (std::size_t i = 0; i < n; ++i) {
+      const io::H5File f = io::H5File::open_read(path[i]);
+      if (f.exists("/time") && f.shape("/time")[0] > samples) {
+        time_axis = f.read_doubles("/time");
+        samples = time_axis.size();
+      }
+    }
+  std::vector<io::RowAppender> hist;
+  if (samples > 0) {
+    out.write("/histories/time", time_axis, {samples}, "s");
+    for (const auto& ch : summary_channels()) hist.emplace_back(out, "/histories/" + ch.name, samples, ch.units, 64);
+  }
+  std::vector<std::string> status(n), reason(n);
+  std::vector<double> failure_time(n), wall(n), values(n * nq), extrema(n * nc * 4), row(samples);
+  for (std::size_t i = 0; i < n; ++i) {
+    const io::H5File f = io::H5File::open_read(path[i]);
     status[i] = f.attr_string("/", "status");
     reason[i] = f.attr_string("/", "reason");
     failure_time[i] = f.attr_double("/", "failure_time_s");
@@ -170,14 +188,22 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
     const auto v = f.read_doubles("/values"), e = f.read_doubles("/extrema");
     std::copy(v.begin(), v.end(), values.begin() + i * nq);
     std::copy(e.begin(), e.end(), extrema.begin() + i * nc * 4);
-    if (f.exists("/time")) {
-      char g[40];
-      std::snprintf(g, sizeof g, "/histories/case_%08llu", static_cast<unsigned long long>(ids[i]));
-      out.create_group("/histories");
-      out.copy_from(f, "/time", std::string(g) + "/time");
-      out.copy_from(f, "/history", std::string(g) + "/channels");
+    for (std::size_t c = 0; c < hist.size(); ++c) {
+      std::fill(row.begin(), row.end(), NAN);
+      const std::string p = "/history/" + summary_channels()[c].name;
+      if (f.exists(p)) {
+        const auto h = f.read_doubles(p);
+        std::copy(h.begin(), h.begin() + static_cast<long>(std::min(h.size(), samples)), row.begin());
+      }
+      hist[c].append(row.data());
     }
   }
+  hist.clear();  // flushes every table
+  for (const auto& ch : summary_channels())
+    if (samples > 0) {
+      out.attach_scale("/histories/" + ch.name, 0, "/case", "case");
+      out.attach_scale("/histories/" + ch.name, 1, "/histories/time", "time");
+    }
   out.write_strings("/results/status", status);
   out.write_strings("/results/reason", reason);
   out.write("/results/failure_time", failure_time, {n}, "s");
@@ -282,7 +308,7 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   std::ofstream ledger((fs::path(dir) / "ledger.txt").string(), std::ios::app);
   std::atomic<bool> stop{false};
   std::atomic<std::size_t> failed{0};
-  std::atomic<long long> case_us{0};
+  std::atomic<long long> case_us{0}, setup_us{0}, write_us{0};
   {
     Progress progress(todo.size(), o.progress);
     const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
@@ -293,9 +319,15 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
           for (std::size_t k = range.begin(); k != range.end(); ++k) {
             if (stop.load()) return;
             const std::uint64_t id = todo[k];
+            const auto c0 = std::chrono::steady_clock::now();
             const CaseOutcome c = run_case(base, s, t, static_cast<std::size_t>(id));
+            const auto c1 = std::chrono::steady_clock::now();
             write_case(dir, id, s, c);
-            if (c.has_run) case_us += static_cast<long long>(c.run.wall_seconds * 1e6);
+            const auto c2 = std::chrono::steady_clock::now();
+            const long long run_us = c.has_run ? static_cast<long long>(c.run.wall_seconds * 1e6) : 0;
+            case_us += run_us;
+            setup_us += std::chrono::duration_cast<std::chrono::microseconds>(c1 - c0).count() - run_us;
+            write_us += std::chrono::duration_cast<std::chrono::microseconds>(c2 - c1).count();
             const bool bad = c.summary.status != "ok";
             if (bad) {
               ++failed;
@@ -312,10 +344,14 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   rep.ran = todo.size();
   rep.failed = failed.load();
   rep.case_seconds = case_us.load() * 1e-6;
+  rep.setup_seconds = setup_us.load() * 1e-6;
+  rep.write_seconds = write_us.load() * 1e-6;
   bool all = true;
   for (std::uint64_t id : mine) all = all && case_done(dir, id);
   if (all) {
+    const auto a0 = std::chrono::steady_clock::now();
     assemble(s, t, mine, {dir}, o.output);
+    rep.assemble_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - a0).count();
     rep.complete = true;
   }
   rep.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

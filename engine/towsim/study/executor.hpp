@@ -26,7 +26,11 @@ struct ExecOptions {
 
 struct ExecReport {
   std::size_t cases = 0, ran = 0, skipped = 0, failed = 0;
-  double wall_seconds = 0.0, case_seconds = 0.0;  ///< wall time of the study; sum of the cases' run times
+  double wall_seconds = 0.0;      ///< wall time of the study
+  double case_seconds = 0.0;      ///< sum over cases of the integration (run_simulation) time
+  double setup_seconds = 0.0;     ///< sum over cases of configuration loading and trim
+  double write_seconds = 0.0;     ///< sum over cases of writing the case file
+  double assemble_seconds = 0.0;  ///< writing the study file at the end
   bool complete = false;  ///< the study file was assembled
 };
 
