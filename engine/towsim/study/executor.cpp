@@ -81,24 +81,20 @@ void write_case(const std::string& dir, std::uint64_t id, const StudyDef& s, con
     std::vector<double> values = c.summary.values, extrema = c.summary.extrema;
     values.resize(summary_quantities().size(), NAN);
     extrema.resize(4 * summary_channels().size(), NAN);
-    f.write("/values", values, {values.size()}, "see column_units");
-    std::vector<std::string> names, units;
-    for (const auto& q : summary_quantities()) {
-      names.push_back(q.name);
-      units.push_back(q.units);
-    }
-    io::set_column_names(f, "/values", names, units);
-    f.write("/extrema", extrema, {summary_channels().size(), 4}, "see column_units");
-    io::set_column_names(f, "/extrema", {"min", "time_of_min", "max", "time_of_max"},
-                         {"channel units", "s", "channel units", "s"});
+    // A case file is a staging record, kept small (few objects) because one is written per case; the
+    // study file carries the names, units and axes. Rows follow summary_quantities() / summary_channels().
+    f.write("/values", values, {values.size()}, "per summary_quantities()");
+    f.write("/extrema", extrema, {summary_channels().size(), 4}, "per summary_channels(): min, t_min, max, t_max");
     if (s.histories && c.has_run && c.run.history.samples() > 0) {
       const TimeHistory& h = c.run.history;
-      f.write("/time", h.columns[0], {h.samples()}, "s");
+      std::vector<double> block;
+      block.reserve((summary_channels().size() + 1) * h.samples());
+      block.insert(block.end(), h.columns[0].begin(), h.columns[0].end());
       for (const auto& ch : summary_channels()) {
-        const std::string p = "/history/" + ch.name;
-        f.write(p, h.columns[h.column(ch.name)], {h.samples()}, ch.units);
-        f.attach_scale(p, 0, "/time", "time");
+        const auto& col = h.columns[h.column(ch.name)];
+        block.insert(block.end(), col.begin(), col.end());
       }
+      f.write("/history", block, {summary_channels().size() + 1, h.samples()}, "time [s], then per summary_channels()");
     }
     f.set_attr("/", "complete", 1LL);
     f.flush();
@@ -167,9 +163,11 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
   if (s.histories)
     for (std::size_t i = 0; i < n; ++i) {
       const io::H5File f = io::H5File::open_read(path[i]);
-      if (f.exists("/time") && f.shape("/time")[0] > samples) {
-        time_axis = f.read_doubles("/time");
-        samples = time_axis.size();
+      if (f.exists("/history") && f.shape("/history")[1] > samples) {
+        std::vector<std::size_t> dims;
+        const auto h = f.read_doubles("/history", &dims);
+        samples = dims[1];
+        time_axis.assign(h.begin(), h.begin() + static_cast<long>(samples));
       }
     }
   std::vector<io::RowAppender> hist;
@@ -188,12 +186,14 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
     const auto v = f.read_doubles("/values"), e = f.read_doubles("/extrema");
     std::copy(v.begin(), v.end(), values.begin() + i * nq);
     std::copy(e.begin(), e.end(), extrema.begin() + i * nc * 4);
+    std::vector<std::size_t> dims;
+    const std::vector<double> h = hist.empty() || !f.exists("/history") ? std::vector<double>{}
+                                                                          : f.read_doubles("/history", &dims);
     for (std::size_t c = 0; c < hist.size(); ++c) {
       std::fill(row.begin(), row.end(), NAN);
-      const std::string p = "/history/" + summary_channels()[c].name;
-      if (f.exists(p)) {
-        const auto h = f.read_doubles(p);
-        std::copy(h.begin(), h.begin() + static_cast<long>(std::min(h.size(), samples)), row.begin());
+      if (!h.empty()) {
+        const auto first = h.begin() + static_cast<long>((c + 1) * dims[1]);
+        std::copy(first, first + static_cast<long>(std::min(dims[1], samples)), row.begin());
       }
       hist[c].append(row.data());
     }
