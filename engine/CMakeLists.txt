@@ -12,3 +12,10 @@ target_compile_options(towsim_core PRIVATE -Wall -Wextra)
 add_executable(towsim cli/main.cpp)
 target_link_libraries(towsim PRIVATE towsim_core CLI11::CLI11)
 set_target_properties(towsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# towsim-mpi: the study engine master/worker across MPI ranks (option TOWSIM_MPI).
+if(TOWSIM_MPI)
+  add_executable(towsim-mpi mpi/towsim_mpi.cpp)
+  target_link_libraries(towsim-mpi PRIVATE towsim_core MPI::MPI_CXX)
+  set_target_properties(towsim-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()

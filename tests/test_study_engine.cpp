@@ -174,6 +174,25 @@ TEST_CASE("a study gives the same results on 1 and 2 threads, and from shards me
   CHECK(hist[3 * dims[1]] == Approx(res.q.at("tension_top_level")[3]).epsilon(0.05));
 }
 
+#ifdef TOWSIM_MPI_BINARY
+TEST_CASE("MPI master/worker with 2 ranks gives the same results", "[study][engine][mpi]") {
+  const fs::path d = temp_dir("mpi");
+  const std::string study = write_study(d, kGrid);
+  REQUIRE(run_study(load_study(study), options((d / "j1.h5").string(), 1)).complete);
+  // Loopback only; OpenMPI refuses root unless told (CI runs as root).
+  const std::string cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader,tcp "
+                          "OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_oob_tcp_if_include=lo OMPI_MCA_rmaps_base_oversubscribe=1 " +
+                          std::string(TOWSIM_MPIRUN) + " -n 2 " + TOWSIM_MPI_BINARY + " " + study + " -o " +
+                          (d / "mpi.h5").string() + " > " + (d / "mpi.log").string() + " 2>&1";
+  const int rc = std::system(cmd.c_str());
+  std::ifstream log(d / "mpi.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  INFO(text);
+  REQUIRE(rc == 0);
+  require_same_results((d / "j1.h5").string(), (d / "mpi.h5").string());
+}
+#endif
+
 TEST_CASE("a failing case is recorded with its reason and the study goes on", "[study][engine][failure]") {
   const fs::path d = temp_dir("fail");
   const StudyDef s = load_study(write_study(

@@ -284,6 +284,21 @@ class Progress {
 
 std::string case_dir(const std::string& output) { return output + ".d"; }
 
+bool case_is_done(const std::string& dir, std::uint64_t id) { return case_done(dir, id); }
+
+std::string run_and_write_case(const std::string& base_config, const StudyDef& s, const CaseTable& t, std::uint64_t id,
+                               const std::string& dir) {
+  const config::Source base = config::Source::from_file(base_config);
+  const CaseOutcome c = run_case(base, s, t, static_cast<std::size_t>(id));
+  write_case(dir, id, s, c);
+  return c.summary.status;
+}
+
+void assemble_study(const StudyDef& s, const CaseTable& t, const std::vector<std::uint64_t>& ids,
+                    const std::vector<std::string>& dirs, const std::string& output) {
+  assemble(s, t, ids, dirs, output);
+}
+
 ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const CaseTable t = expand(s);

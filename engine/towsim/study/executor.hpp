@@ -43,4 +43,14 @@ void merge_shards(const std::vector<std::string>& shard_outputs, const std::stri
 /// Directory of the case files of a study output.
 std::string case_dir(const std::string& output);
 
+// Building blocks for other executors (the MPI master/worker in engine/mpi/).
+/// True when case `id` has its (complete, renamed) file in dir.
+bool case_is_done(const std::string& dir, std::uint64_t id);
+/// Runs case `id` of the table and writes its case file into dir; returns its status.
+std::string run_and_write_case(const std::string& base_config, const StudyDef& s, const CaseTable& t, std::uint64_t id,
+                               const std::string& dir);
+/// Writes the study file from the case files of `ids`, each found in one of `dirs`.
+void assemble_study(const StudyDef& s, const CaseTable& t, const std::vector<std::uint64_t>& ids,
+                    const std::vector<std::string>& dirs, const std::string& output);
+
 }  // namespace towsim::study
