@@ -428,3 +428,27 @@ TEST_CASE("H5File and RowAppender can be used from several threads at once", "[h
     CHECK(f.read_doubles("/x") == std::vector<double>(1500, static_cast<double>(i)));
   }
 }
+
+TEST_CASE("write_uncompressed stores a large dataset contiguous and unfiltered", "[h5]") {
+  const auto path = (std::filesystem::temp_directory_path() / "towsim-h5-uncompressed.h5").string();
+  std::vector<double> v(5000);
+  for (std::size_t i = 0; i < v.size(); ++i) v[i] = 0.5 * static_cast<double>(i);
+  {
+    auto f = towsim::io::H5File::create(path);
+    f.write_uncompressed("/a", v, {50, 100}, "m");
+  }
+  const auto f = towsim::io::H5File::open_read(path);
+  std::vector<std::size_t> dims;
+  CHECK(f.read_doubles("/a", &dims) == v);
+  CHECK(dims == std::vector<std::size_t>{50, 100});
+  CHECK(f.attr_string("/a", "units") == "m");
+  const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t d = H5Dopen2(file, "/a", H5P_DEFAULT);
+  const hid_t plist = H5Dget_create_plist(d);
+  CHECK(H5Pget_layout(plist) == H5D_CONTIGUOUS);
+  CHECK(H5Pget_nfilters(plist) == 0);
+  H5Pclose(plist);
+  H5Dclose(d);
+  H5Fclose(file);
+  std::filesystem::remove(path);
+}

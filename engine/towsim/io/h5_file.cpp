@@ -418,8 +418,9 @@ Dataset create_dataset(hid_t file, const Where& w, hid_t file_type,
 // Creates a whole dataset and writes `n` elements from `buf`; on failure nothing is left behind.
 void write_dataset(hid_t file, const Where& w, hid_t file_type, hid_t mem_type,
                    const std::vector<hsize_t>& dims, std::size_t n, const void* buf,
-                   const std::string& units) {
-  const std::vector<hsize_t> chunk = n > kChunkThreshold ? chunk_shape(dims) : std::vector<hsize_t>{};
+                   const std::string& units, bool compress = true) {
+  const std::vector<hsize_t> chunk =
+      compress && n > kChunkThreshold ? chunk_shape(dims) : std::vector<hsize_t>{};
   bool created = false;
   try {
     Dataset dset = create_dataset(file, w, file_type, dims, {}, chunk, units);
@@ -729,6 +730,15 @@ void H5File::write(const std::string& path, const std::vector<double>& data,
   const hid_t file = id_checked(w.obj);
   write_dataset(file, w, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, checked_dims(w, dims, data.size()),
                 data.size(), data.data(), units);
+}
+
+void H5File::write_uncompressed(const std::string& path, const std::vector<double>& data,
+                                const std::vector<std::size_t>& dims, const std::string& units) {
+  ApiGuard guard;
+  const Where w{path_, normalize(path, path_), {}};
+  const hid_t file = id_checked(w.obj);
+  write_dataset(file, w, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, checked_dims(w, dims, data.size()),
+                data.size(), data.data(), units, false);
 }
 
 void H5File::write(const std::string& path, const std::vector<long long>& data,

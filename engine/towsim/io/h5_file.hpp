@@ -70,6 +70,9 @@ class H5File {
              const std::vector<std::size_t>& dims, const std::string& units);
   void write(const std::string& path, const std::vector<long long>& data,
              const std::vector<std::size_t>& dims, const std::string& units);
+  // The same as write() for doubles, but contiguous and never compressed (small staging files).
+  void write_uncompressed(const std::string& path, const std::vector<double>& data,
+                          const std::vector<std::size_t>& dims, const std::string& units);
   void write_strings(const std::string& path, const std::vector<std::string>& data);
 
   // Reads convert on the fly: read_doubles accepts integer or float datasets, read_ints integer

@@ -94,10 +94,10 @@ void write_case(const std::string& dir, std::uint64_t id, const StudyDef& s, con
         const auto& col = h.columns[h.column(ch.name)];
         block.insert(block.end(), col.begin(), col.end());
       }
-      f.write("/history", block, {summary_channels().size() + 1, h.samples()}, "time [s], then per summary_channels()");
+      f.write_uncompressed("/history", block, {summary_channels().size() + 1, h.samples()},
+                           "time [s], then per summary_channels()");
     }
     f.set_attr("/", "complete", 1LL);
-    f.flush();
   }
   fs::rename(tmp, final_path);
 }
