@@ -207,6 +207,13 @@ TEST_CASE("a failing case is recorded with its reason and the study goes on", "[
   CHECK_THAT(res.reason[2], Catch::Contains("cannot be reached"));
   const auto f = towsim::io::H5File::open_read((d / "f.h5").string());
   CHECK(f.read_doubles("/results/failure_time")[1] > 0.0);
+  // Histories: the diverged run's row ends in NaN, the successful one's does not; no_trim has none.
+  std::vector<std::size_t> dims;
+  const auto depth = f.read_doubles("/histories/depth", &dims);
+  REQUIRE(dims.size() == 2);
+  CHECK(!std::isnan(depth[dims[1] - 1]));
+  CHECK(std::isnan(depth[2 * dims[1] - 1]));
+  CHECK(std::isnan(depth[2 * dims[1]]));
   // Fail-fast stops before running everything (one thread, the diverging case second).
   ExecOptions ff = options((d / "ff.h5").string(), 1);
   ff.fail_fast = true;

@@ -213,7 +213,7 @@ void cross_check(Model& m, Section& root) {
 
 }  // namespace
 
-Model load_model(const Source& source) {
+Model load_model(const Source& source, bool keep_text) {
   Reader reader(source);
   Section root = reader.root();
   Model m;
@@ -231,7 +231,7 @@ Model load_model(const Source& source) {
   reader.throw_if_any();
   m.layout = make_layout(m);
   for (double L : m.cable.link_length) m.cable.inv_length_sq.push_back(1.0 / (L * L));
-  m.config_text = source.resolved_text();
+  if (keep_text) m.config_text = source.resolved_text();
   return m;
 }
 

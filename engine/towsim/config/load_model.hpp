@@ -12,7 +12,9 @@
 
 namespace towsim::config {
 
-Model load_model(const Source& source);
+/// keep_text: store the resolved configuration in Model::config_text (for run output files; a study's
+/// cases skip it, since emitting YAML costs more than the rest of loading).
+Model load_model(const Source& source, bool keep_text = true);
 Model load_model_file(const std::string& path, const std::vector<std::string>& overrides = {});
 Model load_model_string(const std::string& yaml, const std::string& name = "(inline)",
                         const std::vector<std::string>& overrides = {});

@@ -5,6 +5,7 @@
 #include <tbb/task_group.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -46,7 +47,7 @@ CaseOutcome run_case(const config::Source& base, const StudyDef& s, const CaseTa
   CaseOutcome out;
   try {
     const config::Source src = base.with_overrides(case_overrides(s, t, r));
-    const Model model = config::load_model(src);
+    const Model model = config::load_model(src, false);
     Eigen::VectorXd x0;
     try {
       x0 = initial_state(model);
@@ -158,8 +159,11 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
       if (case_done(dir, ids[i])) path[i] = case_file(dir, ids[i]);
   // Time histories: one [case, time] table per channel, rows appended case by case (memory stays flat),
   // NaN after the end of a shorter (failed) run. The longest run gives the time axis.
+  // Every run of a study has the same output times unless its duration is a factor (then the longest
+  // run's are taken), and failed runs have fewer: scan until the first complete history, or all cases.
   std::size_t samples = 0;
   std::vector<double> time_axis;
+  const bool varying = std::find(t.keys.begin(), t.keys.end(), "simulation.duration_s") != t.keys.end();
   if (s.histories)
     for (std::size_t i = 0; i < n; ++i) {
       const io::H5File f = io::H5File::open_read(path[i]);
@@ -169,6 +173,7 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
         samples = dims[1];
         time_axis.assign(h.begin(), h.begin() + static_cast<long>(samples));
       }
+      if (!varying && samples > 0 && f.attr_string("/", "status") == "ok") break;
     }
   std::vector<io::RowAppender> hist;
   if (samples > 0) {
