@@ -41,17 +41,23 @@ struct CaseOutcome {
   std::string config_error;  // set when the case's configuration is invalid
   RunResult run;
   bool has_run = false;
+  double load_seconds = 0.0, trim_seconds = 0.0;
 };
 
 CaseOutcome run_case(const config::Source& base, const StudyDef& s, const CaseTable& t, std::size_t r) {
   CaseOutcome out;
   try {
+    const auto t0 = std::chrono::steady_clock::now();
     const config::Source src = base.with_overrides(case_overrides(s, t, r));
     const Model model = config::load_model(src, false);
+    const auto t1 = std::chrono::steady_clock::now();
+    out.load_seconds = std::chrono::duration<double>(t1 - t0).count();
     Eigen::VectorXd x0;
     try {
       x0 = initial_state(model);
+      out.trim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     } catch (const TrimError& e) {
+      out.trim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
       out.summary.status = "no_trim";
       out.summary.reason = e.what();
       return out;
@@ -328,7 +334,7 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   std::ofstream ledger((fs::path(dir) / "ledger.txt").string(), std::ios::app);
   std::atomic<bool> stop{false};
   std::atomic<std::size_t> failed{0};
-  std::atomic<long long> case_us{0}, setup_us{0}, write_us{0};
+  std::atomic<long long> case_us{0}, setup_us{0}, trim_us{0}, write_us{0};
   {
     Progress progress(todo.size(), o.progress);
     const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
@@ -339,14 +345,13 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
           for (std::size_t k = range.begin(); k != range.end(); ++k) {
             if (stop.load()) return;
             const std::uint64_t id = todo[k];
-            const auto c0 = std::chrono::steady_clock::now();
             const CaseOutcome c = run_case(base, s, t, static_cast<std::size_t>(id));
             const auto c1 = std::chrono::steady_clock::now();
             write_case(dir, id, s, c);
             const auto c2 = std::chrono::steady_clock::now();
-            const long long run_us = c.has_run ? static_cast<long long>(c.run.wall_seconds * 1e6) : 0;
-            case_us += run_us;
-            setup_us += std::chrono::duration_cast<std::chrono::microseconds>(c1 - c0).count() - run_us;
+            case_us += c.has_run ? static_cast<long long>(c.run.wall_seconds * 1e6) : 0;
+            setup_us += static_cast<long long>(c.load_seconds * 1e6);
+            trim_us += static_cast<long long>(c.trim_seconds * 1e6);
             write_us += std::chrono::duration_cast<std::chrono::microseconds>(c2 - c1).count();
             const bool bad = c.summary.status != "ok";
             if (bad) {
@@ -365,6 +370,7 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   rep.failed = failed.load();
   rep.case_seconds = case_us.load() * 1e-6;
   rep.setup_seconds = setup_us.load() * 1e-6;
+  rep.trim_seconds = trim_us.load() * 1e-6;
   rep.write_seconds = write_us.load() * 1e-6;
   bool all = true;
   for (std::uint64_t id : mine) all = all && case_done(dir, id);

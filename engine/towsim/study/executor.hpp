@@ -28,7 +28,8 @@ struct ExecReport {
   std::size_t cases = 0, ran = 0, skipped = 0, failed = 0;
   double wall_seconds = 0.0;      ///< wall time of the study
   double case_seconds = 0.0;      ///< sum over cases of the integration (run_simulation) time
-  double setup_seconds = 0.0;     ///< sum over cases of configuration loading and trim
+  double setup_seconds = 0.0;     ///< sum over cases of building the case's configuration and model
+  double trim_seconds = 0.0;      ///< sum over cases of the trim (initial equilibrium)
   double write_seconds = 0.0;     ///< sum over cases of writing the case file
   double assemble_seconds = 0.0;  ///< writing the study file at the end
   bool complete = false;  ///< the study file was assembled
