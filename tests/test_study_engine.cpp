@@ -174,6 +174,35 @@ TEST_CASE("a study gives the same results on 1 and 2 threads, and from shards me
   CHECK(hist[3 * dims[1]] == Approx(res.q.at("tension_top_level")[3]).epsilon(0.05));
 }
 
+TEST_CASE("a Saltelli study gives Sobol indices of a Table 1 quantity", "[study][engine][sobol]") {
+  const fs::path d = temp_dir("sobol");
+  const StudyDef s = load_study(write_study(
+      d, "design: saltelli\nsamples: 16\nseed: 3\nfactors:\n"
+         "  - {key: towfish.control.depth_setpoint_m, distribution: {type: uniform, low: 60, high: 90}}\n"
+         "  - {key: towfish.roll_damping_unused, distribution: {type: uniform, low: 0, high: 1}}\n"
+         "  - {key: towfish.mass_kg, distribution: {type: uniform, low: 525, high: 535}}\n",
+      "10"));
+  CHECK(expand(s).rows.size() == 16 * 5);
+  // The bogus key makes every case a configuration error: Sobol refuses, naming the failed case.
+  REQUIRE(run_study(s, options((d / "bad.h5").string(), 2)).complete);
+  CHECK_THROWS_WITH(study_sobol(read_study_results((d / "bad.h5").string()), "depth_level", 100),
+                    Catch::Contains("failed"));
+  // Depth set point against towfish mass: the level depth is the set point, so S1(depth) ~ 1, mass ~ 0.
+  const StudyDef g = load_study(write_study(
+      d, "design: saltelli\nsamples: 16\nseed: 3\nfactors:\n"
+         "  - {key: towfish.control.depth_setpoint_m, distribution: {type: uniform, low: 60, high: 90}}\n"
+         "  - {key: towfish.mass_kg, distribution: {type: uniform, low: 525, high: 535}}\n",
+      "10"));
+  REQUIRE(run_study(g, options((d / "ok.h5").string(), 2)).complete);
+  const auto idx = study_sobol(read_study_results((d / "ok.h5").string()), "depth_level", 200);
+  REQUIRE(idx.factors.size() == 2);
+  CHECK(idx.factors[0].key == "towfish.control.depth_setpoint_m");
+  CHECK(idx.factors[0].total == Approx(1.0).margin(0.05));
+  CHECK(std::abs(idx.factors[1].total) < 0.01);
+  const auto f = towsim::io::H5File::open_read((d / "ok.h5").string());
+  CHECK(f.read_ints("/results/seed") == std::vector<long long>(64, 3));
+}
+
 #ifdef TOWSIM_MPI_BINARY
 TEST_CASE("MPI master/worker with 2 ranks gives the same results", "[study][engine][mpi]") {
   const fs::path d = temp_dir("mpi");

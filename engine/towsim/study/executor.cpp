@@ -219,6 +219,8 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
   out.write_strings("/results/reason", reason);
   out.write("/results/failure_time", failure_time, {n}, "s");
   out.write("/results/wall_time", wall, {n}, "s");
+  // A case's random draws come from streams keyed by (seed, case id): with /case this replays any case.
+  out.write("/results/seed", std::vector<long long>(n, static_cast<long long>(s.seed)), {n}, "1");
   for (std::size_t q = 0; q < nq; ++q) {
     std::vector<double> col(n);
     for (std::size_t i = 0; i < n; ++i) col[i] = values[i * nq + q];
