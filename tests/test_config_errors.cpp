@@ -541,12 +541,13 @@ TEST_CASE("config: YAML syntax errors report the file and line", "[config]") {
 }
 
 // ---------------------------------------------------------------------------------------------------------
-// Known loader defects. [!mayfail]: failures are reported but do not fail the run.
+// Regression tests for loader defects found in review: each failed before its fix. The comments above
+// each one describe the defect as it was.
 
 // Source::resolve (source.cpp) rebuilds every mapping with `out[key] = ...`, so the key nodes of the
 // resolved tree are new nodes without a position; Section::finish (reader.cpp) then reports every unknown
 // key with line 0. The misspelt key's line is known (it is in the source text).
-TEST_CASE("config: known bug: unknown keys lose their line", "[config][known-bug][!mayfail]") {
+TEST_CASE("config: regression: unknown keys lose their line", "[config][regression]") {
   const std::string text = edit(kSphereCase, "  links: 10\n", "  links: 10\n  diamter_m: 0.02\n");
   const auto ps = problems_of_text(text);
   INFO(dump(ps));
@@ -557,7 +558,7 @@ TEST_CASE("config: known bug: unknown keys lose their line", "[config][known-bug
 
 // The same rebuilt mappings carry no position, so a missing key (reported at its mapping by
 // Section::missing, reader.cpp) gets line 0 although the mapping that lacks it has a line.
-TEST_CASE("config: known bug: missing keys have no line", "[config][known-bug][!mayfail]") {
+TEST_CASE("config: regression: missing keys have no line", "[config][regression]") {
   const std::string text = edit(kSphereCase, "    mass_kg: 1135\n", "");
   const auto ps = problems_of_text(text);
   INFO(dump(ps));
@@ -568,7 +569,7 @@ TEST_CASE("config: known bug: missing keys have no line", "[config][known-bug][!
 
 // read_tow_point (load_model.cpp) reports both speeds, then reads only speed_kn, so Section::finish also
 // reports speed_m_s as an "unknown key" - a wrong second message for a key that is spelt correctly.
-TEST_CASE("config: known bug: both speeds also give a spurious unknown-key error", "[config][known-bug][!mayfail]") {
+TEST_CASE("config: regression: both speeds also give a spurious unknown-key error", "[config][regression]") {
   const std::string text = edit(kSphereCase, "speed_m_s: 1.0}", "speed_kn: 6, speed_m_s: 3.084}");
   const auto ps = problems_of_text(text);
   INFO(dump(ps));
@@ -579,7 +580,7 @@ TEST_CASE("config: known bug: both speeds also give a spurious unknown-key error
 // Section::problem (reader.cpp) passes YAML::Node() for a key that is absent, and scalar_text turns that
 // (a valid Null node, not an invalid one) into "(null)": cross-key problems at absent keys read
 // "key 'tow_point.speed_kn' = '(null)'" instead of carrying no value.
-TEST_CASE("config: known bug: absent keys get the value '(null)'", "[config][known-bug][!mayfail]") {
+TEST_CASE("config: regression: absent keys get the value '(null)'", "[config][regression]") {
   const std::string text = edit(kSphereCase, "speed_m_s: 1.0}", "heading_deg: 0}");
   const auto ps = problems_of_text(text);
   INFO(dump(ps));
@@ -593,7 +594,7 @@ TEST_CASE("config: known bug: absent keys get the value '(null)'", "[config][kno
 // leaves the included file's entries for towfish.added_mass.* in Source's file map, and Section::sub returns
 // an empty mapping after "must be a mapping", so six follow-on "required key is missing" problems are
 // reported against configs/vehicles/aurora.yaml, a file that does hold those keys.
-TEST_CASE("config: known bug: a mapping replaced by a scalar blames the included file", "[config][known-bug][!mayfail]") {
+TEST_CASE("config: regression: a mapping replaced by a scalar blames the included file", "[config][regression]") {
   const std::string text = R"(cable: {include: cables/bare-17mm.yaml, length_m: 100, links: 10}
 end_body: {type: towfish}
 towfish:
@@ -612,7 +613,7 @@ simulation: {duration_s: 10}
 // source.hpp documents "mappings merge recursively", but Source::resolve (source.cpp) merges one level:
 // `control: {depth: {kp: 0.5}}` over aurora.yaml replaces the whole control.depth mapping, silently dropping
 // ki = 0.002, kd = 0.05 and integrator_limit_deg = 15 (they fall back to 0, 0 and 30 deg).
-TEST_CASE("config: known bug: included mappings merge only one level deep", "[config][known-bug][!mayfail]") {
+TEST_CASE("config: regression: included mappings merge only one level deep", "[config][regression]") {
   const std::string text = R"(cable: {include: cables/bare-17mm.yaml, length_m: 100, links: 10}
 end_body: {type: towfish}
 towfish:

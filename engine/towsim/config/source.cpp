@@ -56,7 +56,9 @@ YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir
   if (depth > 16) throw ConfigError({{file, node.Mark().line + 1, path, "", "includes nest deeper than 16"}});
   if (!node.IsMap()) return node;
   YAML::Node base;
+  bool has_base = false;  // (a default YAML::Node is a valid null node, so it cannot say this itself)
   if (const auto inc = node["include"]) {
+    has_base = true;
     if (!inc.IsScalar())
       throw ConfigError({{file, inc.Mark().line + 1, join_path(path, "include"), "", "must be a file path"}});
     const fs::path inc_path = dir / inc.as<std::string>();
@@ -69,11 +71,12 @@ YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
     const std::string sub = join_path(path, key);
-    if (!(base && base[key] && base[key].IsMap() && kv.second.IsMap())) forget_below(file_of, sub);
+    if (!(has_base && base[key] && base[key].IsMap() && kv.second.IsMap())) forget_below(file_of, sub);
     file_of[sub] = file;
-    node[key] = resolve(kv.second, sub, dir, file, file_of, depth);
+    YAML::Node child = resolve(kv.second, sub, dir, file, file_of, depth);
+    if (!child.is(kv.second)) node[key] = child;  // reassigning an unchanged node would drop its marks
   }
-  if (!base) return node;
+  if (!has_base) return node;
   merge_into(base, node);
   return base;
 }
