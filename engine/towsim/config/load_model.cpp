@@ -128,6 +128,7 @@ void read_tow_point(Section s, TowPointMotion& tow) {
     tow.table_p = points("position_m");
     tow.table_has_velocity = tb.has("velocity_m_s");
     tow.table_v = tow.table_has_velocity ? points("velocity_m_s") : natural_spline_slopes(tow.table_t, tow.table_p);
+    if (tow.kind == TowPointMotion::Kind::table && !tow.table_p.empty()) tow.start_n = tow.table_p.front();
     tb.finish();
   }
   s.finish();
@@ -209,6 +210,11 @@ void cross_check(Model& m, Section& root) {
     root.sub("initial").problem("shape", "'arc' is for a cable fixed at both ends");
   if (m.initial.shape == Initial::Shape::trim && m.end.type == EndBody::Type::fixed)
     root.sub("initial").problem("shape", "a cable fixed at both ends has no tow trim: use 'arc'");
+  if (m.initial.shape == Initial::Shape::straight && m.end.type == EndBody::Type::fixed)
+    root.sub("initial").problem("shape", "a straight line does not end at the anchor: use 'arc'");
+  if (m.initial.shape == Initial::Shape::trim && m.tow.kind == TowPointMotion::Kind::table)
+    root.sub("initial").problem("shape", "trim needs a straight or turn motion; with a table give "
+                                         "initial.shape: straight");
 }
 
 }  // namespace

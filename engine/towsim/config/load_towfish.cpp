@@ -150,6 +150,9 @@ void read_towfish(Section s, Towfish& f, const Environment& env) {
     f.surfaces.push_back(ls);
   }
   if (f.fins() < 3) s.problem("fins", "at least 3 fins are needed for roll, pitch and yaw authority");
+  for (std::size_t i = 1; i < f.surfaces.size(); ++i)
+    for (std::size_t j = 0; j < i; ++j)
+      if (f.surfaces[i].name == f.surfaces[j].name) s.problem("fins", "surface name '" + f.surfaces[i].name + "' is used twice");
 
   // Autopilot
   Section c = s.sub("control");
