@@ -725,20 +725,21 @@ std::vector<std::string> H5File::attr_strings(const std::string& obj,
 
 void H5File::write(const std::string& path, const std::vector<double>& data,
                    const std::vector<std::size_t>& dims, const std::string& units) {
-  ApiGuard guard;
-  const Where w{path_, normalize(path, path_), {}};
-  const hid_t file = id_checked(w.obj);
-  write_dataset(file, w, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, checked_dims(w, dims, data.size()),
-                data.size(), data.data(), units);
+  write_doubles(path, data, dims, units, true);
 }
 
 void H5File::write_uncompressed(const std::string& path, const std::vector<double>& data,
                                 const std::vector<std::size_t>& dims, const std::string& units) {
+  write_doubles(path, data, dims, units, false);
+}
+
+void H5File::write_doubles(const std::string& path, const std::vector<double>& data,
+                           const std::vector<std::size_t>& dims, const std::string& units, bool compress) {
   ApiGuard guard;
   const Where w{path_, normalize(path, path_), {}};
   const hid_t file = id_checked(w.obj);
   write_dataset(file, w, H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, checked_dims(w, dims, data.size()),
-                data.size(), data.data(), units, false);
+                data.size(), data.data(), units, compress);
 }
 
 void H5File::write(const std::string& path, const std::vector<long long>& data,

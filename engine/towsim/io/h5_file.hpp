@@ -101,6 +101,8 @@ class H5File {
  private:
   friend class RowAppender;
   H5File(std::string path, std::int64_t id);
+  void write_doubles(const std::string& path, const std::vector<double>& data,
+                     const std::vector<std::size_t>& dims, const std::string& units, bool compress);
   std::int64_t id_checked(const std::string& obj) const;
   void close() noexcept;
 
