@@ -88,14 +88,27 @@ Eigen::Vector3d joint_position(const Model& m, double t, const Eigen::Ref<const 
 }
 
 double link_drift(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  // |l - L| / L from |l^2 / L^2 - 1| / (1 + l / L) without a square root for the joints held in x (run
+  // once per step); the exact form for the few links that end on a prescribed point or the body.
+  const int N = m.layout.links;
   double worst = 0.0;
-  Vector3d prev = joint_position(m, t, x, 0);
-  for (int k = 1; k <= m.layout.links; ++k) {
-    const Vector3d cur = joint_position(m, t, x, k);
+  auto exact = [&](const Vector3d& a, const Vector3d& b, int k) {
     const double L = m.cable.link_length[k - 1];
-    worst = std::max(worst, std::abs((cur - prev).norm() - L) / L);
-    prev = cur;
+    worst = std::max(worst, std::abs((b - a).norm() - L) / L);
+  };
+  const Vector3d r0 = joint_position(m, t, x, 0);
+  const int nf = m.layout.free_joints;
+  if (nf == 0) {
+    exact(r0, joint_position(m, t, x, N), 1);
+    return worst;
   }
+  exact(r0, x.segment<3>(m.layout.joint(1)), 1);
+  for (int k = 2; k <= nf; ++k) {
+    const double q = (x.segment<3>(m.layout.joint(k)) - x.segment<3>(m.layout.joint(k - 1))).squaredNorm() *
+                     m.cable.inv_length_sq[k - 1];
+    worst = std::max(worst, std::abs(q - 1.0) / (1.0 + q));  // (1 + l/L) ~ 2 for q ~ 1: |l - L|/L
+  }
+  if (nf < N) exact(x.segment<3>(m.layout.joint(nf)), joint_position(m, t, x, N), N);
   return worst;
 }
 
