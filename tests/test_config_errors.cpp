@@ -153,7 +153,7 @@ TEST_CASE("config: valid configurations load (default.yaml and every oracle)", "
     const auto m = load_model_file(kConfigDir + "/default.yaml");
     CHECK(m.name == "default-aurora-turn");
     CHECK(m.cable.links() == 50);
-    CHECK(m.end.towfish.control.depth_setpoint == Approx(100.0));
+    CHECK(m.bottom.towfish.control.depth_setpoint == Approx(100.0));
   }
   SECTION("configs/oracles/*.yaml") {
     int n = 0;
@@ -502,7 +502,7 @@ TEST_CASE("config: --set overrides", "[config]") {
   SECTION("a good override is applied") {
     const auto m = load_model_file(def, {"cable.links=20", "towfish.control.depth_setpoint_m=50"});
     CHECK(m.cable.links() == 20);
-    CHECK(m.end.towfish.control.depth_setpoint == Approx(50.0));
+    CHECK(m.bottom.towfish.control.depth_setpoint == Approx(50.0));
   }
 }
 
@@ -623,7 +623,7 @@ tow_point: {motion: straight, speed_m_s: 1.0}
 simulation: {duration_s: 10}
 )";
   const auto m = load_model_string(text, kInline);
-  CHECK(m.end.towfish.control.depth.kp == Approx(0.5));
-  CHECK(m.end.towfish.control.depth.ki == Approx(0.002));
-  CHECK(m.end.towfish.control.depth.kd == Approx(0.05));
+  CHECK(m.bottom.towfish.control.depth.kp == Approx(0.5));
+  CHECK(m.bottom.towfish.control.depth.ki == Approx(0.002));
+  CHECK(m.bottom.towfish.control.depth.kd == Approx(0.05));
 }

@@ -186,15 +186,15 @@ TEST_CASE("Newton's third law: the cable's momentum balance closes at every eval
   // the force the cable reports on it (the same force, with opposite sign, accelerates the last joint).
   const Model mf = load("default.yaml");
   Eigen::VectorXd xf = trim(mf).x;
-  const int o = mf.layout.towfish_offset;
+  const int o = mf.layout.bottom.pose;
   xf.segment<6>(o + 7) += (Vec6() << 0.3, -0.2, 0.4, 0.05, -0.08, 0.1).finished();
   Scratch sf(mf);
   Eigen::VectorXd df(mf.layout.size);
   calc_derivative(mf, 0.0, xf, sf, df);
-  const Towfish& f = mf.end.towfish;
-  const Vec6 tau = towfish_loads(f, mf.env, sf.R_nb, xf.segment<6>(o + 7), sf.deflection.data());
+  const Towfish& f = mf.bottom.towfish;
+  const Vec6 tau = towfish_loads(f, mf.env, sf.bottom.pose.R, xf.segment<6>(o + 7), sf.bottom_out.deflection.data());
   Vec6 cable = Vec6::Zero();
-  const Eigen::Vector3d f_b = sf.R_nb.transpose() * sf.end_force_n;
+  const Eigen::Vector3d f_b = sf.bottom.pose.R.transpose() * sf.end_force_n;
   cable.head<3>() = f_b;
   cable.tail<3>() = f.tow_point_b.cross(f_b);
   const Vec6 residual = f.mass_total * df.segment<6>(o + 7) - tau - cable;

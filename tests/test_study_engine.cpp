@@ -231,12 +231,12 @@ TEST_CASE("a failing case is recorded with its reason and the study goes on", "[
   REQUIRE(r.complete);
   CHECK(r.failed == 2);
   const auto res = read_study_results((d / "f.h5").string());
-  CHECK(res.status == std::vector<std::string>{"ok", "diverged", "no_trim"});
+  CHECK(res.status == std::vector<std::string>{"ok", "diverged", "infeasible"});
   CHECK_THAT(res.reason[1], Catch::Contains("cable"));
   CHECK_THAT(res.reason[2], Catch::Contains("cannot be reached"));
   const auto f = towsim::io::H5File::open_read((d / "f.h5").string());
   CHECK(f.read_doubles("/results/failure_time")[1] > 0.0);
-  // Histories: the diverged run's row ends in NaN, the successful one's does not; no_trim has none.
+  // Histories: the diverged run's row ends in NaN, the successful one's does not; infeasible has none.
   std::vector<std::size_t> dims;
   const auto depth = f.read_doubles("/histories/depth", &dims);
   REQUIRE(dims.size() == 2);
@@ -252,7 +252,7 @@ TEST_CASE("a failing case is recorded with its reason and the study goes on", "[
   // The envelope marks the infeasible cell.
   const auto e = envelope(res, "simulation.step_s", "towfish.control.depth_setpoint_m", "tension_top_level", "max");
   CHECK(e.state[0][1] == "diverged");
-  CHECK(e.state[1][0] == "no_trim");
+  CHECK(e.state[1][0] == "infeasible");
   CHECK(e.state[0][0] == "ok");
 }
 

@@ -83,7 +83,7 @@ TEST_CASE("towfish recovers after a depth set-point step", "[towfish]") {
   // Trim at 100 m, then the set point moves to 90 m at t = 0.
   Model m = load("default.yaml", {"tow_point.motion=straight", "simulation.duration_s=300"});
   const Eigen::VectorXd x0 = initial_state(m);
-  m.end.towfish.control.depth_setpoint = 90.0;
+  m.bottom.towfish.control.depth_setpoint = 90.0;
   const RunResult r = run_simulation(m, x0);
   REQUIRE(r.status.code == RunStatus::Code::ok);
   const auto& z = channel(r, "depth");
@@ -101,7 +101,7 @@ TEST_CASE("towfish in still water hangs in hydrostatic equilibrium", "[towfish]"
                                         "initial.shape=straight", "initial.angle_deg=90", "simulation.duration_s=300"});
   const RunResult r = run_simulation(m, initial_state(m));
   REQUIRE(r.status.code == RunStatus::Code::ok);
-  const Towfish& f = m.end.towfish;
+  const Towfish& f = m.bottom.towfish;
   const double wet = f.mass * m.env.g - m.env.rho * m.env.g * f.displaced_volume;
   const double expect = m.cable.wet_weight_per_length * m.cable.scope() + wet;
   CHECK(channel(r, "tension_top").back() == Approx(expect).epsilon(2e-3));

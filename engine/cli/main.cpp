@@ -35,11 +35,26 @@ void print_trim_json(const towsim::Model& m, const towsim::SteadyState& s) {
             << "  \"cable_top_angle_deg\": " << json_number(s.top_angle * kRadToDeg) << ",\n"
             << "  \"towfish_pitch_deg\": " << json_number(s.pitch * kRadToDeg) << ",\n"
             << "  \"deflections_deg\": {";
-  if (m.end.type == towsim::EndBody::Type::towfish)
+  if (m.bottom.type == towsim::CableEnd::Type::towfish)
     for (std::size_t i = 0; i < s.deflections.size(); ++i)
-      std::cout << (i ? ", " : "") << "\"" << m.end.towfish.surfaces[i].name
+      std::cout << (i ? ", " : "") << "\"" << m.bottom.towfish.surfaces[i].name
                 << "\": " << json_number(s.deflections[i] * kRadToDeg);
-  std::cout << "},\n  \"warning\": \"" << s.warning << "\"\n}\n";
+  std::cout << "},\n";
+  if (s.vehicle.present) {
+    const towsim::VehicleTrim& v = s.vehicle;
+    std::cout << "  \"vehicle\": {\"speed_m_s\": " << json_number(v.speed) << ", \"speed_kn\": "
+              << json_number(v.speed * 3600.0 / 1852.0) << ", \"depth_m\": " << json_number(v.depth)
+              << ", \"pitch_deg\": " << json_number(v.pitch * kRadToDeg) << ", \"engine_rpm\": "
+              << json_number(v.engine_rpm) << ", \"rack\": " << json_number(v.rack) << ", \"power_kW\": "
+              << json_number(v.power / 1e3) << ", \"thrust_N\": " << json_number(v.thrust)
+              << ", \"tow_tension_N\": " << json_number(v.tow_tension) << ", \"power_limited\": "
+              << (v.power_limited ? "true" : "false") << ",\n    \"deflections_deg\": {";
+    for (std::size_t i = 0; i < v.deflections.size(); ++i)
+      std::cout << (i ? ", " : "") << "\"" << m.top.vehicle.surfaces[i].name
+                << "\": " << json_number(v.deflections[i] * kRadToDeg);
+    std::cout << "}},\n";
+  }
+  std::cout << "  \"warning\": \"" << s.warning << "\"\n}\n";
 }
 
 int run_study_command(const std::string& file, std::string out, int jobs, const std::string& shard, bool list,
@@ -212,6 +227,16 @@ int main(int argc, char** argv) {
         std::cout << "top tension " << s.tension_top << " N, bottom tension " << s.tension_bottom << " N, depth "
                   << s.depth << " m, layback " << s.layback << " m, top angle " << s.top_angle * kRadToDeg
                   << " deg\n";
+        if (s.vehicle.present) {
+          const towsim::VehicleTrim& v = s.vehicle;
+          std::cout << "vehicle: " << v.speed << " m/s (" << v.speed * 3600.0 / 1852.0 << " kn), depth " << v.depth
+                    << " m, pitch " << v.pitch * kRadToDeg << " deg, " << v.engine_rpm << " rpm, rack " << v.rack
+                    << ", power " << v.power / 1e3 << " kW, thrust " << v.thrust << " N, tow tension "
+                    << v.tow_tension << " N" << (v.power_limited ? ", POWER LIMITED" : "") << "\n  planes/rudder [deg]:";
+          for (std::size_t i = 0; i < v.deflections.size(); ++i)
+            std::cout << " " << model.top.vehicle.surfaces[i].name << " " << v.deflections[i] * kRadToDeg;
+          std::cout << "\n";
+        }
         if (!s.warning.empty()) std::cout << "warning: " << s.warning << "\n";
       }
       return 0;

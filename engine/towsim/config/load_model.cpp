@@ -55,15 +55,17 @@ void read_cable(Section s, Cable& c) {
 }
 
 // Variant sections (sphere, fixed) are validated whenever present, so that switching the type with
-// --set keeps every key checked; only the chosen one is used.
+// --set keeps every key checked; only the chosen one is used. `docked` carries the towfish rigidly on the
+// tow vehicle (zero scope: no cable).
 void read_end_body(Section s, Model& m, Section& root) {
-  const std::string type = s.choice("type", {"none", "sphere", "towfish", "fixed"});
-  EndBody& b = m.end;
-  b.type = type == "sphere"    ? EndBody::Type::sphere
-           : type == "fixed"   ? EndBody::Type::fixed
-           : type == "towfish" ? EndBody::Type::towfish
-                               : EndBody::Type::none;
-  if (b.type == EndBody::Type::sphere || s.has("sphere")) {
+  const std::string type = s.choice("type", {"none", "sphere", "towfish", "fixed", "docked"});
+  CableEnd& b = m.bottom;
+  m.docked = type == "docked";
+  b.type = type == "sphere"                          ? CableEnd::Type::sphere
+           : type == "fixed"                         ? CableEnd::Type::anchor
+           : (type == "towfish" || type == "docked") ? CableEnd::Type::towfish
+                                                     : CableEnd::Type::free;
+  if (b.type == CableEnd::Type::sphere || s.has("sphere")) {
     Section sp = s.sub("sphere");
     b.sphere.mass = sp.number("mass_kg", Limits::positive());
     b.sphere.added_mass = sp.number("added_mass_kg", Limits::non_negative());
@@ -73,13 +75,28 @@ void read_end_body(Section s, Model& m, Section& root) {
     b.sphere.area = 0.25 * 3.14159265358979323846 * d * d;
     sp.finish();
   }
-  if (b.type == EndBody::Type::fixed || s.has("fixed")) {
+  if (b.type == CableEnd::Type::anchor || s.has("fixed")) {
     Section fx = s.sub("fixed");
-    b.fixed_position_n = fx.vec3("position_m");
+    b.anchor_n = fx.vec3("position_m");
     fx.finish();
   }
-  if (b.type == EndBody::Type::towfish || root.has("towfish")) read_towfish(root.sub("towfish"), b.towfish, m.env);
+  if (b.type == CableEnd::Type::towfish || root.has("towfish")) read_towfish(root.sub("towfish"), b.towfish, m.env);
   s.finish();
+}
+
+// The top end: a prescribed tow point (the infinitely large tow vehicle, `tow_point:`), the tow vehicle
+// (`vehicle:`), or an anchor.
+void read_top_end(std::optional<Section> s, Model& m, Section& root) {
+  CableEnd& t = m.top;
+  t.type = CableEnd::Type::prescribed;
+  if (s) {
+    const std::string type = s->choice("type", {"prescribed", "vehicle", "anchor"}, "prescribed");
+    t.type = type == "vehicle" ? CableEnd::Type::vehicle : type == "anchor" ? CableEnd::Type::anchor
+                                                                            : CableEnd::Type::prescribed;
+    if (t.type == CableEnd::Type::anchor || s->has("position_m")) t.anchor_n = s->vec3("position_m");
+    s->finish();
+  }
+  if (t.type == CableEnd::Type::vehicle || root.has("vehicle")) read_vehicle(root.sub("vehicle"), t.vehicle, m.env);
 }
 
 void read_tow_point(Section s, TowPointMotion& tow) {
@@ -134,6 +151,13 @@ void read_tow_point(Section s, TowPointMotion& tow) {
   s.finish();
 }
 
+void read_limits(std::optional<Section> s, Simulation& sim) {
+  if (!s) return;
+  sim.towfish_roll_limit = s->number("towfish_roll_deg", 60.0, Limits::open(0.0, 180.0)) * kDeg;
+  sim.towfish_min_speed = s->number("towfish_min_speed_m_s", 0.3, Limits::non_negative());
+  s->finish();
+}
+
 void read_initial(std::optional<Section> s, Initial& in) {
   if (!s) return;
   const std::string shape = s->choice("shape", {"trim", "straight", "arc"}, "trim");
@@ -165,39 +189,38 @@ void read_output(std::optional<Section> s, Simulation& sim) {
   s->finish();
 }
 
-StateLayout make_layout(const Model& m) {
-  StateLayout L;
-  L.links = m.cable.links();
-  L.joint_offset = 0;
-  const bool point_end = m.end.type == EndBody::Type::none || m.end.type == EndBody::Type::sphere;
-  L.free_joints = L.links - 1 + (point_end ? 1 : 0);
-  int o = 6 * L.free_joints;
-  if (m.end.type == EndBody::Type::towfish) {
-    L.towfish_offset = o;
-    o += StateLayout::kTowfishSize;
-    L.surfaces = static_cast<int>(m.end.towfish.surfaces.size());
-  }
-  L.actuator_offset = o;
-  o += 2 * L.surfaces;
-  L.control_offset = o;
-  if (L.towfish_offset >= 0) o += StateLayout::kControlSize;
-  L.size = o;
-  return L;
-}
-
 // Checks that need several keys at once.
 void cross_check(Model& m, Section& root) {
   const double scope = m.cable.scope();
-  if (m.end.type == EndBody::Type::towfish) {
-    const double reach = m.tow.start_n.z() + scope;
-    if (m.end.towfish.control.depth_setpoint > reach) {
+  const bool vehicle = m.top.type == CableEnd::Type::vehicle;
+  const double top_depth = vehicle ? m.top.vehicle.depth_setpoint : m.tow.start_n.z();
+  if (m.bottom.type == CableEnd::Type::towfish && !m.docked) {
+    const double reach = top_depth + scope;
+    if (m.bottom.towfish.control.depth_setpoint > reach) {
       Section t = root.sub("towfish").sub("control");
       t.problem("depth_setpoint_m", "deeper than the tow point depth plus the cable scope (" +
                                         std::to_string(reach) + " m): no cable shape can reach it");
     }
   }
-  if (m.end.type == EndBody::Type::fixed) {
-    const double span = (m.end.fixed_position_n - m.tow.start_n).norm();
+  if (vehicle && m.initial.shape != Initial::Shape::trim)
+    root.sub("initial").problem("shape", "a run with the tow vehicle starts from its trim: use 'trim'");
+  if (m.docked && !vehicle)
+    root.sub("end_body").problem("type", "'docked' carries the towfish on the tow vehicle: needs top_end.type: vehicle");
+  if (!vehicle && m.cable.links() == 0) root.problem("cable", "a cable is needed unless a tow vehicle tows nothing");
+  if (vehicle) {
+    const Vehicle& v = m.top.vehicle;
+    for (const BallastTank& t : v.tanks)
+      for (const BallastTank::Command& c : t.schedule)
+        if (c.start + c.duration > m.sim.duration + 1e-9)
+          root.sub("vehicle").problem("tanks", "tank '" + t.name + "': a command from " + std::to_string(c.start) +
+                                                   " s for " + std::to_string(c.duration) +
+                                                   " s ends after simulation.duration_s (" +
+                                                   std::to_string(m.sim.duration) + " s)");
+    if (m.bottom.type == CableEnd::Type::anchor)
+      root.sub("end_body").problem("type", "a tow vehicle cannot tow an anchored cable");
+  }
+  if (m.bottom.type == CableEnd::Type::anchor && !vehicle) {
+    const double span = (m.bottom.anchor_n - m.tow.start_n).norm();
     if (span >= scope) root.sub("end_body").sub("fixed").problem("position_m", "farther from the tow point than the cable scope");
     if (m.cable.links() < 2) root.sub("cable").problem("links", "a cable fixed at both ends needs at least 2 links");
     if (m.tow.speed != 0.0 || m.tow.kind != TowPointMotion::Kind::straight)
@@ -206,13 +229,13 @@ void cross_check(Model& m, Section& root) {
   if (m.tow.kind == TowPointMotion::Kind::table && !m.tow.table_t.empty() &&
       (m.tow.table_t.front() > 0.0 || m.tow.table_t.back() < m.sim.duration))
     root.sub("tow_point").sub("table").problem("time_s", "the table must cover t = 0 to simulation.duration_s");
-  if (m.initial.shape == Initial::Shape::arc && m.end.type != EndBody::Type::fixed)
+  if (m.initial.shape == Initial::Shape::arc && m.bottom.type != CableEnd::Type::anchor)
     root.sub("initial").problem("shape", "'arc' is for a cable fixed at both ends");
-  if (m.initial.shape == Initial::Shape::trim && m.end.type == EndBody::Type::fixed)
+  if (m.initial.shape == Initial::Shape::trim && m.bottom.type == CableEnd::Type::anchor)
     root.sub("initial").problem("shape", "a cable fixed at both ends has no tow trim: use 'arc'");
-  if (m.initial.shape == Initial::Shape::straight && m.end.type == EndBody::Type::fixed)
+  if (m.initial.shape == Initial::Shape::straight && m.bottom.type == CableEnd::Type::anchor)
     root.sub("initial").problem("shape", "a straight line does not end at the anchor: use 'arc'");
-  if (m.initial.shape == Initial::Shape::trim && m.tow.kind == TowPointMotion::Kind::table)
+  if (m.initial.shape == Initial::Shape::trim && !vehicle && m.tow.kind == TowPointMotion::Kind::table)
     root.sub("initial").problem("shape", "trim needs a straight or turn motion; with a table give "
                                          "initial.shape: straight");
 }
@@ -225,12 +248,16 @@ Model load_model(const Source& source, bool keep_text) {
   Model m;
   m.name = root.has("name") ? root.text("name") : source.name();
   if (root.has("environment")) read_environment(root.sub("environment"), m.env);
-  read_cable(root.sub("cable"), m.cable);
-  read_end_body(root.sub("end_body"), m, root);
-  read_tow_point(root.sub("tow_point"), m.tow);
+  read_top_end(root.optional_sub("top_end"), m, root);
+  const bool vehicle = m.top.type == CableEnd::Type::vehicle;
+  if (!vehicle || root.has("end_body") || root.has("cable")) read_end_body(root.sub("end_body"), m, root);
+  if (!vehicle || root.has("cable")) read_cable(root.sub("cable"), m.cable);
+  if (m.docked || (vehicle && !root.has("end_body") && !root.has("cable"))) m.cable.link_length.clear();
+  if (!vehicle || root.has("tow_point")) read_tow_point(root.sub("tow_point"), m.tow);
   read_initial(root.optional_sub("initial"), m.initial);
   read_simulation(root.sub("simulation"), m.sim);
   read_output(root.optional_sub("output"), m.sim);
+  read_limits(root.optional_sub("limits"), m.sim);
   root.finish();
   reader.throw_if_any();
   cross_check(m, root);

@@ -21,6 +21,8 @@ Model load_model_string(const std::string& yaml, const std::string& name = "(inl
 
 /// Reads the `towfish:` section (load_towfish.cpp).
 void read_towfish(Section s, Towfish& f, const Environment& env);
+/// Reads the `vehicle:` section, the tow vehicle (load_vehicle.cpp).
+void read_vehicle(Section s, Vehicle& v, const Environment& env);
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kKnot = 1852.0 / 3600.0;

@@ -65,6 +65,13 @@ bool Section::has(const std::string& key) const {
   return map.IsMap() && map[key];
 }
 
+std::vector<std::string> Section::keys() const {
+  std::vector<std::string> out;
+  if (node_.IsMap())
+    for (const auto& kv : node_) out.push_back(kv.first.as<std::string>());
+  return out;
+}
+
 YAML::Node Section::get(const std::string& key) {
   used_.insert(key);
   if (!node_.IsMap()) return YAML::Node();

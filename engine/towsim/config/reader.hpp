@@ -52,6 +52,8 @@ class Section {
   const std::string& path() const { return path_; }
   std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   bool has(const std::string& key) const;
+  /// The keys of this mapping, in file order (for sections whose keys are names, such as foils).
+  std::vector<std::string> keys() const;
 
   double number(const std::string& key, Limits lim = {});
   double number(const std::string& key, double fallback, Limits lim);

@@ -3,11 +3,10 @@
 #include <Eigen/Cholesky>
 #include <Eigen/LU>
 
-#include "towsim/physics/actuator.hpp"
+#include "towsim/coupling/end.hpp"
 #include "towsim/physics/cable_loads.hpp"
 #include "towsim/physics/tow_point.hpp"
-#include "towsim/physics/towfish_control.hpp"
-#include "towsim/physics/towfish_loads.hpp"
+#include "towsim/physics/mass_properties.hpp"
 
 namespace towsim {
 
@@ -16,43 +15,39 @@ using Eigen::Vector3d;
 
 namespace {
 
-using Mat36 = Eigen::Matrix<double, 3, 6>;
-
-struct TowfishPose {
-  Vector3d r_o;
-  Eigen::Quaterniond q;
-  Vec6 nu;
-  Matrix3d R;
-};
-
-TowfishPose towfish_pose(const Model& m, const Eigen::Ref<const Eigen::VectorXd>& x) {
-  const int o = m.layout.towfish_offset;
-  TowfishPose p;
-  p.r_o = x.segment<3>(o);
-  p.q = Eigen::Quaterniond(x[o + 3], x[o + 4], x[o + 5], x[o + 6]).normalized();
-  p.nu = x.segment<6>(o + 7);
-  p.R = p.q.toRotationMatrix();
-  return p;
-}
-
-// Fills r, v of every joint from the tow point, the state and the end body.
-void joint_kinematics(const Model& m, const TowPointState& tp, const Eigen::Ref<const Eigen::VectorXd>& x,
-                      const TowfishPose* pose, Scratch& s) {
+// Fills the ends' kinematics and r, v of every joint: joint 0 from the top end, joints in x, joint N from
+// the bottom end.
+void joint_kinematics(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s) {
   const int N = m.layout.links;
-  s.r[0] = tp.p;
-  s.v[0] = tp.v;
+  end_kinematics(m.top, m.layout.top, x, s.top);
+  if (m.top.type == CableEnd::Type::prescribed) {
+    const TowPointState tp = tow_point(m.tow, t);
+    s.top.r = tp.p;
+    s.top.v = tp.v;
+    s.top.b = tp.a;
+  }
+  end_kinematics(m.bottom, m.layout.bottom, x, s.bottom);
+  if (N == 0) return;
+  s.r[0] = s.top.r;
+  s.v[0] = s.top.v;
   for (int j = 1; j <= m.layout.free_joints; ++j) {
     s.r[j] = x.segment<3>(m.layout.joint(j));
     s.v[j] = x.segment<3>(m.layout.joint(j) + 3);
   }
-  if (pose) {
-    const Vector3d& rt = m.end.towfish.tow_point_b;
-    s.r[N] = pose->r_o + pose->R * rt;
-    s.v[N] = pose->R * (pose->nu.head<3>() + pose->nu.tail<3>().cross(rt));
-  } else if (m.end.type == EndBody::Type::fixed) {
-    s.r[N] = m.end.fixed_position_n;
-    s.v[N].setZero();
+  if (m.bottom.is_point()) {
+    s.bottom.r = s.r[N];
+    s.bottom.v = s.v[N];
+  } else {
+    s.r[N] = s.bottom.r;
+    s.v[N] = s.bottom.v;
   }
+}
+
+void body_eval(const Model& m, const CableEnd& end, const BodySlots& slots, double t,
+               const Eigen::Ref<const Eigen::VectorXd>& x, EndState& es, BodyOutputs& out,
+               Eigen::Ref<Eigen::VectorXd> xdot) {
+  if (end.type == CableEnd::Type::towfish) towfish_eval(m, end.towfish, slots, x, es, out, xdot);
+  if (end.type == CableEnd::Type::vehicle) vehicle_eval(m, end.vehicle, slots, t, x, es, out, xdot);
 }
 
 // Half of each adjacent link's mass and normal added mass, lumped at joint j:
@@ -80,11 +75,18 @@ Matrix3d lumped_mass(const Model& m, const Scratch& s, int j) {
 }  // namespace
 
 Eigen::Vector3d joint_position(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x, int j) {
-  if (j == 0) return tow_point(m.tow, t).p;
-  if (j <= m.layout.free_joints) return x.segment<3>(m.layout.joint(j));
-  if (m.end.type == EndBody::Type::fixed) return m.end.fixed_position_n;
-  const TowfishPose p = towfish_pose(m, x);
-  return p.r_o + p.R * m.end.towfish.tow_point_b;
+  if (j >= 1 && j <= m.layout.free_joints) return x.segment<3>(m.layout.joint(j));
+  const CableEnd& end = j == 0 ? m.top : m.bottom;
+  switch (end.type) {
+    case CableEnd::Type::prescribed:
+      return tow_point(m.tow, t).p;
+    case CableEnd::Type::anchor:
+      return end.anchor_n;
+    default: {
+      const BodyPose p = body_pose(x, (j == 0 ? m.layout.top : m.layout.bottom).pose);
+      return p.r_o + p.R * end_tow_point(end);
+    }
+  }
 }
 
 double link_drift(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
@@ -113,15 +115,23 @@ double link_drift(const Model& m, double t, const Eigen::Ref<const Eigen::Vector
 }
 
 void project_state(const Model& m, double t, Eigen::Ref<Eigen::VectorXd> x) {
-  if (m.layout.towfish_offset >= 0) {
-    auto q = x.segment<4>(m.layout.towfish_offset + 3);
-    q /= q.norm();
-  }
+  for (const BodySlots* b : {&m.layout.top, &m.layout.bottom})
+    if (b->present()) {
+      auto q = x.segment<4>(b->pose + 3);
+      q /= q.norm();
+    }
+  if (m.layout.links == 0) return;
   // Scale each link to length L with one Newton step of 1/sqrt about 1 (x = |d|^2/L^2, 1/sqrt(x) ~ (3 - x)/2):
   // the residual is 3/8 (x - 1)^2, below 1e-9 for the drift of one step, and the next step removes it.
   // (A sequential sqrt and division per joint made this the costliest part of a step.)
-  const TowPointState tp = tow_point(m.tow, t);
-  Vector3d r_prev = tp.p, v_prev = tp.v;
+  EndState top;
+  end_kinematics(m.top, m.layout.top, x, top);
+  if (m.top.type == CableEnd::Type::prescribed) {
+    const TowPointState tp = tow_point(m.tow, t);
+    top.r = tp.p;
+    top.v = tp.v;
+  }
+  Vector3d r_prev = top.r, v_prev = top.v;
   const double* L = m.cable.link_length.data();
   const double* inv_L2 = m.cable.inv_length_sq.data();
   for (int j = 1; j <= m.layout.free_joints; ++j) {
@@ -143,32 +153,39 @@ void project_state(const Model& m, double t, Eigen::Ref<Eigen::VectorXd> x) {
 
 double mechanical_energy(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
   Scratch s(m);
-  const TowPointState tp = tow_point(m.tow, t);
-  TowfishPose pose;
-  const bool fish = m.layout.towfish_offset >= 0;
-  if (fish) pose = towfish_pose(m, x);
-  joint_kinematics(m, tp, x, fish ? &pose : nullptr, s);
+  joint_kinematics(m, t, x, s);
   const int N = m.layout.links;
   const Cable& c = m.cable;
   double E = 0.0;
-  for (int j = 0; j <= N; ++j) {
+  for (int j = 0; j <= N && N > 0; ++j) {
     double mass = 0.0, weight = 0.0;
     for (int k : {j, j + 1})
       if (k >= 1 && k <= N) {
         mass += 0.5 * c.mass_per_length * c.link_length[k - 1];
         weight += 0.5 * c.wet_weight_per_length * c.link_length[k - 1];
       }
-    if (j == N && m.end.type == EndBody::Type::sphere) {
-      mass += m.end.sphere.mass;
-      weight += m.end.sphere.wet_weight;
+    if (j == N && m.bottom.type == CableEnd::Type::sphere) {
+      mass += m.bottom.sphere.mass;
+      weight += m.bottom.sphere.wet_weight;
     }
     E += 0.5 * mass * s.v[j].squaredNorm() - weight * s.r[j].z();
   }
-  if (fish) {
-    const Towfish& f = m.end.towfish;
-    E += 0.5 * pose.nu.dot(f.mass_rb * pose.nu);
-    E -= f.mass * m.env.g * (pose.r_o + pose.R * f.cg_b).z();
-    E += m.env.rho * m.env.g * f.displaced_volume * pose.r_o.z();
+  const double rho_g = m.env.rho * m.env.g;
+  if (m.bottom.type == CableEnd::Type::towfish) {
+    const Towfish& f = m.bottom.towfish;
+    const BodyPose& p = s.bottom.pose;
+    E += 0.5 * p.nu.dot(f.mass_rb * p.nu);
+    E -= f.mass * m.env.g * (p.r_o + p.R * f.cg_b).z();
+    E += rho_g * f.displaced_volume * p.r_o.z();
+  }
+  if (m.top.type == CableEnd::Type::vehicle) {
+    const Vehicle& v = m.top.vehicle;
+    const BodySlots& L = m.layout.top;
+    const MassProperties mp = vehicle_mass_properties(v, m.env.rho, x.data() + L.tanks, x[L.fuel]);
+    const BodyPose& p = s.top.pose;
+    E += 0.5 * p.nu.dot(mp.M_rb * p.nu);
+    E -= mp.mass * m.env.g * (p.r_o + p.R * mp.cg_b).z();
+    E += rho_g * v.hull_volume * p.r_o.z();  // the mast's buoyancy is not counted (energy tests run without it)
   }
   return E;
 }
@@ -176,11 +193,8 @@ double mechanical_energy(const Model& m, double t, const Eigen::Ref<const Eigen:
 void prepare_drag_solve(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x, double gh,
                         Scratch& s) {
   const int N = m.layout.links;
-  const TowPointState tp = tow_point(m.tow, t);
-  TowfishPose pose;
-  const bool fish = m.layout.towfish_offset >= 0;
-  if (fish) pose = towfish_pose(m, x);
-  joint_kinematics(m, tp, x, fish ? &pose : nullptr, s);
+  if (N == 0) return;
+  joint_kinematics(m, t, x, s);
   for (int k = 1; k <= N; ++k) {
     const Vector3d d = s.r[k] - s.r[k - 1];
     s.e[k - 1] = d / d.norm();
@@ -193,8 +207,8 @@ void prepare_drag_solve(const Model& m, double t, const Eigen::Ref<const Eigen::
       const Matrix3d D_next = link_drag_damping(m.cable, m.env, s.e[j], 0.5 * (s.v[j + 1] + s.v[j]), m.cable.link_length[j]);
       D += 0.5 * D_next;
       D_prev = D_next;
-    } else if (m.end.type == EndBody::Type::sphere) {
-      const SphereBody& b = m.end.sphere;
+    } else if (m.bottom.type == CableEnd::Type::sphere) {
+      const SphereBody& b = m.bottom.sphere;
       M += (b.mass + (m.env.fluid_loads ? b.added_mass : 0.0)) * Matrix3d::Identity();
       if (m.env.fluid_loads) {
         const Vector3d u = s.v[N] - m.env.current_n;
@@ -221,31 +235,24 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
   const StateLayout& L = m.layout;
   const int N = L.links;
   const Cable& c = m.cable;
-  const bool fish = L.towfish_offset >= 0;
   xdot.setZero();
 
-  // 1. Tow point (prescribed) and towfish pose.
-  const TowPointState tp = tow_point(m.tow, t);
-  s.tow_accel_n = tp.a;
-  TowfishPose pose;
-  if (fish) {
-    pose = towfish_pose(m, x);
-    s.R_nb = pose.R;
-  }
-  joint_kinematics(m, tp, x, fish ? &pose : nullptr, s);
+  // 1. Kinematics of both ends and every joint.
+  joint_kinematics(m, t, x, s);
 
-  // 2. Towfish controller and actuators (derivatives of deflections, rates and error integrals).
-  if (fish) {
-    const Towfish& f = m.end.towfish;
-    const ControlMeasurement meas = measure_towfish(f, pose.r_o, pose.R, pose.nu, m.env.current_n);
-    const ControlOutput u = towfish_control(f.control, meas, x.data() + L.control_offset);
-    for (int i = 0; i < StateLayout::kControlSize; ++i) xdot[L.control_offset + i] = u.d_integral[i];
-    s.surface_command[0] = u.wing;
-    for (int i = 0; i < f.fins(); ++i) s.surface_command[i + 1] = f.fin_mixing.row(i).dot(u.channel);
-    for (int i = 0; i < L.surfaces; ++i) {
-      const int o = L.actuator(i);
-      actuator_derivative(f.surfaces[i].actuator, s.surface_command[i], x[o], x[o + 1], xdot[o], xdot[o + 1]);
+  // 2. Each body end: controller, actuators, propulsion, tanks, fuel, guidance; mass matrix and loads.
+  body_eval(m, m.top, L.top, t, x, s.top, s.top_out, xdot);
+  body_eval(m, m.bottom, L.bottom, t, x, s.bottom, s.bottom_out, xdot);
+  if (N == 0) {
+    // No cable: the top body alone.
+    if (L.top.present()) {
+      end_mobility(m.top, m.env, Matrix3d::Zero(), Vector3d::Zero(), s.top);
+      s.top.nudot = s.top.nudot_free;
+      write_pose_derivative(x, L.top.pose, s.top, xdot);
     }
+    s.tow_force_n.setZero();
+    s.end_force_n.setZero();
+    return;
   }
 
   // 3. Link geometry and distributed loads (wet weight, drag, side force), mid-point velocity.
@@ -259,7 +266,8 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
   // 4. Joint mobilities and tension-free accelerations b_j. An interior joint's mass matrix is
   //    M = c I - a e e^T - b f f^T (e, f its two links, a, b their half normal added masses), whose
   //    inverse applied to v is (v + a z1 e + b z2 f) / c with K z = (e.v, f.v), K = [c-a, -g b; -g a, c-b],
-  //    g = e.f (Woodbury). Only the products W e_j, W e_{j+1} and W F_j are needed; ends use full matrices.
+  //    g = e.f (Woodbury). Only the products W e_j, W e_{j+1} and W F_j are needed. The two end joints
+  //    get their mobility from the end (coupling/end.hpp): the same function at joint 0 and joint N.
   const double ma = m.env.fluid_loads ? c.added_mass_per_length : 0.0;
   for (int j = 0; j <= N; ++j) {
     s.F[j] = Vector3d::Zero();
@@ -268,8 +276,6 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
   }
   s.M[0] = lumped_mass(m, s, 0);
   s.M[N] = lumped_mass(m, s, N);
-  s.W[0].setZero();
-  s.b[0] = tp.a;
   for (int j = 1; j < N; ++j) {
     const double La = 0.5 * c.link_length[j - 1], Lb = 0.5 * c.link_length[j];
     const double a = ma * La, bb = ma * Lb, cc = (c.mass_per_length + ma) * (La + Lb);
@@ -285,51 +291,15 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
     s.W_e_self[j] = mobility(e);
     s.W_e_next[j] = mobility(f);
   }
-  Mat36 J;
-  Eigen::LLT<Mat6> A_llt;
-  Vec6 nudot_free = Vec6::Zero();
-  switch (m.end.type) {
-    case EndBody::Type::fixed:
-      s.W[N].setZero();
-      s.b[N].setZero();
-      break;
-    case EndBody::Type::none:
-    case EndBody::Type::sphere: {
-      Matrix3d M = s.M[N];
-      Vector3d F = s.F[N];
-      if (m.end.type == EndBody::Type::sphere) {
-        const SphereBody& b = m.end.sphere;
-        M += (b.mass + (m.env.fluid_loads ? b.added_mass : 0.0)) * Matrix3d::Identity();
-        F.z() += b.wet_weight;
-        if (m.env.fluid_loads) {
-          const Vector3d u = s.v[N] - m.env.current_n;
-          F -= 0.5 * m.env.rho * b.drag_coeff * b.area * u.norm() * u;
-        }
-      }
-      s.W[N] = M.inverse();
-      s.b[N] = s.W[N] * F;
-      break;
-    }
-    case EndBody::Type::towfish: {
-      const Towfish& f = m.end.towfish;
-      const Vector3d& rt = f.tow_point_b;
-      const Vector3d w = pose.nu.tail<3>();
-      J.leftCols<3>() = pose.R;
-      J.rightCols<3>() = -pose.R * skew(rt);
-      const Vector3d bias = pose.R * w.cross(pose.nu.head<3>() + w.cross(rt));
-      const Mat6 A = f.mass_total + J.transpose() * s.M[N] * J;
-      A_llt.compute(A);
-      for (int i = 0; i < L.surfaces; ++i) s.deflection[i] = x[L.actuator(i)];
-      const Vec6 tau = towfish_loads(f, m.env, pose.R, pose.nu, s.deflection.data());
-      nudot_free = A_llt.solve(tau + J.transpose() * (s.F[N] - s.M[N] * bias));
-      s.W[N] = J * A_llt.solve(J.transpose());
-      s.b[N] = J * nudot_free + bias;
-      break;
-    }
-  }
+  end_mobility(m.top, m.env, s.M[0], s.F[0], s.top);
+  end_mobility(m.bottom, m.env, s.M[N], s.F[N], s.bottom);
+  s.W[0] = s.top.W;
+  s.b[0] = s.top.b;
+  s.W[N] = s.bottom.W;
+  s.b[N] = s.bottom.b;
 
   // 5. Tridiagonal tension system, one row per link, and its solution (Thomas algorithm).
-  s.W_e_next[0].setZero();
+  s.W_e_next[0] = s.W[0] * s.e[0];
   s.W_e_self[N] = s.W[N] * s.e[N - 1];
   const double beta = m.sim.constraint_rate;
   for (int k = 1; k <= N; ++k) {
@@ -349,7 +319,8 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
   }
   for (int k = N - 2; k >= 0; --k) s.tension[k] -= s.cprime[k] * s.tension[k + 1];
 
-  // 6. Joint accelerations and the cable's forces on the two bodies.
+  // 6. Joint accelerations and the cable's forces on the two ends (equal and opposite to the forces that
+  //    the ends' tow points exert on the cable).
   auto accel = [&](int j) {
     Vector3d a = s.b[j];
     if (j >= 1) a -= s.tension[j - 1] * s.W_e_self[j];
@@ -361,25 +332,19 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
     xdot.segment<3>(o) = s.v[j];
     xdot.segment<3>(o + 3) = accel(j);
   }
-  s.tow_force_n = s.tension[0] * s.e[0] + 0.5 * s.f[0] - s.M[0] * tp.a;
+  s.tow_accel_n = accel(0);
+  s.tow_force_n = s.tension[0] * s.e[0] + 0.5 * s.f[0] - s.M[0] * s.tow_accel_n;
   const Vector3d a_end = accel(N);
   s.end_force_n = 0.5 * s.f[N - 1] - s.M[N] * a_end - s.tension[N - 1] * s.e[N - 1];
 
-  // 7. Towfish rigid-body derivatives.
-  if (fish) {
-    const int o = L.towfish_offset;
-    s.towfish_nudot = nudot_free - A_llt.solve(J.transpose() * s.e[N - 1]) * s.tension[N - 1];
-    xdot.segment<3>(o) = pose.R * pose.nu.head<3>();
-    const Vector3d w = pose.nu.tail<3>();
-    const Eigen::Quaterniond& q = pose.q;
-    // qdot = 1/2 q (x) (0, w), plus a pull back to |q| = 1.
-    const double qn2 = x.segment<4>(o + 3).squaredNorm();
-    const double k = 1.0 * (1.0 - qn2);
-    xdot[o + 3] = 0.5 * (-q.x() * w.x() - q.y() * w.y() - q.z() * w.z()) + k * x[o + 3];
-    xdot[o + 4] = 0.5 * (q.w() * w.x() + q.y() * w.z() - q.z() * w.y()) + k * x[o + 4];
-    xdot[o + 5] = 0.5 * (q.w() * w.y() + q.z() * w.x() - q.x() * w.z()) + k * x[o + 5];
-    xdot[o + 6] = 0.5 * (q.w() * w.z() + q.x() * w.y() - q.y() * w.x()) + k * x[o + 6];
-    xdot.segment<6>(o + 7) = s.towfish_nudot;
+  // 7. Body ends: accelerations under the cable force at their tow points, and pose derivatives.
+  if (L.top.present()) {
+    s.top.nudot = body_acceleration(s.top, s.tension[0] * s.e[0]);
+    write_pose_derivative(x, L.top.pose, s.top, xdot);
+  }
+  if (L.bottom.present()) {
+    s.bottom.nudot = body_acceleration(s.bottom, -s.tension[N - 1] * s.e[N - 1]);
+    write_pose_derivative(x, L.bottom.pose, s.bottom, xdot);
   }
 }
 

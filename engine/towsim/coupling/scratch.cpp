@@ -11,8 +11,10 @@ Scratch::Scratch(const Model& model) {
   e.assign(n, Eigen::Vector3d::Zero());
   f.assign(n, Eigen::Vector3d::Zero());
   for (auto* a : {&len, &tension, &lower, &diag, &upper, &rhs, &cprime}) a->assign(n, 0.0);
-  surface_command.assign(model.layout.surfaces, 0.0);
-  deflection.assign(model.layout.surfaces, 0.0);
+  for (auto [out, slots] : {std::pair{&top_out, &model.layout.top}, std::pair{&bottom_out, &model.layout.bottom}}) {
+    out->command.assign(slots->surfaces, 0.0);
+    out->deflection.assign(slots->surfaces, 0.0);
+  }
 }
 
 }  // namespace towsim

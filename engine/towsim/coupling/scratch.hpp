@@ -4,6 +4,8 @@
 #include <Eigen/Core>
 #include <vector>
 
+#include "towsim/coupling/body_eval.hpp"
+#include "towsim/coupling/end.hpp"
 #include "towsim/model/model.hpp"
 #include "towsim/physics/rigid_body.hpp"
 
@@ -17,14 +19,13 @@ struct Scratch {
   // Links 1..N at [k-1]
   std::vector<Eigen::Vector3d> e, f;
   std::vector<double> len, tension, lower, diag, upper, rhs, cprime;
+  // The two ends and what their bodies report
+  EndState top, bottom;
+  BodyOutputs top_out, bottom_out;
   // Results of the last evaluation
-  Eigen::Vector3d tow_force_n = Eigen::Vector3d::Zero();   ///< force of the cable on the tow vehicle [N]
-  Eigen::Vector3d end_force_n = Eigen::Vector3d::Zero();   ///< force of the cable on the end body [N]
-  Eigen::Vector3d tow_accel_n = Eigen::Vector3d::Zero();
-  Vec6 towfish_nudot = Vec6::Zero();
-  std::vector<double> surface_command;                     ///< per towfish surface [rad]
-  std::vector<double> deflection;                          ///< per towfish surface, from the state [rad]
-  Eigen::Matrix3d R_nb = Eigen::Matrix3d::Identity();
+  Eigen::Vector3d tow_force_n = Eigen::Vector3d::Zero();   ///< force of the cable on the top end [N]
+  Eigen::Vector3d end_force_n = Eigen::Vector3d::Zero();   ///< force of the cable on the bottom end [N]
+  Eigen::Vector3d tow_accel_n = Eigen::Vector3d::Zero();   ///< acceleration of joint 0 [m/s^2]
 
   explicit Scratch(const Model& model);
 };

@@ -8,6 +8,8 @@
 #include <vector>
 
 #include "towsim/model/state_layout.hpp"
+#include "towsim/model/surface.hpp"
+#include "towsim/model/vehicle.hpp"
 
 namespace towsim {
 
@@ -41,38 +43,6 @@ struct Cable {
   double scope() const;
 };
 
-/// Second-order actuator: delta'' = wn^2 (delta_c - delta) - 2 zeta wn delta', with rate and deflection limits.
-struct Actuator {
-  double natural_frequency = 8.0;  ///< wn [rad/s]
-  double damping = 0.8;            ///< zeta [-]
-  double rate_limit = 0.5;         ///< [rad/s]
-  double deflection_limit = 0.4;   ///< [rad]
-};
-
-/// A lifting surface (wing or fin) whose force comes from the local relative flow at its centre of pressure.
-/// Positive deflection turns the lift along `normal_b` (lift direction at zero flow angle): alpha = alpha_flow + delta.
-struct LiftingSurface {
-  std::string name;
-  Eigen::Vector3d position_b = Eigen::Vector3d::Zero();  ///< centre of pressure, body [m]
-  Eigen::Vector3d normal_b = Eigen::Vector3d::UnitZ();   ///< unit lift direction at positive incidence, body
-  Eigen::Vector3d span_b = Eigen::Vector3d::UnitY();     ///< unit span axis = x_b x normal_b
-  double area = 0.0;               ///< planform [m^2]
-  double aspect_ratio = 1.0;       ///< effective [-]
-  double lift_slope = 2.5;         ///< dC_L/dalpha [1/rad]
-  double crossflow_drag_coeff = 0.56;  ///< C_Dc for the alpha|alpha| term [-]
-  double stall_angle = 0.3;        ///< [rad]
-  double drag_coeff_zero = 0.01;   ///< C_D0 [-]
-  double oswald = 0.8;             ///< span efficiency e in C_D = C_D0 + C_L^2/(pi e A) [-]
-  Actuator actuator;
-};
-
-/// PID + feed-forward on one channel: u = ff + kp e + ki int(e) - kd d(y)/dt, clamped by the actuators.
-struct Pid {
-  double kp = 0.0, ki = 0.0, kd = 0.0;  ///< SI per channel [rad per unit of the measured quantity]
-  double feed_forward = 0.0;            ///< [rad]
-  double integrator_limit = 1.0;        ///< |ki * int(e)| bound (anti-windup) [rad]
-};
-
 struct TowfishControl {
   double depth_setpoint = 0.0;  ///< [m]
   double pitch_setpoint = 0.0;  ///< [rad]
@@ -90,16 +60,9 @@ struct Towfish {
   double displaced_volume = 0.0;                        ///< [m^3]
   Eigen::Vector3d cg_b = Eigen::Vector3d::Zero();        ///< centre of gravity, body [m]
   Eigen::Matrix3d inertia_cg = Eigen::Matrix3d::Zero();  ///< about the CG, body axes [kg m^2]
-  Eigen::Matrix<double, 6, 1> added_mass = Eigen::Matrix<double, 6, 1>::Zero();  ///< diag, positive [kg, kg m^2]
+  Eigen::Matrix<double, 6, 6> added_mass = Eigen::Matrix<double, 6, 6>::Zero();  ///< symmetric, positive [kg, kg m, kg m^2]
   Eigen::Vector3d tow_point_b = Eigen::Vector3d::Zero();  ///< [m]
-  // Hull
-  double length = 0.0, diameter = 0.0;  ///< [m]
-  double axial_drag_coeff = 0.0;        ///< on the frontal area [-]
-  double hull_crossflow_drag_coeff = 1.1;
-  double body_lift_coeff = 0.0;         ///< viscous body lift per rad on frontal area [-], acting at body_lift_x
-  double body_lift_x = 0.0;             ///< [m]
-  std::vector<double> strip_x, strip_weight_diameter;  ///< Gauss points for cross-flow drag: x [m], w * D(x) [m^2]
-  double roll_damping = 0.0;            ///< hull roll damping K_pp [N m s^2]
+  Hull hull;
   std::vector<LiftingSurface> surfaces;  ///< surface 0 is the depressor wing
   Eigen::Matrix<double, Eigen::Dynamic, 3> fin_mixing;  ///< fin deflection per unit (roll, pitch, yaw) command
   TowfishControl control;
@@ -116,11 +79,17 @@ struct SphereBody {
   double drag_coeff = 0.0, area = 0.0;  ///< C_d [-] on A [m^2]
 };
 
-struct EndBody {
-  enum class Type { none, sphere, towfish, fixed } type = Type::none;
+/// One end of the cable. Both ends are a choice of the same kinds; the tension solve sees each only through
+/// its mobility (coupling/end.hpp). Top: prescribed (the infinitely large tow vehicle), vehicle (the RMV) or
+/// anchor. Bottom: free (bare cable end), sphere, towfish or anchor.
+struct CableEnd {
+  enum class Type { prescribed, vehicle, towfish, sphere, anchor, free } type = Type::free;
   SphereBody sphere;
   Towfish towfish;
-  Eigen::Vector3d fixed_position_n = Eigen::Vector3d::Zero();  ///< anchor for Type::fixed [m]
+  Vehicle vehicle;
+  Eigen::Vector3d anchor_n = Eigen::Vector3d::Zero();  ///< anchor position [m]
+  bool is_body() const { return type == Type::vehicle || type == Type::towfish; }
+  bool is_point() const { return type == Type::sphere || type == Type::free; }
 };
 
 /// Prescribed tow-point motion (the infinitely large tow vehicle).
@@ -156,18 +125,25 @@ struct Simulation {
   double drift_limit = 1e-3;    ///< largest |length error| / L before the run is stopped [-]
   double output_rate = 10.0;    ///< [Hz]
   double shape_interval = 10.0;  ///< cable shape snapshots every [s]
+  double towfish_roll_limit = 1.0472;  ///< loss of control beyond this towfish roll [rad] (60 deg)
+  double towfish_min_speed = 0.3;      ///< loss of control below this towfish speed through water [m/s]
 };
 
 struct Model {
   std::string name;
   Environment env;
   Cable cable;
-  EndBody end;
-  TowPointMotion tow;
+  CableEnd top;            ///< joint 0
+  CableEnd bottom;         ///< joint N
+  bool docked = false;     ///< zero scope: the bottom towfish carried rigidly on the top vehicle (no cable)
+  TowPointMotion tow;      ///< the prescribed top end's motion
   Initial initial;
   Simulation sim;
   StateLayout layout;
   std::string config_text;  ///< the resolved configuration, stored with every output
 };
+
+/// The state layout of a model's ends and cable (state_layout.hpp).
+StateLayout make_layout(const Model& m);
 
 }  // namespace towsim

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "towsim/physics/pid.hpp"
+
 namespace towsim {
 
 ControlMeasurement measure_towfish(const Towfish&, const Eigen::Vector3d& r_n, const Eigen::Matrix3d& R_nb,
@@ -20,23 +22,13 @@ ControlMeasurement measure_towfish(const Towfish&, const Eigen::Vector3d& r_n, c
   return m;
 }
 
-namespace {
-// One loop: u = ff + kp e + ki I - kd rate; returns dI/dt = e unless the integral term is saturated.
-double loop(const Pid& k, double error, double rate, double integral, double& d_integral) {
-  const double i_term = k.ki * integral;
-  const bool saturated = (i_term >= k.integrator_limit && error * k.ki > 0) ||
-                         (i_term <= -k.integrator_limit && error * k.ki < 0);
-  d_integral = saturated ? 0.0 : error;
-  return k.feed_forward + k.kp * error + std::clamp(i_term, -k.integrator_limit, k.integrator_limit) - k.kd * rate;
-}
-}  // namespace
 
 ControlOutput towfish_control(const TowfishControl& c, const ControlMeasurement& m, const double* I) {
   ControlOutput out;
-  out.wing = loop(c.depth, c.depth_setpoint - m.depth, m.depth_rate, I[0], out.d_integral[0]);
-  out.channel[1] = loop(c.pitch, c.pitch_setpoint - m.pitch, m.rates.y(), I[1], out.d_integral[1]);
-  out.channel[0] = loop(c.roll, c.roll_setpoint - m.roll, m.rates.x(), I[2], out.d_integral[2]);
-  out.channel[2] = loop(c.yaw, m.sideslip, m.rates.z(), I[3], out.d_integral[3]);
+  out.wing = pid_loop(c.depth, c.depth_setpoint - m.depth, m.depth_rate, I[0], out.d_integral[0]);
+  out.channel[1] = pid_loop(c.pitch, c.pitch_setpoint - m.pitch, m.rates.y(), I[1], out.d_integral[1]);
+  out.channel[0] = pid_loop(c.roll, c.roll_setpoint - m.roll, m.rates.x(), I[2], out.d_integral[2]);
+  out.channel[2] = pid_loop(c.yaw, m.sideslip, m.rates.z(), I[3], out.d_integral[3]);
   if (!c.enabled) {
     out.wing = c.depth.feed_forward;
     out.channel = Eigen::Vector3d(c.roll.feed_forward, c.pitch.feed_forward, c.yaw.feed_forward);

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "towsim/physics/hull_loads.hpp"
 #include "towsim/physics/lifting_surface.hpp"
 
 namespace towsim {
@@ -24,36 +25,12 @@ Vec6 towfish_loads(const Towfish& f, const Environment& env, const Eigen::Matrix
   const Eigen::Vector3d vc_b = R_nb.transpose() * env.current_n;
   Vec6 nu_r = nu;
   nu_r.head<3>() -= vc_b;
-  const double u = nu_r[0], v = nu_r[1], w = nu_r[2], p = nu_r[3], q = nu_r[4], r = nu_r[5];
-  const double half_rho = 0.5 * env.rho;
 
   // Added-mass Coriolis (Munk moment) and the added-mass force of turning in a current.
-  const Vec6 ma = f.added_mass;
-  tau -= coriolis_times_nu(ma.asDiagonal().toDenseMatrix(), nu_r);
-  tau.head<3>() -= ma.head<3>().cwiseProduct(omega.cross(vc_b));
+  tau -= coriolis_times_nu(f.added_mass, nu_r);
+  tau -= f.added_mass.leftCols<3>() * omega.cross(vc_b);
 
-  // Hull: axial drag, cross-flow drag by strips, viscous body lift, roll damping.
-  const double a_front = 0.25 * 3.14159265358979323846 * f.diameter * f.diameter;
-  tau[0] -= half_rho * f.axial_drag_coeff * a_front * u * std::abs(u);
-  for (std::size_t i = 0; i < f.strip_x.size(); ++i) {
-    const double x = f.strip_x[i];
-    const double vl = v + x * r, wl = w - x * q;
-    const double k = half_rho * f.hull_crossflow_drag_coeff * f.strip_weight_diameter[i] * std::hypot(vl, wl);
-    tau[1] -= k * vl;
-    tau[2] -= k * wl;
-    tau[4] += x * k * wl;
-    tau[5] -= x * k * vl;
-  }
-  {
-    const double x = f.body_lift_x;
-    const double k = half_rho * f.body_lift_coeff * a_front * std::abs(u);
-    const double Y = -k * (v + x * r), Z = -k * (w - x * q);
-    tau[1] += Y;
-    tau[2] += Z;
-    tau[4] -= x * Z;
-    tau[5] += x * Y;
-  }
-  tau[3] -= f.roll_damping * p * std::abs(p);
+  tau += hull_loads(f.hull, env.rho, nu_r);
 
   // Lifting surfaces, each in its own local flow.
   for (std::size_t s = 0; s < f.surfaces.size(); ++s) {

@@ -1,10 +1,13 @@
 #include "towsim/run/run.hpp"
 
 #include <chrono>
+#include <functional>
+#include <limits>
 #include <cmath>
 #include <sstream>
 
 #include "towsim/coupling/derivative.hpp"
+#include "towsim/coupling/end.hpp"
 #include "towsim/integrate/ode.hpp"
 #include "towsim/physics/rigid_body.hpp"
 #include "towsim/physics/tow_point.hpp"
@@ -34,53 +37,90 @@ class CoupledSystem : public OdeSystem {
   double gh_ = 0.0;
 };
 
-// Channels recorded at every output time, computed from a derivative evaluation at that state.
+// Channels recorded at every output time, computed from a derivative evaluation at that state: one list of
+// {name, unit, value}, so names and values cannot drift apart. The tow vehicle's channels exist only
+// with a vehicle.
+struct Sample {
+  const Model& m;
+  double t;
+  const Eigen::VectorXd& x;
+  const Scratch& s;
+  double drift;
+};
+
 class Recorder {
  public:
   Recorder(const Model& m, TimeHistory& h) : m_(m), h_(h), xdot_(m.layout.size) {
-    add("time", "s");
-    add("tension_top", "N");
-    add("tension_bottom", "N");
-    for (const char* c : {"tow_x", "tow_y", "tow_z", "end_x", "end_y", "end_z"}) add(c, "m");
-    add("depth", "m");
-    add("layback", "m");
-    for (const char* c : {"roll", "pitch", "yaw"}) add(c, "rad");
-    add("speed_through_water", "m/s");
-    if (m.layout.towfish_offset >= 0)
-      for (const auto& s : m.end.towfish.surfaces) {
-        add("deflection_" + s.name, "rad");
-        add("command_" + s.name, "rad");
+    const int N = m.layout.links;
+    const bool fish = m.layout.bottom.present();
+    const bool veh = m.top.type == CableEnd::Type::vehicle;
+    add("time", "s", [](const Sample& q) { return q.t; });
+    add("tension_top", "N", [](const Sample& q) { return q.s.tow_force_n.norm(); });
+    add("tension_bottom", "N", [](const Sample& q) { return q.s.end_force_n.norm(); });
+    for (int i = 0; i < 3; ++i)
+      add(std::string("tow_") + "xyz"[i], "m", [i](const Sample& q) { return q.s.top.r[i]; });
+    for (int i = 0; i < 3; ++i)
+      add(std::string("end_") + "xyz"[i], "m", [i, fish](const Sample& q) { return fish ? q.s.bottom.pose.r_o[i] : q.s.bottom.r[i]; });
+    add("depth", "m", [fish](const Sample& q) { return fish ? q.s.bottom.pose.r_o.z() : q.s.bottom.r.z(); });
+    add("layback", "m", [fish](const Sample& q) {
+      Eigen::Vector3d d = (fish ? q.s.bottom.pose.r_o : q.s.bottom.r) - q.s.top.r;
+      d.z() = 0.0;
+      return d.norm();
+    });
+    for (int i = 0; i < 3; ++i)
+      add(std::string(i == 0 ? "roll" : i == 1 ? "pitch" : "yaw"), "rad",
+          [i, fish](const Sample& q) { return fish ? euler_zyx(q.s.bottom.pose.R)[i] : 0.0; });
+    add("speed_through_water", "m/s", [fish](const Sample& q) {
+      const Eigen::Vector3d v = fish ? Eigen::Vector3d(q.s.bottom.pose.R * q.s.bottom.pose.nu.head<3>()) : q.s.bottom.v;
+      return (v - q.m.env.current_n).norm();
+    });
+    if (fish)
+      for (int i = 0; i < m.layout.bottom.surfaces; ++i) {
+        const std::string& n = m.bottom.towfish.surfaces[i].name;
+        add("deflection_" + n, "rad", [i](const Sample& q) { return q.s.bottom_out.deflection[i]; });
+        add("command_" + n, "rad", [i](const Sample& q) { return q.s.bottom_out.command[i]; });
       }
-    add("link_drift", "1");
+    add("link_drift", "1", [](const Sample& q) { return q.drift; });
+    (void)N;
+    // The tow vehicle.
+    auto veh_add = [&](const std::string& n, const std::string& u, std::function<double(const Sample&)> f) {
+      if (veh) add(n, u, std::move(f));
+    };
+    veh_add("rmv_x", "m", [](const Sample& q) { return q.s.top.pose.r_o.x(); });
+    veh_add("rmv_y", "m", [](const Sample& q) { return q.s.top.pose.r_o.y(); });
+    veh_add("rmv_depth", "m", [](const Sample& q) { return q.s.top.pose.r_o.z(); });
+    for (int i = 0; i < 3; ++i)
+      veh_add(std::string("rmv_") + (i == 0 ? "roll" : i == 1 ? "pitch" : "yaw"), "rad",
+              [i](const Sample& q) { return euler_zyx(q.s.top.pose.R)[i]; });
+    veh_add("rmv_speed", "m/s", [](const Sample& q) {
+      return (q.s.top.pose.nu.head<3>() - q.s.top.pose.R.transpose() * q.m.env.current_n).norm();
+    });
+    veh_add("rmv_engine_rpm", "rpm", [](const Sample& q) { return q.s.top_out.propulsion.engine_rpm; });
+    veh_add("rmv_rack", "1", [](const Sample& q) { return q.s.top_out.propulsion.rack; });
+    veh_add("rmv_power", "W", [](const Sample& q) { return q.s.top_out.propulsion.engine_power; });
+    veh_add("rmv_power_limited", "1", [](const Sample& q) { return q.s.top_out.propulsion.limited ? 1.0 : 0.0; });
+    veh_add("rmv_thrust", "N", [](const Sample& q) { return q.s.top_out.propulsion.effective_thrust; });
+    veh_add("rmv_mast_immersion", "m", [](const Sample& q) { return q.s.top_out.mast.immersion; });
+    veh_add("rmv_heading_command", "rad", [](const Sample& q) { return q.x[q.m.layout.top.guidance]; });
+    veh_add("rmv_turning", "1", [](const Sample& q) { return q.s.top_out.control.turning ? 1.0 : 0.0; });
+    veh_add("rmv_mass", "kg", [](const Sample& q) { return q.s.top_out.mass.mass; });
+    veh_add("rmv_bg", "m", [](const Sample& q) { return q.s.top_out.mass.cg_b.z(); });
+    veh_add("rmv_fuel_fill", "1", [](const Sample& q) { return q.x[q.m.layout.top.fuel]; });
+    if (veh) {
+      const Vehicle& v = m.top.vehicle;
+      for (int i = 0; i < v.surface_count(); ++i) {
+        add("rmv_deflection_" + v.surfaces[i].name, "rad", [i](const Sample& q) { return q.s.top_out.deflection[i]; });
+        add("rmv_command_" + v.surfaces[i].name, "rad", [i](const Sample& q) { return q.s.top_out.command[i]; });
+      }
+      for (int i = 0; i < m.layout.top.tank_count; ++i)
+        add("rmv_tank_" + v.tanks[i].name, "m^3", [i](const Sample& q) { return q.x[q.m.layout.top.tanks + i]; });
+    }
   }
 
   void record(double t, const Eigen::VectorXd& x, Scratch& s, double drift) {
     calc_derivative(m_, t, x, s, xdot_);
-    const TowPointState tp = tow_point(m_.tow, t);
-    const int N = m_.layout.links;
-    const Eigen::Vector3d r_end = joint_position(m_, t, x, N);
-    Eigen::Vector3d p_end = r_end, v_end = Eigen::Vector3d::Zero(), euler = Eigen::Vector3d::Zero();
-    const int o = m_.layout.towfish_offset;
-    if (o >= 0) {
-      p_end = x.segment<3>(o);
-      euler = euler_zyx(s.R_nb);
-      v_end = s.R_nb * x.segment<3>(o + 7);
-    } else if (m_.layout.free_joints == N) {
-      v_end = x.segment<3>(m_.layout.joint(N) + 3);
-    }
-    Eigen::Vector3d horiz = r_end - tp.p;
-    horiz.z() = 0.0;
-    std::size_t c = 0;
-    for (double v : {t, s.tow_force_n.norm(), s.end_force_n.norm(), tp.p.x(), tp.p.y(), tp.p.z(), p_end.x(),
-                     p_end.y(), p_end.z(), p_end.z(), horiz.norm(), euler.x(), euler.y(), euler.z(),
-                     (v_end - m_.env.current_n).norm()})
-      h_.columns[c++].push_back(v);
-    if (o >= 0)
-      for (int i = 0; i < m_.layout.surfaces; ++i) {
-        h_.columns[c++].push_back(x[m_.layout.actuator(i)]);
-        h_.columns[c++].push_back(s.surface_command[i]);
-      }
-    h_.columns[c++].push_back(drift);
+    const Sample q{m_, t, x, s, drift};
+    for (std::size_t c = 0; c < fn_.size(); ++c) h_.columns[c].push_back(fn_[c](q));
   }
 
   void shape(double t, const Eigen::VectorXd& x) {
@@ -95,14 +135,30 @@ class Recorder {
   const Model& m_;
   TimeHistory& h_;
   Eigen::VectorXd xdot_;
-  void add(const std::string& n, const std::string& u) {
+  std::vector<std::function<double(const Sample&)>> fn_;
+  void add(const std::string& n, const std::string& u, std::function<double(const Sample&)> f) {
     h_.names.push_back(n);
     h_.units.push_back(u);
     h_.columns.emplace_back();
+    fn_.push_back(std::move(f));
   }
 };
 
 // Checks an accepted step; fills status and returns false when the run must stop.
+// The top end moves through the water (a vehicle, or a prescribed motion at speed): a towfish that stops
+// has lost control. A cable hanging in still water has not.
+bool towed(const Model& m) {
+  return m.top.type == CableEnd::Type::vehicle ||
+         (m.top.type == CableEnd::Type::prescribed && (m.tow.speed > 0.0 || m.tow.kind == TowPointMotion::Kind::table));
+}
+
+Eigen::Vector3d joint_velocity_top(const Model& m, double t, const Eigen::VectorXd& x) {
+  if (m.top.type == CableEnd::Type::prescribed) return tow_point(m.tow, t).v;
+  if (m.top.type != CableEnd::Type::vehicle) return Eigen::Vector3d::Zero();
+  const BodyPose p = body_pose(x, m.layout.top.pose);
+  return p.R * p.nu.head<3>();
+}
+
 bool healthy(const Model& m, double t, const Eigen::VectorXd& x, double drift, RunStatus& st) {
   if (!x.allFinite())
     for (int i = 0; i < x.size(); ++i)
@@ -116,16 +172,44 @@ bool healthy(const Model& m, double t, const Eigen::VectorXd& x, double drift, R
     st = {RunStatus::Code::diverged, t, "cable", os.str()};
     return false;
   }
-  const Eigen::Vector3d v_tow = tow_point(m.tow, t).v;
+  const Eigen::Vector3d v_top = joint_velocity_top(m, t, x);
   constexpr double kRunawaySpeed = 100.0;  // m/s relative to the tow point: far beyond any towed cable
   for (int j = 1; j <= m.layout.free_joints; ++j)
-    if ((x.segment<3>(m.layout.joint(j) + 3) - v_tow).squaredNorm() > kRunawaySpeed * kRunawaySpeed) {
+    if ((x.segment<3>(m.layout.joint(j) + 3) - v_top).squaredNorm() > kRunawaySpeed * kRunawaySpeed) {
       st = {RunStatus::Code::diverged, t, "cable joint " + std::to_string(j), "runaway velocity (> 100 m/s)"};
       return false;
     }
-  if (m.layout.towfish_offset >= 0 && x.segment<3>(m.layout.towfish_offset + 10).norm() > 50.0) {
-    st = {RunStatus::Code::diverged, t, "towfish", "runaway angular rate (> 50 rad/s)"};
+  for (const auto& [slots, name] : {std::pair{&m.layout.top, "tow vehicle"}, std::pair{&m.layout.bottom, "towfish"}})
+    if (slots->present() && x.segment<3>(slots->pose + 10).norm() > 50.0) {
+      st = {RunStatus::Code::diverged, t, name, "runaway angular rate (> 50 rad/s)"};
+      return false;
+    }
+  // Loss of control: the run stops and says what happened.
+  auto lost = [&](const char* who, const std::string& why) {
+    st = {RunStatus::Code::lost_control, t, who, why};
     return false;
+  };
+  constexpr double kDeg = 180.0 / 3.14159265358979323846;
+  if (m.layout.top.present()) {
+    const BodyPose p = body_pose(x, m.layout.top.pose);
+    const double roll = euler_zyx(p.R).x();
+    const Vehicle& v = m.top.vehicle;
+    if (std::abs(roll) > v.roll_limit)
+      return lost("tow vehicle", "roll " + std::to_string(roll * kDeg) + " deg beyond vehicle.limits.roll_deg " +
+                                     std::to_string(v.roll_limit * kDeg));
+    if (p.r_o.z() < v.broach_depth)
+      return lost("tow vehicle", "broached: hull axis at " + std::to_string(p.r_o.z()) + " m depth, the hull top out of the water");
+  }
+  if (m.layout.bottom.present()) {
+    const BodyPose p = body_pose(x, m.layout.bottom.pose);
+    const double roll = euler_zyx(p.R).x();
+    if (std::abs(roll) > m.sim.towfish_roll_limit)
+      return lost("towfish", "roll " + std::to_string(roll * kDeg) + " deg beyond limits.towfish_roll_deg " +
+                                 std::to_string(m.sim.towfish_roll_limit * kDeg));
+    const double speed = (p.R * p.nu.head<3>() - m.env.current_n).norm();
+    if (m.env.fluid_loads && towed(m) && speed < m.sim.towfish_min_speed)
+      return lost("towfish", "speed through water " + std::to_string(speed) + " m/s below limits.towfish_min_speed_m_s " +
+                                 std::to_string(m.sim.towfish_min_speed));
   }
   return true;
 }
@@ -141,16 +225,28 @@ int TimeHistory::column(const std::string& name) const {
 std::string RunStatus::str() const {
   if (code == Code::ok) return "ok";
   std::ostringstream os;
-  os << "diverged at t = " << time << " s in " << component << ": " << reason;
+  os << (code == Code::lost_control ? "lost control" : "diverged") << " at t = " << time << " s in " << component << ": " << reason;
   return os.str();
 }
 
 std::string state_component(const Model& m, int i) {
   const StateLayout& L = m.layout;
-  if (i < L.joint_offset + 6 * L.free_joints) return "cable joint " + std::to_string((i - L.joint_offset) / 6 + 1);
-  if (L.towfish_offset >= 0 && i < L.towfish_offset + StateLayout::kTowfishSize) return "towfish";
-  if (i < L.control_offset) return "actuator " + m.end.towfish.surfaces[(i - L.actuator_offset) / 2].name;
-  return "towfish controller";
+  if (i >= L.joint_offset && i < L.joint_offset + 6 * L.free_joints)
+    return "cable joint " + std::to_string((i - L.joint_offset) / 6 + 1);
+  for (const auto& [B, end, name] : {std::tuple{&L.top, &m.top, "tow vehicle"}, std::tuple{&L.bottom, &m.bottom, "towfish"}}) {
+    if (!B->present() || i < B->begin || i >= B->end) continue;
+    if (i < B->pose + BodySlots::kPoseSize) return name;
+    if (i < B->control) {
+      const auto& surfaces = end->type == CableEnd::Type::vehicle ? end->vehicle.surfaces : end->towfish.surfaces;
+      return std::string(name) + " actuator " + surfaces[(i - B->actuators) / 2].name;
+    }
+    if (i < B->control + B->controls) return std::string(name) + " controller";
+    if (i == B->engine || i == B->engine + 1) return std::string(name) + " engine";
+    if (i >= B->tanks && i < B->tanks + B->tank_count) return std::string(name) + " tank " + end->vehicle.tanks[i - B->tanks].name;
+    if (i == B->fuel) return std::string(name) + " fuel";
+    return std::string(name) + " guidance";
+  }
+  return "state " + std::to_string(i);
 }
 
 RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {

@@ -20,7 +20,7 @@ struct TimeHistory {
 };
 
 struct RunStatus {
-  enum class Code { ok, diverged } code = Code::ok;
+  enum class Code { ok, diverged, lost_control } code = Code::ok;
   double time = 0.0;
   std::string component, reason;
   std::string str() const;

@@ -10,14 +10,19 @@ const std::vector<Quantity>& summary_quantities() {
       {"tension_top_level", "N"},   {"tension_top_turn_min", "N"}, {"tension_top_turn_max", "N"},
       {"tension_bottom_turn_max", "N"}, {"depth_level", "m"},      {"depth_turn_min", "m"},
       {"depth_turn_max", "m"},      {"speed_level", "m/s"},        {"speed_turn_min", "m/s"},
-      {"roll_turn_max_abs", "rad"}, {"pitch_turn_max_abs", "rad"}, {"layback_level", "m"}};
+      {"roll_turn_max_abs", "rad"}, {"pitch_turn_max_abs", "rad"}, {"layback_level", "m"},
+      {"rpm_level", "rpm"},         {"rpm_turn_max", "rpm"},       {"rmv_depth_level", "m"},
+      {"rmv_depth_turn_min", "m"},  {"rmv_pitch_level", "rad"},    {"rmv_pitch_turn_max", "rad"},
+      {"rmv_roll_level", "rad"},    {"rmv_roll_turn_extreme", "rad"}, {"power_limited_fraction", "1"},
+      {"rmv_speed_level", "m/s"}};
   return q;
 }
 
 const std::vector<Quantity>& summary_channels() {
   static const std::vector<Quantity> c = {{"tension_top", "N"}, {"tension_bottom", "N"}, {"depth", "m"},
                                           {"roll", "rad"},      {"pitch", "rad"},        {"speed_through_water", "m/s"},
-                                          {"layback", "m"}};
+                                          {"layback", "m"},     {"rmv_engine_rpm", "rpm"}, {"rmv_depth", "m"},
+                                          {"rmv_pitch", "rad"}, {"rmv_roll", "rad"},     {"rmv_power_limited", "1"}};
   return c;
 }
 
@@ -25,20 +30,26 @@ CaseSummary summarize(const Model& m, const RunResult& r) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   CaseSummary s;
   if (r.status.code != RunStatus::Code::ok) {
-    s.status = "diverged";
+    s.status = r.status.code == RunStatus::Code::lost_control ? "lost_control" : "diverged";
     s.reason = r.status.component + ": " + r.status.reason;
     s.failure_time = r.status.time;
   }
   const TimeHistory& h = r.history;
   const std::vector<double>& t = h.columns[0];
-  const double t_turn = m.tow.kind == TowPointMotion::Kind::turn ? m.tow.turn_start : 0.0;
+  const bool vehicle = m.top.type == CableEnd::Type::vehicle;
+  const bool turn = vehicle ? m.top.vehicle.guidance.turn : m.tow.kind == TowPointMotion::Kind::turn;
+  const double t_turn = !turn ? 0.0 : vehicle ? m.top.vehicle.guidance.turn_start : m.tow.turn_start;
   // Index of the level-flight sample: the last sample at or before the turn start (the last sample for a
   // straight tow).
   std::size_t level = t.empty() ? 0 : t.size() - 1;
-  if (m.tow.kind == TowPointMotion::Kind::turn)
+  if (turn)
     for (std::size_t i = 0; i < t.size(); ++i)
       if (t[i] <= t_turn + 1e-9) level = i;
-  auto col = [&](const char* n) -> const std::vector<double>& { return h.columns[h.column(n)]; };
+  const std::vector<double> absent(t.size(), nan);  // a channel of a part this model lacks
+  auto col = [&](const char* n) -> const std::vector<double>& {
+    const int k = h.column(n);
+    return k < 0 ? absent : h.columns[k];
+  };
   auto at_level = [&](const char* n) { return t.empty() ? nan : col(n)[level]; };
   auto turn_reduce = [&](const char* n, int mode) {
     double v = nan;
@@ -53,6 +64,21 @@ CaseSummary summarize(const Model& m, const RunResult& r) {
               turn_reduce("tension_bottom", 1), at_level("depth"),         turn_reduce("depth", 0),
               turn_reduce("depth", 1),       at_level("speed_through_water"), turn_reduce("speed_through_water", 0),
               turn_reduce("roll", 2),        turn_reduce("pitch", 2),       at_level("layback")};
+  // Signed extreme: the value of largest magnitude in the turn.
+  auto turn_extreme = [&](const char* n) {
+    double v = nan;
+    for (std::size_t i = 0; i < t.size(); ++i)
+      if (t[i] >= t_turn - 1e-9 && (std::isnan(v) || std::abs(col(n)[i]) > std::abs(v))) v = col(n)[i];
+    return v;
+  };
+  double limited = 0.0;
+  if (vehicle)
+    for (double f : col("rmv_power_limited")) limited += f;
+  s.values.insert(s.values.end(),
+                  {at_level("rmv_engine_rpm"), turn_reduce("rmv_engine_rpm", 1), at_level("rmv_depth"),
+                   turn_reduce("rmv_depth", 0), at_level("rmv_pitch"), turn_reduce("rmv_pitch", 1),
+                   at_level("rmv_roll"), turn_extreme("rmv_roll"),
+                   vehicle && !t.empty() ? limited / static_cast<double>(t.size()) : nan, at_level("rmv_speed")});
   for (const Quantity& c : summary_channels()) {
     const std::vector<double>& v = col(c.name.c_str());
     double lo = nan, hi = nan, tlo = nan, thi = nan;

@@ -22,7 +22,7 @@ const std::vector<Quantity>& summary_quantities();
 const std::vector<Quantity>& summary_channels();
 
 struct CaseSummary {
-  std::string status = "ok";  ///< ok | diverged | no_trim | error
+  std::string status = "ok";  ///< ok | diverged | lost_control | infeasible | error
   std::string reason;
   double failure_time = 0.0;  ///< [s], 0 unless diverged
   std::vector<double> values;   ///< summary_quantities(), NaN where not available

@@ -1,5 +1,6 @@
 #include "towsim/study/executor.hpp"
 
+#include <limits>
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
 #include <tbb/task_group.h>
@@ -58,7 +59,7 @@ CaseOutcome run_case(const config::Source& base, const StudyDef& s, const CaseTa
       out.trim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     } catch (const TrimError& e) {
       out.trim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
-      out.summary.status = "no_trim";
+      out.summary.status = "infeasible";
       out.summary.reason = e.what();
       return out;
     }
@@ -98,8 +99,11 @@ void write_case(const std::string& dir, std::uint64_t id, const StudyDef& s, con
       block.reserve((summary_channels().size() + 1) * h.samples());
       block.insert(block.end(), h.columns[0].begin(), h.columns[0].end());
       for (const auto& ch : summary_channels()) {
-        const auto& col = h.columns[h.column(ch.name)];
-        block.insert(block.end(), col.begin(), col.end());
+        const int k = h.column(ch.name);  // absent (a channel of a part this model lacks): NaN
+        if (k < 0)
+          block.insert(block.end(), h.samples(), std::numeric_limits<double>::quiet_NaN());
+        else
+          block.insert(block.end(), h.columns[k].begin(), h.columns[k].end());
       }
       f.write_uncompressed("/history", block, {summary_channels().size() + 1, h.samples()},
                            "time [s], then per summary_channels()");

@@ -38,7 +38,7 @@ struct Envelope {
   std::string x, y, z, reduce;
   std::vector<double> xs, ys;
   std::vector<std::vector<double>> value;       ///< value[iy][ix], NaN where no successful case
-  std::vector<std::vector<std::string>> state;  ///< "ok", "diverged", "no_trim", "error", "empty"
+  std::vector<std::vector<std::string>> state;  ///< "ok", "diverged", "infeasible", "error", "empty"
 };
 
 /// z reduced (max or min) over all cases at each (x, y); a cell with any failed case carries the failure.

@@ -140,7 +140,7 @@ struct FishTrim {
 };
 
 FishTrim fish_loads(const Model& m, const Plane& p, double wing, double pitch_cmd) {
-  const Towfish& f = m.end.towfish;
+  const Towfish& f = m.bottom.towfish;
   FishTrim ft;
   const double heading = std::atan2(-p.trail.y(), -p.trail.x());
   const double yaw = (m.env.current_n - p.V).head<2>().norm() > 1e-9 ? heading : m.tow.heading;
@@ -185,15 +185,15 @@ void place_joints(const Model& m, const std::vector<Vector3d>& e, const Vector3d
 
 void place_towfish(const Model& m, const Eigen::Matrix3d& R, const Vector3d& r_tow_n, const Vec6& nu,
                    const std::vector<double>& defl, Eigen::VectorXd& x) {
-  const Towfish& f = m.end.towfish;
-  const int o = m.layout.towfish_offset;
+  const Towfish& f = m.bottom.towfish;
+  const int o = m.layout.bottom.pose;
   const Eigen::Quaterniond q(R);
   x.segment<3>(o) = r_tow_n - R * f.tow_point_b;
   x.segment<4>(o + 3) << q.w(), q.x(), q.y(), q.z();
   x.segment<6>(o + 7) = nu;
-  for (int i = 0; i < m.layout.surfaces; ++i) {
-    x[m.layout.actuator(i)] = defl[i];
-    x[m.layout.actuator(i) + 1] = 0.0;
+  for (int i = 0; i < m.layout.bottom.surfaces; ++i) {
+    x[m.layout.bottom.actuator(i)] = defl[i];
+    x[m.layout.bottom.actuator(i) + 1] = 0.0;
   }
 }
 
@@ -212,7 +212,8 @@ double integral_for(const Pid& k, double command, std::string& warning, const ch
 }  // namespace
 
 SteadyState trim(const Model& m) {
-  if (m.end.type == EndBody::Type::fixed) throw TrimError("a cable fixed at both ends has no steady tow");
+  if (m.top.type == CableEnd::Type::vehicle) return trim_with_vehicle(m);
+  if (m.bottom.type == CableEnd::Type::anchor) throw TrimError("a cable fixed at both ends has no steady tow");
   if (m.tow.kind == TowPointMotion::Kind::table)
     throw TrimError("trim needs a straight or turn tow-point motion (it trims the initial straight leg)");
   const Plane p = tow_plane(m);
@@ -221,8 +222,8 @@ SteadyState trim(const Model& m) {
   ss.x = Eigen::VectorXd::Zero(m.layout.size);
   Marched cab;
 
-  if (m.end.type == EndBody::Type::towfish) {
-    const Towfish& f = m.end.towfish;
+  if (m.bottom.type == CableEnd::Type::towfish) {
+    const Towfish& f = m.bottom.towfish;
     const double wing_lim = f.surfaces[0].actuator.deflection_limit;
     const double pitch_lim = fin_pitch_limit(f);
     double pitch_cmd = 0.0;
@@ -274,19 +275,19 @@ SteadyState trim(const Model& m) {
     cab = march(m, p, ft.F_n);
     place_joints(m, cab.e, r0, p.V, ss.x);
     place_towfish(m, ft.R, r0 + cab.end_offset, ft.nu, ft.defl, ss.x);
-    const int c = m.layout.control_offset;
+    const int c = m.layout.bottom.control;
     ss.x[c + 0] = integral_for(f.control.depth, wing, ss.warning, "depth");
     ss.x[c + 1] = integral_for(f.control.pitch, pitch_cmd, ss.warning, "pitch");
     ss.wing = wing;
     ss.pitch_command = pitch_cmd;
     ss.deflections = ft.defl;
     ss.pitch = f.control.pitch_setpoint;
-    ss.depth = ss.x[m.layout.towfish_offset + 2];
+    ss.depth = ss.x[m.layout.bottom.pose + 2];
     ss.tension_bottom = (ft.F_n).norm();
   } else {
     Vector3d F_end = Vector3d::Zero();
-    if (m.end.type == EndBody::Type::sphere) {
-      const SphereBody& b = m.end.sphere;
+    if (m.bottom.type == CableEnd::Type::sphere) {
+      const SphereBody& b = m.bottom.sphere;
       const Vector3d u = p.V - m.env.current_n;
       F_end.z() += b.wet_weight;
       if (m.env.fluid_loads) F_end -= 0.5 * m.env.rho * b.drag_coeff * b.area * u.norm() * u;
@@ -302,6 +303,7 @@ SteadyState trim(const Model& m) {
   ss.tension_top = cab.top_force.norm();
   ss.layback = cab.end_offset.dot(p.trail);
   ss.top_angle = std::atan2(cab.top_force.z(), cab.top_force.dot(p.trail));
+  ss.top_force_n = cab.top_force;
   return ss;
 }
 
@@ -318,7 +320,7 @@ Eigen::VectorXd initial_state(const Model& m) {
     e.assign(N, direction(p, m.initial.straight_angle));
   } else {
     // Arc through both fixed ends with exact link lengths (an inscribed polygon), sagging downward.
-    const Vector3d chord = m.end.fixed_position_n - r0;
+    const Vector3d chord = m.bottom.anchor_n - r0;
     const double D = chord.norm();
     const Vector3d u = chord / D;
     Vector3d n = Vector3d::UnitZ() - u.z() * u;
@@ -349,13 +351,13 @@ Eigen::VectorXd initial_state(const Model& m) {
     }
   }
   place_joints(m, e, r0, V, x);
-  if (m.end.type == EndBody::Type::towfish) {
+  if (m.bottom.type == CableEnd::Type::towfish) {
     const Eigen::Matrix3d R = quat_from_euler(0.0, 0.0, m.tow.heading).toRotationMatrix();
     Vector3d r_end = r0;
     for (int k = 0; k < N; ++k) r_end += m.cable.link_length[k] * e[k];
     Vec6 nu = Vec6::Zero();
     nu.head<3>() = R.transpose() * V;
-    place_towfish(m, R, r_end, nu, std::vector<double>(m.layout.surfaces, 0.0), x);
+    place_towfish(m, R, r_end, nu, std::vector<double>(m.layout.bottom.surfaces, 0.0), x);
   }
   return x;
 }

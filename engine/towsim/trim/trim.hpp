@@ -21,6 +21,18 @@ class TrimError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// The tow vehicle in steady straight flight at its rpm set point (or as fast as its engine allows).
+struct VehicleTrim {
+  bool present = false;
+  double speed = 0.0;              ///< through the water [m/s]
+  double depth = 0.0, pitch = 0.0;  ///< [m], [rad]
+  double engine_rpm = 0.0, rack = 0.0, power = 0.0, thrust = 0.0;  ///< [rpm], [-], [W], [N]
+  bool power_limited = false;
+  double tow_tension = 0.0;        ///< at the vehicle's tow point [N]
+  std::vector<double> channels;    ///< roll, pitch, depth, yaw commands [rad]
+  std::vector<double> deflections;  ///< per surface [rad]
+};
+
 struct SteadyState {
   Eigen::VectorXd x;
   double tension_top = 0.0, tension_bottom = 0.0;  ///< [N]
@@ -31,10 +43,18 @@ struct SteadyState {
   double wing = 0.0, pitch_command = 0.0;          ///< [rad]
   std::vector<double> deflections;                 ///< per towfish surface [rad]
   std::vector<double> link_tension;                ///< [N]
+  Eigen::Vector3d top_force_n = Eigen::Vector3d::Zero();  ///< the cable's force on the top end [N]
+  VehicleTrim vehicle;                             ///< the tow vehicle's trim (vehicle top end only)
   std::string warning;                             ///< e.g. an autopilot that cannot hold the trim
 };
 
 SteadyState trim(const Model& model);
+
+/// The coupled trim with the tow vehicle at the top end (vehicle_trim.cpp): the cable and towfish trimmed
+/// as behind a prescribed point moving at the vehicle's speed, then the vehicle's speed, plane commands
+/// and shaft speed solved so that its surge, heave, pitch and shaft accelerations vanish in calc_derivative
+/// itself. An rpm set point beyond the engine's power gives the power-limited trim (rack at 1).
+SteadyState trim_with_vehicle(const Model& model);
 
 /// The state at t = 0 chosen by model.initial (trim, straight line, or arc).
 Eigen::VectorXd initial_state(const Model& model);

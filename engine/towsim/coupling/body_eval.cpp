@@ -1,0 +1,82 @@
+#include "towsim/coupling/body_eval.hpp"
+
+#include "towsim/physics/actuator.hpp"
+#include "towsim/physics/towfish_control.hpp"
+#include "towsim/physics/towfish_loads.hpp"
+#include "towsim/physics/vehicle_loads.hpp"
+
+namespace towsim {
+
+namespace {
+
+void surfaces_derivative(const std::vector<LiftingSurface>& surfaces, const BodySlots& slots,
+                         const Eigen::Ref<const Eigen::VectorXd>& x, BodyOutputs& out,
+                         Eigen::Ref<Eigen::VectorXd> xdot) {
+  for (int i = 0; i < slots.surfaces; ++i) {
+    const int o = slots.actuator(i);
+    out.deflection[i] = x[o];
+    actuator_derivative(surfaces[i].actuator, out.command[i], x[o], x[o + 1], xdot[o], xdot[o + 1]);
+  }
+}
+
+}  // namespace
+
+double tank_rate(const BallastTank& tank, double t, double volume) {
+  double rate = 0.0;
+  for (const BallastTank::Command& c : tank.schedule)
+    if (t >= c.start && t < c.start + c.duration) rate += c.rate;
+  if ((volume >= tank.capacity && rate > 0.0) || (volume <= 0.0 && rate < 0.0)) return 0.0;
+  return rate;
+}
+
+void towfish_eval(const Model& m, const Towfish& f, const BodySlots& slots,
+                  const Eigen::Ref<const Eigen::VectorXd>& x, EndState& es, BodyOutputs& out,
+                  Eigen::Ref<Eigen::VectorXd> xdot) {
+  const BodyPose& p = es.pose;
+  const ControlMeasurement meas = measure_towfish(f, p.r_o, p.R, p.nu, m.env.current_n);
+  const ControlOutput u = towfish_control(f.control, meas, x.data() + slots.control);
+  for (int i = 0; i < StateLayout::kTowfishControls; ++i) xdot[slots.control + i] = u.d_integral[i];
+  out.command[0] = u.wing;
+  for (int i = 0; i < f.fins(); ++i) out.command[i + 1] = f.fin_mixing.row(i).dot(u.channel);
+  surfaces_derivative(f.surfaces, slots, x, out, xdot);
+  es.M = f.mass_total;
+  es.tau = towfish_loads(f, m.env, p.R, p.nu, out.deflection.data());
+}
+
+void vehicle_eval(const Model& m, const Vehicle& v, const BodySlots& slots, double t,
+                  const Eigen::Ref<const Eigen::VectorXd>& x, EndState& es, BodyOutputs& out,
+                  Eigen::Ref<Eigen::VectorXd> xdot) {
+  const BodyPose& p = es.pose;
+  const double* tanks = x.data() + slots.tanks;
+  const double fill = x[slots.fuel];
+  out.mass = vehicle_mass_properties(v, m.env.rho, tanks, fill);
+  for (int i = 0; i < slots.tank_count; ++i) xdot[slots.tanks + i] = tank_rate(v.tanks[i], t, tanks[i]);
+
+  const Vec6 nu_r = relative_velocity(m.env, p.R, p.nu);
+  const VehicleMeasurement meas = measure_vehicle(p.r_o, p.R, p.nu, nu_r);
+  out.control = vehicle_control(v, t, meas, x.data() + slots.control, x.data() + slots.guidance);
+  for (int k = 0; k < kChannels; ++k) xdot[slots.control + k] = out.control.d_integral[k];
+  xdot[slots.guidance] = out.control.d_guidance[0];
+  xdot[slots.guidance + 1] = out.control.d_guidance[1];
+  for (int i = 0; i < slots.surfaces; ++i) {
+    double c = 0.0;
+    for (int k = 0; k < kChannels; ++k) c += v.allocation(i, k) * out.control.channel[k];
+    out.command[i] = c;
+  }
+  surfaces_derivative(v.surfaces, slots, x, out, xdot);
+
+  out.propulsion = propulsion(v.propulsion, m.env.rho, x[slots.engine], x[slots.engine + 1], nu_r);
+  xdot[slots.engine] = out.propulsion.d_shaft;
+  xdot[slots.engine + 1] = out.propulsion.d_governor;
+  const double burn = v.propulsion.specific_fuel_consumption * std::max(out.propulsion.engine_power, 0.0);
+  xdot[slots.fuel] = (fill > 0.0 && v.fuel.volume > 0.0) ? -burn / (v.fuel.fuel_density * v.fuel.volume) : 0.0;
+
+  const Vec6 thrust = m.env.fluid_loads ? out.propulsion.tau : Vec6::Zero();
+  const VehicleLoads loads = vehicle_loads(v, m.env, out.mass, p.r_o, p.R, p.nu, out.deflection.data(), thrust);
+  out.mast = loads.mast;
+  es.M = out.mass.M_rb;
+  if (m.env.fluid_loads) es.M += v.added_mass;
+  es.tau = loads.tau;
+}
+
+}  // namespace towsim

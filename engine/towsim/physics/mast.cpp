@@ -1,0 +1,35 @@
+#include "towsim/physics/mast.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace towsim {
+
+MastLoads mast_loads(const Mast& mast, double rho, double g, bool fluid, const Eigen::Vector3d& r_o,
+                     const Eigen::Matrix3d& R_nb, const Vec6& nu_r) {
+  MastLoads out;
+  if (!mast.present) return out;
+  const Eigen::Vector3d foot_b(mast.x, 0.0, mast.foot_z);
+  const double d_foot = (r_o + R_nb * foot_b).z();
+  const double up = -R_nb(2, 2);  // (R * (0, 0, -1)).z: -cos(tilt)
+  const double cos_tilt = std::max(-up, 1e-3);
+  out.immersion = std::clamp(d_foot / cos_tilt, 0.0, mast.height);
+  if (out.immersion <= 0.0) return out;
+  const double l = out.immersion;
+  out.volume = mast.section_area * l;
+  const Eigen::Vector3d centre_b(mast.x, 0.0, mast.foot_z - 0.5 * l);
+  const Eigen::Vector3d up_b = -R_nb.transpose().col(2);  // NED -z in body axes
+  Eigen::Vector3d F = rho * g * out.volume * up_b;
+  if (fluid) {
+    const Eigen::Vector3d u_loc = nu_r.head<3>() + nu_r.tail<3>().cross(centre_b);
+    const double u = u_loc.x(), v = u_loc.y();
+    const double k = 0.5 * rho * mast.chord * l;
+    F.y() -= k * (mast.lift_slope * std::abs(u) * v + mast.crossflow_drag_coeff * std::abs(v) * v);
+    F.x() -= 0.5 * rho * mast.drag_coeff * mast.thickness * l * u * std::abs(u);
+  }
+  out.tau.head<3>() = F;
+  out.tau.tail<3>() = centre_b.cross(F);
+  return out;
+}
+
+}  // namespace towsim

@@ -1,0 +1,215 @@
+// The coupled steady straight tow with the tow vehicle at the top end (trim.hpp).
+#include <Eigen/Dense>
+#include <cmath>
+#include <map>
+#include <sstream>
+
+#include "towsim/coupling/derivative.hpp"
+#include "towsim/physics/propulsion.hpp"
+#include "towsim/physics/rigid_body.hpp"
+#include "towsim/trim/trim.hpp"
+
+namespace towsim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+std::string fmt(double v, int prec = 2) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(prec);
+  os << v;
+  return os.str();
+}
+
+struct Candidate {
+  double U, c_pitch, c_depth, n;
+};
+
+class VehicleTrimmer {
+ public:
+  explicit VehicleTrimmer(const Model& m) : m_(m), v_(m.top.vehicle), L_(m.layout), s_(m), xdot_(m.layout.size) {
+    R_ = quat_from_euler(v_.roll_setpoint, v_.pitch_setpoint, v_.guidance.heading).toRotationMatrix();
+    r_o_ = Eigen::Vector3d(0.0, 0.0, v_.depth_setpoint);
+  }
+
+  // The state for a candidate: the vehicle in steady flight, the cable and towfish trimmed behind it.
+  Eigen::VectorXd state(const Candidate& c, bool limited) {
+    Eigen::VectorXd x = Eigen::VectorXd::Zero(L_.size);
+    const Eigen::Vector3d dir(std::cos(v_.guidance.heading), std::sin(v_.guidance.heading), 0.0);
+    const Eigen::Vector3d V = c.U * dir + m_.env.current_n;
+    const BodySlots& B = L_.top;
+    const Eigen::Quaterniond q(R_);
+    x.segment<3>(B.pose) = r_o_;
+    x.segment<4>(B.pose + 3) << q.w(), q.x(), q.y(), q.z();
+    x.segment<3>(B.pose + 7) = R_.transpose() * V;
+    double channel[kChannels] = {0.0, c.c_pitch, c.c_depth, 0.0};
+    for (int i = 0; i < B.surfaces; ++i) {
+      double d = 0.0;
+      for (int k = 0; k < kChannels; ++k) d += v_.allocation(i, k) * channel[k];
+      x[B.actuator(i)] = std::clamp(d, -v_.surfaces[i].actuator.deflection_limit, v_.surfaces[i].actuator.deflection_limit);
+    }
+    for (int k = 0; k < kChannels; ++k) x[B.control + k] = integral(v_.loops[k], channel[k]);
+    const Propulsion& p = v_.propulsion;
+    x[B.engine] = c.n;
+    const double err = p.rpm_setpoint - 60.0 * p.gear_ratio * c.n;
+    x[B.engine + 1] = p.governor_ki > 0 ? ((limited ? 1.0 : rack_) - p.governor_kp * err) / p.governor_ki : 0.0;
+    for (int i = 0; i < B.tank_count; ++i) x[B.tanks + i] = v_.tanks[i].initial;
+    x[B.fuel] = v_.fuel.initial_fill;
+    x[B.guidance] = v_.guidance.heading;
+    if (L_.links > 0) place_cable(c.U, V, x);
+    return x;
+  }
+
+  // Residuals: surge, heave and pitch accelerations, and the shaft acceleration (scaled to comparable size).
+  Eigen::Vector4d residual(const Candidate& c, bool limited) {
+    const Eigen::VectorXd x = state(c, limited);
+    calc_derivative(m_, 0.0, x, s_, xdot_);
+    const int o = L_.top.pose + 7;
+    return Eigen::Vector4d(xdot_[o], xdot_[o + 2], 10.0 * xdot_[o + 4], limited ? xdot_[L_.top.engine] : 0.0);
+  }
+
+  double rack_needed(const Candidate& c) {
+    const Eigen::VectorXd x = state(c, false);
+    calc_derivative(m_, 0.0, x, s_, xdot_);
+    const Propulsion& p = v_.propulsion;
+    const double rpm = 60.0 * p.gear_ratio * c.n, rpm_q = std::max(rpm, p.power_rpm.front());
+    const double q_max = engine_max_power(p, rpm_q) / (2.0 * kPi * rpm_q / 60.0);
+    return s_.top_out.propulsion.prop_torque / (p.efficiency * p.gear_ratio * q_max);
+  }
+
+  void set_rack(double r) { rack_ = r; }
+  Scratch& scratch() { return s_; }
+  const Eigen::VectorXd& xdot() const { return xdot_; }
+  SteadyState cable_trim;
+  std::string warning;
+
+ private:
+  const Model& m_;
+  const Vehicle& v_;
+  const StateLayout& L_;
+  Scratch s_;
+  Eigen::VectorXd xdot_;
+  Eigen::Matrix3d R_;
+  Eigen::Vector3d r_o_;
+  double rack_ = 0.5;
+  std::map<double, SteadyState> cache_;
+
+  double integral(const Pid& k, double command) {
+    const double need = command - k.feed_forward;
+    if (std::abs(need) < 1e-15 || k.ki == 0.0) return 0.0;
+    return std::clamp(need, -k.integrator_limit, k.integrator_limit) / k.ki;
+  }
+
+  // Cable and towfish trimmed behind a prescribed point at the vehicle's tow point and velocity.
+  void place_cable(double U, const Eigen::Vector3d& V, Eigen::VectorXd& x) {
+    auto it = cache_.find(U);
+    if (it == cache_.end()) {
+      Model p = m_;
+      p.top = CableEnd{};
+      p.top.type = CableEnd::Type::prescribed;
+      p.tow = TowPointMotion{};
+      p.tow.kind = TowPointMotion::Kind::straight;
+      p.tow.speed = V.norm();
+      p.tow.heading = std::atan2(V.y(), V.x());
+      p.tow.start_n = r_o_ + R_ * v_.tow_point_b;
+      p.layout = make_layout(p);
+      it = cache_.emplace(U, trim(p)).first;
+      if (cache_.size() > 64) cache_.erase(cache_.begin() == it ? std::next(cache_.begin()) : cache_.begin());
+    }
+    cable_trim = it->second;
+    x.segment(L_.joint_offset, L_.size - L_.joint_offset) = cable_trim.x;
+  }
+};
+
+// Newton with a finite-difference Jacobian on (U, c_pitch, c_depth), and n too when power limited (rack at 1);
+// otherwise the shaft stays at its set point and the rack that balances it is found afterwards.
+bool newton(VehicleTrimmer& t, Candidate& c, bool limited) {
+  auto pack = [](const Candidate& k) { return Eigen::Vector4d(k.U, k.c_pitch, k.c_depth, k.n); };
+  auto unpack = [](const Eigen::Vector4d& v) { return Candidate{v[0], v[1], v[2], v[3]}; };
+  const int n = limited ? 4 : 3;
+  Eigen::Vector4d z = pack(c);
+  const Eigen::Vector4d step(1e-4, 1e-5, 1e-5, 1e-4);
+  for (int it = 0; it < 60; ++it) {
+    const Eigen::Vector4d r = t.residual(unpack(z), limited);
+    if (!r.allFinite()) return false;
+    if (r.head(n).norm() < 1e-10) {
+      c = unpack(z);
+      return true;
+    }
+    Eigen::MatrixXd J(n, n);
+    for (int k = 0; k < n; ++k) {
+      Eigen::Vector4d zp = z;
+      zp[k] += step[k];
+      J.col(k) = (t.residual(unpack(zp), limited) - r).head(n) / step[k];
+    }
+    Eigen::VectorXd dz = -J.fullPivLu().solve(r.head(n));
+    if (!dz.allFinite()) return false;
+    // Damped: at most 0.5 m/s of speed, 3 deg of command, 2 rev/s per iteration.
+    double scale = 1.0;
+    const double lim[4] = {0.5, 0.05, 0.05, 2.0};
+    for (int k = 0; k < n; ++k) scale = std::min(scale, lim[k] / std::max(std::abs(dz[k]), 1e-300));
+    z.head(n) += scale * dz;
+    z[0] = std::max(z[0], 0.05);
+    z[3] = std::max(z[3], 0.05);
+  }
+  c = unpack(z);
+  return t.residual(c, limited).head(n).norm() < 1e-6;
+}
+
+}  // namespace
+
+SteadyState trim_with_vehicle(const Model& m) {
+  const Vehicle& v = m.top.vehicle;
+  const Propulsion& p = v.propulsion;
+  VehicleTrimmer t(m);
+  const double n_set = p.rpm_setpoint / (60.0 * p.gear_ratio);
+  Candidate c{5.0, 0.0, 0.0, n_set};
+  bool limited = false;
+  // Rack free: the shaft at its set point; the governor's integral then holds the rack that balances it.
+  bool ok = newton(t, c, false);
+  double rack = ok ? t.rack_needed(c) : NAN;
+  if (ok && rack > 1.0) {
+    limited = true;
+    ok = newton(t, c, true);
+    rack = 1.0;
+  }
+  if (!ok)
+    throw TrimError("no steady flight of the tow vehicle found at " + fmt(p.rpm_setpoint, 0) +
+                    " rpm (speed, plane commands and shaft speed did not converge)");
+  t.set_rack(rack);
+  SteadyState ss = t.cable_trim;
+  ss.x = t.state(c, limited);
+  Scratch& s = t.scratch();
+  Eigen::VectorXd xd(m.layout.size);
+  calc_derivative(m, 0.0, ss.x, s, xd);
+  VehicleTrim& vt = ss.vehicle;
+  vt.present = true;
+  vt.speed = c.U;
+  vt.depth = v.depth_setpoint;
+  vt.pitch = v.pitch_setpoint;
+  vt.engine_rpm = 60.0 * p.gear_ratio * c.n;
+  vt.rack = s.top_out.propulsion.rack;
+  vt.power = s.top_out.propulsion.engine_power;
+  vt.thrust = s.top_out.propulsion.effective_thrust;
+  vt.power_limited = limited;
+  vt.tow_tension = s.tow_force_n.norm();
+  vt.channels = {0.0, c.c_pitch, c.c_depth, 0.0};
+  vt.deflections = s.top_out.deflection;
+  for (int k = 0; k < kChannels; ++k) {
+    const Pid& l = v.loops[k];
+    const double need = vt.channels[k] - l.feed_forward;
+    if (std::abs(need) > 1e-12 && (l.ki == 0.0 || std::abs(need) > l.integrator_limit))
+      ss.warning += std::string(ss.warning.empty() ? "" : "; ") + "the vehicle's " +
+                    (k == kChPitch ? "pitch" : "depth") + " loop cannot hold its trim command of " +
+                    fmt(vt.channels[k] * 180.0 / kPi) + " deg (feed-forward + integral limit)";
+  }
+  if (limited)
+    ss.warning += std::string(ss.warning.empty() ? "" : "; ") + "power limited: " + fmt(vt.engine_rpm, 0) +
+                  " rpm of the " + fmt(p.rpm_setpoint, 0) + " rpm set point";
+  if (m.layout.links > 0) ss.tension_top = vt.tow_tension;
+  return ss;
+}
+
+}  // namespace towsim
