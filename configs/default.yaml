@@ -1,6 +1,12 @@
-# The built-in default: the Aurora towfish on 250 m of faired cable behind a prescribed tow point at 10 kn,
-# 100 m depth set point, a steady tow and then one 250 m diameter turn to starboard.
-name: default-aurora-turn
+# The built-in default: the coupled system of the paper. DOLPHIN Mk 2 at an engine rpm set point of
+# 2437 rpm (about 10 kn), hull depth set point 3.0 m, towing the Aurora towfish at 100 m on 250 m of faired
+# cable; a steady tow, then one 250 m diameter turn to starboard. The prescribed tow point (the infinitely
+# large tow vehicle) stays a choice: configs/prescribed.yaml.
+name: default-coupled-turn
+top_end: {type: vehicle}
+vehicle:
+  include: vehicles/dolphin-mk2.yaml
+  guidance: {heading_deg: 0, turn: {diameter_m: 250, direction: starboard, start_s: 60, angle_deg: 360}}
 cable:
   include: cables/faired-17mm.yaml
   length_m: 250
@@ -9,12 +15,6 @@ end_body: {type: towfish}
 towfish:
   include: vehicles/aurora.yaml
   control: {depth_setpoint_m: 100}
-tow_point:
-  motion: turn
-  speed_kn: 10
-  heading_deg: 0
-  depth_m: 3.0
-  turn: {diameter_m: 250, direction: starboard, start_s: 60, angle_deg: 360}
 simulation:
   duration_s: 300
   integrator: rk4
