@@ -1,13 +1,17 @@
-# The built-in default study: the Aurora towfish at 10 kn behind a prescribed tow point, towfish depth
-# 40-100 m x cable scope 160-400 m (49 cases), each trimmed, towed straight for 30 s and through a
-# 250 m diameter turn. About 5 s on 2 cores. `towsim table results/default.h5` prints the Table 1 style
-# summary; `towsim envelope results/default.h5 --x cable.length_m --y towfish.control.depth_setpoint_m
-# --z tension_top_turn_max --png results/default-tension.png` draws the tension map.
+# The built-in default study: the coupled system (DOLPHIN Mk 2 + faired cable + Aurora) over the design
+# card's factors: cable scope, towfish depth, turn diameter, engine rpm set point, fuel fill and bow
+# ballast (64 cases). Each case is trimmed at its rpm set point, flown straight for 30 s and through a
+# turn; `towsim table results/default.h5` prints the Table 1 style summary, with the power-limited
+# fraction of each case in the study file's results.
 name: default
 base: ../configs/default.yaml
-set: {simulation.duration_s: 220, simulation.step_s: 0.05, tow_point.turn.start_s: 30}
+set: {simulation.duration_s: 200, simulation.step_s: 0.05, vehicle.guidance.turn.start_s: 30}
 design: grid
 factors:
-  - {key: towfish.control.depth_setpoint_m, range: {from: 40, to: 100, step: 10}}
-  - {key: cable.length_m, range: {from: 160, to: 400, step: 40}}
+  - {key: cable.length_m, values: [160, 250]}
+  - {key: towfish.control.depth_setpoint_m, values: [60, 100]}
+  - {key: vehicle.guidance.turn.diameter_m, values: [250, 400]}
+  - {key: vehicle.propulsion.governor.rpm_setpoint, values: [2300, 2600]}
+  - {key: vehicle.fuel.fill, values: [0.1, 0.9]}
+  - {key: vehicle.tanks.0.fill, values: [0.2, 0.8]}
 output: {rate_hz: 2}

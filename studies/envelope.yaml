@@ -4,7 +4,7 @@
 #   towsim envelope results/envelope.h5 --x cable.length_m --y towfish.control.depth_setpoint_m \
 #     --z tension_top_turn_max --png results/envelope-tension.png
 name: envelope
-base: ../configs/default.yaml
+base: ../configs/prescribed.yaml
 set: {simulation.duration_s: 220, simulation.step_s: 0.05, tow_point.turn.start_s: 30}
 design: grid
 factors:

@@ -2,7 +2,7 @@
 # (ballast, entrained water) and depressor lift slope. Summarise with
 #   towsim table results/monte-carlo.h5 --stats --exceed tension_top_turn_max=7500
 name: monte-carlo
-base: ../configs/default.yaml
+base: ../configs/prescribed.yaml
 set: {simulation.duration_s: 220, simulation.step_s: 0.05, tow_point.turn.start_s: 30}
 design: monte_carlo
 samples: 200

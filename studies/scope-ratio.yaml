@@ -1,6 +1,6 @@
 # Tied factors: the scope follows the depth set point (scope = 2.5 x depth), over depth and speed.
 name: scope-ratio
-base: ../configs/default.yaml
+base: ../configs/prescribed.yaml
 set: {simulation.duration_s: 200, simulation.step_s: 0.05, tow_point.turn.start_s: 30}
 design: grid
 factors:

@@ -1,7 +1,7 @@
 # Sobol sensitivity of the turn extremes to the same three uncertain parameters: Saltelli design with
 # N = 128 base samples, N (d + 2) = 640 runs. Then: towsim sobol results/sobol.h5 --z tension_top_turn_max
 name: sobol
-base: ../configs/default.yaml
+base: ../configs/prescribed.yaml
 set: {simulation.duration_s: 220, simulation.step_s: 0.05, tow_point.turn.start_s: 30}
 design: saltelli
 samples: 128

@@ -149,9 +149,9 @@ TEST_CASE("config: the sphere baseline used below is valid", "[config]") {
 }
 
 TEST_CASE("config: valid configurations load (default.yaml and every oracle)", "[config]") {
-  SECTION("default.yaml") {
-    const auto m = load_model_file(kConfigDir + "/default.yaml");
-    CHECK(m.name == "default-aurora-turn");
+  SECTION("prescribed.yaml") {
+    const auto m = load_model_file(kConfigDir + "/prescribed.yaml");
+    CHECK(m.name == "prescribed-aurora-turn");
     CHECK(m.cable.links() == 50);
     CHECK(m.bottom.towfish.control.depth_setpoint == Approx(100.0));
   }
@@ -330,7 +330,7 @@ TEST_CASE("config: invalid choices", "[config]") {
 
 TEST_CASE("config: cross-key consistency", "[config]") {
   SECTION("towfish depth set point below tow depth + scope, from a --set override on default.yaml") {
-    const auto ps = problems_of_file(kConfigDir + "/default.yaml", {"towfish.control.depth_setpoint_m=400"});
+    const auto ps = problems_of_file(kConfigDir + "/prescribed.yaml", {"towfish.control.depth_setpoint_m=400"});
     INFO(dump(ps));
     REQUIRE(ps.size() == 1);
     // default.yaml: 250 m of cable from a tow point 3 m deep reaches 253 m at most.
@@ -471,7 +471,7 @@ simulation: {duration_s: 10}
 }
 
 TEST_CASE("config: --set overrides", "[config]") {
-  const std::string def = kConfigDir + "/default.yaml";
+  const std::string def = kConfigDir + "/prescribed.yaml";
   SECTION("a bad override value is reported with file --set") {
     const auto ps = problems_of_file(def, {"cable.links=-3"});
     INFO(dump(ps));

@@ -153,7 +153,7 @@ TEST_CASE("link lengths stay constant under constraint stabilisation", "[oracle]
   // A violent start: the towfish released from a straight 20 deg cable into a 10 kn tow and a turn. The
   // projection holds the links from the tow point down; the last link (its end is the body) relies on the
   // Baumgarte terms. Bound: 1e-5 of a link length.
-  const Model m = load("default.yaml", {"initial.shape=straight", "initial.angle_deg=20", "simulation.duration_s=120",
+  const Model m = load("prescribed.yaml", {"initial.shape=straight", "initial.angle_deg=20", "simulation.duration_s=120",
                                         "tow_point.turn.start_s=20"});
   const RunResult r = run_simulation(m, initial_state(m));
   REQUIRE(r.status.code == RunStatus::Code::ok);
@@ -184,7 +184,7 @@ TEST_CASE("Newton's third law: the cable's momentum balance closes at every eval
   CHECK((lhs - rhs).norm() < 1e-9 * weight.norm());
   // And with a towfish, away from equilibrium: the body obeys M nudot = tau + J^T f_cable, where f_cable is
   // the force the cable reports on it (the same force, with opposite sign, accelerates the last joint).
-  const Model mf = load("default.yaml");
+  const Model mf = load("prescribed.yaml");
   Eigen::VectorXd xf = trim(mf).x;
   const int o = mf.layout.bottom.pose;
   xf.segment<6>(o + 7) += (Vec6() << 0.3, -0.2, 0.4, 0.05, -0.08, 0.1).finished();

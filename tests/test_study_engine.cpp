@@ -33,7 +33,7 @@ fs::path temp_dir(const std::string& tag) {
 
 // A study file in `dir` over the default Aurora case, with short runs.
 std::string write_study(const fs::path& dir, const std::string& body, const std::string& duration = "20") {
-  const std::string text = "name: t\nbase: " + std::string(TOWSIM_CONFIG_DIR) + "/default.yaml\n" +
+  const std::string text = "name: t\nbase: " + std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml\n" +
                            "set: {simulation.duration_s: " + duration +
                            ", simulation.step_s: 0.05, tow_point.turn.start_s: 5}\n" + body;
   const fs::path p = dir / "study.yaml";

@@ -12,7 +12,7 @@ using towsim::test::channel;
 using towsim::test::load;
 
 TEST_CASE("a tow-point table through a turn reproduces the analytic turn", "[towpoint]") {
-  const Model turn = load("default.yaml", {"simulation.duration_s=120", "tow_point.turn.start_s=10"});
+  const Model turn = load("prescribed.yaml", {"simulation.duration_s=120", "tow_point.turn.start_s=10"});
   // Sample the analytic path at 0.5 s (positions only): the natural spline must follow it closely.
   std::ostringstream t, p;
   for (int i = 0; i <= 260; ++i) {
@@ -21,7 +21,7 @@ TEST_CASE("a tow-point table through a turn reproduces the analytic turn", "[tow
     t << (i ? ", " : "") << ti;
     p << (i ? ", " : "") << s.p.x() << ", " << s.p.y() << ", " << s.p.z();
   }
-  const Model table = load("default.yaml", {"simulation.duration_s=120", "tow_point.motion=table",
+  const Model table = load("prescribed.yaml", {"simulation.duration_s=120", "tow_point.motion=table",
                                             "tow_point.table.time_s=[" + t.str() + "]",
                                             "tow_point.table.position_m=[" + p.str() + "]", "initial.shape=straight",
                                             "initial.angle_deg=20"});
@@ -33,7 +33,7 @@ TEST_CASE("a tow-point table through a turn reproduces the analytic turn", "[tow
     CHECK((a.v - b.v).norm() < 5e-3);
   }
   // Dynamic runs from the same straight start: the cable and towfish follow the same path.
-  const Model turn_s = load("default.yaml", {"simulation.duration_s=120", "tow_point.turn.start_s=10",
+  const Model turn_s = load("prescribed.yaml", {"simulation.duration_s=120", "tow_point.turn.start_s=10",
                                              "initial.shape=straight", "initial.angle_deg=20"});
   const RunResult ra = run_simulation(turn_s, initial_state(turn_s));
   const RunResult rb = run_simulation(table, initial_state(table));

@@ -131,6 +131,8 @@ void Source::apply_override(const std::string& assignment) {
     const std::size_t k = std::stoul(last);
     if (k >= parent.size()) throw ConfigError({{"--set", 0, key, text, "index " + last + " out of range"}});
     parent[k] = value;
+  } else if (value.IsNull() && parent.IsMap()) {
+    parent.remove(last);  // key=null removes the key (a section, say the tow vehicle's turn)
   } else {
     parent[last] = value;
   }

@@ -94,6 +94,7 @@ double link_drift(const Model& m, double t, const Eigen::Ref<const Eigen::Vector
   // once per step); the exact form for the few links that end on a prescribed point or the body.
   const int N = m.layout.links;
   double worst = 0.0;
+  if (N == 0) return worst;
   auto exact = [&](const Vector3d& a, const Vector3d& b, int k) {
     const double L = m.cable.link_length[k - 1];
     worst = std::max(worst, std::abs((b - a).norm() - L) / L);

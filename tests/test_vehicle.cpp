@@ -1,0 +1,337 @@
+// The tow vehicle (RMV) and the two general cable ends: propulsion against the open-water curves, the
+// infinitely-heavy-vehicle limit, Newton's third law at both tow points, momentum conservation, the power
+// limit, depth and pitch hold, mast heave stiffness, Kirchhoff's equations for a general added mass, and
+// located config errors.
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "support.hpp"
+#include "towsim/config/error.hpp"
+#include "towsim/coupling/derivative.hpp"
+#include "towsim/physics/propulsion.hpp"
+#include "towsim/physics/rigid_body.hpp"
+
+using namespace towsim;
+using towsim::test::channel;
+using towsim::test::load;
+
+namespace {
+
+// KT and KQ straight from the shipped CSV (an independent reading of the data file).
+std::pair<double, double> kt_kq_from_csv(double J, double pd, double ae, double z) {
+  std::ifstream in(std::string(TOWSIM_SOURCE_DIR) + "/data/wageningen-b-series.csv");
+  std::string line;
+  double kt = 0, kq = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("KT,", 0) != 0 && line.rfind("KQ,", 0) != 0) continue;
+    std::stringstream ss(line.substr(3));
+    double c, s, t, u, v;
+    char comma;
+    ss >> c >> comma >> s >> comma >> t >> comma >> u >> comma >> v;
+    const double term = c * std::pow(J, s) * std::pow(pd, t) * std::pow(ae, u) * std::pow(z, v);
+    (line[1] == 'T' ? kt : kq) += term;
+  }
+  return {kt, kq};
+}
+
+Model alone(const std::vector<std::string>& sets = {}) {
+  std::vector<std::string> s = {"end_body=null", "cable=null", "towfish=null"};
+  s.insert(s.end(), sets.begin(), sets.end());
+  return load("default.yaml", s);
+}
+
+Eigen::Vector3d linear_momentum(const Model& m, const Eigen::VectorXd& x) {
+  Scratch s(m);
+  Eigen::VectorXd xd(m.layout.size);
+  calc_derivative(m, 0.0, x, s, xd);
+  Eigen::Vector3d p = s.top.pose.R * (s.top_out.mass.M_rb * s.top.pose.nu).head<3>();
+  p += s.bottom.pose.R * (m.bottom.towfish.mass_rb * s.bottom.pose.nu).head<3>();
+  const int N = m.layout.links;
+  for (int j = 1; j < N; ++j)
+    p += 0.5 * m.cable.mass_per_length * (m.cable.link_length[j - 1] + m.cable.link_length[j]) *
+         Eigen::Vector3d(x.segment<3>(m.layout.joint(j) + 3));
+  // Joints 0 and N move with the bodies: their half links.
+  p += 0.5 * m.cable.mass_per_length * m.cable.link_length[0] * s.r[0].Zero();
+  return p;
+}
+
+}  // namespace
+
+TEST_CASE("propulsion: thrust and torque equal the Wageningen B4-70 curves at bollard and at speed", "[vehicle][propulsion]") {
+  const Model m = load("default.yaml");
+  const Propulsion& p = m.top.vehicle.propulsion;
+  const double rho = m.env.rho, n = 15.0, D = p.diameter;
+  for (double u : {0.0, 3.0, 5.5}) {
+    Vec6 nu_r = Vec6::Zero();
+    nu_r[0] = u;
+    const PropulsionOutput o = propulsion(p, rho, n, 0.0, nu_r);
+    const double J = u * (1.0 - p.wake_fraction) / (n * D);
+    const auto [kt, kq] = kt_kq_from_csv(J, 1.0, 0.70, 4.0);
+    // The same polynomial summed two ways: agreement to rounding (1e-12 relative).
+    CHECK(o.thrust == Approx(kt * rho * n * n * std::pow(D, 4)).epsilon(1e-12));
+    CHECK(o.prop_torque == Approx(kq * rho * n * n * std::pow(D, 5)).epsilon(1e-12));
+    CHECK(o.effective_thrust == Approx((1.0 - p.thrust_deduction) * o.thrust).epsilon(1e-12));
+  }
+  // Published B4-70, P/D 1.0 bollard values (Oosterveld & van Oossanen): KT(0) about 0.45, 10 KQ(0) about 0.63.
+  const auto [kt0, kq0] = kt_kq_from_csv(0.0, 1.0, 0.70, 4.0);
+  CHECK(kt0 == Approx(0.45).margin(0.03));
+  CHECK(10 * kq0 == Approx(0.63).margin(0.05));
+}
+
+TEST_CASE("power limit: an rpm set point inside the power curve is reached, one beyond it is flagged", "[vehicle][propulsion]") {
+  const SteadyState ok = trim(load("default.yaml"));
+  REQUIRE(ok.vehicle.present);
+  CHECK_FALSE(ok.vehicle.power_limited);
+  CHECK(ok.vehicle.engine_rpm == Approx(2437.0).epsilon(1e-9));
+  CHECK(ok.vehicle.rack < 1.0);
+  const Model hi = load("default.yaml", {"vehicle.propulsion.governor.rpm_setpoint=3200", "simulation.duration_s=30",
+                                         "vehicle.guidance.turn.start_s=25"});
+  const SteadyState lim = trim(hi);
+  CHECK(lim.vehicle.power_limited);
+  CHECK(lim.vehicle.engine_rpm < 3200.0 * 0.99);
+  CHECK(lim.vehicle.rack == Approx(1.0));
+  // The engine delivers its table power at the achieved rpm (interpolated table, 1e-9).
+  CHECK(lim.vehicle.power == Approx(engine_max_power(hi.top.vehicle.propulsion, lim.vehicle.engine_rpm)).epsilon(1e-9));
+  const RunResult r = run_simulation(hi, lim.x);
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  for (double f : channel(r, "rmv_power_limited")) CHECK(f == 1.0);
+  // Steady trim: the rpm stays where trim put it (0.5 rpm over 25 s of straight flight).
+  const auto& rpm = channel(r, "rmv_engine_rpm");
+  CHECK(std::abs(rpm[200] - lim.vehicle.engine_rpm) < 0.5);
+}
+
+TEST_CASE("RMV alone: steady speed rises with rpm", "[vehicle]") {
+  double prev = 0.0;
+  for (double rpm : {1800.0, 2200.0, 2600.0}) {
+    const SteadyState s = trim(alone({"vehicle.propulsion.governor.rpm_setpoint=" + std::to_string(rpm)}));
+    INFO(rpm << " rpm: " << s.vehicle.speed << " m/s");
+    CHECK(s.vehicle.speed > prev + 0.2);
+    prev = s.vehicle.speed;
+  }
+}
+
+TEST_CASE("RMV alone: depth and pitch return to their set points after a disturbance", "[vehicle][control]") {
+  const Model m = alone({"simulation.duration_s=90", "vehicle.guidance.turn=null"});
+  Eigen::VectorXd x = trim(m).x;
+  const int o = m.layout.top.pose;
+  x[o + 2] += 0.4;  // 0.4 m deeper
+  const Eigen::Quaterniond q = Eigen::Quaterniond(x[o + 3], x[o + 4], x[o + 5], x[o + 6]) *
+                               Eigen::AngleAxisd(2.0 * 3.14159265358979 / 180.0, Eigen::Vector3d::UnitY());
+  x.segment<4>(o + 3) << q.w(), q.x(), q.y(), q.z();
+  const RunResult r = run_simulation(m, x);
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  // Bounds: 2 cm of depth and 0.1 deg of pitch after 90 s (the loops' settling time is about 30 s).
+  CHECK(std::abs(channel(r, "rmv_depth").back() - 3.0) < 0.02);
+  CHECK(std::abs(channel(r, "rmv_pitch").back()) < 0.1 * 3.14159265358979 / 180.0);
+}
+
+TEST_CASE("limit: an infinitely heavy tow vehicle reproduces the prescribed tow point", "[vehicle][limit]") {
+  // The vehicle's added mass x 1e6 (its weight and buoyancy unchanged, so it stays in trim) moves at its
+  // trim velocity; the towfish is disturbed by a depth step of its autopilot; the prescribed run tows the
+  // same cable and towfish from the same point at the same velocity.
+  Model heavy = load("default.yaml", {"vehicle.guidance.turn=null", "simulation.duration_s=60"});
+  SteadyState ss = trim(heavy);
+  const Eigen::Vector3d tow0 = joint_position(heavy, 0.0, ss.x, 0);
+  heavy.top.vehicle.added_mass *= 1e6;
+  heavy.bottom.towfish.control.depth_setpoint = 90.0;
+  const RunResult a = run_simulation(heavy, ss.x);
+  std::ostringstream speed, depth;
+  speed.precision(17);
+  depth.precision(17);
+  speed << "tow_point.speed_m_s=" << ss.vehicle.speed;
+  depth << "tow_point.depth_m=" << tow0.z();
+  Model pres = load("prescribed.yaml", {"tow_point.motion=straight", "tow_point.speed_kn=null", speed.str(), depth.str(),
+                                        "simulation.duration_s=60"});
+  const Eigen::VectorXd xp = trim(pres).x;
+  pres.bottom.towfish.control.depth_setpoint = 90.0;
+  const RunResult b = run_simulation(pres, xp);
+  REQUIRE(a.status.code == RunStatus::Code::ok);
+  REQUIRE(b.status.code == RunStatus::Code::ok);
+  const auto &ta = channel(a, "tension_top"), &tb = channel(b, "tension_top");
+  const auto &da = channel(a, "depth"), &db = channel(b, "depth");
+  double worst_t = 0, worst_d = 0;
+  for (std::size_t i = 0; i < ta.size(); ++i) {
+    worst_t = std::max(worst_t, std::abs(ta[i] - tb[i]) / tb[i]);
+    worst_d = std::max(worst_d, std::abs(da[i] - db[i]));
+  }
+  INFO("tension " << worst_t << ", depth " << worst_d << " m");
+  // The towfish moves 10 m; the heavy vehicle's residual motion is 1e-6 of a free one's: 1e-4 of tension
+  // and 1 mm of depth allow for it.
+  CHECK(db.front() - db.back() > 5.0);
+  CHECK(worst_t < 1e-4);
+  CHECK(worst_d < 1e-3);
+}
+
+TEST_CASE("Newton's third law at both tow points, and each body obeys M nudot = tau + J^T f", "[vehicle][coupling]") {
+  const Model m = load("default.yaml");
+  Eigen::VectorXd x = trim(m).x;
+  x.segment<6>(m.layout.top.pose + 7) += (Vec6() << 0.2, 0.1, -0.1, 0.02, 0.03, -0.01).finished();
+  x.segment<6>(m.layout.bottom.pose + 7) += (Vec6() << 0.3, -0.2, 0.4, 0.05, -0.08, 0.1).finished();
+  Scratch s(m);
+  Eigen::VectorXd xd(m.layout.size);
+  calc_derivative(m, 0.0, x, s, xd);
+  for (const auto& [es, slots, f] : {std::tuple{&s.top, &m.layout.top, s.tow_force_n},
+                                     std::tuple{&s.bottom, &m.layout.bottom, s.end_force_n}}) {
+    const Eigen::Vector3d f_b = es->pose.R.transpose() * f;
+    Vec6 cable;
+    cable << f_b, es->tow_b.cross(f_b);
+    const Vec6 residual = es->M * xd.segment<6>(slots->pose + 7) - es->tau - cable;
+    CHECK(residual.norm() < 1e-8 * (es->tau.norm() + cable.norm()));
+  }
+  // The cable's own momentum balance: sum m_j a_j = weights + loads - f_top - f_bottom (f: the cable's force
+  // on each end). Fluid loads on, so compare through the joint loads F_j.
+  Eigen::Vector3d lhs = Eigen::Vector3d::Zero(), rhs = -s.tow_force_n - s.end_force_n;
+  const int N = m.layout.links;
+  for (int j = 0; j <= N; ++j) {
+    const Eigen::Vector3d a = j == 0 ? s.tow_accel_n
+                              : j < N ? Eigen::Vector3d(xd.segment<3>(m.layout.joint(j) + 3))
+                                      : Eigen::Vector3d(s.W[N] * Eigen::Vector3d::Zero() + s.b[N] -
+                                                        s.tension[N - 1] * s.W_e_self[N]);
+    lhs += s.M[j] * a;
+    rhs += s.F[j];
+  }
+  CHECK((lhs - rhs).norm() < 1e-8 * s.tow_force_n.norm());
+}
+
+TEST_CASE("momentum: fluid loads and thrust off, the horizontal momentum of RMV + cable + towfish is conserved",
+          "[vehicle][conservation]") {
+  // Only gravity, buoyancy and the mast's hydrostatics act (all vertical): horizontal momentum stays.
+  Model m = load("default.yaml", {"vehicle.guidance.turn=null", "simulation.duration_s=20", "simulation.step_s=0.01"});
+  const Eigen::VectorXd x0 = trim(m).x;
+  m.env.fluid_loads = false;
+  m.top.vehicle.control_enabled = false;
+  m.bottom.towfish.control.enabled = false;
+  const RunResult r = run_simulation(m, x0);
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  // Momentum of every part: the body blocks from M_rb, the joints from their lumped masses.
+  auto momentum = [&](const Eigen::VectorXd& x) {
+    Scratch s(m);
+    Eigen::VectorXd xd(m.layout.size);
+    calc_derivative(m, m.sim.duration, x, s, xd);
+    Eigen::Vector3d p = s.top.pose.R * (s.top_out.mass.M_rb * s.top.pose.nu).head<3>() +
+                        s.bottom.pose.R * (m.bottom.towfish.mass_rb * s.bottom.pose.nu).head<3>();
+    for (int j = 0; j <= m.layout.links; ++j) p += s.M[j] * s.v[j];
+    return p;
+  };
+  const Eigen::Vector3d p0 = momentum(x0), p1 = momentum(r.final_state);
+  INFO("p0 " << p0.transpose() << " p1 " << p1.transpose());
+  // Scale: the total mass times the tow speed (about 3.3e4 kg m/s); 1e-6 of it allows for the link
+  // projection after each step.
+  CHECK((p1 - p0).head<2>().norm() < 1e-6 * p0.norm());
+}
+
+TEST_CASE("mast: released at rest, the vehicle heaves to the depth where the mast's buoyancy balances its weight",
+          "[vehicle][hydrostatics]") {
+  // Mast and CG on the vertical through the centre of buoyancy (no pitch coupling), engine stopped.
+  Model m = alone({"vehicle.mast.x_m=0", "vehicle.mass.fixed_cg_m=[0, 0, 0.257]", "vehicle.tanks.0.position_m=[0, 0, 0.1]",
+                   "vehicle.tanks.1.position_m=[0, 0, 0.1]", "vehicle.fuel.position_m=[0, 0, 0.25]",
+                   "vehicle.control.enabled=false", "vehicle.guidance.turn=null", "simulation.duration_s=1500",
+                   "simulation.step_s=0.1", "vehicle.propulsion.governor.kp_per_rpm=0",
+                   "vehicle.propulsion.governor.ki_per_rpm_s=0"});
+  const Vehicle& v = m.top.vehicle;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(m.layout.size);
+  const BodySlots& B = m.layout.top;
+  x[B.pose + 2] = 3.0;
+  x[B.pose + 3] = 1.0;
+  for (int i = 0; i < B.tank_count; ++i) x[B.tanks + i] = v.tanks[i].initial;
+  x[B.fuel] = v.fuel.initial_fill;
+  const RunResult r = run_simulation(m, x);
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  const double mass = channel(r, "rmv_mass").back();
+  // Closed form: rho (V_hull + A_s l) = m, foot at the hull top (depth z - R).
+  const double l = (mass - m.env.rho * v.hull_volume) / (m.env.rho * v.mast.section_area);
+  const double z_eq = l + 0.5 * v.hull.diameter;
+  INFO("closed form " << z_eq << " m, simulated " << channel(r, "rmv_depth").back() << " m");
+  // 1 cm: the heave oscillation (period about 25 s) decays under cross-flow drag; 1500 s leave < 1 cm.
+  CHECK(std::abs(channel(r, "rmv_depth").back() - z_eq) < 0.01);
+}
+
+TEST_CASE("Kirchhoff: a body with a general added mass and a CG offset conserves energy and both impulses",
+          "[vehicle][rigid_body]") {
+  // Free body in ideal fluid, no gravity: (M_RB + M_A) nudot = -C_RB(nu) nu - C_A(nu) nu. A sign error in any
+  // Coriolis term breaks the impulse balance even where energy survives.
+  const Mat6 Mrb = rigid_body_mass(500.0, Eigen::Vector3d(0.1, -0.05, 0.2), Eigen::Vector3d(80, 300, 320).asDiagonal());
+  Mat6 Ma = Mat6::Zero();
+  Ma.diagonal() << 30, 400, 450, 40, 380, 360;
+  Ma(1, 5) = Ma(5, 1) = -60;  // Y_rdot
+  Ma(2, 4) = Ma(4, 2) = 55;   // Z_qdot
+  Ma(1, 3) = Ma(3, 1) = 20;   // Y_pdot
+  const Mat6 M = Mrb + Ma;
+  const Eigen::LLT<Mat6> llt(M);
+  Vec6 nu;
+  nu << 2.0, 0.3, -0.2, 0.4, -0.3, 0.5;
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d r = Eigen::Vector3d::Zero();
+  auto impulse = [&](const Vec6& n, const Eigen::Quaterniond& qq, const Eigen::Vector3d& rr) {
+    const Vec6 h = M * n;
+    const Eigen::Matrix3d R = qq.toRotationMatrix();
+    Vec6 out;
+    out << R * h.head<3>(), R * h.tail<3>() + rr.cross(R * h.head<3>());
+    return out;
+  };
+  auto f = [&](const Vec6& n) { return Vec6(llt.solve(-coriolis_times_nu(Mrb, n) - coriolis_times_nu(Ma, n))); };
+  const double E0 = 0.5 * nu.dot(M * nu);
+  const Vec6 P0 = impulse(nu, q, r);
+  const double h = 1e-3;
+  for (int k = 0; k < 5000; ++k) {  // RK4 on nu, and on the pose with the mid-step velocity
+    const Vec6 k1 = f(nu), k2 = f(nu + 0.5 * h * k1), k3 = f(nu + 0.5 * h * k2), k4 = f(nu + h * k3);
+    const Vec6 nu_mid = nu + 0.5 * h * k1 + 0.125 * h * h * (k2 - k1);
+    const Eigen::Vector3d w = nu_mid.tail<3>();
+    r += q.toRotationMatrix() * (Eigen::AngleAxisd(0.5 * h * w.norm(), w.normalized()).toRotationMatrix() * nu_mid.head<3>()) * h;
+    q = (q * Eigen::Quaterniond(Eigen::AngleAxisd(h * w.norm(), w.normalized()))).normalized();
+    nu += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  CHECK(0.5 * nu.dot(M * nu) == Approx(E0).epsilon(1e-9));
+  // The angular impulse in inertial axes about a fixed point: constant up to the pose integration's
+  // second-order error (h^2 ~ 1e-6 relative).
+  const Vec6 P1 = impulse(nu, q, r);
+  CHECK((P1.head<3>() - P0.head<3>()).norm() < 1e-5 * P0.head<3>().norm());
+  CHECK((P1.tail<3>() - P0.tail<3>()).norm() < 1e-4 * P0.norm());
+  // The same check with the sign of one Coriolis half flipped fails (the test can catch what it names).
+  auto f_bad = [&](const Vec6& n) {
+    Vec6 c = coriolis_times_nu(Ma, n);
+    c.tail<3>() = -c.tail<3>();
+    return Vec6(llt.solve(-coriolis_times_nu(Mrb, n) - c));
+  };
+  Vec6 nb;
+  nb << 2.0, 0.3, -0.2, 0.4, -0.3, 0.5;
+  for (int k = 0; k < 5000; ++k) {
+    const Vec6 k1 = f_bad(nb), k2 = f_bad(nb + 0.5 * h * k1), k3 = f_bad(nb + 0.5 * h * k2), k4 = f_bad(nb + h * k3);
+    nb += h / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  CHECK(std::abs(0.5 * nb.dot(M * nb) - E0) > 1e-3 * E0);
+}
+
+TEST_CASE("fuel: a fuller fuel state changes mass and BG by what the bag contents predict", "[vehicle][mass]") {
+  const Model m = alone();
+  const Vehicle& v = m.top.vehicle;
+  std::vector<double> tanks;
+  for (const auto& t : v.tanks) tanks.push_back(t.initial);
+  const MassProperties empty = vehicle_mass_properties(v, m.env.rho, tanks.data(), 0.0);
+  const MassProperties full = vehicle_mass_properties(v, m.env.rho, tanks.data(), 1.0);
+  // Burning all fuel replaces V rho_f of fuel by V rho of sea water.
+  CHECK(empty.mass - full.mass == Approx(v.fuel.volume * (m.env.rho - v.fuel.fuel_density)).epsilon(1e-12));
+  const double dz = (empty.mass * empty.cg_b.z() - full.mass * full.cg_b.z()) / (empty.mass - full.mass);
+  CHECK(dz == Approx(v.fuel.position_b.z()).epsilon(1e-9));  // the change sits at the bags' centroid
+}
+
+TEST_CASE("config: a mixed-up vehicle gives one located error each", "[vehicle][config]") {
+  auto problems = [](const std::vector<std::string>& sets) {
+    try {
+      load("default.yaml", sets);
+    } catch (const config::ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  const std::string no_prop = problems({"vehicle.propulsion.propeller=null"});
+  CHECK(no_prop.find("vehicle.propulsion.propeller") != std::string::npos);
+  const std::string late = problems({"vehicle.tanks.0.schedule=[{start_s: 250, duration_s: 100, rate_m3_s: 0.001}]"});
+  CHECK(late.find("ends after simulation.duration_s") != std::string::npos);
+  const std::string neg = problems({"vehicle.fuel.fill=-0.1"});
+  CHECK(neg.find("vehicle.fuel.fill") != std::string::npos);
+  const std::string sign = problems({"vehicle.surfaces.4.allocation.yaw=1"});
+  CHECK(sign.find("yaw channel pushes the wrong way") != std::string::npos);
+}
