@@ -64,7 +64,7 @@ TEST_CASE("actuator respects its rate and deflection limits", "[towfish][actuato
 }
 
 TEST_CASE("towfish holds depth, pitch and roll set points in steady tow", "[towfish]") {
-  const Model m = load("default.yaml", {"tow_point.motion=straight", "simulation.duration_s=120"});
+  const Model m = load("prescribed.yaml", {"tow_point.motion=straight", "simulation.duration_s=120"});
   const RunResult r = run_simulation(m, initial_state(m));
   REQUIRE(r.status.code == RunStatus::Code::ok);
   double dz = 0, dth = 0, dph = 0;
@@ -81,7 +81,7 @@ TEST_CASE("towfish holds depth, pitch and roll set points in steady tow", "[towf
 
 TEST_CASE("towfish recovers after a depth set-point step", "[towfish]") {
   // Trim at 100 m, then the set point moves to 90 m at t = 0.
-  Model m = load("default.yaml", {"tow_point.motion=straight", "simulation.duration_s=300"});
+  Model m = load("prescribed.yaml", {"tow_point.motion=straight", "simulation.duration_s=300"});
   const Eigen::VectorXd x0 = initial_state(m);
   m.bottom.towfish.control.depth_setpoint = 90.0;
   const RunResult r = run_simulation(m, x0);
@@ -97,7 +97,7 @@ TEST_CASE("towfish recovers after a depth set-point step", "[towfish]") {
 TEST_CASE("towfish in still water hangs in hydrostatic equilibrium", "[towfish]") {
   // No flow, autopilot off: the towfish hangs below the vertical cable; the tow point carries the cable's
   // wet weight plus the towfish's (m g - rho g V), and the body settles level under its tow point.
-  const Model m = load("default.yaml", {"tow_point.motion=straight", "tow_point.speed_kn=0", "towfish.control.enabled=false",
+  const Model m = load("prescribed.yaml", {"tow_point.motion=straight", "tow_point.speed_kn=0", "towfish.control.enabled=false",
                                         "initial.shape=straight", "initial.angle_deg=90", "simulation.duration_s=300"});
   const RunResult r = run_simulation(m, initial_state(m));
   REQUIRE(r.status.code == RunStatus::Code::ok);
@@ -120,7 +120,7 @@ TEST_CASE("towfish in still water hangs in hydrostatic equilibrium", "[towfish]"
 }
 
 TEST_CASE("trim reports a depth set point it cannot reach", "[towfish][trim]") {
-  const Model m = load("default.yaml", {"towfish.control.depth_setpoint_m=240"});
+  const Model m = load("prescribed.yaml", {"towfish.control.depth_setpoint_m=240"});
   try {
     (void)trim(m);
     FAIL("trim found an equilibrium for 240 m on 250 m of cable");
@@ -130,6 +130,6 @@ TEST_CASE("trim reports a depth set point it cannot reach", "[towfish][trim]") {
     CHECK(msg.find("the wing reaches") != std::string::npos);
   }
   // A stall angle past which the fins saturate at full wing: trim searches only the balanced wing range.
-  const Model stall = load("default.yaml", {"towfish.wing.stall_angle_deg=14.5"});
+  const Model stall = load("prescribed.yaml", {"towfish.wing.stall_angle_deg=14.5"});
   CHECK(trim(stall).depth == Approx(100.0).margin(1e-6));
 }

@@ -238,6 +238,7 @@ void read_vehicle(Section s, Vehicle& v, const Environment& env) {
   read_hull(s.sub("hull"), v.hull, true);
   v.hull_volume = hull_volume(v.hull);
   v.tow_point_b = s.vec3("tow_point_m");
+  v.inertia_scale = s.number("inertia_scale", 1.0, Limits::positive());
 
   Section c = s.sub("control");
   v.control_enabled = c.boolean("enabled", true);

@@ -76,6 +76,7 @@ void vehicle_eval(const Model& m, const Vehicle& v, const BodySlots& slots, doub
   out.mast = loads.mast;
   es.M = out.mass.M_rb;
   if (m.env.fluid_loads) es.M += v.added_mass;
+  es.M *= v.inertia_scale;
   es.tau = loads.tau;
 }
 
