@@ -13,8 +13,12 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <optional>
 #include <string>
 
+#include "towsim/config/error.hpp"
+#include "towsim/io/h5_file.hpp"
+#include "towsim/io/output_lock.hpp"
 #include "towsim/study/executor.hpp"
 
 namespace {
@@ -53,15 +57,20 @@ int main(int argc, char** argv) {
     std::vector<std::string> dirs;
     for (int r = 0; r < size; ++r) dirs.push_back(rank_dir(out, r));
     const std::string mine = dirs[rank];
+    // Rank 0 holds the output's lock for the whole run (a second towsim or towsim-mpi fails at once).
+    std::optional<towsim::io::OutputLock> lock;
+    if (rank == 0) lock.emplace(towsim::io::OutputLock::acquire(out, "towsim-mpi " + study_file));
     if (!resume && std::filesystem::exists(mine)) std::filesystem::remove_all(mine);
     std::filesystem::create_directories(mine);
     MPI_Barrier(MPI_COMM_WORLD);
 
     if (rank == 0) {
       std::vector<std::uint64_t> todo;
+      const towsim::config::Source base = towsim::config::Source::from_file(s.base_path);
       for (std::uint64_t id : t.case_id) {
+        const std::string fp = case_fingerprint(base, s, t, id);
         bool done = false;
-        for (const auto& d : dirs) done = done || case_is_done(d, id);
+        for (const auto& d : dirs) done = done || case_is_done(d, id, s, fp);
         if (!done) todo.push_back(id);
       }
       std::size_t next = 0, failed = 0;
@@ -94,9 +103,13 @@ int main(int argc, char** argv) {
       }
     }
   } catch (const std::exception& e) {
+    // Exit codes as for towsim (docs/exit-codes.md): 8 output locked, 6 write failed, 2 bad input.
     std::cerr << "towsim-mpi rank " << rank << ": " << e.what() << "\n";
-    code = 1;
-    MPI_Abort(MPI_COMM_WORLD, 1);
+    code = dynamic_cast<const towsim::io::LockError*>(&e)    ? 8
+           : dynamic_cast<const towsim::io::WriteError*>(&e) ? 6
+           : dynamic_cast<const towsim::config::ConfigError*>(&e) ? 2
+                                                                   : 1;
+    MPI_Abort(MPI_COMM_WORLD, code);
   }
   MPI_Finalize();
   return code;

@@ -4,7 +4,11 @@
 #include <hdf5.h>
 #include <hdf5_hl.h>
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <algorithm>
+#include <cerrno>
 #include <cstring>
 #include <limits>
 #include <mutex>
@@ -19,6 +23,14 @@ static_assert(sizeof(hsize_t) >= sizeof(std::size_t), "hsize_t must hold any std
 constexpr std::size_t kChunkThreshold = 1024;        // datasets larger than this are chunked
 constexpr hsize_t kTargetChunkElements = 64 * 1024;  // about 512 KiB of doubles per chunk
 constexpr unsigned kGzipLevel = 4;
+
+// HDF5 closes files left open when the process exits; after a failed write (a full disk) that close
+// fails again inside the library and crashes it (HDF5 1.10: segfault in H5F__close_cb). towsim closes
+// every file itself, so the library's exit handler is switched off before its first use.
+[[maybe_unused]] const bool kNoAtExit = [] {
+  H5dont_atexit();
+  return true;
+}();
 
 // One mutex for the whole library: it makes compound operations (check, then create) atomic
 // and keeps the non-thread-safe HL dimension-scale calls to one thread at a time.
@@ -107,6 +119,11 @@ std::string hdf5_detail() {
     }
   }
   H5Eclear2(H5E_DEFAULT);
+  // A failed system call: HDF5's text holds time, descriptor and buffer addresses; keep the reason.
+  if (const auto at = text.find("error message = '"); at != std::string::npos) {
+    const auto from = at + 17, to = text.find('\'', from);
+    if (to != std::string::npos) text = "write failed: " + text.substr(from, to - from);
+  }
   return text;
 }
 
@@ -429,6 +446,8 @@ void write_dataset(hid_t file, const Where& w, hid_t file_type, hid_t mem_type,
       w.ok(H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf),
            "cannot write dataset");
     }
+    // Closing writes the dataset's buffered data: a failure there (a full disk) is an error too.
+    w.ok(H5Dclose(dset.release()), "cannot write dataset");
   } catch (...) {
     if (created) H5Ldelete(file, w.obj.c_str(), H5P_DEFAULT);
     throw;
@@ -584,6 +603,70 @@ H5File H5File::create(const std::string& path) {
   return H5File(path, id);
 }
 
+H5File H5File::create_in_memory(const std::string& path) {
+  ApiGuard guard;
+  const Where w{path, "/", {}};
+  PropList fapl(w.id(H5Pcreate(H5P_FILE_ACCESS), "cannot create file access properties"));
+  w.ok(H5Pset_fapl_core(fapl.get(), 64 * 1024, 0), "cannot select the in-memory file driver");
+  const hid_t id = w.id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
+                        "cannot create in-memory HDF5 file");
+  H5File f(path, id);
+  f.in_memory_ = true;
+  return f;
+}
+
+void H5File::commit(const std::string& path) {
+  std::vector<unsigned char> image;
+  {
+    ApiGuard guard;
+    const Where w{path_, "/", {}};
+    if (!in_memory_) w.fail("commit() needs a file made by create_in_memory()");
+    const hid_t id = id_checked("/");
+    w.ok(H5Fflush(id, H5F_SCOPE_GLOBAL), "cannot flush in-memory file");
+    const ssize_t size = H5Fget_file_image(id, nullptr, 0);
+    if (size <= 0) w.fail_h5("cannot get the file image");
+    image.resize(static_cast<std::size_t>(size));
+    if (H5Fget_file_image(id, image.data(), image.size()) != size) w.fail_h5("cannot copy the file image");
+  }
+  close();
+  write_file_checked(path, image.data(), image.size());
+}
+
+void H5File::close_checked() {
+  if (id_ < 0) return;
+  ApiGuard guard;
+  const herr_t rc = H5Fclose(std::exchange(id_, -1));
+  if (rc < 0) {
+    const std::string detail = hdf5_detail();
+    throw WriteError("cannot write '" + path_ + "' (closing the file failed: " + detail + ")");
+  }
+}
+
+void write_file_checked(const std::string& path, const void* bytes, std::size_t size) {
+  const auto fail = [&](const std::string& what, int err) {
+    ::unlink(path.c_str());
+    throw WriteError("cannot write '" + path + "': " + what + ": " + std::strerror(err));
+  };
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int err = errno;
+    throw WriteError("cannot create '" + path + "': " + std::strerror(err));
+  }
+  const auto* p = static_cast<const unsigned char*>(bytes);
+  std::size_t done = 0;
+  while (done < size) {
+    const ssize_t n = ::write(fd, p + done, size - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      const int err = n < 0 ? errno : ENOSPC;
+      ::close(fd);
+      fail("wrote " + std::to_string(done) + " of " + std::to_string(size) + " bytes", err);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) fail("closing the file failed", errno);
+}
+
 H5File H5File::open_read(const std::string& path) {
   ApiGuard guard;
   const Where w{path, "/", {}};
@@ -601,13 +684,14 @@ H5File H5File::open_rw(const std::string& path) {
 }
 
 H5File::H5File(H5File&& other) noexcept
-    : path_(std::move(other.path_)), id_(std::exchange(other.id_, -1)) {}
+    : path_(std::move(other.path_)), id_(std::exchange(other.id_, -1)), in_memory_(other.in_memory_) {}
 
 H5File& H5File::operator=(H5File&& other) noexcept {
   if (this != &other) {
     close();
     path_ = std::move(other.path_);
     id_ = std::exchange(other.id_, -1);
+    in_memory_ = other.in_memory_;
   }
   return *this;
 }

@@ -18,6 +18,17 @@ namespace towsim::io {
 
 class RowAppender;
 
+// A write to disk that failed (disk full, file size limit, I/O error, permission): the one error class
+// the command line maps to its "output could not be written" exit code. The message names the file.
+class WriteError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+// Writes `bytes` to `path` (created or truncated) with every write() and close() checked; on failure
+// the partial file is removed and WriteError names the file and the system's reason.
+void write_file_checked(const std::string& path, const void* bytes, std::size_t size);
+
 // An open HDF5 file. Object paths are absolute ("/a/b"); a missing leading '/' is accepted and
 // means the same, and "/" is the root group. Closing is weak: objects still open elsewhere (such
 // as a live RowAppender) keep the underlying file open until they are closed too.
@@ -26,6 +37,15 @@ class H5File {
   static H5File create(const std::string& path);
   static H5File open_read(const std::string& path);
   static H5File open_rw(const std::string& path);
+  // A file built in memory (HDF5 core driver, no backing store): HDF5 itself never writes to disk, so
+  // a full disk cannot leave the library in a half-flushed state. commit() writes the finished image.
+  static H5File create_in_memory(const std::string& path);
+  // In-memory files only: writes the complete file image to `path` through write_file_checked() and
+  // closes this file. Throws WriteError (disk) or std::runtime_error (HDF5) and leaves no file behind.
+  void commit(const std::string& path);
+  // Closes the file and reports a failed close (the final flush of a disk file) as WriteError, which
+  // the destructor cannot. Afterwards the object is empty.
+  void close_checked();
 
   H5File(H5File&& other) noexcept;
   H5File& operator=(H5File&& other) noexcept;
@@ -108,6 +128,7 @@ class H5File {
 
   std::string path_;
   std::int64_t id_ = -1;
+  bool in_memory_ = false;
 };
 
 // A 2-D table [rows, ncols] of doubles that grows along rows (extendible, chunked, shuffle+gzip).

@@ -16,7 +16,8 @@ std::string utc_now() {
 }
 
 void write_run(const std::string& path, const Model& m, const RunResult& r) {
-  H5File f = H5File::create(path);
+  // Built in memory, then written with every write checked (WriteError on a full disk; no partial file).
+  H5File f = H5File::create_in_memory(path);
   f.set_attr("/", "program", std::string("towsim"));
   f.set_attr("/", "version", std::string(TOWSIM_VERSION));
   f.set_attr("/", "git_commit", std::string(TOWSIM_GIT_COMMIT));
@@ -50,6 +51,7 @@ void write_run(const std::string& path, const Model& m, const RunResult& r) {
     f.attach_scale("/shapes/position", 0, "/shapes/time", "time");
     f.attach_scale("/shapes/position", 1, "/shapes/joint", "joint");
   }
+  f.commit(path);
 }
 
 }  // namespace towsim::io

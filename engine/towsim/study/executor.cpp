@@ -15,11 +15,15 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <set>
+#include <sstream>
 #include <thread>
 
 #include "towsim/config/error.hpp"
+#include "towsim/config/estimate.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/io/h5_file.hpp"
+#include "towsim/io/output_lock.hpp"
 #include "towsim/io/run_output.hpp"
 #include "towsim/run/summary.hpp"
 #include "towsim/trim/trim.hpp"
@@ -36,20 +40,65 @@ std::string case_file(const std::string& dir, std::uint64_t id) {
   return (fs::path(dir) / buf).string();
 }
 
+// FNV-1a (64 bit) over length-prefixed parts: a change detector for resume, not a cryptographic hash.
+std::string hash_hex(const std::vector<std::string>& parts) {
+  std::uint64_t h = 1469598103934665603ULL;
+  const auto eat = [&h](const void* p, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) {
+      h ^= static_cast<const unsigned char*>(p)[i];
+      h *= 1099511628211ULL;
+    }
+  };
+  for (const auto& part : parts) {
+    const std::uint64_t n = part.size();
+    eat(&n, sizeof n);
+    eat(part.data(), part.size());
+  }
+  char buf[20];
+  std::snprintf(buf, sizeof buf, "%016llx", static_cast<unsigned long long>(h));
+  return buf;
+}
+
+std::string program_id() { return std::string("towsim ") + TOWSIM_VERSION + " " + TOWSIM_GIT_COMMIT; }
+
+// What makes a case's results: the program, the case's resolved configuration (base with its includes,
+// the study's fixed overrides, output rate and factor values applied) and the study's output settings.
+std::string fingerprint_of(const config::Source& base, const StudyDef& s, const std::vector<std::string>& overrides,
+                           const config::Source* resolved) {
+  std::string config_text;
+  if (resolved) {
+    config_text = resolved->resolved_text();
+  } else {
+    try {
+      config_text = base.with_overrides(overrides).resolved_text();
+    } catch (const std::exception&) {  // an invalid case: its inputs are the base and the overrides
+      config_text = base.resolved_text();
+      for (const auto& o : overrides) config_text += "\n--set " + o;
+    }
+  }
+  return hash_hex({program_id(), config_text, "histories=" + std::to_string(s.histories),
+                   "seed=" + std::to_string(s.seed)});
+}
+
 struct CaseOutcome {
   CaseSummary summary;
   std::string config_error;  // set when the case's configuration is invalid
+  std::string fingerprint;
   RunResult run;
   bool has_run = false;
   double load_seconds = 0.0, trim_seconds = 0.0;
 };
 
-CaseOutcome run_case(const config::Source& base, const StudyDef& s, const CaseTable& t, std::size_t r) {
+CaseOutcome run_case(const config::Source& base, const StudyDef& s, const CaseTable& t, std::size_t r,
+                     bool allow_large) {
   CaseOutcome out;
+  const std::vector<std::string> overrides = case_overrides(s, t, r);
   try {
     const auto t0 = std::chrono::steady_clock::now();
-    const config::Source src = base.with_overrides(case_overrides(s, t, r));
+    const config::Source src = base.with_overrides(overrides);
+    out.fingerprint = fingerprint_of(base, s, overrides, &src);
     const Model model = config::load_model(src, false);
+    if (!allow_large) config::check_run_limits(config::estimate_run(model), {}, "case " + std::to_string(r));
     const auto t1 = std::chrono::steady_clock::now();
     out.load_seconds = std::chrono::duration<double>(t1 - t0).count();
     Eigen::VectorXd x0;
@@ -68,23 +117,77 @@ CaseOutcome run_case(const config::Source& base, const StudyDef& s, const CaseTa
   } catch (const config::ConfigError& e) {
     out.summary.status = "error";
     out.summary.reason = e.what();
+  } catch (const std::bad_alloc&) {
+    out.summary.status = "error";
+    out.summary.reason = "out of memory";
   } catch (const std::exception& e) {
     out.summary.status = "error";
     out.summary.reason = e.what();
   }
+  if (out.fingerprint.empty()) out.fingerprint = fingerprint_of(base, s, overrides, nullptr);
   return out;
+}
+
+enum class FileState { missing, ok, stale, invalid };
+
+// Whether the case file at `path` is complete, readable and was made for `fingerprint`; `why` says
+// what is wrong otherwise. Every dataset is read, so a truncated file cannot pass.
+FileState check_case_file(const std::string& path, std::uint64_t id, const std::string& fingerprint,
+                          const StudyDef& s, std::string* why) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return FileState::missing;
+  try {
+    const io::H5File f = io::H5File::open_read(path);
+    if (f.attr_int("/", "complete") != 1) throw std::runtime_error("not marked complete");
+    if (f.attr_int("/", "case_id") != static_cast<long long>(id)) throw std::runtime_error("holds another case id");
+    const std::string status = f.attr_string("/", "status");
+    if (status != "ok" && status != "diverged" && status != "no_trim" && status != "error")
+      throw std::runtime_error("unknown status '" + status + "'");
+    (void)f.attr_string("/", "reason");
+    (void)f.attr_double("/", "failure_time_s");
+    (void)f.attr_double("/", "wall_s");
+    if (f.read_doubles("/values").size() != summary_quantities().size())
+      throw std::runtime_error("/values has the wrong size");
+    if (f.read_doubles("/extrema").size() != 4 * summary_channels().size())
+      throw std::runtime_error("/extrema has the wrong size");
+    if (f.exists("/history")) {
+      std::vector<std::size_t> dims;
+      const auto h = f.read_doubles("/history", &dims);
+      if (dims.size() != 2 || dims[0] != summary_channels().size() + 1 || dims[1] == 0)
+        throw std::runtime_error("/history has the wrong shape");
+    } else if (s.histories && status == "ok") {
+      throw std::runtime_error("/history is missing");
+    }
+    // Files of earlier versions carry no fingerprint: they are not trusted either.
+    std::string fp = "(none)";
+    try {
+      fp = f.attr_string("/", "fingerprint");
+    } catch (const std::exception&) {
+    }
+    if (fp != fingerprint) {
+      if (why) *why = "made by another configuration (fingerprint " + fp + ", now " + fingerprint + ")";
+      return FileState::stale;
+    }
+  } catch (const std::exception& e) {
+    if (why) *why = e.what();
+    return FileState::invalid;
+  }
+  return FileState::ok;
 }
 
 void write_case(const std::string& dir, std::uint64_t id, const StudyDef& s, const CaseOutcome& c) {
   const std::string final_path = case_file(dir, id), tmp = final_path + ".tmp";
   {
-    io::H5File f = io::H5File::create(tmp);
+    // Built in memory and written with every write checked: a full disk gives WriteError, never a
+    // truncated file that looks finished.
+    io::H5File f = io::H5File::create_in_memory(tmp);
     f.set_attr("/", "case_id", static_cast<long long>(id));
     f.set_attr("/", "status", c.summary.status);
     f.set_attr("/", "reason", c.summary.reason);
     f.set_attr("/", "failure_time_s", c.summary.failure_time);
     f.set_attr("/", "seed", static_cast<long long>(s.seed));
     f.set_attr("/", "wall_s", c.has_run ? c.run.wall_seconds : 0.0);
+    f.set_attr("/", "fingerprint", c.fingerprint);
     std::vector<double> values = c.summary.values, extrema = c.summary.extrema;
     values.resize(summary_quantities().size(), NAN);
     extrema.resize(4 * summary_channels().size(), NAN);
@@ -105,26 +208,69 @@ void write_case(const std::string& dir, std::uint64_t id, const StudyDef& s, con
                            "time [s], then per summary_channels()");
     }
     f.set_attr("/", "complete", 1LL);
+    f.commit(tmp);
   }
-  fs::rename(tmp, final_path);
+  // Reopened and checked before it counts as done.
+  std::string why;
+  if (check_case_file(tmp, id, c.fingerprint, s, &why) != FileState::ok) {
+    fs::remove(tmp);
+    throw io::WriteError("case file " + tmp + " does not read back after writing: " + why);
+  }
+  std::error_code ec;
+  fs::rename(tmp, final_path, ec);
+  if (ec) {
+    fs::remove(tmp);
+    throw io::WriteError("cannot rename " + tmp + " to " + final_path + ": " + ec.message());
+  }
 }
-
-bool case_done(const std::string& dir, std::uint64_t id) { return fs::exists(case_file(dir, id)); }
 
 void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<std::uint64_t>& ids,
                       const std::vector<std::string>& dirs, const std::string& path);
 
 // Reads the finished case files of `ids` and writes the study file (temporary name, then rename).
+// A failure to write is a WriteError naming the study file; a case file that does not read (it passed
+// its check, so it changed since) is removed, so that --resume runs it again.
 void assemble(const StudyDef& s, const CaseTable& t, const std::vector<std::uint64_t>& ids,
               const std::vector<std::string>& dirs, const std::string& output) {
   const std::string tmp = output + ".tmp";
-  write_study_file(s, t, ids, dirs, tmp);
-  fs::rename(tmp, output);
+  try {
+    write_study_file(s, t, ids, dirs, tmp);
+    const io::H5File back = io::H5File::open_read(tmp);  // reopened and checked before the rename
+    if (back.read_ints("/case").size() != ids.size() || back.read_strings("/results/status").size() != ids.size())
+      throw io::WriteError("the study file " + tmp + " does not read back after writing");
+  } catch (const io::WriteError&) {
+    fs::remove(tmp);
+    throw;
+  } catch (const CaseReadError&) {
+    fs::remove(tmp);
+    throw;
+  } catch (const std::exception& e) {
+    fs::remove(tmp);
+    throw io::WriteError("cannot write the study file " + output + ": " + e.what());
+  }
+  std::error_code ec;
+  fs::rename(tmp, output, ec);
+  if (ec) {
+    fs::remove(tmp);
+    throw io::WriteError("cannot rename " + tmp + " to " + output + ": " + ec.message());
+  }
+}
+
+// Opens a case file for assembly; an unreadable one is removed and reported.
+io::H5File open_case(const std::string& path) {
+  try {
+    return io::H5File::open_read(path);
+  } catch (const std::exception& e) {
+    fs::remove(path);
+    throw CaseReadError("case file " + path + " is unreadable (" + e.what() +
+                        "); it was removed: run the study again with --resume to re-run that case");
+  }
 }
 
 void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<std::uint64_t>& ids,
                       const std::vector<std::string>& dirs, const std::string& tmp) {
   io::H5File out = io::H5File::create(tmp);
+  out.set_attr("/", "fingerprint", study_fingerprint(s));
   out.set_attr("/", "program", std::string("towsim"));
   out.set_attr("/", "version", std::string(TOWSIM_VERSION));
   out.set_attr("/", "git_commit", std::string(TOWSIM_GIT_COMMIT));
@@ -160,9 +306,12 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
   // Per-case results, case files opened in table order; the paths are found once.
   const std::size_t nq = summary_quantities().size(), nc = summary_channels().size();
   std::vector<std::string> path(n);
-  for (std::size_t i = 0; i < n; ++i)
+  for (std::size_t i = 0; i < n; ++i) {
     for (const auto& dir : dirs)
-      if (case_done(dir, ids[i])) path[i] = case_file(dir, ids[i]);
+      if (fs::exists(case_file(dir, ids[i]))) path[i] = case_file(dir, ids[i]);
+    if (path[i].empty())
+      throw CaseReadError("case " + std::to_string(ids[i]) + " has no case file: run the study again with --resume");
+  }
   // Time histories: one [case, time] table per channel, rows appended case by case (memory stays flat),
   // NaN after the end of a shorter (failed) run. The longest run gives the time axis.
   // Every run of a study has the same output times unless its duration is a factor (then the longest
@@ -172,7 +321,7 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
   const bool varying = std::find(t.keys.begin(), t.keys.end(), "simulation.duration_s") != t.keys.end();
   if (s.histories)
     for (std::size_t i = 0; i < n; ++i) {
-      const io::H5File f = io::H5File::open_read(path[i]);
+      const io::H5File f = open_case(path[i]);
       if (f.exists("/history") && f.shape("/history")[1] > samples) {
         std::vector<std::size_t> dims;
         const auto h = f.read_doubles("/history", &dims);
@@ -189,7 +338,7 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
   std::vector<std::string> status(n), reason(n);
   std::vector<double> failure_time(n), wall(n), values(n * nq), extrema(n * nc * 4), row(samples);
   for (std::size_t i = 0; i < n; ++i) {
-    const io::H5File f = io::H5File::open_read(path[i]);
+    const io::H5File f = open_case(path[i]);
     status[i] = f.attr_string("/", "status");
     reason[i] = f.attr_string("/", "reason");
     failure_time[i] = f.attr_double("/", "failure_time_s");
@@ -209,7 +358,8 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
       hist[c].append(row.data());
     }
   }
-  hist.clear();  // flushes every table
+  for (auto& h : hist) h.flush();  // (a destructor could not report a failed write)
+  hist.clear();
   for (const auto& ch : summary_channels())
     if (samples > 0) {
       out.attach_scale("/histories/" + ch.name, 0, "/case", "case");
@@ -238,7 +388,7 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
     io::set_column_names(out, p, {"min", "time_of_min", "max", "time_of_max"},
                          {summary_channels()[c].units, "s", summary_channels()[c].units, "s"});
   }
-  out.flush();
+  out.close_checked();
 }
 
 // Progress: a bar on a terminal, plain lines every 10 s otherwise.
@@ -297,12 +447,85 @@ class Progress {
 
 std::string case_dir(const std::string& output) { return output + ".d"; }
 
-bool case_is_done(const std::string& dir, std::uint64_t id) { return case_done(dir, id); }
+std::string study_fingerprint(const StudyDef& s) {
+  std::string base_text;
+  try {
+    base_text = config::Source::from_file(s.base_path).resolved_text();
+  } catch (const std::exception& e) {
+    base_text = std::string("(unreadable: ") + e.what() + ")";
+  }
+  return hash_hex({program_id(), s.text, base_text});
+}
+
+std::string case_fingerprint(const config::Source& base, const StudyDef& s, const CaseTable& t, std::uint64_t id) {
+  return fingerprint_of(base, s, case_overrides(s, t, static_cast<std::size_t>(id)), nullptr);
+}
+
+StudyEstimate estimate_study(const StudyDef& s, const CaseTable& t, int shard, int shards) {
+  StudyEstimate e;
+  std::vector<std::size_t> rows;
+  for (std::size_t r = 0; r < t.rows.size(); ++r)
+    if (static_cast<int>(t.case_id[r] % shards) == shard - 1) rows.push_back(r);
+  e.cases = rows.size();
+  if (rows.empty()) return e;
+  const config::Source base = config::Source::from_file(s.base_path);
+  const std::size_t n_sample = std::min<std::size_t>(rows.size(), 64);
+  double seconds = 0.0, bytes = 0.0;
+  std::size_t sampled = 0;
+  for (std::size_t k = 0; k < n_sample; ++k) {
+    const std::size_t r = rows[k * (rows.size() - 1) / std::max<std::size_t>(1, n_sample - 1)];
+    try {
+      const Model m = config::load_model(base.with_overrides(case_overrides(s, t, r)), false);
+      const config::RunEstimate re = config::estimate_run(m);
+      if (!(re.steps <= e.worst.steps) || !(re.bytes <= e.worst.bytes) || sampled == 0) {
+        e.worst = re;
+        e.worst_case = t.case_id[r];
+      }
+      seconds += re.seconds;
+      // Per case: its case file (time + 7 channels) and its rows of the study file (7 channels).
+      bytes += 8.0 * re.samples * (1 + 2 * summary_channels().size()) + 4096.0;
+      ++sampled;
+    } catch (const std::exception&) {  // an invalid case is recorded as an error when it runs
+    }
+  }
+  if (sampled > 0) {
+    e.case_seconds = seconds / static_cast<double>(sampled);
+    e.bytes = bytes / static_cast<double>(sampled) * static_cast<double>(e.cases);
+  }
+  return e;
+}
+
+double StudyEstimate::wall_seconds(int jobs) const {
+  const int j = jobs > 0 ? jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  return case_seconds * static_cast<double>(cases) / j;
+}
+
+std::string StudyEstimate::str(int jobs) const {
+  return std::to_string(cases) + " cases, about " + config::human_seconds(wall_seconds(jobs)) + " wall, " +
+         config::human_bytes(bytes) + " of output (largest case " + std::to_string(worst_case) + ": " + worst.str() +
+         ")";
+}
+
+void check_study_limits(const StudyEstimate& e, const config::RunLimits& l, int jobs) {
+  std::string why;
+  if (!(static_cast<double>(e.cases) <= l.max_cases))
+    why = std::to_string(e.cases) + " cases (limit " + std::to_string(static_cast<long long>(l.max_cases)) + ")";
+  else if (!(e.bytes <= l.max_study_bytes))
+    why = config::human_bytes(e.bytes) + " of output (limit " + config::human_bytes(l.max_study_bytes) + ")";
+  if (!why.empty())
+    throw config::LimitError("the study is too large: " + why + ". Estimate: " + e.str(jobs) +
+                             ". Check the study file, or pass --allow-large to run it anyway");
+  config::check_run_limits(e.worst, l, "case " + std::to_string(e.worst_case) + " of the study");
+}
+
+bool case_is_done(const std::string& dir, std::uint64_t id, const StudyDef& s, const std::string& fingerprint) {
+  return check_case_file(case_file(dir, id), id, fingerprint, s, nullptr) == FileState::ok;
+}
 
 std::string run_and_write_case(const std::string& base_config, const StudyDef& s, const CaseTable& t, std::uint64_t id,
                                const std::string& dir) {
   const config::Source base = config::Source::from_file(base_config);
-  const CaseOutcome c = run_case(base, s, t, static_cast<std::size_t>(id));
+  const CaseOutcome c = run_case(base, s, t, static_cast<std::size_t>(id), false);
   write_case(dir, id, s, c);
   return c.summary.status;
 }
@@ -317,26 +540,60 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   const CaseTable t = expand(s);
   const config::Source base = config::Source::from_file(s.base_path);
   const std::string dir = case_dir(o.output);
-  if (fs::exists(dir) && !o.resume) fs::remove_all(dir);
-  fs::create_directories(dir);
+  // One writer per output: a second process fails here, before it touches anything.
+  const io::OutputLock lock = io::OutputLock::acquire(o.output, o.command.empty() ? "towsim study " + s.file : o.command);
+  std::error_code ec;
+  if (fs::exists(dir) && !o.resume) fs::remove_all(dir, ec);
+  if (ec) throw io::WriteError("cannot clear " + dir + ": " + ec.message());
+  fs::create_directories(dir, ec);
+  if (ec) throw io::WriteError("cannot create " + dir + ": " + ec.message());
   for (const auto& e : fs::directory_iterator(dir))  // half-written files of a killed run
     if (e.path().extension() == ".tmp") fs::remove(e.path());
 
   ExecReport rep;
+  rep.fingerprint = study_fingerprint(s);
   std::vector<std::uint64_t> mine, todo;
   for (std::size_t r = 0; r < t.rows.size(); ++r)
     if (static_cast<int>(t.case_id[r] % o.shards) == o.shard - 1) mine.push_back(t.case_id[r]);
+  // A finished case is kept only when its file reads back whole and was made by the same configuration
+  // (fingerprint); any other file is removed and its case runs again.
   for (std::uint64_t id : mine) {
-    if (case_done(dir, id)) ++rep.skipped;
-    else todo.push_back(id);
+    const std::string path = case_file(dir, id);
+    std::string why;
+    switch (check_case_file(path, id, case_fingerprint(base, s, t, id), s, &why)) {
+      case FileState::ok:
+        ++rep.skipped;
+        continue;
+      case FileState::missing:
+        break;
+      case FileState::stale:
+        rep.stale.push_back(id);
+        fs::remove(path);
+        break;
+      case FileState::invalid:
+        rep.invalid.push_back(id);
+        rep.invalid_reasons.push_back(why);
+        fs::remove(path);
+        break;
+    }
+    todo.push_back(id);
   }
   rep.cases = mine.size();
 
   std::mutex ledger_mutex;
   std::ofstream ledger((fs::path(dir) / "ledger.txt").string(), std::ios::app);
+  ledger << "# " << io::utc_now() << " pid " << getpid() << " " << program_id() << " study " << s.file
+         << " fingerprint " << rep.fingerprint << (o.resume ? " (resume)" : "") << "\n"
+         << std::flush;
+  if (!ledger) throw io::WriteError("cannot write " + (fs::path(dir) / "ledger.txt").string());
   std::atomic<bool> stop{false};
-  std::atomic<std::size_t> failed{0};
+  std::atomic<std::size_t> failed{0}, ran{0};
   std::atomic<long long> case_us{0}, setup_us{0}, trim_us{0}, write_us{0};
+  std::mutex error_mutex;
+  std::exception_ptr first_error;  // a case file that could not be written: the study stops
+  std::vector<char> done(t.rows.size(), 0);
+  for (std::uint64_t id : mine) done[id] = 1;
+  for (std::uint64_t id : todo) done[id] = 0;
   {
     Progress progress(todo.size(), o.progress);
     const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
@@ -347,35 +604,44 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
           for (std::size_t k = range.begin(); k != range.end(); ++k) {
             if (stop.load()) return;
             const std::uint64_t id = todo[k];
-            const CaseOutcome c = run_case(base, s, t, static_cast<std::size_t>(id));
-            const auto c1 = std::chrono::steady_clock::now();
-            write_case(dir, id, s, c);
-            const auto c2 = std::chrono::steady_clock::now();
-            case_us += c.has_run ? static_cast<long long>(c.run.wall_seconds * 1e6) : 0;
-            setup_us += static_cast<long long>(c.load_seconds * 1e6);
-            trim_us += static_cast<long long>(c.trim_seconds * 1e6);
-            write_us += std::chrono::duration_cast<std::chrono::microseconds>(c2 - c1).count();
-            const bool bad = c.summary.status != "ok";
-            if (bad) {
-              ++failed;
-              ++progress.failed;
-              if (o.fail_fast) stop = true;
+            try {
+              const CaseOutcome c = run_case(base, s, t, static_cast<std::size_t>(id), o.allow_large);
+              const auto c1 = std::chrono::steady_clock::now();
+              write_case(dir, id, s, c);
+              const auto c2 = std::chrono::steady_clock::now();
+              ++ran;
+              done[id] = 1;
+              case_us += c.has_run ? static_cast<long long>(c.run.wall_seconds * 1e6) : 0;
+              setup_us += static_cast<long long>(c.load_seconds * 1e6);
+              trim_us += static_cast<long long>(c.trim_seconds * 1e6);
+              write_us += std::chrono::duration_cast<std::chrono::microseconds>(c2 - c1).count();
+              const bool bad = c.summary.status != "ok";
+              if (bad) {
+                ++failed;
+                ++progress.failed;
+                if (o.fail_fast) stop = true;
+              }
+              ++progress.done;
+              std::lock_guard<std::mutex> l(ledger_mutex);
+              ledger << id << " " << c.summary.status << " " << c.fingerprint << "\n" << std::flush;
+            } catch (...) {
+              stop = true;
+              std::lock_guard<std::mutex> l(error_mutex);
+              if (!first_error) first_error = std::current_exception();
             }
-            ++progress.done;
-            std::lock_guard<std::mutex> l(ledger_mutex);
-            ledger << id << " " << c.summary.status << "\n" << std::flush;
           }
         },
         tbb::simple_partitioner());
   }
-  rep.ran = todo.size();
+  rep.ran = ran.load();
   rep.failed = failed.load();
   rep.case_seconds = case_us.load() * 1e-6;
   rep.setup_seconds = setup_us.load() * 1e-6;
   rep.trim_seconds = trim_us.load() * 1e-6;
   rep.write_seconds = write_us.load() * 1e-6;
+  if (first_error) std::rethrow_exception(first_error);
   bool all = true;
-  for (std::uint64_t id : mine) all = all && case_done(dir, id);
+  for (std::uint64_t id : mine) all = all && done[id];
   if (all) {
     const auto a0 = std::chrono::steady_clock::now();
     assemble(s, t, mine, {dir}, o.output);
@@ -404,11 +670,21 @@ void merge_shards(const std::vector<std::string>& shard_outputs, const std::stri
   }
   const StudyDef s = load_study(study_file);
   if (s.text != text) throw std::runtime_error("merge: " + study_file + " changed since the shards ran");
+  const io::OutputLock lock = io::OutputLock::acquire(output, "towsim merge " + output);
   const CaseTable t = expand(s);
+  const config::Source base = config::Source::from_file(s.base_path);
   std::vector<std::uint64_t> missing;
+  std::string stale;
   for (std::uint64_t id : t.case_id) {
+    const std::string fp = case_fingerprint(base, s, t, id);
     bool found = false;
-    for (const auto& d : dirs) found = found || case_done(d, id);
+    for (const auto& d : dirs) {
+      std::string why;
+      const FileState st = check_case_file(case_file(d, id), id, fp, s, &why);
+      found = found || st == FileState::ok;
+      if (st == FileState::stale || st == FileState::invalid)
+        if (stale.empty()) stale = " (e.g. " + case_file(d, id) + ": " + why + ")";
+    }
     if (!found) missing.push_back(id);
   }
   if (!missing.empty()) {
@@ -416,7 +692,8 @@ void merge_shards(const std::vector<std::string>& shard_outputs, const std::stri
     for (std::size_t i = 0; i < missing.size() && i < 20; ++i) list += (i ? ", " : "") + std::to_string(missing[i]);
     throw std::runtime_error("merge: " + std::to_string(missing.size()) + " of " + std::to_string(t.case_id.size()) +
                              " cases are not finished in the shards given (" + list +
-                             (missing.size() > 20 ? ", ..." : "") + ")");
+                             (missing.size() > 20 ? ", ..." : "") + ")" + stale +
+                             "; run their shards again with --resume");
   }
   assemble(s, t, t.case_id, dirs, output);
 }
