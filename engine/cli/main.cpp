@@ -61,8 +61,8 @@ CLI::Validator count_check(long long lo, long long hi, const std::string& what) 
       [lo, hi, what](std::string& v) -> std::string {
         try {
           (void)parse_count(v, lo, hi, what);
-        } catch (const UsageError& e) {
-          return e.what();
+        } catch (const UsageError&) {  // (CLI11 puts the option's name in front)
+          return "wants a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + v + "'";
         }
         return "";
       },

@@ -40,7 +40,8 @@ std::string human_bytes(double b) {
 std::string human_seconds(double s) {
   char buf[64];
   if (!std::isfinite(s)) return "unbounded";
-  if (s < 120) std::snprintf(buf, sizeof buf, "%.0f s", s);
+  if (s < 10) std::snprintf(buf, sizeof buf, "%.2g s", s);
+  else if (s < 120) std::snprintf(buf, sizeof buf, "%.0f s", s);
   else if (s < 7200) std::snprintf(buf, sizeof buf, "%.0f min", s / 60);
   else if (s < 3 * 86400) std::snprintf(buf, sizeof buf, "%.1f h", s / 3600);
   else std::snprintf(buf, sizeof buf, "%.3g days", s / 86400);

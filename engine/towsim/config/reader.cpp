@@ -1,6 +1,9 @@
 #include "towsim/config/reader.hpp"
 
+#include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <sstream>
 
 namespace towsim::config {
@@ -92,13 +95,17 @@ std::optional<double> Section::scalar_number(const YAML::Node& n, const std::str
     reader_->add(key_path(key), n, scalar_text(n), "must be a number");
     return std::nullopt;
   }
-  double v;
-  try {
-    std::size_t pos = 0;
-    v = std::stod(n.Scalar(), &pos);
-    if (pos != n.Scalar().size()) throw std::invalid_argument("trailing");
-  } catch (const std::exception&) {
-    reader_->add(key_path(key), n, n.Scalar(), "must be a number");
+  // strtod, not stod: a tiny value (1e-310) is a number too, and is left to the limits to judge.
+  const std::string& text = n.Scalar();
+  errno = 0;
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || end != text.c_str() + text.size() || std::isspace(static_cast<unsigned char>(text[0]))) {
+    reader_->add(key_path(key), n, text, "must be a number");
+    return std::nullopt;
+  }
+  if (errno == ERANGE && std::isinf(v)) {
+    reader_->add(key_path(key), n, text, "is too large for a number (beyond 1.8e308)");
     return std::nullopt;
   }
   if (!lim.contains(v)) {

@@ -11,21 +11,80 @@ namespace fs = std::filesystem;
 
 namespace {
 
-YAML::Node parse(const std::string& text, const std::string& name) {
-  try {
-    return YAML::Load(text);
-  } catch (const YAML::ParserException& e) {
-    throw ConfigError({{name, e.mark.line + 1, "(document)", "", "YAML syntax error: " + e.msg}});
+// Every mapping's keys must be unique scalars (yaml-cpp keeps duplicates and answers with the first):
+// each duplicate is a problem naming both lines. Aliases make a document a graph that can expand
+// exponentially; more than kMaxNodes visited nodes is refused.
+constexpr std::size_t kMaxNodes = 1000000;
+
+void check_keys(const YAML::Node& node, const std::string& path, const std::string& name, std::size_t& visited,
+                std::vector<Problem>& problems) {
+  if (++visited > kMaxNodes) {
+    if (visited == kMaxNodes + 1)
+      problems.push_back({name, 0, "(document)", "", "more than 1000000 values (aliases expanding?)"});
+    return;
+  }
+  if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size() && visited <= kMaxNodes; ++i)
+      check_keys(node[i], path.empty() ? std::to_string(i) : path + "." + std::to_string(i), name, visited, problems);
+    return;
+  }
+  if (!node.IsMap()) return;
+  std::map<std::string, int> seen;
+  for (const auto& kv : node) {
+    if (!kv.first.IsScalar()) {
+      problems.push_back({name, kv.first.Mark().line + 1, path.empty() ? "(document)" : path, "",
+                          "a key must be plain text, not a list or mapping"});
+      continue;
+    }
+    const std::string key = kv.first.Scalar();
+    const std::string sub = path.empty() ? key : path + "." + key;
+    const int line = kv.first.Mark().line + 1;
+    if (auto [it, fresh] = seen.emplace(key, line); !fresh)
+      problems.push_back({name, line, sub, "", "duplicate key (first given at line " + std::to_string(it->second) +
+                                                  "); give each key once"});
+    check_keys(kv.second, sub, name, visited, problems);
+    if (visited > kMaxNodes) return;
   }
 }
 
-std::string read_text(const std::string& path, const std::string& referrer) {
+YAML::Node parse(const std::string& text, const std::string& name) {
+  YAML::Node root;
+  try {
+    root = YAML::Load(text);
+  } catch (const YAML::ParserException& e) {
+    throw ConfigError({{name, e.mark.line + 1, "(document)", "", "YAML syntax error: " + e.msg}});
+  } catch (const YAML::Exception& e) {
+    throw ConfigError({{name, e.mark.is_null() ? 0 : e.mark.line + 1, "(document)", "", "cannot read YAML: " + e.msg}});
+  }
+  std::vector<Problem> problems;
+  std::size_t visited = 0;
+  check_keys(root, "", name, visited, problems);
+  if (!problems.empty()) throw ConfigError(problems);
+  return root;
+}
+
+}  // namespace
+
+std::string read_config_file(const std::string& path, const std::string& referrer, const std::string& key) {
+  // Only regular files of bounded size: /dev/zero, a FIFO or a directory would hang or mislead.
+  std::error_code ec;
+  const auto st = fs::status(path, ec);
+  if (ec || !fs::exists(st)) throw ConfigError({{referrer, 0, key, path, "cannot open file (not found)"}});
+  if (!fs::is_regular_file(st)) throw ConfigError({{referrer, 0, key, path, "not a regular file"}});
+  const auto size = fs::file_size(path, ec);
+  if (ec) throw ConfigError({{referrer, 0, key, path, "cannot read the file size: " + ec.message()}});
+  if (size > kMaxConfigBytes)
+    throw ConfigError({{referrer, 0, key, path,
+                        "file is " + std::to_string(size) + " bytes; configuration files are limited to " +
+                            std::to_string(kMaxConfigBytes) + " bytes"}});
   std::ifstream in(path);
-  if (!in) throw ConfigError({{referrer, 0, "include", path, "cannot open file"}});
+  if (!in) throw ConfigError({{referrer, 0, key, path, "cannot open file"}});
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
 }
+
+namespace {
 
 std::string join_path(const std::string& prefix, const std::string& key) {
   return prefix.empty() ? key : prefix + "." + key;
@@ -63,8 +122,8 @@ YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir
       throw ConfigError({{file, inc.Mark().line + 1, join_path(path, "include"), "", "must be a file path"}});
     const fs::path inc_path = dir / inc.as<std::string>();
     const std::string inc_file = inc_path.lexically_normal().string();
-    base = resolve(parse(read_text(inc_file, file), inc_file), path, inc_path.parent_path(), inc_file, file_of,
-                   depth + 1);
+    base = resolve(parse(read_config_file(inc_file, file, join_path(path, "include")), inc_file), path,
+                   inc_path.parent_path(), inc_file, file_of, depth + 1);
     if (!base.IsMap()) throw ConfigError({{inc_file, 1, path, "", "an included file must hold a mapping"}});
     node.remove("include");
   }
@@ -96,7 +155,7 @@ Source Source::from_string(const std::string& text, const std::string& name,
 }
 
 Source Source::from_file(const std::string& path, const std::vector<std::string>& overrides) {
-  return from_string(read_text(path, "(command line)"), path, overrides);
+  return from_string(read_config_file(path, "(command line)", "(file)"), path, overrides);
 }
 
 void Source::apply_override(const std::string& assignment) {
@@ -105,34 +164,57 @@ void Source::apply_override(const std::string& assignment) {
     throw ConfigError({{"--set", 0, assignment, "", "expected key.path=value"}});
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
-  YAML::Node value = parse(text, "--set " + key);
-  // Walk (and create) the mappings along the path; numeric parts index sequences.
+  // The path: dot-separated names of letters, digits, '_' and '-'; numbers index lists.
   std::vector<std::string> parts;
-  std::stringstream ss(key);
-  for (std::string p; std::getline(ss, p, '.');) parts.push_back(p);
-  std::vector<YAML::Node> chain{root_};
-  for (std::size_t i = 0; i + 1 < parts.size(); ++i) {
-    YAML::Node cur = chain.back();
-    const bool index = !parts[i].empty() && parts[i].find_first_not_of("0123456789") == std::string::npos;
-    if (cur.IsSequence() && index) {
-      const std::size_t k = std::stoul(parts[i]);
-      if (k >= cur.size()) throw ConfigError({{"--set", 0, key, text, "index " + parts[i] + " out of range"}});
-      chain.push_back(cur[k]);
-    } else {
-      if (cur.IsScalar()) throw ConfigError({{"--set", 0, key, text, "'" + parts[i] + "' is not a mapping"}});
-      if (!cur[parts[i]]) cur[parts[i]] = YAML::Node(YAML::NodeType::Map);
-      chain.push_back(cur[parts[i]]);
-    }
+  for (std::size_t from = 0;;) {
+    const auto dot = key.find('.', from);
+    parts.push_back(key.substr(from, dot == std::string::npos ? std::string::npos : dot - from));
+    if (dot == std::string::npos) break;
+    from = dot + 1;
   }
-  YAML::Node parent = chain.back();
-  const std::string& last = parts.back();
-  const bool index = last.find_first_not_of("0123456789") == std::string::npos;
-  if (parent.IsSequence() && index) {
-    const std::size_t k = std::stoul(last);
-    if (k >= parent.size()) throw ConfigError({{"--set", 0, key, text, "index " + last + " out of range"}});
-    parent[k] = value;
+  for (const auto& p : parts) {
+    if (p.empty())
+      throw ConfigError({{"--set", 0, key, text, "empty part in the key path (two dots, or a dot at an end)"}});
+    if (p.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-") != std::string::npos)
+      throw ConfigError({{"--set", 0, key, text, "key path part '" + p + "' may hold only letters, digits, '_' and '-'"}});
+  }
+  YAML::Node value = parse(text, "--set " + key);
+  const auto prefix = [&](std::size_t i) {
+    std::string s;
+    for (std::size_t k = 0; k <= i; ++k) s += (k ? "." : "") + parts[k];
+    return s;
+  };
+  // Walks to the child `part` of `cur` (the i-th part): a list takes an index 0..n-1, a mapping a key
+  // (created when `create`), a plain value nothing.
+  const auto child = [&](YAML::Node cur, std::size_t i, bool create) -> YAML::Node {
+    const std::string& part = parts[i];
+    const std::string where = i == 0 ? "the configuration" : "'" + prefix(i - 1) + "'";
+    if (cur.IsSequence()) {
+      const bool number = part.size() <= 9 && part.find_first_not_of("0123456789") == std::string::npos;
+      const std::size_t k = number ? static_cast<std::size_t>(std::atol(part.c_str())) : 0;
+      if (!number || k >= cur.size())
+        throw ConfigError({{"--set", 0, key, text,
+                            where + " is a list of " + std::to_string(cur.size()) + "; index it with 0 to " +
+                                std::to_string(cur.size() - 1) + ", not '" + part + "'"}});
+      return cur[k];
+    }
+    if (cur.IsScalar())
+      throw ConfigError({{"--set", 0, key, text, where + " is a value ('" + cur.Scalar() + "'), not a mapping"}});
+    if (!cur.IsMap() && !cur.IsNull())
+      throw ConfigError({{"--set", 0, key, text, where + " is not a mapping"}});
+    if (create && !cur[part]) cur[part] = YAML::Node(YAML::NodeType::Map);
+    return cur[part];
+  };
+  YAML::Node cur;
+  cur.reset(root_);  // (yaml-cpp: operator= on a node writes into it; reset() rebinds)
+  for (std::size_t i = 0; i + 1 < parts.size(); ++i) cur.reset(child(cur, i, true));
+  const std::size_t last = parts.size() - 1;
+  if (cur.IsSequence()) {
+    (void)child(cur, last, false);  // checks the index
+    cur[static_cast<std::size_t>(std::atol(parts[last].c_str()))] = value;
   } else {
-    parent[last] = value;
+    (void)child(YAML::Node(cur), last, false);  // a plain value or a non-mapping is refused
+    cur[parts[last]] = value;
   }
   file_of_path_[key] = "--set";
 }

@@ -11,6 +11,13 @@
 
 namespace towsim::config {
 
+/// Largest configuration, study or include file read (bytes).
+constexpr std::size_t kMaxConfigBytes = 4 * 1024 * 1024;
+
+/// The text of a configuration, study or include file: a regular file of at most kMaxConfigBytes, or a
+/// ConfigError naming `referrer` (the file that asked for it), `key` and the path.
+std::string read_config_file(const std::string& path, const std::string& referrer, const std::string& key);
+
 class Source {
  public:
   static Source from_file(const std::string& path, const std::vector<std::string>& overrides = {});

@@ -507,15 +507,16 @@ std::string StudyEstimate::str(int jobs) const {
 }
 
 void check_study_limits(const StudyEstimate& e, const config::RunLimits& l, int jobs) {
-  std::string why;
-  if (!(static_cast<double>(e.cases) <= l.max_cases))
-    why = std::to_string(e.cases) + " cases (limit " + std::to_string(static_cast<long long>(l.max_cases)) + ")";
-  else if (!(e.bytes <= l.max_study_bytes))
-    why = config::human_bytes(e.bytes) + " of output (limit " + config::human_bytes(l.max_study_bytes) + ")";
-  if (!why.empty())
+  const auto refuse = [&](const std::string& why) {
     throw config::LimitError("the study is too large: " + why + ". Estimate: " + e.str(jobs) +
                              ". Check the study file, or pass --allow-large to run it anyway");
+  };
+  if (!(static_cast<double>(e.cases) <= l.max_cases))
+    refuse(std::to_string(e.cases) + " cases (limit " + std::to_string(static_cast<long long>(l.max_cases)) + ")");
+  // The largest case on its own first: its message names the configuration keys to look at.
   config::check_run_limits(e.worst, l, "case " + std::to_string(e.worst_case) + " of the study");
+  if (!(e.bytes <= l.max_study_bytes))
+    refuse(config::human_bytes(e.bytes) + " of output (limit " + config::human_bytes(l.max_study_bytes) + ")");
 }
 
 bool case_is_done(const std::string& dir, std::uint64_t id, const StudyDef& s, const std::string& fingerprint) {

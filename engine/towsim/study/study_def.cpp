@@ -1,5 +1,6 @@
 #include "towsim/study/study_def.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -73,6 +74,12 @@ StudyDef parse(const config::Source& src, const std::string& text) {
   s.file = src.name();
   s.text = text;
   s.name = root.has("name") ? root.text("name") : std::filesystem::path(src.name()).stem().string();
+  // The name makes the default output results/<name>.h5: it must stay a plain file name there.
+  if (s.name.empty() || s.name[0] == '.' || s.name.size() > 200 ||
+      s.name.find_first_of("/\\") != std::string::npos ||
+      std::any_of(s.name.begin(), s.name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; }))
+    root.problem("name", "must be a plain file name (no '/', '\\' or leading '.', at most 200 characters): it names "
+                         "the output results/<name>.h5");
   const std::string base = root.text("base");
   s.base_path = (std::filesystem::path(src.name()).parent_path() / base).lexically_normal().string();
   if (!base.empty() && !std::filesystem::exists(s.base_path)) root.problem("base", "file not found: " + s.base_path);
@@ -114,6 +121,24 @@ StudyDef parse(const config::Source& src, const std::string& text) {
     if (!found) root.problem("factors", "tie of '" + t.key + "' refers to '" + t.to + "', which is not a design factor");
   }
   if (s.factors.empty()) root.problem("factors", "needs at least one factor that is not tied");
+  // The case count, before anything is expanded: a design beyond kMaxStudyCases is refused.
+  double cases = 0.0;
+  if (s.design == "grid") {
+    cases = 1.0;
+    for (const Factor& f : s.factors) cases *= static_cast<double>(f.levels.size());
+  } else if (s.design == "list") {
+    cases = s.factors.empty() ? 0.0 : static_cast<double>(s.factors[0].levels.size());
+  } else if (s.design == "one_at_a_time") {
+    cases = 1.0;
+    for (const Factor& f : s.factors) cases += static_cast<double>(f.levels.size());
+  } else {
+    cases = static_cast<double>(s.samples) * (s.design == "saltelli" ? static_cast<double>(s.factors.size()) + 2.0 : 1.0);
+  }
+  if (cases > static_cast<double>(kMaxStudyCases)) {
+    char buf[160];
+    std::snprintf(buf, sizeof buf, "the design has %.4g cases; a study holds at most %zu", cases, kMaxStudyCases);
+    root.problem(sampled ? "samples" : "factors", buf);
+  }
   if (auto out = root.optional_sub("output")) {
     s.output_rate = out->number("rate_hz", 2.0, Limits::positive());
     s.histories = out->boolean("histories", true);
@@ -133,11 +158,7 @@ std::string fmt(double v) {
 }  // namespace
 
 StudyDef load_study(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw config::ConfigError({{path, 0, "(file)", "", "cannot open the study file"}});
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return load_study_string(ss.str(), path);
+  return load_study_string(config::read_config_file(path, "(command line)", "(study file)"), path);
 }
 
 StudyDef load_study_string(const std::string& text, const std::string& name) {

@@ -43,6 +43,10 @@ struct StudyDef {
   bool histories = true;
 };
 
+/// Most cases a study file may define (a larger design is a configuration error, found before anything is
+/// expanded; config::RunLimits::max_cases, far lower, is what the command line runs without --allow-large).
+constexpr std::size_t kMaxStudyCases = 10000000;
+
 StudyDef load_study(const std::string& path);
 StudyDef load_study_string(const std::string& text, const std::string& name);
 

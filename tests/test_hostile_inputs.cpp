@@ -1,0 +1,250 @@
+// Hostile inputs (issue 11): each one must end, quickly, in a clear message and its documented exit
+// code, never a crash, a hang or a silent acceptance. Every case runs the real towsim binary under
+// `timeout`, so a hang fails the test instead of blocking it. Also: the exit-code table of
+// docs/exit-codes.md, one command per code.
+#include <catch2/catch.hpp>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+
+#include "towsim/io/output_lock.hpp"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Result {
+  int code;  // exit code; 124/137: timeout ended it (a hang)
+  std::string out;
+};
+
+Result sh(const std::string& args, int seconds = 30) {
+  const std::string cmd =
+      "timeout -s KILL " + std::to_string(seconds) + " " + std::string(TOWSIM_BINARY) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  REQUIRE(p != nullptr);
+  std::string out;
+  std::array<char, 4096> buf{};
+  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
+  const int status = pclose(p);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+}
+
+struct TempDir {
+  fs::path path;
+  explicit TempDir(const std::string& tag)
+      : path(fs::temp_directory_path() / ("towsim-hostile-" + tag + "-" + std::to_string(getpid()))) {
+    fs::remove_all(path);
+    fs::create_directories(path);
+  }
+  ~TempDir() { fs::remove_all(path); }
+  std::string file(const std::string& name, const std::string& text) const {
+    std::ofstream(path / name) << text;
+    return (path / name).string();
+  }
+  std::string operator/(const std::string& name) const { return (path / name).string(); }
+};
+
+const std::string kCfg = std::string(TOWSIM_CONFIG_DIR) + "/default.yaml";
+
+std::string study_text(const std::string& body, const std::string& head = "name: t\n") {
+  return head + "base: " + kCfg + "\nset: {simulation.duration_s: 10, simulation.step_s: 0.05}\n" + body;
+}
+const std::string kList = "design: list\nfactors:\n  - {key: tow_point.speed_kn, values: [9, 10]}\n";
+
+// Internals that must never reach a user.
+void check_clear(const std::string& out) {
+  for (const char* bad : {"stoul", "stod", "stoi", "operator[]", "yaml-cpp", "bad_alloc", "basic_string", "terminate called",
+                          "Segmentation", "0.000000 to", "1797693134"})
+    CHECK_THAT(out, !Catch::Contains(bad));
+}
+
+}  // namespace
+
+TEST_CASE("hostile inputs end in a clear message and a documented exit code", "[cli][hostile]") {
+  TempDir d("corpus");
+  const std::string study = d.file("s.yaml", study_text(kList));
+  fs::create_directories(d.path / "adir");
+  fs::create_directories(d.path / "results");
+  struct Case {
+    std::string args;
+    int code;
+    std::string message;
+  };
+  const std::vector<Case> corpus = {
+      // Command line
+      {"", 2, "A subcommand is required"},
+      {"frobnicate", 2, "error:"},
+      {"check", 2, "config is required"},
+      {"check /nonexistent.yaml", 2, "File does not exist"},
+      {"study " + study + " -j -1", 2, "wants a whole number from 0 to 1024, got '-1'"},
+      {"study " + study + " -j 99999", 2, "wants a whole number from 0 to 1024"},
+      {"study " + study + " -j two", 2, "wants a whole number"},
+      {"study " + study + " -j 1.5", 2, "wants a whole number"},
+      {"study " + study + " --shard 1/2/3", 2, "--shard wants K/N"},
+      {"study " + study + " --shard 3/2", 2, "--shard wants K/N"},
+      {"study " + study + " --shard 0/2", 2, "--shard wants K/N"},
+      {"study " + study + " --shard 1/", 2, "--shard wants K/N"},
+      {"study " + study + " --shard ' 1/2'", 2, "--shard wants K/N"},
+      {"study " + study + " --shard 1/99999999999", 2, "--shard wants K/N"},
+      {"study " + study + " -o ''", 2, "the output file name is empty"},
+      {"study " + study + " -o " + (d / "adir"), 2, "is a directory"},
+      {"run " + kCfg + " -o ''", 2, "the output file name is empty"},
+      {"run " + kCfg + " -o " + (d / "adir") + "/", 2, "is a directory"},
+      {"merge '' " + (d / "x.h5"), 2, "the output file name is empty"},
+      {"sobol " + study + " --z depth_level --bootstrap -1", 2, "wants a whole number from 0 to 100000, got '-1'"},
+      {"sobol " + study + " --z depth_level --bootstrap 1e9", 2, "wants a whole number"},
+      {"table " + study + " --stats --exceed depth_level=abc", 2, "--exceed wants QUANTITY=VALUE"},
+      {"table " + study + " --stats --exceed depth_level", 2, "--exceed wants QUANTITY=VALUE"},
+      {"table " + study + " --stats --exceed =3", 2, "--exceed wants QUANTITY=VALUE"},
+      {"table " + study + " --stats --exceed depth_level=1e999", 2, "--exceed wants QUANTITY=VALUE"},
+      {"table " + study + " --exceed depth_level=3", 2, "--exceed needs --stats"},
+      // --set paths
+      {"check " + kCfg + " --set cable.links.=5", 2, "empty part in the key path"},
+      {"check " + kCfg + " --set .cable.links=5", 2, "empty part in the key path"},
+      {"check " + kCfg + " --set cable..links=5", 2, "empty part in the key path"},
+      {"check " + kCfg + " --set =5", 2, "expected key.path=value"},
+      {"check " + kCfg + " --set cable.links", 2, "expected key.path=value"},
+      {"check " + kCfg + " --set 'cable.li nks=5'", 2, "may hold only letters"},
+      {"check " + kCfg + " --set cable.diameter_m.x=1", 2, "'cable.diameter_m' is a value ('0.0173'), not a mapping"},
+      {"check " + kCfg + " --set cable.diameter_m.0=1", 2, "is a value"},
+      {"check " + kCfg + " --set cable.99999999999999999999=1", 2, "unknown key"},
+      {"check " + kCfg + " --set 'cable.links={a: 1, a: 2}'", 2, "duplicate key"},
+      {"check " + kCfg + " --set 'cable.links=[1, 2'", 2, "YAML syntax error"},
+      {"check " + kCfg + " --set cable.links=-5", 2, "cable.links"},
+      {"check " + kCfg + " --set cable.links=1e99", 2, "must be an integer"},
+      // Numbers and sizes
+      {"check " + kCfg + " --set simulation.step_s=1e-310", 7, "integration steps"},
+      {"check " + kCfg + " --set simulation.step_s=1e400", 2, "too large for a number"},
+      {"check " + kCfg + " --set simulation.step_s=nan", 2, "simulation.step_s"},
+      {"check " + kCfg + " --set simulation.step_s=inf", 2, "simulation.step_s"},
+      {"check " + kCfg + " --set simulation.step_s=0x10", 0, "ok"},
+      {"check " + kCfg + " --set simulation.duration_s=1e9 --set simulation.step_s=1e-6", 7, "integration steps"},
+      {"run " + kCfg + " --set simulation.duration_s=1e9 --set simulation.step_s=1e-6 -o " + (d / "r.h5"), 7,
+       "--allow-large"},
+      {"check " + kCfg + " --set output.rate_hz=1e9", 7, "output.rate_hz"},
+      {"check " + kCfg + " --set output.shape_interval_s=1e-7", 7, "shape snapshots"},
+      {"check " + kCfg + " --set output.rate_hz=0", 2, "output.rate_hz"},
+      {"check " + kCfg + " --set output.rate_hz=-3", 2, "output.rate_hz"},
+      {"check " + kCfg + " --set simulation.duration_s=1e308", 7, "integration steps"},
+  };
+  for (const Case& c : corpus) {
+    INFO("towsim " << c.args);
+    const Result r = sh(c.args);
+    INFO(r.out);
+    CHECK(r.code == c.code);
+    CHECK_THAT(r.out, Catch::Contains(c.message));
+    check_clear(r.out);
+  }
+}
+
+TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostile][config]") {
+  TempDir d("files");
+  const std::string inc = d.file("inc.yaml", "towfish: {mass_kg: 530}\n");
+  struct Case {
+    std::string name, text;
+    int code;
+    std::string message;
+  };
+  const std::string big(5 * 1024 * 1024, '#');
+  const std::vector<Case> corpus = {
+      {"zero.yaml", "include: /dev/zero\n", 2, "'/dev/zero': not a regular file"},
+      {"dir.yaml", "include: " + d.path.string() + "\n", 2, "not a regular file"},
+      {"missing.yaml", "include: nowhere.yaml\n", 2, "cannot open file (not found)"},
+      {"self.yaml", "include: self.yaml\n", 2, "includes nest deeper than 16"},
+      {"dup.yaml", "include: " + kCfg + "\ncable: {links: 10}\ncable: {links: 20}\n", 2,
+       "dup.yaml:3: key 'cable': duplicate key (first given at line 2)"},
+      {"dupdeep.yaml", "include: " + kCfg + "\ntowfish:\n  mass_kg: 500\n  mass_kg: 510\n", 2,
+       "dupdeep.yaml:4: key 'towfish.mass_kg': duplicate key (first given at line 3)"},
+      {"dupinc.yaml", "include: dupbase.yaml\n", 2, "dupbase.yaml:2: key 'a': duplicate key (first given at line 1)"},
+      {"dupseq.yaml", "include: " + kCfg + "\nx:\n  - {a: 1, a: 2}\n", 2, "key 'x.0.a': duplicate key"},
+      {"complexkey.yaml", "include: " + kCfg + "\n? [a, b]\n: 1\n", 2, "a key must be plain text"},
+      {"big.yaml", big, 2, "configuration files are limited to"},
+      {"scalar.yaml", "just text\n", 2, "a configuration must be a mapping"},
+      {"tab.yaml", "a:\n\t- 1\n", 2, "YAML syntax error"},
+      {"alias.yaml",
+       "a: &a [x, x, x, x, x, x, x, x, x, x]\nb: &b [*a, *a, *a, *a, *a, *a, *a, *a, *a, *a]\n"
+       "c: &c [*b, *b, *b, *b, *b, *b, *b, *b, *b, *b]\nd: &d [*c, *c, *c, *c, *c, *c, *c, *c, *c, *c]\n"
+       "e: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d, *d]\nf: &f [*e, *e, *e, *e, *e, *e, *e, *e, *e, *e]\n"
+       "g: [*f, *f, *f, *f, *f, *f, *f, *f, *f, *f]\n",
+       2, "more than 1000000 values"},
+      {"baddoc.yaml", "a: [1, 2\n", 2, "YAML syntax error"},
+  };
+  d.file("dupbase.yaml", "a: 1\na: 2\n");
+  for (const Case& c : corpus) {
+    INFO(c.name);
+    const Result r = sh("check " + d.file(c.name, c.text));
+    INFO(r.out.substr(0, 2000));
+    CHECK(r.code == c.code);
+    CHECK_THAT(r.out, Catch::Contains(c.message));
+    check_clear(r.out);
+  }
+  // The same rules for a study file and its base.
+  const std::vector<Case> studies = {
+      {"sdup.yaml", study_text(kList + "seed: 1\nseed: 2\n"), 2, "key 'seed': duplicate key"},
+      {"sname.yaml", study_text(kList, "name: ../../../escape\n"), 2, "must be a plain file name"},
+      {"sname2.yaml", study_text(kList, "name: /tmp/abs\n"), 2, "must be a plain file name"},
+      {"sname3.yaml", study_text(kList, "name: .hidden\n"), 2, "must be a plain file name"},
+      {"sgrid.yaml",
+       study_text("design: grid\nfactors:\n  - {key: a.b, range: {from: 0, to: 1, count: 1000000}}\n"
+                  "  - {key: c.d, range: {from: 0, to: 1, count: 1000000}}\n"),
+       2, "the design has 1e+12 cases"},
+      {"smillion.yaml",
+       study_text("design: grid\nfactors:\n  - {key: towfish.mass_kg, range: {from: 500, to: 560, count: 1000}}\n"
+                  "  - {key: tow_point.speed_kn, range: {from: 6, to: 10, count: 1000}}\n"),
+       7, "1000000 cases (limit 100000)"},
+      {"srate.yaml", study_text(kList + "output: {rate_hz: 1e9}\n"), 7, "output.rate_hz"},
+      {"ssamples.yaml",
+       study_text("design: monte_carlo\nsamples: 99999999999\nfactors:\n  - {key: a.b, distribution: {type: normal, mean: 0, sd: 1}}\n"),
+       2, "samples"},
+      {"szero.yaml", "include: /dev/zero\n", 2, "not a regular file"},
+  };
+  for (const Case& c : studies) {
+    INFO(c.name);
+    const Result r = sh("study " + d.file(c.name, c.text) + " -q -o " + (d / "out.h5"));
+    INFO(r.out.substr(0, 2000));
+    CHECK(r.code == c.code);
+    CHECK_THAT(r.out, Catch::Contains(c.message));
+    check_clear(r.out);
+  }
+  CHECK(!fs::exists(d / "out.h5"));
+  // A study name cannot place the default output outside results/: nothing appears beside the folder.
+  CHECK(!fs::exists(fs::path(TOWSIM_BINARY).parent_path().parent_path() / "escape.h5"));
+}
+
+TEST_CASE("every documented exit code is reached", "[cli][exit]") {
+  TempDir d("exit");
+  std::map<int, Result> seen;
+  seen[0] = sh("check " + kCfg);
+  seen[1] = sh("table " + d.file("not.h5", "this is not HDF5\n"));
+  seen[2] = sh("check " + kCfg + " --set cable.diameter_m=-1");
+  seen[3] = sh("run " + kCfg + " --set simulation.duration_s=10 --set simulation.step_s=5 -o " + (d / "div.h5"));
+  seen[4] = sh("trim " + kCfg + " --set towfish.control.depth_setpoint_m=240");
+  const std::string ff = d.file("ff.yaml", study_text("design: list\nfactors:\n  - {key: simulation.step_s, values: [5.0, 0.05]}\n"));
+  seen[5] = sh("study " + ff + " -q -j 1 --fail-fast -o " + (d / "ff.h5"));
+  // 6 (a failed write) is reached for real in test_reliability.cpp (RLIMIT_FSIZE); here: an unwritable folder.
+  fs::create_directories(d.path / "ro");
+  fs::permissions(d.path / "ro", fs::perms::owner_read | fs::perms::owner_exec);
+  const bool root = geteuid() == 0;  // root writes anyway: use a path below a regular file instead
+  seen[6] = sh("run " + kCfg + " --set simulation.duration_s=2 -o " + (root ? d.file("plain", "x") + "/sub/r.h5" : d / "ro/r.h5"));
+  seen[7] = sh("check " + kCfg + " --set output.rate_hz=1e9");
+  {
+    const auto lock = towsim::io::OutputLock::acquire(d / "locked.h5", "exit code test");
+    seen[8] = sh("study " + d.file("l.yaml", study_text(kList)) + " -q -o " + (d / "locked.h5"));
+  }
+  const std::map<int, std::string> message = {
+      {0, "ok"}, {1, "error: "}, {2, "must be > 0"}, {3, "diverged"}, {4, "cannot be reached"},
+      {5, "--fail-fast"}, {6, "error: output not written"}, {7, "refused: "}, {8, "in use by another towsim"}};
+  for (const auto& [code, r] : seen) {
+    INFO("exit code " << code << ": " << r.out);
+    CHECK(r.code == code);
+    CHECK_THAT(r.out, Catch::Contains(message.at(code)));
+    check_clear(r.out);
+  }
+  fs::permissions(d.path / "ro", fs::perms::owner_all);
+}
