@@ -24,11 +24,30 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// The temporary folders of this process, removed when it ends (ctest runs one test per process).
+struct TempDirs {
+  std::vector<fs::path> dirs;
+  ~TempDirs() {
+    std::error_code ec;
+    for (const auto& d : dirs) fs::remove_all(d, ec);
+  }
+};
+TempDirs temp_dirs;
+
 fs::path temp_dir(const std::string& tag) {
   const fs::path d = fs::temp_directory_path() / ("towsim-study-" + tag + "-" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
+  temp_dirs.dirs.push_back(d);
   return d;
+}
+
+// Lines in a case folder's ledger that record a finished case (not the '#' run headers).
+std::size_t ledger_cases(const std::string& dir) {
+  std::ifstream in(dir + "/ledger.txt");
+  std::size_t n = 0;
+  for (std::string line; std::getline(in, line);) n += !line.empty() && line[0] != '#';
+  return n;
 }
 
 // A study file in `dir` over the default Aurora case, with short runs.
@@ -248,7 +267,8 @@ TEST_CASE("a failing case is recorded with its reason and the study goes on", "[
   ff.fail_fast = true;
   const auto rf = run_study(s, ff);
   CHECK(!rf.complete);
-  CHECK(rf.failed >= 1);
+  CHECK(rf.failed == 1);
+  CHECK(rf.ran == 2);  // the cases that ran, not the ones planned
   // The envelope marks the infeasible cell.
   const auto e = envelope(res, "simulation.step_s", "towfish.control.depth_setpoint_m", "tension_top_level", "max");
   CHECK(e.state[0][1] == "diverged");
@@ -263,10 +283,14 @@ TEST_CASE("a study killed at random moments resumes to the uninterrupted result"
                      "  - {key: tow_point.speed_kn, values: [8, 9, 10]}\n", "400");
   const std::string ref = (d / "ref.h5").string(), out = (d / "out.h5").string();
   REQUIRE(run_study(load_study(study), options(ref, 2)).complete);
+  // Kill moments come from the study's own progress, not from wall-clock luck: each run is killed
+  // after it has finished at least one more case (its ledger grew), plus a random 0-40 ms, so it always
+  // dies in the middle of the study, also on a loaded machine.
   std::mt19937 rng(12345);
-  std::uniform_int_distribution<int> delay_ms(100, 700);
+  std::uniform_int_distribution<int> extra_ms(0, 40);
   int kills = 0;  // runs actually ended by SIGKILL (not ones that had finished already)
   for (int attempt = 0; attempt < 6 && !fs::exists(out); ++attempt) {
+    const std::size_t before = ledger_cases(case_dir(out));
     const pid_t pid = fork();
     REQUIRE(pid >= 0);
     if (pid == 0) {
@@ -275,11 +299,19 @@ TEST_CASE("a study killed at random moments resumes to the uninterrupted result"
             attempt == 0 ? "-q" : "--resume", static_cast<char*>(nullptr));
       _exit(127);
     }
-    std::this_thread::sleep_for(std::chrono::milliseconds(delay_ms(rng)));
-    kill(pid, SIGKILL);
     int st = 0;
-    waitpid(pid, &st, 0);
+    bool ended = false;
+    while (!ended && ledger_cases(case_dir(out)) <= before) {
+      ended = waitpid(pid, &st, WNOHANG) == pid;
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+    }
+    if (!ended) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(extra_ms(rng)));
+      kill(pid, SIGKILL);
+      waitpid(pid, &st, 0);
+    }
     if (WIFSIGNALED(st) && WTERMSIG(st) == SIGKILL) ++kills;
+    if (ledger_cases(case_dir(out)) >= 9) break;  // keep some cases for the final resume
   }
   // Finish whatever is left.
   ExecOptions o = options(out, 2);
@@ -288,6 +320,7 @@ TEST_CASE("a study killed at random moments resumes to the uninterrupted result"
   REQUIRE(r.complete);
   INFO("kills: " << kills << ", cases run by the final resume: " << r.ran);
   CHECK(kills >= 2);
+  CHECK(r.ran >= 1);
   // Nothing a killed run left behind is half-written: every case file in the directory opens.
   for (const auto& e : fs::directory_iterator(case_dir(out)))
     if (e.path().extension() == ".h5") CHECK_NOTHROW(towsim::io::H5File::open_read(e.path().string()));
