@@ -6,7 +6,7 @@ target_compile_definitions(towsim_core PUBLIC
   TOWSIM_VERSION="${PROJECT_VERSION}" TOWSIM_GIT_COMMIT="${TOWSIM_GIT_COMMIT}"
   TOWSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${HDF5_DEFINITIONS})
 target_link_libraries(towsim_core PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb OpenMP::OpenMP_CXX
-  ${HDF5_CXX_LIBRARIES} ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})
+  ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})
 target_compile_options(towsim_core PRIVATE -Wall -Wextra)
 
 add_executable(towsim cli/main.cpp)

@@ -66,9 +66,9 @@ int main(int argc, char** argv) {
 
     if (rank == 0) {
       std::vector<std::uint64_t> todo;
-      const towsim::config::Source base = towsim::config::Source::from_file(s.base_path);
+      const std::string digest = base_digest(towsim::config::Source::from_file(s.base_path));
       for (std::uint64_t id : t.case_id) {
-        const std::string fp = case_fingerprint(base, s, t, id);
+        const std::string fp = case_fingerprint(digest, s, t, id);
         bool done = false;
         for (const auto& d : dirs) done = done || case_is_done(d, id, s, fp);
         if (!done) todo.push_back(id);

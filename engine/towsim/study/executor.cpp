@@ -15,7 +15,6 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
-#include <set>
 #include <sstream>
 #include <thread>
 
@@ -61,23 +60,15 @@ std::string hash_hex(const std::vector<std::string>& parts) {
 
 std::string program_id() { return std::string("towsim ") + TOWSIM_VERSION + " " + TOWSIM_GIT_COMMIT; }
 
-// What makes a case's results: the program, the case's resolved configuration (base with its includes,
-// the study's fixed overrides, output rate and factor values applied) and the study's output settings.
-std::string fingerprint_of(const config::Source& base, const StudyDef& s, const std::vector<std::string>& overrides,
-                           const config::Source* resolved) {
-  std::string config_text;
-  if (resolved) {
-    config_text = resolved->resolved_text();
-  } else {
-    try {
-      config_text = base.with_overrides(overrides).resolved_text();
-    } catch (const std::exception&) {  // an invalid case: its inputs are the base and the overrides
-      config_text = base.resolved_text();
-      for (const auto& o : overrides) config_text += "\n--set " + o;
-    }
-  }
-  return hash_hex({program_id(), config_text, "histories=" + std::to_string(s.histories),
-                   "seed=" + std::to_string(s.seed)});
+// What makes a case's results: the program, the case's resolved configuration and the study's output
+// settings and seed. The resolved configuration is a function of the resolved base (with its includes;
+// `base_digest`, hashed once per study) and the case's overrides (the study's `set`, the output rate
+// and the factor values), so those are hashed instead of emitting every case's YAML (1.3 ms a case).
+std::string fingerprint_of(const std::string& digest, const StudyDef& s, const std::vector<std::string>& overrides) {
+  std::vector<std::string> parts{program_id(), digest, "histories=" + std::to_string(s.histories),
+                                 "seed=" + std::to_string(s.seed)};
+  parts.insert(parts.end(), overrides.begin(), overrides.end());
+  return hash_hex(parts);
 }
 
 struct CaseOutcome {
@@ -89,14 +80,14 @@ struct CaseOutcome {
   double load_seconds = 0.0, trim_seconds = 0.0;
 };
 
-CaseOutcome run_case(const config::Source& base, const StudyDef& s, const CaseTable& t, std::size_t r,
-                     bool allow_large) {
+CaseOutcome run_case(const config::Source& base, const std::string& digest, const StudyDef& s, const CaseTable& t,
+                     std::size_t r, bool allow_large) {
   CaseOutcome out;
   const std::vector<std::string> overrides = case_overrides(s, t, r);
+  out.fingerprint = fingerprint_of(digest, s, overrides);
   try {
     const auto t0 = std::chrono::steady_clock::now();
     const config::Source src = base.with_overrides(overrides);
-    out.fingerprint = fingerprint_of(base, s, overrides, &src);
     const Model model = config::load_model(src, false);
     if (!allow_large) config::check_run_limits(config::estimate_run(model), {}, "case " + std::to_string(r));
     const auto t1 = std::chrono::steady_clock::now();
@@ -124,7 +115,6 @@ CaseOutcome run_case(const config::Source& base, const StudyDef& s, const CaseTa
     out.summary.status = "error";
     out.summary.reason = e.what();
   }
-  if (out.fingerprint.empty()) out.fingerprint = fingerprint_of(base, s, overrides, nullptr);
   return out;
 }
 
@@ -457,8 +447,10 @@ std::string study_fingerprint(const StudyDef& s) {
   return hash_hex({program_id(), s.text, base_text});
 }
 
-std::string case_fingerprint(const config::Source& base, const StudyDef& s, const CaseTable& t, std::uint64_t id) {
-  return fingerprint_of(base, s, case_overrides(s, t, static_cast<std::size_t>(id)), nullptr);
+std::string base_digest(const config::Source& base) { return hash_hex({base.resolved_text()}); }
+
+std::string case_fingerprint(const std::string& digest, const StudyDef& s, const CaseTable& t, std::uint64_t id) {
+  return fingerprint_of(digest, s, case_overrides(s, t, static_cast<std::size_t>(id)));
 }
 
 StudyEstimate estimate_study(const StudyDef& s, const CaseTable& t, int shard, int shards) {
@@ -526,7 +518,7 @@ bool case_is_done(const std::string& dir, std::uint64_t id, const StudyDef& s, c
 std::string run_and_write_case(const std::string& base_config, const StudyDef& s, const CaseTable& t, std::uint64_t id,
                                const std::string& dir) {
   const config::Source base = config::Source::from_file(base_config);
-  const CaseOutcome c = run_case(base, s, t, static_cast<std::size_t>(id), false);
+  const CaseOutcome c = run_case(base, base_digest(base), s, t, static_cast<std::size_t>(id), false);
   write_case(dir, id, s, c);
   return c.summary.status;
 }
@@ -540,6 +532,7 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
   const CaseTable t = expand(s);
   const config::Source base = config::Source::from_file(s.base_path);
+  const std::string digest = base_digest(base);
   const std::string dir = case_dir(o.output);
   // One writer per output: a second process fails here, before it touches anything.
   const io::OutputLock lock = io::OutputLock::acquire(o.output, o.command.empty() ? "towsim study " + s.file : o.command);
@@ -560,8 +553,12 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   // (fingerprint); any other file is removed and its case runs again.
   for (std::uint64_t id : mine) {
     const std::string path = case_file(dir, id);
+    if (!fs::exists(path)) {  // (the fingerprint costs a configuration: only for files to check)
+      todo.push_back(id);
+      continue;
+    }
     std::string why;
-    switch (check_case_file(path, id, case_fingerprint(base, s, t, id), s, &why)) {
+    switch (check_case_file(path, id, case_fingerprint(digest, s, t, id), s, &why)) {
       case FileState::ok:
         ++rep.skipped;
         continue;
@@ -606,7 +603,7 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
             if (stop.load()) return;
             const std::uint64_t id = todo[k];
             try {
-              const CaseOutcome c = run_case(base, s, t, static_cast<std::size_t>(id), o.allow_large);
+              const CaseOutcome c = run_case(base, digest, s, t, static_cast<std::size_t>(id), o.allow_large);
               const auto c1 = std::chrono::steady_clock::now();
               write_case(dir, id, s, c);
               const auto c2 = std::chrono::steady_clock::now();
@@ -673,11 +670,11 @@ void merge_shards(const std::vector<std::string>& shard_outputs, const std::stri
   if (s.text != text) throw std::runtime_error("merge: " + study_file + " changed since the shards ran");
   const io::OutputLock lock = io::OutputLock::acquire(output, "towsim merge " + output);
   const CaseTable t = expand(s);
-  const config::Source base = config::Source::from_file(s.base_path);
+  const std::string digest = base_digest(config::Source::from_file(s.base_path));
   std::vector<std::uint64_t> missing;
   std::string stale;
   for (std::uint64_t id : t.case_id) {
-    const std::string fp = case_fingerprint(base, s, t, id);
+    const std::string fp = case_fingerprint(digest, s, t, id);
     bool found = false;
     for (const auto& d : dirs) {
       std::string why;

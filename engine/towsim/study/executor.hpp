@@ -81,8 +81,11 @@ std::string case_dir(const std::string& output);
 // Building blocks for other executors (the MPI master/worker in engine/mpi/).
 /// Fingerprint of the study (program, study text, resolved base configuration), for the ledger and file.
 std::string study_fingerprint(const StudyDef& s);
-/// Fingerprint of case `id`: program, the case's resolved configuration, output settings.
-std::string case_fingerprint(const config::Source& base, const StudyDef& s, const CaseTable& t, std::uint64_t id);
+/// Digest of a resolved base configuration (its includes merged), computed once per study.
+std::string base_digest(const config::Source& base);
+/// Fingerprint of case `id`: program, the resolved base (`digest`) with the case's overrides, output
+/// settings and seed.
+std::string case_fingerprint(const std::string& digest, const StudyDef& s, const CaseTable& t, std::uint64_t id);
 /// True when case `id` has its file in dir, it reads back whole and carries `fingerprint`.
 bool case_is_done(const std::string& dir, std::uint64_t id, const StudyDef& s, const std::string& fingerprint);
 /// Runs case `id` of the table and writes its case file into dir; returns its status.

@@ -1,0 +1,34 @@
+# libFuzzer target for the configuration and study loaders and --set (option TOWSIM_FUZZ, clang only):
+#   cmake --preset fuzz && cmake --build --preset fuzz && ctest --preset fuzz     # bounded run (~1 min)
+#   cmake --build --preset fuzz --target fuzz-long                               # 30 minutes
+# The seed corpus is made from configs/ and studies/ (scripts/fuzz-corpus.sh).
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "TOWSIM_FUZZ needs clang (Debian 'clang'): configure with the 'fuzz' preset")
+endif()
+set(FUZZ_SOURCES fuzz_loaders.cpp)
+foreach(src config/error.cpp config/estimate.cpp config/load_model.cpp config/load_towfish.cpp config/reader.cpp
+            config/source.cpp model/model.cpp physics/tow_point.cpp study/study_def.cpp study/design.cpp
+            study/distribution.cpp study/rng.cpp study/sobol.cpp)
+  list(APPEND FUZZ_SOURCES ${CMAKE_SOURCE_DIR}/engine/towsim/${src})
+endforeach()
+add_executable(towsim_fuzz ${FUZZ_SOURCES})
+target_include_directories(towsim_fuzz PRIVATE ${CMAKE_SOURCE_DIR}/engine)
+target_compile_definitions(towsim_fuzz PRIVATE TOWSIM_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"
+  TOWSIM_VERSION="${PROJECT_VERSION}" TOWSIM_GIT_COMMIT="${TOWSIM_GIT_COMMIT}")
+target_compile_options(towsim_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
+  -fno-omit-frame-pointer -g)
+target_link_options(towsim_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)
+target_link_libraries(towsim_fuzz PRIVATE Eigen3::Eigen yaml-cpp)
+
+set(FUZZ_CORPUS ${CMAKE_BINARY_DIR}/fuzz-corpus)
+add_custom_target(fuzz-corpus
+  COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/fuzz-corpus.sh ${CMAKE_SOURCE_DIR} ${FUZZ_CORPUS}
+  COMMENT "seed corpus from configs/ and studies/")
+add_dependencies(towsim_fuzz fuzz-corpus)
+set(FUZZ_FLAGS -timeout=10 -rss_limit_mb=2048 -max_len=16384 -print_final_stats=1
+    -dict=${CMAKE_SOURCE_DIR}/fuzz/yaml.dict)
+add_test(NAME "fuzz: config, study and --set loaders (bounded run)"
+  COMMAND towsim_fuzz ${FUZZ_FLAGS} -max_total_time=60 -runs=2000000 ${FUZZ_CORPUS})
+add_custom_target(fuzz-long
+  COMMAND towsim_fuzz ${FUZZ_FLAGS} -max_total_time=1800 -jobs=2 -workers=2 ${FUZZ_CORPUS}
+  DEPENDS towsim_fuzz WORKING_DIRECTORY ${CMAKE_BINARY_DIR} USES_TERMINAL)
