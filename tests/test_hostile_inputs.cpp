@@ -117,6 +117,12 @@ TEST_CASE("hostile inputs end in a clear message and a documented exit code", "[
       {"check " + kCfg + " --set 'cable.links={a: 1, a: 2}'", 2, "duplicate key"},
       {"check " + kCfg + " --set 'cable.links=[1, 2'", 2, "YAML syntax error"},
       {"check " + kCfg + " --set cable.links=-5", 2, "cable.links"},
+      {"check " + kCfg + " --set towfish.fins.-1.name=x", 2,
+       "--set: key 'towfish.fins.-1.name' = 'x': 'towfish.fins' is a list of 4; index it with 0 to 3, not '-1'"},
+      {"check " + kCfg + " --set towfish.fins.4.name=x", 2, "index it with 0 to 3, not '4'"},
+      {"check " + kCfg + " --set towfish.fins.stbd.name=x", 2, "index it with 0 to 3, not 'stbd'"},
+      {"check " + kCfg + " --set towfish.fins.99999999999999999999.name=x", 2, "index it with 0 to 3"},
+      {"check " + kCfg + " --set 'towfish.fins=[]' --set towfish.fins.0.name=x", 2, "'towfish.fins' is an empty list"},
       {"check " + kCfg + " --set cable.links=1e99", 2, "must be an integer"},
       // Numbers and sizes
       {"check " + kCfg + " --set simulation.step_s=1e-310", 7, "integration steps"},

@@ -255,3 +255,21 @@ TEST_CASE("towsim run on a full disk: exit 6, one message, no file at the final 
   CHECK(ok.code == 0);
   CHECK(towsim::io::H5File::open_read(out).read_doubles("/time").size() == 51);
 }
+
+TEST_CASE("a case beyond the run limits is recorded as an error, not run", "[study][limits][reliability]") {
+  TempDir d("limits");
+  const StudyDef s = load_study(write_study(d, "design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 1e-9]}\n"));
+  const ExecReport r = run_study(s, options(d / "out.h5"));
+  REQUIRE(r.complete);
+  CHECK(r.failed == 1);
+  const auto f = towsim::io::H5File::open_read(d / "out.h5");
+  const auto status = f.read_strings("/results/status"), reason = f.read_strings("/results/reason");
+  CHECK(status == std::vector<std::string>{"ok", "error"});
+  CHECK_THAT(reason[1], Catch::Contains("is too large: 2e+10 integration steps") && Catch::Contains("--allow-large"));
+  // The study-level estimate finds it before anything runs.
+  const CaseTable t = expand(s);
+  const StudyEstimate e = estimate_study(s, t);
+  CHECK(e.cases == 2);
+  CHECK(e.worst_case == 1);
+  CHECK_THROWS_AS(check_study_limits(e, {}, 1), towsim::config::LimitError);
+}

@@ -192,6 +192,7 @@ void Source::apply_override(const std::string& assignment) {
     if (cur.IsSequence()) {
       const bool number = part.size() <= 9 && part.find_first_not_of("0123456789") == std::string::npos;
       const std::size_t k = number ? static_cast<std::size_t>(std::atol(part.c_str())) : 0;
+      if (cur.size() == 0) throw ConfigError({{"--set", 0, key, text, where + " is an empty list"}});
       if (!number || k >= cur.size())
         throw ConfigError({{"--set", 0, key, text,
                             where + " is a list of " + std::to_string(cur.size()) + "; index it with 0 to " +
