@@ -169,7 +169,12 @@ int run_study_command(const std::string& file, const std::string& out, int jobs,
   const towsim::study::StudyDef def = towsim::study::load_study(file);
   const auto [k, n] = parse_shard(shard);
   if (out_given) check_output(out, "-o");
-  const towsim::study::CaseTable t = towsim::study::expand(def);
+  towsim::study::CaseTable t;
+  try {
+    t = towsim::study::expand(def);
+  } catch (const std::invalid_argument& e) {  // a design that cannot be built (e.g. unequal list levels)
+    throw towsim::config::ConfigError({{file, 0, "factors", "", e.what()}});
+  }
   if (list) {
     std::cout << "case";
     for (const auto& key : t.keys) std::cout << "," << key;

@@ -27,8 +27,9 @@ std::vector<double> read_levels(Section& f) {
   } else if (r.has("step")) {
     const double step = r.number("step", Limits::positive());
     if (to < from) r.problem("to", "must be >= from");
-    const long n = static_cast<long>(std::floor((to - from) / step + 1e-9)) + 1;
-    if (n > 1000000) r.problem("step", "gives more than a million levels");
+    const double levels = std::floor((to - from) / step + 1e-9) + 1.0;  // (a double: 1/1e-300 fits no long)
+    const long n = levels <= 1e6 ? static_cast<long>(levels) : 0;
+    if (!(levels <= 1e6)) r.problem("step", "gives more than a million levels");
     else
       for (long i = 0; i < n; ++i) v.push_back(from + static_cast<double>(i) * step);
   } else {
@@ -98,6 +99,12 @@ StudyDef parse(const config::Source& src, const std::string& text) {
   s.seed = static_cast<std::uint64_t>(root.integer("seed", 0, 0, 9007199254740991L));
   for (Section f : root.list("factors")) {
     const std::string key = f.text("key");
+    // A factor key is a configuration key path (it becomes --set key=value).
+    const bool good_key = !key.empty() && key.front() != '.' && key.back() != '.' && key.find("..") == std::string::npos &&
+                    key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") ==
+                        std::string::npos;
+    if (!good_key && f.has("key"))
+      f.problem("key", "must be a configuration key path: dot-separated names of letters, digits, '_' and '-'");
     if (f.has("tie")) {
       Section t = f.sub("tie");
       s.ties.push_back({key, t.text("to"), t.number("scale", 1.0, Limits::any()), t.number("offset", 0.0, Limits::any())});
