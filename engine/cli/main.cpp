@@ -84,6 +84,11 @@ void make_parent(const std::string& path) {
   }
 }
 
+void remove_quietly(const std::string& path) {
+  std::error_code ec;
+  std::filesystem::remove(path, ec);
+}
+
 // towsim run's output: written under a temporary name, reopened and checked, then renamed into place,
 // so that a full disk never leaves an unreadable file at the final path.
 void write_run_checked(const std::string& out, const towsim::Model& model, const towsim::RunResult& r) {
@@ -94,16 +99,16 @@ void write_run_checked(const std::string& out, const towsim::Model& model, const
     if (back.read_doubles("/time").size() != r.history.samples())
       throw towsim::io::WriteError("'" + tmp + "' does not read back after writing");
   } catch (const towsim::io::WriteError&) {
-    std::filesystem::remove(tmp);
+    remove_quietly(tmp);
     throw;
   } catch (const std::exception& e) {
-    std::filesystem::remove(tmp);
+    remove_quietly(tmp);
     throw towsim::io::WriteError("cannot write '" + out + "': " + e.what());
   }
   std::error_code ec;
   std::filesystem::rename(tmp, out, ec);
   if (ec) {
-    std::filesystem::remove(tmp);
+    remove_quietly(tmp);
     throw towsim::io::WriteError("cannot rename '" + tmp + "' to '" + out + "': " + ec.message());
   }
 }

@@ -33,6 +33,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Removal on an error path: a failure to remove must not hide the error being reported.
+void remove_quietly(const std::string& path) {
+  std::error_code ec;
+  fs::remove(path, ec);
+}
+
 std::string case_file(const std::string& dir, std::uint64_t id) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "case_%08llu.h5", static_cast<unsigned long long>(id));
@@ -203,13 +209,13 @@ void write_case(const std::string& dir, std::uint64_t id, const StudyDef& s, con
   // Reopened and checked before it counts as done.
   std::string why;
   if (check_case_file(tmp, id, c.fingerprint, s, &why) != FileState::ok) {
-    fs::remove(tmp);
+    remove_quietly(tmp);
     throw io::WriteError("case file " + tmp + " does not read back after writing: " + why);
   }
   std::error_code ec;
   fs::rename(tmp, final_path, ec);
   if (ec) {
-    fs::remove(tmp);
+    remove_quietly(tmp);
     throw io::WriteError("cannot rename " + tmp + " to " + final_path + ": " + ec.message());
   }
 }
@@ -229,19 +235,19 @@ void assemble(const StudyDef& s, const CaseTable& t, const std::vector<std::uint
     if (back.read_ints("/case").size() != ids.size() || back.read_strings("/results/status").size() != ids.size())
       throw io::WriteError("the study file " + tmp + " does not read back after writing");
   } catch (const io::WriteError&) {
-    fs::remove(tmp);
+    remove_quietly(tmp);
     throw;
   } catch (const CaseReadError&) {
-    fs::remove(tmp);
+    remove_quietly(tmp);
     throw;
   } catch (const std::exception& e) {
-    fs::remove(tmp);
+    remove_quietly(tmp);
     throw io::WriteError("cannot write the study file " + output + ": " + e.what());
   }
   std::error_code ec;
   fs::rename(tmp, output, ec);
   if (ec) {
-    fs::remove(tmp);
+    remove_quietly(tmp);
     throw io::WriteError("cannot rename " + tmp + " to " + output + ": " + ec.message());
   }
 }
@@ -251,7 +257,7 @@ io::H5File open_case(const std::string& path) {
   try {
     return io::H5File::open_read(path);
   } catch (const std::exception& e) {
-    fs::remove(path);
+    remove_quietly(path);
     throw CaseReadError("case file " + path + " is unreadable (" + e.what() +
                         "); it was removed: run the study again with --resume to re-run that case");
   }
