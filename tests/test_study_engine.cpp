@@ -227,8 +227,10 @@ TEST_CASE("MPI master/worker with 2 ranks gives the same results", "[study][engi
   const fs::path d = temp_dir("mpi");
   const std::string study = write_study(d, kGrid);
   REQUIRE(run_study(load_study(study), options((d / "j1.h5").string(), 1)).complete);
-  // Loopback only; OpenMPI refuses root unless told (CI runs as root).
-  const std::string cmd = "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader,tcp "
+  // Loopback only; OpenMPI refuses root unless told (CI runs as root). Under ASan (debug-asan preset),
+  // full unwinding lets the OpenMPI leak suppressions of tests/sanitizers/lsan.supp match (no effect
+  // otherwise).
+  const std::string cmd = "ASAN_OPTIONS=fast_unwind_on_malloc=0 OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl=self,vader,tcp "
                           "OMPI_MCA_btl_tcp_if_include=lo OMPI_MCA_oob_tcp_if_include=lo OMPI_MCA_rmaps_base_oversubscribe=1 " +
                           std::string(TOWSIM_MPIRUN) + " -n 2 " + TOWSIM_MPI_BINARY + " " + study + " -o " +
                           (d / "mpi.h5").string() + " > " + (d / "mpi.log").string() + " 2>&1";
@@ -280,14 +282,15 @@ TEST_CASE("a study killed at random moments resumes to the uninterrupted result"
   const fs::path d = temp_dir("resume");
   const std::string study =
       write_study(d, "design: grid\nfactors:\n  - {key: towfish.control.depth_setpoint_m, values: [50, 60, 70, 80]}\n"
-                     "  - {key: tow_point.speed_kn, values: [8, 9, 10]}\n", "400");
+                     "  - {key: tow_point.speed_kn, values: [8, 9, 10]}\n", "60");
   const std::string ref = (d / "ref.h5").string(), out = (d / "out.h5").string();
   REQUIRE(run_study(load_study(study), options(ref, 2)).complete);
   // Kill moments come from the study's own progress, not from wall-clock luck: each run is killed
-  // after it has finished at least one more case (its ledger grew), plus a random 0-40 ms, so it always
-  // dies in the middle of the study, also on a loaded machine.
+  // after it has finished at least one more case (its ledger grew), plus a random 0-15 ms (cases take
+  // ~25 ms in a release build, seconds under ASan), so it dies in the middle of the study, on a loaded
+  // machine too.
   std::mt19937 rng(12345);
-  std::uniform_int_distribution<int> extra_ms(0, 40);
+  std::uniform_int_distribution<int> extra_ms(0, 15);
   int kills = 0;  // runs actually ended by SIGKILL (not ones that had finished already)
   for (int attempt = 0; attempt < 6 && !fs::exists(out); ++attempt) {
     const std::size_t before = ledger_cases(case_dir(out));
