@@ -15,3 +15,5 @@ done
 printf '\x02cable.links=20\nsimulation.duration_s=5' > "$out/set-1"
 printf '\x02tow_point.motion=straight\noutput.rate_hz=4' > "$out/set-2"
 printf '\x02towfish.control.depth_setpoint_m=60' > "$out/set-3"
+# Inputs that were findings (fixed since) stay in the corpus as regressions.
+cp "$src"/fuzz/regressions/* "$out"/

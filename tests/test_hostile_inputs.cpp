@@ -235,6 +235,9 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
       {"s20.yaml", study_text(kList + "output: {rate_hz: 0}\n"), 2, "output.rate_hz' = '0': must be > 0"},
       {"s21.yaml", study_text(kList + "design: grid\n"), 2, "key 'design': duplicate key (first given at line 4)"},
       {"s22.yaml", "name: t\nbase: /dev/null\n" + kList, 2, "'/dev/null': not a regular file"},
+      // Found by the fuzzer (fuzz/): a `set` list instead of a mapping escaped as a yaml-cpp exception.
+      {"s23.yaml", "name: t\nbase: " + kCfg + "\nset:\n  - {key: a, values: [1]}\n" + kList, 2,
+       "key 'set' = '(sequence)': must be a mapping"},
   };
   for (const Case& c : studies) {
     INFO(c.name);

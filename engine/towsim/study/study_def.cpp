@@ -85,10 +85,13 @@ StudyDef parse(const config::Source& src, const std::string& text) {
   s.base_path = (std::filesystem::path(src.name()).parent_path() / base).lexically_normal().string();
   if (!base.empty() && !std::filesystem::exists(s.base_path)) root.problem("base", "file not found: " + s.base_path);
   if (auto fixed = root.optional_sub("set")) {
-    for (const auto& kv : src.root()["set"]) {
-      const std::string key = kv.first.as<std::string>();
-      s.fixed.push_back(key + "=" + fixed->text(key));
-    }
+    const YAML::Node set = src.root()["set"];
+    // (optional_sub reports a `set` that is not a mapping; iterating a list as a map would throw)
+    if (set.IsMap())
+      for (const auto& kv : set) {
+        const std::string key = kv.first.as<std::string>();
+        s.fixed.push_back(key + "=" + fixed->text(key));
+      }
     fixed->finish();
   }
   s.design = root.choice("design", {"list", "grid", "one_at_a_time", "monte_carlo", "latin_hypercube", "sobol", "saltelli"});
