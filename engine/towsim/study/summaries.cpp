@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "towsim/io/h5_file.hpp"
@@ -60,21 +61,38 @@ void print_table(const StudyResults& r, bool csv, std::ostream& os) {
   const auto& vmin = r.q.at("speed_turn_min");
   const auto& roll = r.q.at("roll_turn_max_abs");
   const auto& pitch = r.q.at("pitch_turn_max_abs");
+  // Tow vehicle quantities (NaN for a prescribed tow point, or a study file written before the vehicle).
+  const std::vector<double> none(r.cases(), std::numeric_limits<double>::quiet_NaN());
+  auto q = [&](const char* n) -> const std::vector<double>& {
+    const auto it = r.q.find(n);
+    return it == r.q.end() ? none : it->second;
+  };
+  const auto &rpm_l = q("rpm_level"), &rpm_t = q("rpm_turn_max"), &rz_l = q("rmv_depth_level"),
+             &rz_t = q("rmv_depth_turn_min"), &rp_l = q("rmv_pitch_level"), &rp_t = q("rmv_pitch_turn_max"),
+             &rr_l = q("rmv_roll_level"), &rr_t = q("rmv_roll_turn_extreme"), &plim = q("power_limited_fraction");
+  bool vehicle = false;
+  for (double v : rpm_l) vehicle = vehicle || std::isfinite(v);
   char buf[512];
   if (csv) {
     os << "case";
     for (const auto& k : r.keys) os << "," << k;
     os << ",status,tension_level_N,tension_turnmin_N,tension_turnmax_N,tension_level_lb,tension_turnmin_lb,"
-          "vdt_depth_level_m,vdt_speed_level_mps,vdt_speed_turnmin_mps,vdt_roll_turnmax_deg,vdt_pitch_turnmax_deg\n";
+          "vdt_depth_level_m,vdt_speed_level_mps,vdt_speed_turnmin_mps,vdt_roll_turnmax_deg,vdt_pitch_turnmax_deg,"
+          "rpm_level,rpm_turnmax,rmv_depth_level_m,rmv_depth_turnmin_m,rmv_pitch_level_deg,rmv_pitch_turnmax_deg,"
+          "rmv_roll_level_deg,rmv_roll_turnext_deg,power_limited_fraction\n";
     for (std::size_t i = 0; i < r.cases(); ++i) {
       os << r.case_id[i];
       for (const auto& col : r.factors) {
         std::snprintf(buf, sizeof buf, ",%.17g", col[i]);
         os << buf;
       }
-      std::snprintf(buf, sizeof buf, ",%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n",
+      std::snprintf(buf, sizeof buf, ",%s,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g",
                     r.status[i].c_str(), Tl[i], Tmin[i], Tmax[i], Tl[i] * kNewtonToLb, Tmin[i] * kNewtonToLb, zl[i],
                     vl[i], vmin[i], roll[i] * kRadToDeg, pitch[i] * kRadToDeg);
+      os << buf;
+      std::snprintf(buf, sizeof buf, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g\n", rpm_l[i], rpm_t[i],
+                    rz_l[i], rz_t[i], rp_l[i] * kRadToDeg, rp_t[i] * kRadToDeg, rr_l[i] * kRadToDeg,
+                    rr_t[i] * kRadToDeg, plim[i]);
       os << buf;
     }
     return;
@@ -84,6 +102,9 @@ void print_table(const StudyResults& r, bool csv, std::ostream& os) {
   for (const auto& k : r.keys) os << "  " << k;
   os << "\n        status    T level [lb]  T turn min [lb]  T turn max [lb]  VDT depth [m]  VDT speed [m/s]"
         "  speed turn min  roll max [deg]  pitch max [deg]\n";
+  if (vehicle)
+    os << "        RMV: rpm level  rpm turn max  depth level [m]  depth turn min [m]  pitch level [deg]"
+          "  pitch turn max [deg]  roll level [deg]  roll turn ext [deg]  power limited [%]\n";
   for (std::size_t i = 0; i < r.cases(); ++i) {
     std::snprintf(buf, sizeof buf, "%6lld", r.case_id[i]);
     os << buf;
@@ -95,6 +116,12 @@ void print_table(const StudyResults& r, bool csv, std::ostream& os) {
                   r.status[i].c_str(), Tl[i] * kNewtonToLb, Tmin[i] * kNewtonToLb, Tmax[i] * kNewtonToLb, zl[i], vl[i],
                   vmin[i], roll[i] * kRadToDeg, pitch[i] * kRadToDeg);
     os << buf;
+    if (vehicle) {
+      std::snprintf(buf, sizeof buf, "             %9.0f  %12.0f  %15.2f  %18.2f  %17.2f  %20.2f  %16.2f  %19.2f  %17.0f\n",
+                    rpm_l[i], rpm_t[i], rz_l[i], rz_t[i], rp_l[i] * kRadToDeg, rp_t[i] * kRadToDeg,
+                    rr_l[i] * kRadToDeg, rr_t[i] * kRadToDeg, 100.0 * plim[i]);
+      os << buf;
+    }
     if (r.status[i] != "ok") os << "        reason: " << r.reason[i] << "\n";
   }
 }
