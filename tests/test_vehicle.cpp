@@ -11,6 +11,7 @@
 #include "towsim/config/error.hpp"
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/physics/propulsion.hpp"
+#include "towsim/physics/towfish_loads.hpp"
 #include "towsim/physics/rigid_body.hpp"
 
 using namespace towsim;
@@ -316,4 +317,39 @@ TEST_CASE("config: a mixed-up vehicle gives one located error each", "[vehicle][
   CHECK(neg.find("vehicle.fuel.fill") != std::string::npos);
   const std::string sign = problems({"vehicle.surfaces.4.allocation.yaw=1"});
   CHECK(sign.find("yaw channel pushes the wrong way") != std::string::npos);
+}
+
+TEST_CASE("docked: the towfish carried on the vehicle is one rigid body, and a very short scope approaches it",
+          "[vehicle][limit]") {
+  const Model d = load("default.yaml", {"end_body.type=docked", "vehicle.guidance.turn=null"});
+  REQUIRE(d.layout.links == 0);
+  REQUIRE_FALSE(d.layout.bottom.present());
+  Eigen::VectorXd x = trim(d).x;
+  x.segment<6>(d.layout.top.pose + 7) += (Vec6() << 0.2, 0.1, -0.1, 0.02, 0.03, -0.01).finished();
+  Scratch s(d);
+  Eigen::VectorXd xd(d.layout.size);
+  calc_derivative(d, 0.0, x, s, xd);
+  // One rigid body: the vehicle's mass matrix and loads plus the towfish's, carried to the vehicle origin by
+  // the rigid transform of its origin p = r_tow,vehicle - r_tow,towfish (computed here from the parts).
+  const Towfish& f = d.bottom.towfish;
+  const Eigen::Vector3d p = d.top.vehicle.tow_point_b - f.tow_point_b;
+  Mat6 H = Mat6::Identity();
+  H.topRightCorner<3, 3>() = -skew(p);
+  const BodyPose pose = s.top.pose;
+  std::vector<double> zero(f.surfaces.size(), 0.0);
+  const Vec6 tau_f = towfish_loads(f, d.env, pose.R, H * pose.nu, zero.data());
+  Model alone_m = load("default.yaml", {"end_body=null", "cable=null", "towfish=null", "vehicle.guidance.turn=null"});
+  Scratch sa(alone_m);
+  Eigen::VectorXd xda(alone_m.layout.size);
+  calc_derivative(alone_m, 0.0, x, sa, xda);  // same layout: the vehicle block only
+  const Mat6 M = sa.top.M + H.transpose() * f.mass_total * H;
+  const Vec6 nudot = M.llt().solve(sa.top.tau + H.transpose() * tau_f);
+  CHECK((xd.segment<6>(d.layout.top.pose + 7) - nudot).norm() < 1e-9 * nudot.norm());
+  // A 1 m, one-link cable with the towfish 1 m under the tow point: trim speed and power within 0.5 %
+  // (measured 0.14 % and 0.1 %: the link's own drag and the towfish's changed attitude).
+  const SteadyState sd = trim(d);
+  const SteadyState ss = trim(load("default.yaml", {"cable.length_m=1", "cable.links=1", "towfish.control.depth_setpoint_m=4",
+                                                    "vehicle.guidance.turn=null"}));
+  CHECK(ss.vehicle.speed == Approx(sd.vehicle.speed).epsilon(5e-3));
+  CHECK(ss.vehicle.power == Approx(sd.vehicle.power).epsilon(5e-3));
 }

@@ -21,6 +21,20 @@ void surfaces_derivative(const std::vector<LiftingSurface>& surfaces, const Body
 
 }  // namespace
 
+void add_docked_towfish(const Model& m, EndState& es, BodyOutputs& fish) {
+  const Towfish& f = m.bottom.towfish;
+  // The towfish's tow point on the vehicle's, axes aligned: its origin at p in vehicle axes, and its body
+  // velocity H nu with H = [I, -S(p); 0, I]. Loads and mass matrix carried over by H^T (exact, also for the
+  // Coriolis terms: the Jacobi identity makes H^T C(M_f, H nu) H nu = C(H^T M_f H, nu) nu).
+  const Eigen::Vector3d p = m.top.vehicle.tow_point_b - f.tow_point_b;
+  Mat6 H = Mat6::Identity();
+  H.topRightCorner<3, 3>() = -skew(p);
+  std::fill(fish.deflection.begin(), fish.deflection.end(), 0.0);
+  const Vec6 tau_f = towfish_loads(f, m.env, es.pose.R, H * es.pose.nu, fish.deflection.data());
+  es.tau += H.transpose() * tau_f;
+  es.M += H.transpose() * f.mass_total * H;
+}
+
 double tank_rate(const BallastTank& tank, double t, double volume) {
   double rate = 0.0;
   for (const BallastTank::Command& c : tank.schedule)

@@ -30,6 +30,9 @@ void vehicle_eval(const Model& m, const Vehicle& v, const BodySlots& slots, doub
                   const Eigen::Ref<const Eigen::VectorXd>& x, EndState& es, BodyOutputs& out,
                   Eigen::Ref<Eigen::VectorXd> xdot);
 
+/// Zero scope: the towfish carried rigidly on the vehicle, its tow point on the vehicle's, surfaces at zero.
+void add_docked_towfish(const Model& m, EndState& vehicle, BodyOutputs& fish);
+
 /// d(volume)/dt of tank i at time t: its scheduled rate, stopped at empty and full.
 double tank_rate(const BallastTank& tank, double t, double volume);
 

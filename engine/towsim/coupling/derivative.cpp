@@ -46,6 +46,7 @@ void joint_kinematics(const Model& m, double t, const Eigen::Ref<const Eigen::Ve
 void body_eval(const Model& m, const CableEnd& end, const BodySlots& slots, double t,
                const Eigen::Ref<const Eigen::VectorXd>& x, EndState& es, BodyOutputs& out,
                Eigen::Ref<Eigen::VectorXd> xdot) {
+  if (!slots.present()) return;  // a docked towfish has no block of its own
   if (end.type == CableEnd::Type::towfish) towfish_eval(m, end.towfish, slots, x, es, out, xdot);
   if (end.type == CableEnd::Type::vehicle) vehicle_eval(m, end.vehicle, slots, t, x, es, out, xdot);
 }
@@ -172,7 +173,7 @@ double mechanical_energy(const Model& m, double t, const Eigen::Ref<const Eigen:
     E += 0.5 * mass * s.v[j].squaredNorm() - weight * s.r[j].z();
   }
   const double rho_g = m.env.rho * m.env.g;
-  if (m.bottom.type == CableEnd::Type::towfish) {
+  if (m.bottom.type == CableEnd::Type::towfish && m.layout.bottom.present()) {  // (a docked one is not counted)
     const Towfish& f = m.bottom.towfish;
     const BodyPose& p = s.bottom.pose;
     E += 0.5 * p.nu.dot(f.mass_rb * p.nu);
@@ -245,8 +246,9 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
   body_eval(m, m.top, L.top, t, x, s.top, s.top_out, xdot);
   body_eval(m, m.bottom, L.bottom, t, x, s.bottom, s.bottom_out, xdot);
   if (N == 0) {
-    // No cable: the top body alone.
+    // No cable: the top body alone, or carrying the docked towfish.
     if (L.top.present()) {
+      if (m.docked) add_docked_towfish(m, s.top, s.bottom_out);
       end_mobility(m.top, m.env, Matrix3d::Zero(), Vector3d::Zero(), s.top);
       s.top.nudot = s.top.nudot_free;
       write_pose_derivative(x, L.top.pose, s.top, xdot);

@@ -25,6 +25,7 @@ void end_kinematics(const CableEnd& end, const BodySlots& slots, const Eigen::Re
   switch (end.type) {
     case CableEnd::Type::vehicle:
     case CableEnd::Type::towfish: {
+      if (!slots.present()) break;  // docked: carried by the top body
       es.pose = body_pose(x, slots.pose);
       es.tow_b = end_tow_point(end);
       const Vector3d w = es.pose.nu.tail<3>();

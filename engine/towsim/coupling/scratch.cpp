@@ -15,6 +15,7 @@ Scratch::Scratch(const Model& model) {
     out->command.assign(slots->surfaces, 0.0);
     out->deflection.assign(slots->surfaces, 0.0);
   }
+  if (model.docked) bottom_out.deflection.assign(model.bottom.towfish.surfaces.size(), 0.0);
 }
 
 }  // namespace towsim
