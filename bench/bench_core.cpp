@@ -1,8 +1,9 @@
 // Engine-core benchmark: real-time factor (simulated s per wall s, one core) and the accuracy reached for
 //   (a) the ORACLES.md 1000 m cable, 100 links, 6 kn, 1200 s, released from a straight 30 deg start
 //       (accuracy: the final top tension against the oracle);
-//   (b) the default Aurora tow, 250 m scope, 50 links, through one 250 m diameter turn (300 s),
-//       accuracy against a run at a quarter of the step;
+//   (b) the Aurora tow behind the prescribed tow point, 250 m scope, 50 links, through one 250 m diameter
+//       turn (300 s), and (c) the same with the DOLPHIN Mk 2 tow vehicle (the coupled default); accuracy
+//       against a run at h = 0.005 s;
 // plus the peak resident memory of the process. Prints figures; asserts nothing.
 #include <sys/resource.h>
 
@@ -57,21 +58,26 @@ int main() {
                 r.wall_seconds, r.evaluations, top, 100.0 * (top - 12113.22) / 12113.22, col(r, "depth").back());
   }
 
-  // (b) Aurora turn
-  const Model ref_m = load("default.yaml", {"simulation.step_s=0.005"});
-  const RunResult ref = run_simulation(ref_m, initial_state(ref_m));
-  for (const char* step : {"0.04", "0.1"}) {
-    const Model m = load("default.yaml", {std::string("simulation.step_s=") + step});
-    const RunResult r = best_of(m, 5);
-    double dT = 0.0, dz = 0.0, dphi = 0.0;
-    for (std::size_t i = 0; i < r.history.samples(); ++i) {
-      dT = std::max(dT, std::abs(col(r, "tension_top")[i] - col(ref, "tension_top")[i]));
-      dz = std::max(dz, std::abs(col(r, "depth")[i] - col(ref, "depth")[i]));
-      dphi = std::max(dphi, std::abs(col(r, "roll")[i] - col(ref, "roll")[i]));
+  // (b) Aurora turn behind the prescribed tow point, and (c) the coupled default (DOLPHIN Mk 2 + the same
+  // cable and towfish, turn flown by the vehicle's guidance): the same maneuver, so the ratio of their wall
+  // times is the cost of the free vehicle.
+  for (const char* cfg : {"prescribed.yaml", "default.yaml"}) {
+    const char* tag = std::string(cfg) == "prescribed.yaml" ? "(b) prescribed" : "(c) coupled RMV";
+    const Model ref_m = load(cfg, {"simulation.step_s=0.005"});
+    const RunResult ref = run_simulation(ref_m, initial_state(ref_m));
+    for (const char* step : {"0.05", "0.1"}) {
+      const Model m = load(cfg, {std::string("simulation.step_s=") + step});
+      const RunResult r = best_of(m, 5);
+      double dT = 0.0, dz = 0.0, dphi = 0.0;
+      for (std::size_t i = 0; i < std::min(r.history.samples(), ref.history.samples()); ++i) {
+        dT = std::max(dT, std::abs(col(r, "tension_top")[i] - col(ref, "tension_top")[i]));
+        dz = std::max(dz, std::abs(col(r, "depth")[i] - col(ref, "depth")[i]));
+        dphi = std::max(dphi, std::abs(col(r, "roll")[i] - col(ref, "roll")[i]));
+      }
+      std::printf("%s Aurora 250 m / 50 links / 250 m turn / 300 s, RK4 h = %s s: %s, %.0fx real time (%.3f s wall), "
+                  "max deviation from h = 0.005 s: tension %.3f N, depth %.2e m, roll %.2e rad\n",
+                  tag, step, r.status.str().c_str(), m.sim.duration / r.wall_seconds, r.wall_seconds, dT, dz, dphi);
     }
-    std::printf("(b) Aurora 250 m / 50 links / 250 m turn / 300 s, RK4 h = %s s: %s, %.0fx real time (%.3f s wall), "
-                "max deviation from h = 0.005 s: tension %.3f N, depth %.2e m, roll %.2e rad\n",
-                step, r.status.str().c_str(), m.sim.duration / r.wall_seconds, r.wall_seconds, dT, dz, dphi);
   }
 
   rusage ru{};
