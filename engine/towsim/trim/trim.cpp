@@ -6,6 +6,7 @@
 
 #include "towsim/physics/cable_loads.hpp"
 #include "towsim/physics/rigid_body.hpp"
+#include "towsim/trim/format.hpp"
 #include "towsim/physics/tow_point.hpp"
 #include "towsim/physics/towfish_loads.hpp"
 
@@ -162,14 +163,6 @@ double fin_pitch_limit(const Towfish& f) {
     if (std::abs(f.fin_mixing(i, 1)) > 1e-12)
       lim = std::min(lim, f.surfaces[i + 1].actuator.deflection_limit / std::abs(f.fin_mixing(i, 1)));
   return lim;
-}
-
-std::string fmt(double v, int prec = 2) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(prec);
-  os << v;
-  return os.str();
 }
 
 // Writes joints 1..N (those in the state) from the tow point and link directions.

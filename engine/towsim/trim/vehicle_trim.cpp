@@ -7,6 +7,7 @@
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/physics/propulsion.hpp"
 #include "towsim/physics/rigid_body.hpp"
+#include "towsim/trim/format.hpp"
 #include "towsim/trim/trim.hpp"
 
 namespace towsim {
@@ -14,14 +15,6 @@ namespace towsim {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::string fmt(double v, int prec = 2) {
-  std::ostringstream os;
-  os.setf(std::ios::fixed);
-  os.precision(prec);
-  os << v;
-  return os.str();
-}
 
 struct Candidate {
   double U, c_pitch, c_depth, n;
