@@ -7,23 +7,12 @@
 
 #include "towsim/io/h5_file.hpp"
 
+#include "support.hpp"
+
 namespace {
 
-struct Result {
-  int code;
-  std::string out;
-};
-
-Result sh(const std::string& args) {
-  const std::string cmd = std::string(TOWSIM_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
-}
+using Result = towsim::test::CliResult;
+const auto sh = [](const std::string& args, int seconds = 30) { return towsim::test::towsim_cli(args, seconds); };
 
 std::string cfg(const std::string& rel) { return std::string(TOWSIM_CONFIG_DIR) + "/" + rel; }
 

@@ -16,24 +16,12 @@
 
 namespace fs = std::filesystem;
 
+#include "support.hpp"
+
 namespace {
 
-struct Result {
-  int code;  // exit code; 124/137: timeout ended it (a hang)
-  std::string out;
-};
-
-Result sh(const std::string& args, int seconds = 30) {
-  const std::string cmd =
-      "timeout -s KILL " + std::to_string(seconds) + " " + std::string(TOWSIM_BINARY) + " " + args + " 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  REQUIRE(p != nullptr);
-  std::string out;
-  std::array<char, 4096> buf{};
-  while (fgets(buf.data(), buf.size(), p)) out += buf.data();
-  const int status = pclose(p);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
-}
+using Result = towsim::test::CliResult;
+const auto sh = [](const std::string& args, int seconds = 30) { return towsim::test::towsim_cli(args, seconds); };
 
 struct TempDir {
   fs::path path;

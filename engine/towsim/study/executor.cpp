@@ -556,7 +556,7 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
 
   ExecReport rep;
   rep.fingerprint = study_fingerprint(s);
-  std::vector<std::uint64_t> mine, todo;
+  std::vector<std::uint64_t> mine, pending;
   for (std::size_t r = 0; r < t.rows.size(); ++r)
     if (static_cast<int>(t.case_id[r] % o.shards) == o.shard - 1) mine.push_back(t.case_id[r]);
   // A finished case is kept only when its file reads back whole and was made by the same configuration
@@ -564,7 +564,7 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   for (std::uint64_t id : mine) {
     const std::string path = case_file(dir, id);
     if (!fs::exists(path)) {  // (the fingerprint costs a configuration: only for files to check)
-      todo.push_back(id);
+      pending.push_back(id);
       continue;
     }
     std::string why;
@@ -584,7 +584,7 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
         fs::remove(path);
         break;
     }
-    todo.push_back(id);
+    pending.push_back(id);
   }
   rep.cases = mine.size();
 
@@ -601,17 +601,17 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   std::exception_ptr first_error;  // a case file that could not be written: the study stops
   std::vector<char> done(t.rows.size(), 0);
   for (std::uint64_t id : mine) done[id] = 1;
-  for (std::uint64_t id : todo) done[id] = 0;
+  for (std::uint64_t id : pending) done[id] = 0;
   {
-    Progress progress(todo.size(), o.progress);
+    Progress progress(pending.size(), o.progress);
     const int jobs = o.jobs > 0 ? o.jobs : static_cast<int>(std::thread::hardware_concurrency());
     tbb::global_control gc(tbb::global_control::max_allowed_parallelism, static_cast<std::size_t>(std::max(1, jobs)));
     tbb::parallel_for(
-        tbb::blocked_range<std::size_t>(0, todo.size(), 1),
+        tbb::blocked_range<std::size_t>(0, pending.size(), 1),
         [&](const tbb::blocked_range<std::size_t>& range) {
           for (std::size_t k = range.begin(); k != range.end(); ++k) {
             if (stop.load()) return;
-            const std::uint64_t id = todo[k];
+            const std::uint64_t id = pending[k];
             try {
               const CaseOutcome c = run_case(base, digest, s, t, static_cast<std::size_t>(id), o.allow_large);
               const auto c1 = std::chrono::steady_clock::now();
