@@ -353,3 +353,14 @@ TEST_CASE("docked: the towfish carried on the vehicle is one rigid body, and a v
   CHECK(ss.vehicle.speed == Approx(sd.vehicle.speed).epsilon(5e-3));
   CHECK(ss.vehicle.power == Approx(sd.vehicle.power).epsilon(5e-3));
 }
+
+TEST_CASE("a towfish that rolls over is lost_control in the run and in the run file, not ok or diverged",
+          "[vehicle][status]") {
+  const Model m = load("default.yaml", {"cable.length_m=160", "towfish.control.depth_setpoint_m=60",
+                                        "vehicle.propulsion.governor.rpm_setpoint=2600"});
+  const RunResult r = run_simulation(m, trim(m).x);
+  CHECK(r.status.code == RunStatus::Code::lost_control);
+  CHECK(std::string(r.status.name()) == "lost_control");
+  CHECK(r.status.component == "towfish");
+  CHECK(r.status.time < m.sim.duration);
+}

@@ -31,7 +31,7 @@ enum Exit : int {
   kOk = 0,
   kError = 1,      // anything else: an unreadable input HDF5 file, a failed heat map, out of memory
   kInput = 2,      // bad command line, configuration or study file (every problem listed)
-  kDiverged = 3,   // towsim run: the run diverged (what was computed is written)
+  kDiverged = 3,   // towsim run: the run diverged or lost control (what was computed is written)
   kNoTrim = 4,     // towsim trim / run: no steady tow (the depth set point cannot be reached)
   kFailFast = 5,   // towsim study --fail-fast stopped at a failed case
   kWrite = 6,      // an output could not be written (disk full, file size limit, I/O error, permission)

@@ -23,7 +23,7 @@ void write_run(const std::string& path, const Model& m, const RunResult& r) {
   f.set_attr("/", "git_commit", std::string(TOWSIM_GIT_COMMIT));
   f.set_attr("/", "model", m.name);
   f.set_attr("/", "created_utc", utc_now());
-  f.set_attr("/", "status", std::string(r.status.code == RunStatus::Code::ok ? "ok" : "diverged"));
+  f.set_attr("/", "status", r.status.name());
   f.set_attr("/", "status_reason", r.status.reason);
   f.set_attr("/", "status_component", r.status.component);
   f.set_attr("/", "status_time_s", r.status.time);

@@ -125,7 +125,7 @@ struct Simulation {
   double drift_limit = 1e-3;    ///< largest |length error| / L before the run is stopped [-]
   double output_rate = 10.0;    ///< [Hz]
   double shape_interval = 10.0;  ///< cable shape snapshots every [s]
-  double towfish_roll_limit = 1.0472;  ///< loss of control beyond this towfish roll [rad] (60 deg)
+  double towfish_roll_limit = 60.0 * 3.14159265358979323846 / 180.0;  ///< loss of control beyond this towfish roll [rad]
   double towfish_min_speed = 0.3;      ///< loss of control below this towfish speed through water [m/s]
 };
 

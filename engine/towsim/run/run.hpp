@@ -24,6 +24,8 @@ struct RunStatus {
   double time = 0.0;
   std::string component, reason;
   std::string str() const;
+  /// "ok", "diverged" or "lost_control", as in run and study files.
+  const char* name() const { return code == Code::ok ? "ok" : code == Code::diverged ? "diverged" : "lost_control"; }
 };
 
 struct RunResult {

@@ -30,7 +30,7 @@ CaseSummary summarize(const Model& m, const RunResult& r) {
   constexpr double nan = std::numeric_limits<double>::quiet_NaN();
   CaseSummary s;
   if (r.status.code != RunStatus::Code::ok) {
-    s.status = r.status.code == RunStatus::Code::lost_control ? "lost_control" : "diverged";
+    s.status = r.status.name();
     s.reason = r.status.component + ": " + r.status.reason;
     s.failure_time = r.status.time;
   }
