@@ -145,8 +145,7 @@ void read_propulsion(Section s, Propulsion& p) {
   p.power_max.resize(p.power_rpm.size(), 0.0);
   pc.finish();
   p.gear_ratio = e.number("gear_ratio", Limits::positive());
-  p.efficiency = e.number("efficiency", Limits::open_above(0.0, 1.0));
-  p.efficiency = std::max(p.efficiency, 1e-3);
+  p.efficiency = e.number("efficiency", {0.0, 1.0, true, false});
   p.shaft_inertia = e.number("shaft_inertia_kg_m2", Limits::positive());
   p.specific_fuel_consumption = e.number("sfc_kg_kWh", 0.25, Limits::non_negative()) / 3.6e6;
   e.finish();

@@ -70,7 +70,6 @@ struct Propulsion {
   double gear_ratio = 2.7;       ///< engine rev / propeller rev [-]
   double efficiency = 0.95;      ///< shaft and gearbox [-]
   double shaft_inertia = 5.0;    ///< referred to the propeller shaft [kg m^2]
-  double idle_rpm = 600.0;       ///< engine rpm below which the power table is held at its first row
   // Governor: PI on engine rpm -> rack in [0, 1]
   double rpm_setpoint = 2400.0;  ///< engine [rpm]
   double governor_kp = 0.002, governor_ki = 0.004;  ///< per rpm, per rpm s
