@@ -37,6 +37,10 @@ TEST_CASE("towsim check and trim fail with the error text on bad input", "[cli]"
   const Result deep = sh("trim " + cfg("default.yaml") + " --set towfish.control.depth_setpoint_m=240");
   CHECK(deep.code == 4);
   CHECK_THAT(deep.out, Catch::Contains("cannot be reached"));
+  // Beyond the cable's reach: found by check itself, and unreachable (4) rather than malformed (2).
+  const Result out_of_reach = sh("check " + cfg("default.yaml") + " --set towfish.control.depth_setpoint_m=400");
+  CHECK(out_of_reach.code == 4);
+  CHECK_THAT(out_of_reach.out, Catch::Contains("deeper than the tow point depth plus the cable scope"));
   CHECK(sh("check " + cfg("default.yaml")).code == 0);
   CHECK(sh("run --help").code == 0);
 }

@@ -336,6 +336,11 @@ TEST_CASE("config: cross-key consistency", "[config]") {
     // default.yaml: 250 m of cable from a tow point 3 m deep reaches 253 m at most.
     check(ps, "towfish.control.depth_setpoint_m", "--set", 0, "400", "deeper than the tow point depth plus the cable scope");
     CHECK_THAT(ps[0].message, Contains("253"));
+    CHECK(ps[0].infeasible);  // a set point out of reach: a study's `infeasible` case, exit 4 on the command line
+    CHECK(ConfigError(ps).infeasible());
+    std::vector<Problem> mixed = ps;
+    mixed.push_back({"f.yaml", 1, "cable.links", "-1", "must be at least 1"});
+    CHECK_FALSE(ConfigError(mixed).infeasible());
   }
   SECTION("towfish depth set point below tow depth + scope, in the YAML text") {
     const std::string text = R"(cable: {include: cables/bare-17mm.yaml, length_m: 100, links: 10}

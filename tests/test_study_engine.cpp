@@ -246,15 +246,18 @@ TEST_CASE("MPI master/worker with 2 ranks gives the same results", "[study][engi
 TEST_CASE("a failing case is recorded with its reason and the study goes on", "[study][engine][failure]") {
   const fs::path d = temp_dir("fail");
   const StudyDef s = load_study(write_study(
-      d, "design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 5.0, 0.05]}\n"
-         "  - {key: towfish.control.depth_setpoint_m, values: [80, 80, 240]}\n"));
+      d, "design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 5.0, 0.05, 0.05]}\n"
+         "  - {key: towfish.control.depth_setpoint_m, values: [80, 80, 240, 400]}\n"));
   const auto r = run_study(s, options((d / "f.h5").string(), 2));
   REQUIRE(r.complete);
-  CHECK(r.failed == 2);
+  CHECK(r.failed == 3);
   const auto res = read_study_results((d / "f.h5").string());
-  CHECK(res.status == std::vector<std::string>{"ok", "diverged", "infeasible"});
+  // 240 m: within the 253 m the cable reaches, but no steady tow holds it (the trim fails); 400 m: beyond
+  // reach, refused by the loader's cross-check, and infeasible all the same (not an error).
+  CHECK(res.status == std::vector<std::string>{"ok", "diverged", "infeasible", "infeasible"});
   CHECK_THAT(res.reason[1], Catch::Contains("cable"));
   CHECK_THAT(res.reason[2], Catch::Contains("cannot be reached"));
+  CHECK_THAT(res.reason[3], Catch::Contains("deeper than the tow point depth plus the cable scope"));
   const auto f = towsim::io::H5File::open_read((d / "f.h5").string());
   CHECK(f.read_doubles("/results/failure_time")[1] > 0.0);
   // Histories: the diverged run's row ends in NaN, the successful one's does not; infeasible has none.
@@ -275,6 +278,7 @@ TEST_CASE("a failing case is recorded with its reason and the study goes on", "[
   const auto e = envelope(res, "simulation.step_s", "towfish.control.depth_setpoint_m", "tension_top_level", "max");
   CHECK(e.state[0][1] == "diverged");
   CHECK(e.state[1][0] == "infeasible");
+  CHECK(e.state[2][0] == "infeasible");
   CHECK(e.state[0][0] == "ok");
 }
 

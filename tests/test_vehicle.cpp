@@ -3,6 +3,7 @@
 // limit, depth and pitch hold, mast heave stiffness, Kirchhoff's equations for a general added mass, and
 // located config errors.
 #include <catch2/catch.hpp>
+#include <array>
 #include <cmath>
 #include <fstream>
 #include <sstream>
@@ -10,6 +11,7 @@
 #include "support.hpp"
 #include "towsim/config/error.hpp"
 #include "towsim/coupling/derivative.hpp"
+#include "towsim/physics/mass_properties.hpp"
 #include "towsim/physics/propulsion.hpp"
 #include "towsim/physics/towfish_loads.hpp"
 #include "towsim/physics/rigid_body.hpp"
@@ -363,4 +365,146 @@ TEST_CASE("a towfish that rolls over is lost_control in the run and in the run f
   CHECK(std::string(r.status.name()) == "lost_control");
   CHECK(r.status.component == "towfish");
   CHECK(r.status.time < m.sim.duration);
+}
+
+namespace {
+
+// Settings of a vehicle at rest in still water: engine stopped, autopilot off, no turn.
+std::vector<std::string> at_rest(std::vector<std::string> extra) {
+  std::vector<std::string> s = {"vehicle.control.enabled=false", "vehicle.guidance.turn=null",
+                                "vehicle.propulsion.governor.kp_per_rpm=0", "vehicle.propulsion.governor.ki_per_rpm_s=0"};
+  s.insert(s.end(), extra.begin(), extra.end());
+  return s;
+}
+
+// Hydrostatic equilibrium in heave and pitch, independent of the dynamics: hull buoyancy at the origin
+// (the hull's centre of buoyancy), weight at the CG, and the mast's buoyancy rho g A l at the centroid of
+// its immersed length l = d_foot / cos(theta), with d_foot = z - x_m sin(theta) + z_foot cos(theta).
+// Pitch theta nose up; an inertial vertical force F_z at inertial offset X has the pitch moment -X F_z.
+struct Hydrostatic {
+  double depth, pitch;
+};
+Hydrostatic hydrostatic_equilibrium(const Model& m, const MassProperties& mp) {
+  const Vehicle& v = m.top.vehicle;
+  const double g = m.env.g, W = mp.mass * g, Bh = m.env.rho * g * v.hull_volume;
+  auto residual = [&](double z, double th) {
+    const double l = (z - v.mast.x * std::sin(th) + v.mast.foot_z * std::cos(th)) / std::cos(th);
+    const double Bm = m.env.rho * g * v.mast.section_area * l;
+    const double Xg = mp.cg_b.x() * std::cos(th) + mp.cg_b.z() * std::sin(th);
+    const double Xm = v.mast.x * std::cos(th) + (v.mast.foot_z - 0.5 * l) * std::sin(th);
+    return Eigen::Vector2d(W - Bh - Bm, -W * Xg + Bm * Xm);
+  };
+  Eigen::Vector2d s(3.0, 0.0);
+  for (int it = 0; it < 50; ++it) {
+    const Eigen::Vector2d r = residual(s[0], s[1]);
+    Eigen::Matrix2d J;
+    for (int k = 0; k < 2; ++k) {
+      Eigen::Vector2d d = Eigen::Vector2d::Zero();
+      d[k] = 1e-7;
+      J.col(k) = (residual(s[0] + d[0], s[1] + d[1]) - r) / 1e-7;
+    }
+    s -= J.lu().solve(r);
+  }
+  return {s[0], s[1]};
+}
+
+void start_at(const Model& m, Eigen::VectorXd& x, double depth, double pitch, double roll) {
+  const Vehicle& v = m.top.vehicle;
+  const BodySlots& B = m.layout.top;
+  x = Eigen::VectorXd::Zero(m.layout.size);
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
+                             Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()));
+  x[B.pose + 2] = depth;
+  x[B.pose + 3] = q.w();
+  x[B.pose + 4] = q.x();
+  x[B.pose + 5] = q.y();
+  x[B.pose + 6] = q.z();
+  for (int i = 0; i < B.tank_count; ++i) x[B.tanks + i] = v.tanks[i].initial;
+  x[B.fuel] = v.fuel.initial_fill;
+}
+
+MassProperties mass_at(const Model& m, const std::vector<double>& tanks, double fuel) {
+  return vehicle_mass_properties(m.top.vehicle, m.env.rho, tanks.data(), fuel);
+}
+
+}  // namespace
+
+TEST_CASE("ballast: flooding the bow tank pitches the nose down to the hydrostatic equilibrium", "[vehicle][hydrostatics]") {
+  // The bow tank (0.2 m^3 at x = 2.8 m) floods from half to full at 5 l/s from t = 20 s.
+  const Model m = alone(at_rest({"vehicle.tanks.0.schedule=[{start_s: 20, duration_s: 20, rate_m3_s: 0.005}]",
+                                 "simulation.duration_s=3000", "simulation.step_s=0.1"}));
+  const Vehicle& v = m.top.vehicle;
+  const Hydrostatic before = hydrostatic_equilibrium(m, mass_at(m, {0.5 * v.tanks[0].capacity, v.tanks[1].initial}, v.fuel.initial_fill));
+  const Hydrostatic after = hydrostatic_equilibrium(m, mass_at(m, {v.tanks[0].capacity, v.tanks[1].initial}, v.fuel.initial_fill));
+  REQUIRE(v.tanks[0].initial == Approx(0.5 * v.tanks[0].capacity));
+  Eigen::VectorXd x;
+  start_at(m, x, before.depth, before.pitch, 0.0);
+  const RunResult r = run_simulation(m, x);
+  INFO(r.status.str());
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  CHECK(channel(r, "rmv_tank_bow").back() == Approx(v.tanks[0].capacity).epsilon(1e-9));
+  CHECK(channel(r, "rmv_pitch").front() == Approx(before.pitch).margin(1e-6));  // started at rest in equilibrium
+  const double pitch = channel(r, "rmv_pitch").back(), depth = channel(r, "rmv_depth").back();
+  INFO("predicted pitch " << after.pitch << " rad, depth " << after.depth << " m; simulated " << pitch << ", " << depth);
+  // The nose goes down, by about 12 deg: the mast (690 N/m of heave stiffness) carries the 102.5 kg of
+  // water only by immersing 1.5 m more, and far forward of the mast the tank's moment is large.
+  CHECK(after.pitch < before.pitch - 0.1);
+  // The pitch (period about 15 s) and heave (about 27 s) oscillations decay under cross-flow drag alone;
+  // after 3000 s they are within 1 % of the pitch change (2e-3 rad; measured 9e-5) and 1 cm of depth
+  // (measured 2 mm).
+  CHECK(std::abs(pitch - after.pitch) < 0.01 * std::abs(after.pitch - before.pitch));
+  CHECK(std::abs(depth - after.depth) < 0.01);
+}
+
+TEST_CASE("fuel: BG and the roll period change with the fuel state as the mass properties predict", "[vehicle][mass]") {
+  // Bags low in the hull (z = 0.40 m below the centre of buoyancy) so that the fuel state matters; free
+  // roll from 2 deg of heel at rest. Roll stiffness K = g m z_G - B_m z_m (mast buoyancy B_m at the centroid
+  // z_m of its immersed length, above the origin); the roll mode carries sway and yaw along (no restoring
+  // force there), so its inertia is 1 / [(M_lat)^-1]_pp over (v, p, r) of the rigid-body plus added mass.
+  auto period = [](double fill, double& predicted) {
+    const Model m = alone(at_rest({"vehicle.fuel.fill=" + std::to_string(fill),
+                                   "vehicle.fuel.position_m=[0, 0, 0.40]", "vehicle.mass.fixed_cg_m=[0, 0, 0.257]",
+                                   "vehicle.mast.x_m=0", "vehicle.tanks.0.position_m=[0, 0, 0.1]",
+                                   "vehicle.tanks.1.position_m=[0, 0, 0.1]", "vehicle.tanks.0.fill=1", "simulation.duration_s=30",
+                                   "simulation.step_s=0.005", "output.rate_hz=200"}));
+    const Vehicle& v = m.top.vehicle;
+    std::vector<double> tanks;
+    for (const auto& t : v.tanks) tanks.push_back(t.initial);
+    const MassProperties mp = mass_at(m, tanks, fill);
+    const Hydrostatic eq = hydrostatic_equilibrium(m, mp);
+    const double g = m.env.g, Bm = mp.mass * g - m.env.rho * g * v.hull_volume;
+    const double l = Bm / (m.env.rho * g * v.mast.section_area);
+    const double K = g * mp.mass * mp.cg_b.z() - Bm * (v.mast.foot_z - 0.5 * l);
+    const Mat6 M = mp.M_rb + v.added_mass;
+    const std::array<int, 3> lat = {1, 3, 5};
+    Eigen::Matrix3d Ml;
+    for (int a = 0; a < 3; ++a)
+      for (int b = 0; b < 3; ++b) Ml(a, b) = M(lat[a], lat[b]);
+    const double I = 1.0 / Ml.inverse()(1, 1);
+    predicted = 2.0 * M_PI * std::sqrt(I / K);
+    Eigen::VectorXd x;
+    start_at(m, x, eq.depth, eq.pitch, 2.0 * M_PI / 180.0);
+    const RunResult r = run_simulation(m, x);
+    INFO(r.status.str());
+    REQUIRE(r.status.code == RunStatus::Code::ok);
+    const std::vector<double>& roll = channel(r, "rmv_roll");
+    const std::vector<double>& t = channel(r, "time");
+    std::vector<double> up;  // upward zero crossings, linearly interpolated
+    for (size_t i = 1; i < roll.size(); ++i)
+      if (roll[i - 1] < 0.0 && roll[i] >= 0.0) up.push_back(t[i - 1] + (t[i] - t[i - 1]) * roll[i - 1] / (roll[i - 1] - roll[i]));
+    REQUIRE(up.size() >= 4);
+    return (up.back() - up.front()) / double(up.size() - 1);
+  };
+  double pred_empty = 0, pred_full = 0;
+  const double t_empty = period(0.0, pred_empty), t_full = period(1.0, pred_full);
+  INFO("empty: predicted " << pred_empty << " s, simulated " << t_empty << " s; full: predicted " << pred_full
+                           << " s, simulated " << t_full << " s");
+  // Full bags hold lighter fuel low down: a higher CG, smaller BG, a longer period.
+  CHECK(pred_full > pred_empty * 1.05);
+  // 0.2 %: the quadratic roll damping and the sway drag shift the damped period at 2 deg by less than
+  // 1e-4 (measured 1e-4 and 7e-5), and the 200 Hz zero crossings are interpolated to better than 1e-4 s.
+  // The ratio of the two periods (a 14 % change) to 0.05 %.
+  CHECK(t_empty == Approx(pred_empty).epsilon(0.002));
+  CHECK(t_full == Approx(pred_full).epsilon(0.002));
+  CHECK(t_full / t_empty == Approx(pred_full / pred_empty).epsilon(5e-4));
 }

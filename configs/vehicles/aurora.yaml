@@ -54,5 +54,5 @@ control:
   roll_setpoint_deg: 0
   depth: {kp: 0.02, ki: 0.002, kd: 0.05, integrator_limit_deg: 15}
   pitch: {kp: 2.0, ki: 0.5, kd: 0.5, integrator_limit_deg: 20}
-  roll: {kp: 1.5, ki: 0.3, kd: 0.3, integrator_limit_deg: 20}
+  roll: {kp: 1.5, ki: 0.3, kd: 0.5, integrator_limit_deg: 20}
   yaw: {kp: 2.0, kd: 0.5}

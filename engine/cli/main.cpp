@@ -430,7 +430,7 @@ int main(int argc, char** argv) {
     return r.status.code == towsim::RunStatus::Code::ok ? kOk : kDiverged;
   } catch (const towsim::config::ConfigError& e) {
     std::cerr << e.what() << "\n";
-    return kInput;
+    return e.infeasible() ? kNoTrim : kInput;
   } catch (const UsageError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kInput;

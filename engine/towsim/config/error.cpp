@@ -13,6 +13,12 @@ std::string Problem::str() const {
 ConfigError::ConfigError(std::vector<Problem> problems)
     : std::runtime_error(join(problems)), problems_(std::move(problems)) {}
 
+bool ConfigError::infeasible() const {
+  for (const Problem& p : problems_)
+    if (!p.infeasible) return false;
+  return !problems_.empty();
+}
+
 std::string ConfigError::join(const std::vector<Problem>& problems) {
   std::string s = std::to_string(problems.size()) + " configuration error" +
                   (problems.size() == 1 ? "" : "s") + ":";

@@ -12,6 +12,7 @@ struct Problem {
   std::string key;
   std::string value;
   std::string message;
+  bool infeasible = false;  // well-formed input that no physical state can meet (an unreachable set point)
   std::string str() const;
 };
 
@@ -19,6 +20,9 @@ class ConfigError : public std::runtime_error {
  public:
   explicit ConfigError(std::vector<Problem> problems);
   const std::vector<Problem>& problems() const { return problems_; }
+  /// Every problem is an unreachable set point: a study records the case as `infeasible`, the command
+  /// line exits 4 as for a failed trim.
+  bool infeasible() const;
 
  private:
   std::vector<Problem> problems_;

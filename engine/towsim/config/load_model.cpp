@@ -198,7 +198,7 @@ void cross_check(Model& m, Section& root) {
     const double reach = top_depth + scope;
     if (m.bottom.towfish.control.depth_setpoint > reach) {
       Section t = root.sub("towfish").sub("control");
-      t.problem("depth_setpoint_m", "deeper than the tow point depth plus the cable scope (" +
+      t.infeasible("depth_setpoint_m", "deeper than the tow point depth plus the cable scope (" +
                                         std::to_string(reach) + " m): no cable shape can reach it");
     }
   }

@@ -50,10 +50,10 @@ double Limits::safe_value() const {
 Section Reader::root() { return Section(*this, source_.root(), ""); }
 
 void Reader::add(const std::string& key_path, const YAML::Node& at, const std::string& value,
-                 const std::string& message) {
+                 const std::string& message, bool infeasible) {
   const std::string file = source_.file_of(key_path);
   const int line = (file == "--set" || !at || at.Mark().is_null()) ? 0 : at.Mark().line + 1;
-  problems_.push_back({file, line, key_path, value, message});
+  problems_.push_back({file, line, key_path, value, message, infeasible});
 }
 
 void Reader::throw_if_any() const {
@@ -95,6 +95,12 @@ void Section::problem(const std::string& key, const std::string& message) {
   const bool present = node_.IsMap() && node_[key];
   const YAML::Node n = present ? node_[key] : node_;
   reader_->add(key_path(key), n, present ? scalar_text(n) : "", message);
+}
+
+void Section::infeasible(const std::string& key, const std::string& message) {
+  const bool present = node_.IsMap() && node_[key];
+  const YAML::Node n = present ? node_[key] : node_;
+  reader_->add(key_path(key), n, present ? scalar_text(n) : "", message, true);
 }
 
 std::optional<double> Section::scalar_number(const YAML::Node& n, const std::string& key, Limits lim) {

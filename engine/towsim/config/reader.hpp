@@ -36,7 +36,8 @@ class Reader {
  public:
   explicit Reader(const Source& source) : source_(source) {}
   Section root();
-  void add(const std::string& key_path, const YAML::Node& at, const std::string& value, const std::string& message);
+  void add(const std::string& key_path, const YAML::Node& at, const std::string& value, const std::string& message,
+           bool infeasible = false);
   bool ok() const { return problems_.empty(); }
   void throw_if_any() const;
   const Source& source() const { return source_; }
@@ -72,6 +73,8 @@ class Section {
 
   // Records one problem at this key (for cross-checks done by the loader).
   void problem(const std::string& key, const std::string& message);
+  // Records a set point at this key that no physical state can reach (ConfigError::infeasible).
+  void infeasible(const std::string& key, const std::string& message);
   // Records every key of this mapping that was never read. Call once all keys are read.
   void finish();
 

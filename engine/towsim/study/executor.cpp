@@ -113,7 +113,7 @@ CaseOutcome run_case(const config::Source& base, const std::string& digest, cons
     out.has_run = true;
     out.summary = summarize(model, out.run);
   } catch (const config::ConfigError& e) {
-    out.summary.status = "error";
+    out.summary.status = e.infeasible() ? "infeasible" : "error";
     out.summary.reason = e.what();
   } catch (const std::bad_alloc&) {
     out.summary.status = "error";
