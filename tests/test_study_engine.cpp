@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "towsim/config/error.hpp"
@@ -334,4 +335,32 @@ TEST_CASE("a study killed at random moments resumes to the uninterrupted result"
   require_same_results(ref, out);
   const auto ids = towsim::io::H5File::open_read(out).read_ints("/case");
   CHECK(ids == std::vector<long long>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
+}
+
+TEST_CASE("the envelope draws the power-limited region of a coupled study", "[study][engine][vehicle]") {
+  // DOLPHIN Mk 2's engine gives 261 kW from 2700 rpm: a 3200 rpm set point is beyond the power curve
+  // (the rack saturates from the trim on), 2300 rpm is well inside it.
+  const fs::path d = temp_dir("power");
+  const std::string text = "name: p\nbase: " + std::string(TOWSIM_CONFIG_DIR) + "/default.yaml\n" +
+                           "set: {simulation.duration_s: 12, vehicle.guidance.turn.start_s: 6}\n"
+                           "design: grid\nfactors:\n"
+                           "  - {key: vehicle.propulsion.governor.rpm_setpoint, values: [2300, 3200]}\n"
+                           "  - {key: towfish.control.depth_setpoint_m, values: [80, 100]}\n";
+  std::ofstream(d / "study.yaml") << text;
+  const StudyDef s = load_study((d / "study.yaml").string());
+  REQUIRE(run_study(s, options((d / "p.h5").string(), 2)).complete);
+  const auto res = read_study_results((d / "p.h5").string());
+  const auto e = envelope(res, "vehicle.propulsion.governor.rpm_setpoint", "towfish.control.depth_setpoint_m",
+                          "rpm_level", "max");
+  for (std::size_t iy = 0; iy < 2; ++iy) {
+    CHECK(e.state[iy][0] == "ok");
+    CHECK(e.state[iy][1] == "ok");
+    CHECK(e.power_limited[iy][0] == 0.0);
+    CHECK(e.power_limited[iy][1] == 1.0);  // limited in every sample
+    CHECK(e.value[iy][1] < 3200.0 * 0.99);
+  }
+  std::ostringstream csv;
+  write_envelope_csv(e, csv);
+  CHECK_THAT(csv.str(), Catch::StartsWith("vehicle.propulsion.governor.rpm_setpoint,towfish.control.depth_setpoint_m,"
+                                          "max_rpm_level,state,power_limited_fraction\n"));
 }

@@ -161,7 +161,7 @@ void print_statistics(const StudyResults& r, const std::vector<std::pair<std::st
 Envelope envelope(const StudyResults& r, const std::string& x, const std::string& y, const std::string& z,
                   const std::string& reduce) {
   if (reduce != "max" && reduce != "min") throw std::runtime_error("--reduce must be max or min");
-  Envelope e{x, y, z, reduce, {}, {}, {}, {}};
+  Envelope e{x, y, z, reduce, {}, {}, {}, {}, {}};
   const auto& X = r.factors[column_of(r, x)];
   const auto& Y = r.factors[column_of(r, y)];
   const auto& Z = quantity(r, z);
@@ -173,6 +173,9 @@ Envelope envelope(const StudyResults& r, const std::string& x, const std::string
   }
   e.value.assign(e.ys.size(), std::vector<double>(e.xs.size(), NAN));
   e.state.assign(e.ys.size(), std::vector<std::string>(e.xs.size(), "empty"));
+  e.power_limited.assign(e.ys.size(), std::vector<double>(e.xs.size(), NAN));
+  const auto pl = r.q.find("power_limited_fraction");  // absent from files of older versions
+  const std::vector<double> P = pl != r.q.end() ? pl->second : std::vector<double>(r.cases(), NAN);
   for (std::size_t i = 0; i < r.cases(); ++i) {
     const std::size_t ix = std::lower_bound(e.xs.begin(), e.xs.end(), X[i]) - e.xs.begin();
     const std::size_t iy = std::lower_bound(e.ys.begin(), e.ys.end(), Y[i]) - e.ys.begin();
@@ -184,17 +187,19 @@ Envelope envelope(const StudyResults& r, const std::string& x, const std::string
     if (st == "empty") st = "ok";
     double& v = e.value[iy][ix];
     if (std::isnan(v) || (reduce == "max" ? Z[i] > v : Z[i] < v)) v = Z[i];
+    double& p = e.power_limited[iy][ix];
+    if (!std::isnan(P[i]) && (std::isnan(p) || P[i] > p)) p = P[i];
   }
   return e;
 }
 
 void write_envelope_csv(const Envelope& e, std::ostream& os) {
-  os << e.x << "," << e.y << "," << e.reduce << "_" << e.z << ",state\n";
+  os << e.x << "," << e.y << "," << e.reduce << "_" << e.z << ",state,power_limited_fraction\n";
   char buf[128];
   for (std::size_t iy = 0; iy < e.ys.size(); ++iy)
     for (std::size_t ix = 0; ix < e.xs.size(); ++ix) {
-      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%s\n", e.xs[ix], e.ys[iy], e.value[iy][ix],
-                    e.state[iy][ix].c_str());
+      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%s,%.17g\n", e.xs[ix], e.ys[iy], e.value[iy][ix],
+                    e.state[iy][ix].c_str(), e.power_limited[iy][ix]);
       os << buf;
     }
 }

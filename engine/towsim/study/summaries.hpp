@@ -39,9 +39,12 @@ struct Envelope {
   std::vector<double> xs, ys;
   std::vector<std::vector<double>> value;       ///< value[iy][ix], NaN where no successful case
   std::vector<std::vector<std::string>> state;  ///< "ok", "diverged", "infeasible", "error", "empty"
+  /// Largest power-limited fraction of the cell's successful cases [-]; NaN without a tow vehicle.
+  std::vector<std::vector<double>> power_limited;
 };
 
 /// z reduced (max or min) over all cases at each (x, y); a cell with any failed case carries the failure.
+/// The power-limited region: each cell's largest power_limited_fraction (> 0: the engine ran out of power).
 Envelope envelope(const StudyResults& r, const std::string& x, const std::string& y, const std::string& z,
                   const std::string& reduce);
 void write_envelope_csv(const Envelope& e, std::ostream& os);
