@@ -258,6 +258,11 @@ Model load_model(const Source& source, bool keep_text) {
   read_simulation(root.sub("simulation"), m.sim);
   read_output(root.optional_sub("output"), m.sim);
   read_limits(root.optional_sub("limits"), m.sim);
+  if (auto ph = root.optional_sub("phases")) {
+    m.phases.settle = ph->number("settle_s", m.phases.settle, Limits::non_negative());
+    m.phases.level_window = ph->number("level_window_s", m.phases.level_window, Limits::positive());
+    ph->finish();
+  }
   root.finish();
   reader.throw_if_any();
   cross_check(m, root);

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <map>
 
+#include "towsim/config/load_guidance.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/config/read_parts.hpp"
 #include "towsim/physics/hull_loads.hpp"
@@ -272,19 +273,7 @@ void read_vehicle(Section s, Vehicle& v, const Environment& env) {
     v.added_mass = read_added_mass(am);
   }
 
-  if (auto g = s.optional_sub("guidance")) {
-    Guidance& gd = v.guidance;
-    gd.heading = g->number("heading_deg", 0.0, Limits::any()) * kDeg;
-    if (auto t = g->optional_sub("turn")) {
-      gd.turn = true;
-      gd.turn_radius = 0.5 * t->number("diameter_m", Limits::positive());
-      gd.turn_sign = t->choice("direction", {"starboard", "port"}, "starboard") == "starboard" ? 1.0 : -1.0;
-      gd.turn_start = t->number("start_s", Limits::non_negative());
-      gd.turn_angle = t->number("angle_deg", 0.0, Limits::non_negative()) * kDeg;
-      t->finish();
-    }
-    g->finish();
-  }
+  if (auto g = s.optional_sub("guidance")) read_guidance(*g, v);
   if (auto l = s.optional_sub("limits")) {
     v.roll_limit = l->number("roll_deg", 60.0, Limits::open(0.0, 180.0)) * kDeg;
     l->finish();

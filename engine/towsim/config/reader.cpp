@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
 namespace towsim::config {
@@ -183,6 +184,15 @@ bool Section::boolean(const std::string& key, bool fallback) {
   if (n.IsScalar() && (n.Scalar() == "true" || n.Scalar() == "false")) return n.Scalar() == "true";
   reader_->add(key_path(key), n, scalar_text(n), "must be true or false");
   return fallback;
+}
+
+std::string Section::file_path(const std::string& key) {
+  const std::string name = text(key);
+  if (name.empty()) return name;
+  const std::filesystem::path p(name);
+  const std::string holder = reader_->source().file_of(key_path(key));
+  if (p.is_absolute() || holder == "--set") return name;
+  return (std::filesystem::path(holder).parent_path() / p).string();
 }
 
 std::string Section::text(const std::string& key) {

@@ -62,6 +62,9 @@ class Section {
   long integer(const std::string& key, long fallback, long lo, long hi);
   bool boolean(const std::string& key, bool fallback);
   std::string text(const std::string& key);
+  /// A file name, relative to the directory of the file that holds the key (to the working directory for
+  /// a --set override); "" when missing (and recorded).
+  std::string file_path(const std::string& key);
   std::string choice(const std::string& key, const std::vector<std::string>& allowed);
   std::string choice(const std::string& key, const std::vector<std::string>& allowed, const std::string& fallback);
   Eigen::Vector3d vec3(const std::string& key);

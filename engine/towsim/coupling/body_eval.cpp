@@ -72,11 +72,15 @@ void vehicle_eval(const Model& m, const Vehicle& v, const BodySlots& slots, doub
   for (int k = 0; k < kChannels; ++k) xdot[slots.control + k] = out.control.d_integral[k];
   xdot[slots.guidance] = out.control.d_guidance[0];
   xdot[slots.guidance + 1] = out.control.d_guidance[1];
+  xdot[slots.guidance + 2] = 0.0;  // the active waypoint: advanced between steps (run loop)
+  if (out.control.guidance.rudder_override) out.control.channel[kChYaw] = 0.0;
   for (int i = 0; i < slots.surfaces; ++i) {
     double c = 0.0;
     for (int k = 0; k < kChannels; ++k) c += v.allocation(i, k) * out.control.channel[k];
     out.command[i] = c;
   }
+  if (out.control.guidance.rudder_override)
+    for (int i : v.guidance.rudder_surfaces) out.command[i] = out.control.guidance.rudder;
   surfaces_derivative(v.surfaces, slots, x, out, xdot);
 
   out.propulsion = propulsion(v.propulsion, m.env.rho, x[slots.engine], x[slots.engine + 1], nu_r);

@@ -139,6 +139,7 @@ struct Model {
   TowPointMotion tow;      ///< the prescribed top end's motion
   Initial initial;
   Simulation sim;
+  Phases phases;           ///< how samples are put in level, turn and transition phases
   StateLayout layout;
   std::string config_text;  ///< the resolved configuration, stored with every output
 };

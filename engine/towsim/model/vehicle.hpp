@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "towsim/model/guidance.hpp"
 #include "towsim/model/surface.hpp"
 
 namespace towsim {
@@ -101,17 +102,6 @@ struct FuelBags {
 
 /// The channels of the vehicle autopilot; allocation columns are in this order.
 enum Channel { kChRoll = 0, kChPitch = 1, kChDepth = 2, kChYaw = 3, kChannels = 4 };
-
-/// Guidance of this stage: hold a heading, optionally one steady turn of a given diameter entered at a time.
-/// The heading command is a state (its rate is U / R in the turn, U the speed through water).
-struct Guidance {
-  double heading = 0.0;       ///< [rad]
-  bool turn = false;
-  double turn_start = 0.0;    ///< [s]
-  double turn_radius = 0.0;   ///< [m]
-  double turn_sign = 1.0;     ///< +1 starboard
-  double turn_angle = 0.0;    ///< [rad], 0: keep turning
-};
 
 struct Vehicle {
   // Fixed mass: dry vehicle, entrained water and fixed ballast.

@@ -14,20 +14,17 @@ VehicleMeasurement measure_vehicle(const Eigen::Vector3d& r_o, const Eigen::Matr
   m.depth_rate = (R_nb * nu.head<3>()).z();
   m.rates = nu.tail<3>();
   m.speed = nu_r.head<3>().norm();
+  m.position = r_o.head<2>();
   return m;
 }
 
 VehicleCommand vehicle_control(const Vehicle& v, double t, const VehicleMeasurement& m, const double* I,
                                const double* guidance) {
   VehicleCommand c{};
-  const Guidance& g = v.guidance;
-  double r_c = 0.0;
-  if (g.turn && t >= g.turn_start && (g.turn_angle <= 0.0 || guidance[1] < g.turn_angle)) {
-    r_c = g.turn_sign * m.speed / g.turn_radius;
-    c.turning = true;
-  }
+  c.guidance = guidance_law(v.guidance, {t, m.position, m.euler.z(), m.rates.z(), m.speed}, guidance);
+  const double r_c = c.guidance.psi_rate;
   c.d_guidance[0] = r_c;
-  c.d_guidance[1] = std::abs(r_c);
+  c.d_guidance[1] = c.guidance.turned_rate;
   if (!v.control_enabled) {
     for (int k = 0; k < kChannels; ++k) c.channel[k] = v.loops[k].feed_forward;
     return c;

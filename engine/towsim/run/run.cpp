@@ -11,6 +11,7 @@
 #include "towsim/integrate/ode.hpp"
 #include "towsim/physics/rigid_body.hpp"
 #include "towsim/physics/tow_point.hpp"
+#include "towsim/run/events.hpp"
 
 namespace towsim {
 
@@ -46,15 +47,19 @@ struct Sample {
   const Eigen::VectorXd& x;
   const Scratch& s;
   double drift;
+  Phase phase;
+  int turn;  ///< the turn a turn or transition sample belongs to (1, 2, ...), 0 in level flight
 };
 
 class Recorder {
  public:
-  Recorder(const Model& m, TimeHistory& h) : m_(m), h_(h), xdot_(m.layout.size) {
+  Recorder(const Model& m, TimeHistory& h) : m_(m), h_(h), xdot_(m.layout.size), phases_(m.phases) {
     const int N = m.layout.links;
     const bool fish = m.layout.bottom.present();
     const bool veh = m.top.type == CableEnd::Type::vehicle;
     add("time", "s", [](const Sample& q) { return q.t; });
+    add("phase", "1", [](const Sample& q) { return static_cast<double>(q.phase); });
+    add("turn", "1", [](const Sample& q) { return static_cast<double>(q.turn); });
     add("tension_top", "N", [](const Sample& q) { return q.s.tow_force_n.norm(); });
     add("tension_bottom", "N", [](const Sample& q) { return q.s.end_force_n.norm(); });
     for (int i = 0; i < 3; ++i)
@@ -102,7 +107,8 @@ class Recorder {
     veh_add("rmv_thrust", "N", [](const Sample& q) { return q.s.top_out.propulsion.effective_thrust; });
     veh_add("rmv_mast_immersion", "m", [](const Sample& q) { return q.s.top_out.mast.immersion; });
     veh_add("rmv_heading_command", "rad", [](const Sample& q) { return q.x[q.m.layout.top.guidance]; });
-    veh_add("rmv_turning", "1", [](const Sample& q) { return q.s.top_out.control.turning ? 1.0 : 0.0; });
+    veh_add("rmv_waypoint", "1", [](const Sample& q) { return q.x[q.m.layout.top.guidance + 2]; });
+    veh_add("rmv_cross_track", "m", [](const Sample& q) { return q.s.top_out.control.guidance.cross_track; });
     veh_add("rmv_mass", "kg", [](const Sample& q) { return q.s.top_out.mass.mass; });
     veh_add("rmv_bg", "m", [](const Sample& q) { return q.s.top_out.mass.cg_b.z(); });
     veh_add("rmv_fuel_fill", "1", [](const Sample& q) { return q.x[q.m.layout.top.fuel]; });
@@ -119,7 +125,8 @@ class Recorder {
 
   void record(double t, const Eigen::VectorXd& x, Scratch& s, double drift) {
     calc_derivative(m_, t, x, s, xdot_);
-    const Sample q{m_, t, x, s, drift};
+    const Phase ph = phases_.phase(t, turn_state(m_, t, x));
+    const Sample q{m_, t, x, s, drift, ph, ph == Phase::level ? 0 : phases_.turn_number()};
     for (std::size_t c = 0; c < fn_.size(); ++c) h_.columns[c].push_back(fn_[c](q));
   }
 
@@ -135,6 +142,7 @@ class Recorder {
   const Model& m_;
   TimeHistory& h_;
   Eigen::VectorXd xdot_;
+  PhaseTracker phases_;
   std::vector<std::function<double(const Sample&)>> fn_;
   void add(const std::string& n, const std::string& u, std::function<double(const Sample&)> f) {
     h_.names.push_back(n);
@@ -288,6 +296,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
   f1 = f0;
   res.max_drift = link_drift(m, t, x);
   if (healthy(m, t, x, res.max_drift, res.status)) emit(t, 0.0);
+  StepObserver observer(m, t, x);
   Rk4 rk4(n);
   Ros2 ros2(n, m.sim.jacobian_refresh);
   Dopri5 dp(n, m.sim.rel_tol, m.sim.abs_tol);
@@ -324,10 +333,18 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
     res.max_drift = std::max(res.max_drift, drift);
     if (!healthy(m, t_new, x_new, drift, res.status)) break;
     emit(t, t_new - t);
+    if (observer.after_step(t_new, x_new)) {  // a discrete guidance change: f at the step's end anew
+      sys.derivative(t_new, x_new, f1);
+      ++sys.evaluations;
+      dp.reset();
+    }
     x = x_new;
     f0 = f1;
     t = t_new;
   }
+  observer.finish(res.status.code == RunStatus::Code::ok ? t : res.status.time, res.status.name(),
+                  res.status.component + ": " + res.status.reason);
+  res.events = std::move(observer.events);
   res.final_state = x;
   res.evaluations = sys.evaluations;
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();

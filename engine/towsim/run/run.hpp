@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "towsim/model/model.hpp"
+#include "towsim/run/events.hpp"
 
 namespace towsim {
 
@@ -31,6 +32,7 @@ struct RunStatus {
 struct RunResult {
   RunStatus status;
   TimeHistory history;
+  std::vector<Event> events;  ///< in time order (run/events.hpp)
   Eigen::VectorXd final_state;
   long steps = 0, rejected = 0, evaluations = 0;
   double wall_seconds = 0.0, max_drift = 0.0;

@@ -22,7 +22,7 @@ const std::vector<Quantity>& summary_channels() {
   static const std::vector<Quantity> c = {{"tension_top", "N"}, {"tension_bottom", "N"}, {"depth", "m"},
                                           {"roll", "rad"},      {"pitch", "rad"},        {"speed_through_water", "m/s"},
                                           {"layback", "m"},     {"rmv_engine_rpm", "rpm"}, {"rmv_depth", "m"},
-                                          {"rmv_pitch", "rad"}, {"rmv_roll", "rad"},     {"rmv_power_limited", "1"}};
+                                          {"rmv_pitch", "rad"}, {"rmv_roll", "rad"},     {"rmv_power_limited", "1"}, {"phase", "1"}};
   return c;
 }
 
@@ -37,24 +37,35 @@ CaseSummary summarize(const Model& m, const RunResult& r) {
   const TimeHistory& h = r.history;
   const std::vector<double>& t = h.columns[0];
   const bool vehicle = m.top.type == CableEnd::Type::vehicle;
-  const bool turn = vehicle ? m.top.vehicle.guidance.turn : m.tow.kind == TowPointMotion::Kind::turn;
-  const double t_turn = !turn ? 0.0 : vehicle ? m.top.vehicle.guidance.turn_start : m.tow.turn_start;
-  // Index of the level-flight sample: the last sample at or before the turn start (the last sample for a
-  // straight tow).
-  std::size_t level = t.empty() ? 0 : t.size() - 1;
-  if (turn)
-    for (std::size_t i = 0; i < t.size(); ++i)
-      if (t[i] <= t_turn + 1e-9) level = i;
   const std::vector<double> absent(t.size(), nan);  // a channel of a part this model lacks
   auto col = [&](const char* n) -> const std::vector<double>& {
     const int k = h.column(n);
     return k < 0 ? absent : h.columns[k];
   };
-  auto at_level = [&](const char* n) { return t.empty() ? nan : col(n)[level]; };
+  // Windows from the samples' phases: level flight over the level window before the first turn (the end
+  // of the run without one; none for a run that failed before its first turn), the turn over the turn and
+  // transition samples from the first turn on (the whole run without a turn).
+  const std::vector<double>& phase = col("phase");
+  std::size_t first_turn = t.size();
+  for (std::size_t i = 0; i < t.size() && first_turn == t.size(); ++i)
+    if (phase[i] == static_cast<double>(Phase::turn)) first_turn = i;
+  const bool turned = first_turn < t.size();
+  const double t_ref = turned ? t[first_turn] : t.empty() ? 0.0 : t.back();
+  std::vector<std::size_t> level, turn;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (i < first_turn && phase[i] == static_cast<double>(Phase::level) && t[i] >= t_ref - m.phases.level_window - 1e-9)
+      level.push_back(i);
+    if (!turned || (i >= first_turn && phase[i] != static_cast<double>(Phase::level))) turn.push_back(i);
+  }
+  if (!turned && r.status.code != RunStatus::Code::ok) level.clear();
+  auto at_level = [&](const char* n) {
+    double sum = 0.0;
+    for (std::size_t i : level) sum += col(n)[i];
+    return level.empty() ? nan : sum / static_cast<double>(level.size());
+  };
   auto turn_reduce = [&](const char* n, int mode) {
     double v = nan;
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      if (t[i] < t_turn - 1e-9) continue;
+    for (std::size_t i : turn) {
       const double x = mode == 2 ? std::abs(col(n)[i]) : col(n)[i];
       if (std::isnan(v) || (mode == 0 ? x < v : x > v)) v = x;
     }
@@ -67,8 +78,8 @@ CaseSummary summarize(const Model& m, const RunResult& r) {
   // Signed extreme: the value of largest magnitude in the turn.
   auto turn_extreme = [&](const char* n) {
     double v = nan;
-    for (std::size_t i = 0; i < t.size(); ++i)
-      if (t[i] >= t_turn - 1e-9 && (std::isnan(v) || std::abs(col(n)[i]) > std::abs(v))) v = col(n)[i];
+    for (std::size_t i : turn)
+      if (std::isnan(v) || std::abs(col(n)[i]) > std::abs(v)) v = col(n)[i];
     return v;
   };
   double limited = 0.0;

@@ -1,8 +1,10 @@
 // What a study keeps of one run: its status, the paper's Table 1 style quantities (level flight before
 // the turn, extremes in the turn) and the extremes of each recorded channel with their times.
 //
-// "Level" is the value at the start of the turn (the end of the straight leg; the end of the run for a
-// straight tow); "turn" ranges over t >= turn start (the whole run for a straight tow).
+// From the samples' phases (model/guidance.hpp, run/events.hpp): "level" is the mean over the level
+// samples in the level window (phases.level_window_s) before the first turn (the end of the run for a
+// straight tow; NaN for a straight run that failed); "turn" values are extremes over the turn and
+// transition samples from the first turn on (the whole run for a straight tow).
 #pragma once
 #include <string>
 #include <vector>

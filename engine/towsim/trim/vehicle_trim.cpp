@@ -51,6 +51,7 @@ class VehicleTrimmer {
     for (int i = 0; i < B.tank_count; ++i) x[B.tanks + i] = v_.tanks[i].initial;
     x[B.fuel] = v_.fuel.initial_fill;
     x[B.guidance] = v_.guidance.heading;
+    x[B.guidance + 2] = 1.0;  // on the line from the first waypoint to the second
     if (L_.links > 0) place_cable(c.U, V, x);
     return x;
   }

@@ -1,0 +1,110 @@
+#include "towsim/nav/guidance_law.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace towsim {
+
+namespace {
+
+constexpr double kTwoPi = 6.28318530717958647692;
+constexpr double kTurningError = 0.0174532925199432958;  // 1 deg: the heading command still moving
+
+double rate_limit(const Guidance& g, double speed) {
+  if (g.max_turn_rate > 0.0) return g.max_turn_rate;
+  if (g.min_turn_radius > 0.0) return speed / g.min_turn_radius;
+  return 0.0;
+}
+
+double track(const Guidance& g, double target, double psi_c, double speed, GuidanceOutput& out) {
+  const double err = std::remainder(target - psi_c, kTwoPi);
+  const double limit = rate_limit(g, speed);
+  double rate = g.heading_gain * err;
+  if (limit > 0.0) rate = std::clamp(rate, -limit, limit);
+  out.turning = std::abs(err) > kTurningError;
+  return rate;
+}
+
+double rudder_at(const Guidance& g, double t) {
+  const auto& c = g.rudder;
+  if (c.empty() || t < c.front().time) return 0.0;
+  std::size_t i = std::upper_bound(c.begin(), c.end(), t, [](double v, const RudderCommand& r) { return v < r.time; }) -
+                  c.begin() - 1;
+  if (!g.rudder_linear || i + 1 >= c.size()) return c[i].angle;
+  const double f = (t - c[i].time) / (c[i + 1].time - c[i].time);
+  return c[i].angle + f * (c[i + 1].angle - c[i].angle);
+}
+
+}  // namespace
+
+Eigen::Vector2d line_coordinates(const Waypoint& a, const Waypoint& b, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d d(b.x - a.x, b.y - a.y);
+  const double L = d.norm();
+  const Eigen::Vector2d u = L > 0.0 ? Eigen::Vector2d(d / L) : Eigen::Vector2d(1.0, 0.0);
+  const Eigen::Vector2d r = p - Eigen::Vector2d(a.x, a.y);
+  return {-u.y() * r.x() + u.x() * r.y(), u.dot(r)};  // starboard of a north-east line: (-sin, cos)
+}
+
+GuidanceOutput guidance_law(const Guidance& g, const GuidanceInput& in, const double* state) {
+  GuidanceOutput out;
+  const double psi_c = state[0];
+  switch (g.mode) {
+    case Guidance::Mode::rudder:
+      out.rudder_override = true;
+      out.rudder = rudder_at(g, in.t);
+      out.psi_rate = in.yaw_rate;  // the command follows the heading; the yaw loop is not used
+      out.turning = std::abs(out.rudder) > kTurningError;
+      out.turn_id = out.turning ? 1 : 0;
+      break;
+    case Guidance::Mode::heading:
+      if (g.turn && in.t >= g.turn_start && (g.turn_angle <= 0.0 || state[1] < g.turn_angle)) {
+        out.psi_rate = g.turn_sign * in.speed / g.turn_radius;
+        out.turned_rate = std::abs(out.psi_rate);
+        out.turning = true;
+        out.turn_id = 1;
+      } else if (!g.turn) {
+        double target = g.heading;
+        int step = 0;
+        for (std::size_t i = 0; i < g.schedule.size(); ++i)
+          if (in.t >= g.schedule[i].time) {
+            target = g.schedule[i].heading;
+            step = static_cast<int>(i) + 1;
+          }
+        out.psi_rate = track(g, target, psi_c, in.speed, out);
+        out.turn_id = out.turning ? std::max(step, 1) : 0;
+      }
+      break;
+    case Guidance::Mode::waypoints: {
+      const int n = static_cast<int>(g.waypoints.size());
+      const int k = std::clamp(static_cast<int>(std::lround(state[2])), 1, n);
+      const Waypoint& a = g.waypoints[(k < n ? k : n - 1) - 1];
+      const Waypoint& b = g.waypoints[k < n ? k : n - 1];
+      const double alpha = std::atan2(b.y - a.y, b.x - a.x);
+      double target = alpha;
+      if (k < n) {
+        out.cross_track = line_coordinates(a, b, in.position).x();
+        target = alpha - std::atan2(out.cross_track, g.lookahead);
+      }
+      out.psi_rate = track(g, target, psi_c, in.speed, out);
+      out.turn_id = k < n ? b.turn : 0;
+      out.turning = out.turn_id > 0;
+      break;
+    }
+  }
+  return out;
+}
+
+int next_waypoint(const Guidance& g, const Eigen::Vector2d& p, int k) {
+  const int n = static_cast<int>(g.waypoints.size());
+  while (k >= 1 && k < n) {
+    const Waypoint& a = g.waypoints[k - 1];
+    const Waypoint& b = g.waypoints[k];
+    const double L = std::hypot(b.x - a.x, b.y - a.y);
+    const bool inside = (p - Eigen::Vector2d(b.x, b.y)).norm() < g.acceptance_radius;
+    if (!inside && line_coordinates(a, b, p).y() < L) break;
+    ++k;
+  }
+  return k;
+}
+
+}  // namespace towsim

@@ -1,0 +1,41 @@
+// The guidance laws of the tow vehicle (model/guidance.hpp): the rate of the heading command, whether the
+// vehicle is turning and in which turn, the rudder override of rudder mode, and the waypoint switching rule.
+// The guidance state in x (state_layout.hpp): heading command psi_c [rad], heading turned so far in the
+// one-turn maneuver [rad], the active waypoint k (the line from waypoint k - 1 to k; piecewise constant,
+// advanced by the run loop between steps).
+#pragma once
+#include <Eigen/Core>
+
+#include "towsim/model/guidance.hpp"
+
+namespace towsim {
+
+struct GuidanceInput {
+  double t = 0.0;
+  Eigen::Vector2d position = Eigen::Vector2d::Zero();  ///< vehicle origin, north and east [m]
+  double heading = 0.0, yaw_rate = 0.0;               ///< [rad], [rad/s]
+  double speed = 0.0;                                 ///< through the water [m/s]
+};
+
+struct GuidanceOutput {
+  double psi_rate = 0.0;      ///< dpsi_c/dt [rad/s] (also the yaw loop's rate feed-forward)
+  double turned_rate = 0.0;   ///< d(turned)/dt [rad/s]
+  bool turning = false;
+  int turn_id = 0;            ///< which turn (1, 2, ...) while turning
+  bool rudder_override = false;
+  double rudder = 0.0;        ///< rudder mode's command [rad]
+  double cross_track = 0.0;   ///< waypoint mode: distance to starboard of the active line [m]
+};
+
+/// state: psi_c, turned, active waypoint.
+GuidanceOutput guidance_law(const Guidance& g, const GuidanceInput& in, const double* state);
+
+/// Waypoint mode: the active waypoint after the vehicle at `position` has passed as many as it has (inside
+/// the acceptance circle, or past the normal plane through the waypoint); k unchanged otherwise. k equal
+/// to the waypoint count means the list is done (the last line's heading is held).
+int next_waypoint(const Guidance& g, const Eigen::Vector2d& position, int k);
+
+/// Signed cross-track distance of p to starboard of the line a -> b, and the along-track distance from a.
+Eigen::Vector2d line_coordinates(const Waypoint& a, const Waypoint& b, const Eigen::Vector2d& p);
+
+}  // namespace towsim

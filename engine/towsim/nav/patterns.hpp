@@ -1,0 +1,57 @@
+// Generated maneuvers as waypoint lists (model/guidance.hpp), every waypoint tagged with the turn its line
+// belongs to (0 on a straight leg):
+//   figure8  the trials maneuver: a straight leg, a full circle one way, a full circle the other way
+//            (turns 1 and 2, meeting at the leg's end), and the same leg again
+//   survey   preview mode's minehunting pattern (the paper's Fig. 2): parallel lanes of the swath length at
+//            the lane spacing, flown in alternate directions. Where adjacent lanes are closer than the
+//            minimum turn diameter allows, the lanes are interleaved (each next lane the lowest-numbered one
+//            left that is at least a turn diameter away); when none is left that far, a keyhole (omega)
+//            turn of three arcs reaches the nearest. Every arc has the minimum turn diameter; a lane change
+//            wider than it is two quarter circles and a straight between them.
+// Waypoints lie at the given spacing along straight lines (the last gap of a line is its remainder) and at
+// equal angles no more than the spacing apart along arcs.
+#pragma once
+#include <Eigen/Core>
+#include <string>
+#include <vector>
+
+#include "towsim/model/guidance.hpp"
+
+namespace towsim {
+
+struct Figure8 {
+  double turn_diameter = 250.0;     ///< [m]
+  double leg_length = 1000.0;       ///< straight leg before (and after) the turns [m]
+  double heading = 0.0;             ///< of the leg [rad]
+  double first_turn_sign = 1.0;     ///< +1: the first circle to starboard
+  double spacing = 10.0;            ///< waypoint spacing [m]
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
+};
+
+struct Survey {
+  double lane_spacing = 100.0;      ///< between adjacent lanes' centre lines [m]
+  double min_turn_diameter = 250.0; ///< [m]
+  double swath_length = 2000.0;     ///< length of a lane [m]
+  double speed = 5.0;               ///< nominal speed, for the waypoints' estimated times [m/s]
+  double spacing = 50.0;            ///< waypoint spacing [m]
+  int sweeps = 4;                   ///< number of lanes
+  double heading = 0.0;             ///< of the first lane [rad]
+  double side = 1.0;                ///< +1: the lanes step to starboard of the first
+  Eigen::Vector2d start = Eigen::Vector2d::Zero();
+};
+
+struct SurveyPattern {
+  std::vector<Waypoint> waypoints;
+  std::vector<int> lane_order;      ///< lanes in the order flown (lane 0 the first)
+  std::vector<std::string> turn_kind;  ///< per lane change: "u-turn" or "keyhole"
+};
+
+std::vector<Waypoint> figure8_waypoints(const Figure8& f);
+SurveyPattern survey_pattern(const Survey& s);
+
+/// CSV with a header: x_m,y_m,turn[,t_s]; t_s the time at the nominal speed (written when speed > 0).
+void write_waypoints_csv(const std::string& path, const std::vector<Waypoint>& w, double speed);
+/// Reads x_m,y_m[,turn] rows (a header line is skipped); throws std::runtime_error naming file and line.
+std::vector<Waypoint> read_waypoints_csv(const std::string& path);
+
+}  // namespace towsim
