@@ -32,7 +32,7 @@ target_link_libraries(towsim_core PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb OpenMP:
   ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})
 target_compile_options(towsim_core PRIVATE -Wall -Wextra)
 
-add_executable(towsim cli/main.cpp)
+add_executable(towsim cli/main.cpp cli/nav_commands.cpp)
 target_link_libraries(towsim PRIVATE towsim_core CLI11::CLI11)
 set_target_properties(towsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 

@@ -13,6 +13,7 @@
 #include <new>
 #include <regex>
 
+#include "nav_commands.hpp"
 #include "towsim/config/error.hpp"
 #include "towsim/config/estimate.hpp"
 #include "towsim/io/h5_file.hpp"
@@ -295,6 +296,19 @@ int main(int argc, char** argv) {
   check->add_option("--set", sets, "Override a configuration key: key.path=value (repeatable)");
   check->add_flag("--allow-large", allow_large, large_help);
 
+  auto* preview = app.add_subcommand("preview", "Write the waypoints of a configuration's pattern (survey, figure 8, list) to CSV and PNG");
+  std::string preview_png;
+  preview->add_option("config", config, "Run configuration (YAML) with vehicle.guidance in a waypoint mode")->required()->check(CLI::ExistingFile);
+  preview->add_option("--set", sets, "Override a configuration key: key.path=value (repeatable)");
+  auto* preview_out = preview->add_option("-o,--output", out, "Waypoint CSV (default results/<name>-waypoints.csv)");
+  preview->add_option("--png", preview_png, "Also draw the pattern (Debian python3-matplotlib)");
+
+  auto* summary = app.add_subcommand("summary", "Print the Table 1 quantities and events stored in a run file");
+  std::string run_h5;
+  bool summary_json = false;
+  summary->add_option("file", run_h5, "Run HDF5 file (towsim run)")->required()->check(CLI::ExistingFile);
+  summary->add_flag("--json", summary_json, "As JSON");
+
   auto* study = app.add_subcommand("study", "Run a study: expand its cases and run them on all cores");
   std::string study_file, shard = "1/1";
   int jobs = 0;
@@ -374,6 +388,13 @@ int main(int argc, char** argv) {
       if (env_out->count() > 0) check_output(out, "-o");
       return envelope_command(study_h5, ex, ey, ez, reduce, out, png);
     }
+    if (*preview) {
+      if (preview_out->count() > 0) check_output(out, "-o");
+      const std::string csv = preview_out->count() > 0 ? out : "";
+      if (csv.empty()) make_parent("results/x");
+      return towsim::cli::preview_command(config, sets, csv, preview_png);
+    }
+    if (*summary) return towsim::cli::summary_command(run_h5, summary_json);
     if (*sob) {
       const auto r = towsim::study::read_study_results(study_h5);
       const auto idx = towsim::study::study_sobol(r, ez, static_cast<std::size_t>(bootstrap));

@@ -125,7 +125,11 @@ void read_guidance(Section g, Vehicle& v) {
     } else {
       Survey sv = read_survey(g.sub("survey"));
       sv.heading = has_heading ? gd.heading : sv.heading;
-      gd.waypoints = survey_pattern(sv).waypoints;
+      SurveyPattern sp = survey_pattern(sv);
+      gd.waypoints = std::move(sp.waypoints);
+      gd.lane_order = std::move(sp.lane_order);
+      gd.lane_turns = std::move(sp.turn_kind);
+      gd.pattern_speed = sv.speed;
       gd.pattern = "survey";
     }
     if (gd.waypoints.size() < 2 && gd.pattern != "none") g.problem("mode", "waypoint mode needs at least two waypoints");

@@ -90,11 +90,14 @@ std::string join_path(const std::string& prefix, const std::string& key) {
   return prefix.empty() ? key : prefix + "." + key;
 }
 
-// Deep merge: mappings merge key by key, anything else replaces.
+// Deep merge: mappings merge key by key, a null removes the key (as --set key=null), anything else
+// replaces.
 void merge_into(YAML::Node base, const YAML::Node& over) {
   for (const auto& kv : over) {
     const std::string key = kv.first.as<std::string>();
-    if (base[key] && base[key].IsMap() && kv.second.IsMap())
+    if (kv.second.IsNull())
+      base.remove(key);
+    else if (base[key] && base[key].IsMap() && kv.second.IsMap())
       merge_into(base[key], kv.second);
     else
       base[key] = kv.second;

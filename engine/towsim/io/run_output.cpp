@@ -3,6 +3,7 @@
 #include <ctime>
 
 #include "towsim/io/h5_file.hpp"
+#include "towsim/run/summary.hpp"
 
 namespace towsim::io {
 
@@ -13,6 +14,19 @@ std::string utc_now() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
+}
+
+void write_events(H5File& f, const std::string& group, const std::vector<Event>& events) {
+  std::vector<double> t;
+  std::vector<std::string> kind, detail;
+  for (const Event& e : events) {
+    t.push_back(e.time);
+    kind.push_back(e.kind);
+    detail.push_back(e.detail);
+  }
+  f.write(group + "/time", t, {t.size()}, "s");
+  f.write_strings(group + "/kind", kind);
+  f.write_strings(group + "/detail", detail);
 }
 
 void write_run(const std::string& path, const Model& m, const RunResult& r) {
@@ -50,6 +64,24 @@ void write_run(const std::string& path, const Model& m, const RunResult& r) {
     f.write("/shapes/position", h.shapes, {ns, nj, 3}, "m");
     f.attach_scale("/shapes/position", 0, "/shapes/time", "time");
     f.attach_scale("/shapes/position", 1, "/shapes/joint", "joint");
+  }
+  if (!r.events.empty()) write_events(f, "/events", r.events);
+  const CaseSummary s = summarize(m, r);
+  for (std::size_t q = 0; q < summary_quantities().size(); ++q)
+    f.write("/summary/" + summary_quantities()[q].name, std::vector<double>{s.values[q]}, {}, summary_quantities()[q].units);
+  if (m.top.type == CableEnd::Type::vehicle && m.top.vehicle.guidance.mode == Guidance::Mode::waypoints) {
+    const auto& w = m.top.vehicle.guidance.waypoints;
+    std::vector<double> x, y;
+    std::vector<long long> turn;
+    for (const Waypoint& p : w) {
+      x.push_back(p.x);
+      y.push_back(p.y);
+      turn.push_back(p.turn);
+    }
+    f.write("/waypoints/x", x, {w.size()}, "m");
+    f.write("/waypoints/y", y, {w.size()}, "m");
+    f.write("/waypoints/turn", turn, {w.size()}, "1");
+    f.set_attr("/waypoints", "pattern", m.top.vehicle.guidance.pattern);
   }
   f.commit(path);
 }

@@ -52,6 +52,9 @@ struct Guidance {
   double lookahead = 50.0;           ///< line-of-sight lookahead distance [m]
   double acceptance_radius = 0.0;    ///< switch inside this circle [m]; the normal plane always switches
   std::string pattern = "none";      ///< where the waypoints came from: list, file, figure8, survey
+  double pattern_speed = 0.0;        ///< survey: the nominal speed [m/s]
+  std::vector<int> lane_order;       ///< survey: lanes in the order flown
+  std::vector<std::string> lane_turns;  ///< survey: each lane change, "u-turn" or "keyhole"
 };
 
 /// How a run's samples are put in phases: turn while the guidance turns (or the prescribed tow point does),

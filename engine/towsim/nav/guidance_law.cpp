@@ -16,10 +16,11 @@ double rate_limit(const Guidance& g, double speed) {
   return 0.0;
 }
 
-double track(const Guidance& g, double target, double psi_c, double speed, GuidanceOutput& out) {
+double track(const Guidance& g, double target, double psi_c, double speed, GuidanceOutput& out,
+             double feed_forward = 0.0) {
   const double err = std::remainder(target - psi_c, kTwoPi);
   const double limit = rate_limit(g, speed);
-  double rate = g.heading_gain * err;
+  double rate = feed_forward + g.heading_gain * err;
   if (limit > 0.0) rate = std::clamp(rate, -limit, limit);
   out.turning = std::abs(err) > kTurningError;
   return rate;
@@ -80,12 +81,19 @@ GuidanceOutput guidance_law(const Guidance& g, const GuidanceInput& in, const do
       const Waypoint& a = g.waypoints[(k < n ? k : n - 1) - 1];
       const Waypoint& b = g.waypoints[k < n ? k : n - 1];
       const double alpha = std::atan2(b.y - a.y, b.x - a.x);
-      double target = alpha;
+      double target = alpha, feed_forward = 0.0;
       if (k < n) {
         out.cross_track = line_coordinates(a, b, in.position).x();
         target = alpha - std::atan2(out.cross_track, g.lookahead);
+        // On a turn's arc of waypoints: the path's own turn rate U kappa, kappa the heading change to the
+        // next line over this line's length.
+        if (b.turn > 0 && k + 1 < n && g.waypoints[k + 1].turn == b.turn) {
+          const Waypoint& c = g.waypoints[k + 1];
+          const double turn = std::remainder(std::atan2(c.y - b.y, c.x - b.x) - alpha, kTwoPi);
+          feed_forward = in.speed * turn / std::hypot(b.x - a.x, b.y - a.y);
+        }
       }
-      out.psi_rate = track(g, target, psi_c, in.speed, out);
+      out.psi_rate = track(g, target, psi_c, in.speed, out, feed_forward);
       out.turn_id = k < n ? b.turn : 0;
       out.turning = out.turn_id > 0;
       break;

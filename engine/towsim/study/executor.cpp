@@ -207,6 +207,7 @@ void write_case(const std::string& dir, std::uint64_t id, const StudyDef& s, con
       f.write_uncompressed("/history", block, {summary_channels().size() + 1, h.samples()},
                            "time [s], then per summary_channels()");
     }
+    if (c.has_run && !c.run.events.empty()) write_events(f, "/events", c.run.events);
     f.set_attr("/", "complete", 1LL);
     f.commit(tmp);
   }
@@ -335,10 +336,19 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
     out.write("/histories/time", time_axis, {samples}, "s");
     for (const auto& ch : summary_channels()) hist.emplace_back(out, "/histories/" + ch.name, samples, ch.units, 64);
   }
-  std::vector<std::string> status(n), reason(n);
-  std::vector<double> failure_time(n), wall(n), values(n * nq), extrema(n * nc * 4), row(samples);
+  std::vector<std::string> status(n), reason(n), event_kind, event_detail;
+  std::vector<double> failure_time(n), wall(n), values(n * nq), extrema(n * nc * 4), row(samples), event_time;
+  std::vector<long long> event_case;
   for (std::size_t i = 0; i < n; ++i) {
     const io::H5File f = open_case(path[i]);
+    if (f.exists("/events/time")) {
+      const auto et = f.read_doubles("/events/time");
+      const auto ek = f.read_strings("/events/kind"), ed = f.read_strings("/events/detail");
+      event_time.insert(event_time.end(), et.begin(), et.end());
+      event_kind.insert(event_kind.end(), ek.begin(), ek.end());
+      event_detail.insert(event_detail.end(), ed.begin(), ed.end());
+      event_case.insert(event_case.end(), et.size(), static_cast<long long>(i));
+    }
     status[i] = f.attr_string("/", "status");
     reason[i] = f.attr_string("/", "reason");
     failure_time[i] = f.attr_double("/", "failure_time_s");
@@ -365,6 +375,12 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
       out.attach_scale("/histories/" + ch.name, 0, "/case", "case");
       out.attach_scale("/histories/" + ch.name, 1, "/histories/time", "time");
     }
+  if (!event_time.empty()) {  // one table of every case's events: case row, time, kind, detail
+    out.write("/events/case", event_case, {event_case.size()}, "1");
+    out.write("/events/time", event_time, {event_time.size()}, "s");
+    out.write_strings("/events/kind", event_kind);
+    out.write_strings("/events/detail", event_detail);
+  }
   out.write_strings("/results/status", status);
   out.write_strings("/results/reason", reason);
   out.write("/results/failure_time", failure_time, {n}, "s");
