@@ -49,6 +49,28 @@ if(NOT HDF5_FOUND AND NOT TOWSIM_FUZZ)
   message(FATAL_ERROR "towsim needs HDF5: install the Debian package 'libhdf5-dev'.")
 endif()
 
+# Debian's own python3 (not a python3 that comes first on PATH: only /usr/bin/python3 imports the apt
+# packages) runs `towsim plot`, the heat maps and the Python tests.
+if(NOT TOWSIM_FUZZ)
+  find_program(TOWSIM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  if(NOT TOWSIM_PYTHON)
+    message(FATAL_ERROR "towsim needs Debian's /usr/bin/python3: install the Debian package 'python3'.")
+  endif()
+  set(TOWSIM_PYTHON_MODULES xarray h5netcdf h5py numpy matplotlib pandas)
+  set(TOWSIM_PYTHON_MISSING "")
+  foreach(module IN LISTS TOWSIM_PYTHON_MODULES)
+    execute_process(COMMAND ${TOWSIM_PYTHON} -c "import ${module}" RESULT_VARIABLE rc OUTPUT_QUIET ERROR_QUIET)
+    if(NOT rc EQUAL 0)
+      list(APPEND TOWSIM_PYTHON_MISSING python3-${module})
+    endif()
+  endforeach()
+  if(TOWSIM_PYTHON_MISSING)
+    list(JOIN TOWSIM_PYTHON_MISSING " " missing)
+    message(FATAL_ERROR "towsim needs Python modules for ${TOWSIM_PYTHON}: install the Debian packages "
+                        "'${missing}' (or run 'sudo bash scripts/install-deps.sh').")
+  endif()
+endif()
+
 # Program version and git commit, recorded in every output file.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
                 OUTPUT_VARIABLE TOWSIM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)

@@ -32,13 +32,14 @@ target_link_libraries(towsim_core PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb OpenMP:
   ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})
 target_compile_options(towsim_core PRIVATE -Wall -Wextra)
 
-add_executable(towsim cli/main.cpp)
+add_executable(towsim cli/main.cpp cli/common.cpp cli/run_commands.cpp cli/study_commands.cpp cli/result_commands.cpp)
+target_compile_definitions(towsim PRIVATE TOWSIM_PYTHON="${TOWSIM_PYTHON}")
 target_link_libraries(towsim PRIVATE towsim_core CLI11::CLI11)
 set_target_properties(towsim PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # towsim-mpi: the study engine master/worker across MPI ranks (option TOWSIM_MPI).
 if(TOWSIM_MPI)
   add_executable(towsim-mpi mpi/towsim_mpi.cpp)
-  target_link_libraries(towsim-mpi PRIVATE towsim_core MPI::MPI_CXX)
+  target_link_libraries(towsim-mpi PRIVATE towsim_core MPI::MPI_CXX CLI11::CLI11)
   set_target_properties(towsim-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 endif()

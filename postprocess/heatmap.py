@@ -1,11 +1,13 @@
 #!/usr/bin/python3
-"""Heat map of a `towsim envelope` CSV: value over two factors, infeasible cells hatched and labelled.
+"""Heat map of a `towsim envelope` CSV: value over two factors, failed cells hatched and labelled by status.
 
-Usage: /usr/bin/python3 postprocess/heatmap.py envelope.csv map.png
-Needs Debian's python3-numpy and python3-matplotlib (the system interpreter).
+Usage: /usr/bin/python3 postprocess/heatmap.py envelope.csv map.png [--title T] [--xlabel X] [--ylabel Y]
+       [--zlabel Z] [--source S]
+The colour scale is clipped to the 2nd..98th percentile of the values (arrows on the colour bar say when), so
+one spike does not wash out the map. Needs Debian's python3-numpy and python3-matplotlib (/usr/bin/python3).
 """
+import argparse
 import csv
-import sys
 
 import matplotlib
 
@@ -14,8 +16,28 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-def main(src, dst):
-    with open(src, newline="") as f:
+def robust_limits(values, low=2.0, high=98.0):
+    """Colour limits that ignore a few outliers: percentiles of the finite values."""
+    finite = values[np.isfinite(values)]
+    if finite.size == 0:
+        return 0.0, 1.0
+    lo, hi = np.percentile(finite, [low, high]) if finite.size >= 10 else (finite.min(), finite.max())
+    if lo == hi:
+        lo, hi = lo - 0.5, hi + 0.5
+    return float(lo), float(hi)
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("csv")
+    p.add_argument("png")
+    p.add_argument("--title", default="")
+    p.add_argument("--xlabel", default="")
+    p.add_argument("--ylabel", default="")
+    p.add_argument("--zlabel", default="")
+    p.add_argument("--source", default="towsim")
+    a = p.parse_args()
+    with open(a.csv, newline="") as f:
         rows = list(csv.reader(f))
     xname, yname, zname, _ = rows[0]
     data = [(float(r[0]), float(r[1]), float(r[2]), r[3]) for r in rows[1:]]
@@ -26,21 +48,37 @@ def main(src, dst):
     for x, y, v, s in data:
         z[ys.index(y), xs.index(x)] = v
         state[(xs.index(x), ys.index(y))] = s
-    fig, ax = plt.subplots(figsize=(7, 5))
-    mesh = ax.pcolormesh(np.arange(len(xs) + 1) - 0.5, np.arange(len(ys) + 1) - 0.5, z, shading="flat", cmap="viridis")
-    fig.colorbar(mesh, ax=ax, label=zname)
+    lo, hi = robust_limits(z)
+    finite = z[np.isfinite(z)]
+    extend = "neither"
+    if finite.size and finite.min() < lo and finite.max() > hi:
+        extend = "both"
+    elif finite.size and finite.min() < lo:
+        extend = "min"
+    elif finite.size and finite.max() > hi:
+        extend = "max"
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.45 * len(xs) + 3), max(4.5, 0.35 * len(ys) + 2.5)))
+    cmap = plt.get_cmap("viridis").copy()
+    cmap.set_bad("#dddddd")
+    mesh = ax.pcolormesh(np.arange(len(xs) + 1) - 0.5, np.arange(len(ys) + 1) - 0.5, np.ma.masked_invalid(z),
+                         shading="flat", cmap=cmap, vmin=lo, vmax=hi)
+    fig.colorbar(mesh, ax=ax, label=a.zlabel or zname, extend=extend)
     for (ix, iy), s in state.items():
-        if s != "ok":
-            ax.add_patch(plt.Rectangle((ix - 0.5, iy - 0.5), 1, 1, fill=False, hatch="xx", edgecolor="red"))
-            ax.text(ix, iy, s.replace("_", " "), ha="center", va="center", fontsize=7, color="red")
+        if s == "ok":
+            continue
+        if s != "empty":
+            ax.add_patch(plt.Rectangle((ix - 0.5, iy - 0.5), 1, 1, fill=False, hatch="xx", edgecolor="red", lw=0.5))
+        label = "no case" if s == "empty" else s.replace("_", " ")
+        ax.text(ix, iy, label, ha="center", va="center", fontsize=7, color="red" if s != "empty" else "#555555")
     ax.set_xticks(range(len(xs)), [f"{v:g}" for v in xs], rotation=45)
     ax.set_yticks(range(len(ys)), [f"{v:g}" for v in ys])
-    ax.set_xlabel(xname)
-    ax.set_ylabel(yname)
-    ax.set_title(f"{zname} (hatched: no trim / diverged / error)")
+    ax.set_xlabel(a.xlabel or xname)
+    ax.set_ylabel(a.ylabel or yname)
+    clipped = "" if extend == "neither" else f"; colours clipped to [{lo:.4g}, {hi:.4g}]"
+    ax.set_title((a.title or zname) + f"\nhatched: failed cases, by status{clipped}", fontsize=9)
     fig.tight_layout()
-    fig.savefig(dst, dpi=120)
+    fig.savefig(a.png, dpi=120, metadata={"Software": a.source, "Title": a.title or zname})
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    main()

@@ -13,3 +13,16 @@ if(TOWSIM_MPI)
 endif()
 include(Catch)
 catch_discover_tests(towsim_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# Python tests, run by Debian's python3 (TOWSIM_PYTHON) with the apt packages.
+function(towsim_python_test name script)
+  add_test(NAME "${name}" COMMAND ${CMAKE_COMMAND} -E env MPLBACKEND=Agg
+           ${TOWSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/${script} ${ARGN})
+  set_tests_properties("${name}" PROPERTIES TIMEOUT 300)
+endfunction()
+set(TOWSIM_PY_WORK ${CMAKE_BINARY_DIR}/python-tests)
+file(MAKE_DIRECTORY ${TOWSIM_PY_WORK})
+towsim_python_test("python: study and run files open in xarray and h5py" test_xarray_layout.py
+                   $<TARGET_FILE:towsim> ${CMAKE_SOURCE_DIR}/configs ${TOWSIM_PY_WORK})
+towsim_python_test("python: docs cite sources and point at nothing outside the repository" test_doc_paths.py
+                   ${CMAKE_SOURCE_DIR})

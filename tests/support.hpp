@@ -1,9 +1,12 @@
 // Shared helpers for the tests: load a shipped config with overrides, run it, read its channels.
 #pragma once
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <array>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -13,6 +16,28 @@
 #include "towsim/trim/trim.hpp"
 
 namespace towsim::test {
+
+/// A temporary folder of this process, removed with everything in it when the object goes.
+struct TempDir {
+  std::filesystem::path path;
+  explicit TempDir(const std::string& tag)
+      : path(std::filesystem::temp_directory_path() / ("towsim-test-" + tag + "-" + std::to_string(getpid()))) {
+    std::filesystem::remove_all(path);
+    std::filesystem::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(path, ec);
+  }
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  /// Writes `text` to the file `name` in the folder; returns its path.
+  std::string file(const std::string& name, const std::string& text) const {
+    std::ofstream(path / name) << text;
+    return (path / name).string();
+  }
+  std::string operator/(const std::string& name) const { return (path / name).string(); }
+};
 
 inline Model load(const std::string& rel, const std::vector<std::string>& sets = {}) {
   return config::load_model_file(std::string(TOWSIM_CONFIG_DIR) + "/" + rel, sets);
@@ -31,9 +56,11 @@ struct CliResult {
   std::string out;
 };
 
-inline CliResult towsim_cli(const std::string& args, int seconds = 30) {
+/// Any program (`command`: the program and its arguments) under the same timeout; `with_stderr` false keeps
+/// standard output only.
+inline CliResult shell(const std::string& command, int seconds = 30, bool with_stderr = true) {
   const std::string cmd =
-      "timeout -s KILL " + std::to_string(seconds) + " " + std::string(TOWSIM_BINARY) + " " + args + " 2>&1";
+      "timeout -s KILL " + std::to_string(seconds) + " " + command + (with_stderr ? " 2>&1" : " 2>/dev/null");
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) throw std::runtime_error("cannot start " + cmd);
   std::string out;
@@ -41,6 +68,10 @@ inline CliResult towsim_cli(const std::string& args, int seconds = 30) {
   while (fgets(buf.data(), buf.size(), p)) out += buf.data();
   const int status = pclose(p);
   return {WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), out};
+}
+
+inline CliResult towsim_cli(const std::string& args, int seconds = 30, bool with_stderr = true) {
+  return shell(std::string(TOWSIM_BINARY) + " " + args, seconds, with_stderr);
 }
 
 }  // namespace towsim::test

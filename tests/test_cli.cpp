@@ -48,16 +48,16 @@ TEST_CASE("towsim run writes time histories with units, the config and the versi
   auto f = towsim::io::H5File::open_read(out.string());
   CHECK(f.attr_string("/", "version") == TOWSIM_VERSION);
   CHECK(f.attr_string("/", "status") == "ok");
-  CHECK(f.attr_string("/time", "units") == "s");
+  CHECK(f.attr_string("/history/time", "units") == "s");
   CHECK(f.attr_string("/history/tension_top", "units") == "N");
   CHECK(f.attr_string("/history/deflection_wing", "units") == "rad");
-  const auto t = f.read_doubles("/time");
+  const auto t = f.read_doubles("/history/time");
   CHECK(t.size() == 51);  // 10 Hz over 5 s, both ends
   const auto depth = f.read_doubles("/history/depth");
   CHECK(depth.back() == Approx(100.0).margin(0.01));
   CHECK_THAT(f.read_strings("/config").at(0), Catch::Contains("depth_setpoint_m"));
   std::vector<std::size_t> dims;
-  (void)f.read_doubles("/shapes/position", &dims);
-  CHECK(dims == std::vector<std::size_t>{1, 51, 3});
+  (void)f.read_doubles("/shapes/down", &dims);
+  CHECK(dims == std::vector<std::size_t>{1, 51});
   std::filesystem::remove(out);
 }

@@ -122,7 +122,7 @@ TEST_CASE("H5File round-trips doubles, ints and strings with dims", "[h5]") {
   CHECK(chunk0 > 0);
 }
 
-TEST_CASE("H5File puts a units attribute on every dataset", "[h5]") {
+TEST_CASE("H5File puts a units attribute on every numeric dataset, none on strings", "[h5]") {
   TempFile tmp("units");
   {
     H5File f = H5File::create(tmp.path());
@@ -136,15 +136,21 @@ TEST_CASE("H5File puts a units attribute on every dataset", "[h5]") {
     CHECK_THROWS_AS(RowAppender(f, "/c/bad", 2, ""), std::runtime_error);
     CHECK_FALSE(f.exists("/a/y"));
     CHECK(f.attr_string("/a/x", "units") == "m/s");
-    CHECK(f.attr_string("/b/labels", "units") == "1");
+    f.write_string("/b/text", "one text");
   }
   const std::vector<std::string> paths = dataset_paths(tmp.path());
-  CHECK(paths.size() == 4);
+  CHECK(paths.size() == 5);
   H5File f = H5File::open_read(tmp.path());
+  // Numbers carry units; strings carry none (CF: units are for quantities).
   for (const std::string& p : paths) {
     INFO(p);
-    CHECK_FALSE(f.attr_string(p, "units").empty());
+    if (p.rfind("/b/", 0) == 0)
+      CHECK_THROWS_WITH(f.attr_string(p, "units"), Catch::Contains("attribute not found"));
+    else
+      CHECK_FALSE(f.attr_string(p, "units").empty());
   }
+  CHECK(f.read_strings("/b/text") == std::vector<std::string>{"one text"});
+  CHECK(f.shape("/b/text").empty());
   CHECK(f.attr_string("/c/history", "units") == "kN");
 }
 
@@ -272,9 +278,8 @@ TEST_CASE("attach_scale attaches a dimension scale", "[h5]") {
   CHECK(H5DSis_attached(x, t, 0) > 0);
   CHECK(H5DSget_num_scales(x, 0) == 1);
   CHECK(H5DSget_num_scales(x, 1) == 0);
-  char label[32] = {};
-  CHECK(H5DSget_label(x, 0, label, sizeof label) > 0);
-  CHECK(std::string(label) == "time");
+  // netCDF-4 style: the scale names the dimension; no DIMENSION_LABELS attribute leaks to readers.
+  CHECK(H5Aexists(x, "DIMENSION_LABELS") == 0);
   H5Dclose(t);
   H5Dclose(x);
   H5Fclose(file);

@@ -23,20 +23,7 @@ namespace {
 using Result = towsim::test::CliResult;
 const auto sh = [](const std::string& args, int seconds = 30) { return towsim::test::towsim_cli(args, seconds); };
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& tag)
-      : path(fs::temp_directory_path() / ("towsim-hostile-" + tag + "-" + std::to_string(getpid()))) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() { fs::remove_all(path); }
-  std::string file(const std::string& name, const std::string& text) const {
-    std::ofstream(path / name) << text;
-    return (path / name).string();
-  }
-  std::string operator/(const std::string& name) const { return (path / name).string(); }
-};
+using towsim::test::TempDir;
 
 const std::string kCfg = std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml";
 
@@ -260,9 +247,13 @@ TEST_CASE("every documented exit code is reached", "[cli][exit]") {
     const auto lock = towsim::io::OutputLock::acquire(d / "locked.h5", "exit code test");
     seen[8] = sh("study " + d.file("l.yaml", study_text(kList)) + " -q -o " + (d / "locked.h5"));
   }
+  const std::string errs = d.file("e.yaml", study_text("design: list\nfactors:\n  - {key: towfish.control.depth_setpoint_m, "
+                                                        "values: [80, 400]}\n"));
+  seen[9] = sh("study " + errs + " -q -o " + (d / "e.h5"));
   const std::map<int, std::string> message = {
       {0, "ok"}, {1, "error: "}, {2, "must be > 0"}, {3, "diverged"}, {4, "cannot be reached"},
-      {5, "--fail-fast"}, {6, "error: output not written"}, {7, "refused: "}, {8, "in use by another towsim"}};
+      {5, "--fail-fast"}, {6, "error: output not written"}, {7, "refused: "}, {8, "in use by another towsim"},
+      {9, "1 of 2 cases failed: 1 error"}};
   for (const auto& [code, r] : seen) {
     INFO("exit code " << code << ": " << r.out);
     CHECK(r.code == code);

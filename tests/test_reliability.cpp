@@ -253,7 +253,7 @@ TEST_CASE("towsim run on a full disk: exit 6, one message, no file at the final 
                                "simulation.duration_s=5", "-o", out},
                               d / "log");
   CHECK(ok.code == 0);
-  CHECK(towsim::io::H5File::open_read(out).read_doubles("/time").size() == 51);
+  CHECK(towsim::io::H5File::open_read(out).read_doubles("/history/time").size() == 51);
 }
 
 TEST_CASE("a case beyond the run limits is recorded as an error, not run", "[study][limits][reliability]") {

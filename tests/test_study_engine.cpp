@@ -82,7 +82,10 @@ void require_same_results(const std::string& a, const std::string& b) {
       REQUIRE((va[i] == vb[i] || (std::isnan(va[i]) && std::isnan(vb[i]))));
   }
   for (const char* c : {"tension_top", "depth", "roll"})
-    REQUIRE(fa.read_doubles(std::string("/extrema/") + c) == fb.read_doubles(std::string("/extrema/") + c));
+    for (const char* part : {"_min", "_time_of_min", "_max", "_time_of_max"}) {
+      const std::string p = std::string("/extrema/") + c + part;
+      REQUIRE(fa.read_doubles(p) == fb.read_doubles(p));
+    }
 }
 
 ExecOptions options(const std::string& out, int jobs) {
@@ -240,6 +243,11 @@ TEST_CASE("MPI master/worker with 2 ranks gives the same results", "[study][engi
   INFO(text);
   REQUIRE(rc == 0);
   require_same_results((d / "j1.h5").string(), (d / "mpi.h5").string());
+  // Rank 0 ran cases too, progress was reported, and the ranks shared one case folder (no .rank<r>.d left).
+  CHECK_THAT(text, Catch::Matches("[\\s\\S]*run on 2 ranks: rank 0 [1-9][0-9]*, rank 1 [0-9]+[\\s\\S]*"));
+  CHECK_THAT(text, Catch::Contains(" done, 0 failed"));
+  for (const auto& e : fs::directory_iterator(d)) CHECK(e.path().string().find(".rank") == std::string::npos);
+  CHECK(fs::exists(d / "mpi.h5.d" / "ledger.txt"));
 }
 #endif
 

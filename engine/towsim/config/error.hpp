@@ -25,4 +25,11 @@ class ConfigError : public std::runtime_error {
   static std::string join(const std::vector<Problem>& problems);
 };
 
+/// Problems found only by the checks that need several keys at once (a depth deeper than the scope): each
+/// key is valid on its own. A study records such a case as an error and goes on.
+class CrossCheckError : public ConfigError {
+ public:
+  using ConfigError::ConfigError;
+};
+
 }  // namespace towsim::config

@@ -261,7 +261,13 @@ Model load_model(const Source& source, bool keep_text) {
   root.finish();
   reader.throw_if_any();
   cross_check(m, root);
-  reader.throw_if_any();
+  if (!reader.ok()) {
+    try {
+      reader.throw_if_any();
+    } catch (const ConfigError& e) {
+      throw CrossCheckError(e.problems());
+    }
+  }
   m.layout = make_layout(m);
   for (double L : m.cable.link_length) m.cable.inv_length_sq.push_back(1.0 / (L * L));
   if (keep_text) m.config_text = source.resolved_text();

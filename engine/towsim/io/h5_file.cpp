@@ -400,11 +400,13 @@ T read_numeric_attribute(hid_t obj, const Where& w, hid_t mem_type, bool allow_f
   return value;
 }
 
-// Creates the dataset w.obj (which must not exist yet) with its "units" attribute.
+// Creates the dataset w.obj (which must not exist yet) with its "units" attribute (none for strings:
+// `units` empty, which only the string writers pass).
 Dataset create_dataset(hid_t file, const Where& w, hid_t file_type,
                        const std::vector<hsize_t>& dims, const std::vector<hsize_t>& maxdims,
                        const std::vector<hsize_t>& chunk, const std::string& units) {
-  require_units(w, units);
+  const bool text = H5Tget_class(file_type) == H5T_STRING;
+  if (!text) require_units(w, units);
   if (w.obj == "/") w.fail("the root group cannot be a dataset");
   if (object_exists(file, w.obj)) w.fail("object already exists");
   Space space(w.id(dims.empty() ? H5Screate(H5S_SCALAR)
@@ -423,7 +425,7 @@ Dataset create_dataset(hid_t file, const Where& w, hid_t file_type,
                                dcpl.get(), H5P_DEFAULT),
                     "cannot create dataset"));
   try {
-    write_string_attribute(dset.get(), Where{w.file, w.obj, "units"}, units);
+    if (!text) write_string_attribute(dset.get(), Where{w.file, w.obj, "units"}, units);
   } catch (...) {
     dset.reset();
     H5Ldelete(file, w.obj.c_str(), H5P_DEFAULT);
@@ -776,6 +778,13 @@ void H5File::set_attr_strings(const std::string& obj, const std::string& name,
                   ptrs.empty() ? nullptr : ptrs.data());
 }
 
+bool H5File::has_attr(const std::string& obj, const std::string& name) const {
+  ApiGuard guard;
+  const Where w{path_, normalize(obj, path_), name};
+  Object target = open_object(id_checked(w.obj), w);
+  return w.yes(H5Aexists(target.get(), name.c_str()), "cannot query attribute");
+}
+
 std::string H5File::attr_string(const std::string& obj, const std::string& name) const {
   ApiGuard guard;
   const Where w{path_, normalize(obj, path_), name};
@@ -845,7 +854,17 @@ void H5File::write_strings(const std::string& path, const std::vector<std::strin
   for (const std::string& s : data) ptrs.push_back(s.c_str());
   Type type = vlen_utf8(w);
   write_dataset(file, w, type.get(), type.get(), {static_cast<hsize_t>(data.size())}, data.size(),
-                ptrs.data(), "1");
+                ptrs.data(), "");
+}
+
+void H5File::write_string(const std::string& path, const std::string& value) {
+  ApiGuard guard;
+  const Where w{path_, normalize(path, path_), {}};
+  const hid_t file = id_checked(w.obj);
+  require_text(w, value, "string value");
+  const char* ptr = value.c_str();
+  Type type = vlen_utf8(w);
+  write_dataset(file, w, type.get(), type.get(), {}, 1, &ptr, "");
 }
 
 std::vector<double> H5File::read_doubles(const std::string& path,
@@ -917,7 +936,17 @@ void H5File::attach_scale(const std::string& dataset_path, unsigned dim,
     w.ok(H5DSattach_scale(dset.get(), scale.get(), dim),
          "cannot attach dimension scale '" + ws.obj + "'");
   }
-  w.ok(H5DSset_label(dset.get(), dim, name.c_str()), "cannot label dimension");
+}
+
+void H5File::make_scale(const std::string& scale_path, const std::string& name) {
+  ApiGuard guard;
+  const Where ws{path_, normalize(scale_path, path_), {}};
+  if (name.empty()) ws.fail("dimension scale name must not be empty");
+  require_text(ws, name, "dimension scale name");
+  Dataset scale = open_dataset(id_checked(ws.obj), ws);
+  Space space(ws.id(H5Dget_space(scale.get()), "cannot read dataspace"));
+  if (extent(ws, space.get()).size() != 1) ws.fail("a dimension scale must be one-dimensional");
+  ws.ok(H5DSset_scale(scale.get(), name.c_str()), "cannot make dataset a dimension scale");
 }
 
 void H5File::flush() {

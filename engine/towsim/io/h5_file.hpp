@@ -1,6 +1,6 @@
 // HDF5 output/input for towsim: an RAII file handle with groups, attributes, whole datasets
-// (doubles, 64-bit integers, UTF-8 strings) that always carry a "units" attribute, dimension
-// scales and object copies, plus RowAppender for growing time-history tables. Built on the HDF5
+// (doubles and 64-bit integers that always carry a "units" attribute, UTF-8 strings that carry
+// none), dimension scales (netCDF-4 style: no dimension labels) and object copies, plus RowAppender for growing time-history tables. Built on the HDF5
 // C API; every failure is reported as std::runtime_error naming the file and the object path.
 // All calls are serialised by one library-wide mutex, so files may be used from several threads.
 #pragma once
@@ -78,6 +78,7 @@ class H5File {
   void set_attr_strings(const std::string& obj, const std::string& name,
                         const std::vector<std::string>& values);
 
+  bool has_attr(const std::string& obj, const std::string& name) const;
   std::string attr_string(const std::string& obj, const std::string& name) const;
   double attr_double(const std::string& obj, const std::string& name) const;
   long long attr_int(const std::string& obj, const std::string& name) const;
@@ -85,6 +86,7 @@ class H5File {
 
   // Whole datasets, row-major with shape `dims` (empty dims = scalar). Parent groups are created;
   // writing to a path that already exists throws. `units` must be non-empty ("1" = dimensionless).
+  // String datasets (variable-length UTF-8) have no units attribute.
   // Datasets with more than 1024 elements are chunked with shuffle + gzip level 4.
   void write(const std::string& path, const std::vector<double>& data,
              const std::vector<std::size_t>& dims, const std::string& units);
@@ -94,6 +96,8 @@ class H5File {
   void write_uncompressed(const std::string& path, const std::vector<double>& data,
                           const std::vector<std::size_t>& dims, const std::string& units);
   void write_strings(const std::string& path, const std::vector<std::string>& data);
+  // A scalar string dataset (one text, e.g. a configuration file).
+  void write_string(const std::string& path, const std::string& value);
 
   // Reads convert on the fly: read_doubles accepts integer or float datasets, read_ints integer
   // datasets only, read_strings fixed or variable-length string datasets. Data come back flattened.
@@ -104,18 +108,22 @@ class H5File {
   std::vector<std::string> read_strings(const std::string& path) const;
   std::vector<std::size_t> shape(const std::string& dataset_path) const;
 
-  // Makes the 1-D dataset `scale_path` a dimension scale called `name`, attaches it to dimension
-  // `dim` of `dataset_path` and labels that dimension `name`. The scale length must match the
-  // dimension. Attaching the same scale twice is a no-op.
+  // Makes the 1-D dataset `scale_path` a dimension scale called `name` and attaches it to
+  // dimension `dim` of `dataset_path`. The scale length must match the dimension. Attaching the
+  // same scale twice is a no-op. No DIMENSION_LABELS are written: as in netCDF-4, a dimension is
+  // named by its scale (netCDF readers take the scale dataset's name, so `name` should match it).
   void attach_scale(const std::string& dataset_path, unsigned dim, const std::string& scale_path,
                     const std::string& name);
+  // Makes the 1-D dataset `scale_path` a dimension scale called `name` (a netCDF coordinate
+  // variable) without attaching it to anything.
+  void make_scale(const std::string& scale_path, const std::string& name);
 
   void flush();
 
   // Deep copy of a group or dataset with its attributes from `src` (which may be this file) to
   // `dst_path`, which must not exist yet. Dimension-scale attachments are rebuilt in the copy:
   // scales inside the copied subtree are attached as their copies; scales outside it stay
-  // attached within the same file and are dropped (keeping the dimension label) across files.
+  // attached within the same file and are dropped across files.
   void copy_from(const H5File& src, const std::string& src_path, const std::string& dst_path);
 
  private:

@@ -1,11 +1,14 @@
-// One run to one HDF5 file. Layout (every dataset has a `units` attribute):
-//   /                 attrs: program, version, git_commit, model, created_utc, status, status_reason,
-//                     status_time_s, status_component, steps, evaluations, wall_s, max_link_drift
-//   /config           the resolved configuration (YAML text, 1 string)
-//   /time             output times [s], a dimension scale
-//   /history/<name>   one dataset per channel (tension_top, depth, roll, ...), dimension 0 = /time
-//   /shapes/time      snapshot times [s] (dimension scale); /shapes/joint joint index 0..N (scale)
-//   /shapes/position  [snapshot, joint, xyz] NED [m]
+// One run to one HDF5 file, laid out for xarray / netCDF-4 (io/cf.hpp): every group opens with
+// `xr.open_dataset(path, group=..., engine="h5netcdf")`. Numbers carry `units` and `long_name`.
+//   /                 attrs: Conventions, title, source, history, program, version, git_commit, model,
+//                     created_utc, status, status_reason, status_time_s, status_component, steps,
+//                     evaluations, wall_s, max_link_drift
+//   /config           the resolved configuration (YAML text, a scalar string)
+//   /history/time     output times [s], coordinate of dimension `time`
+//   /history/<name>   one variable per channel (tension_top, depth, roll, ...) on `time`
+//   /shapes/time      cable shape snapshot times [s] (its own dimension `time`)
+//   /shapes/joint     joint index 0 (tow point) .. N (lower end), coordinate of dimension `joint`
+//   /shapes/north, /shapes/east, /shapes/down   joint positions [time, joint] in NED [m]
 #pragma once
 #include <string>
 
@@ -14,7 +17,9 @@
 
 namespace towsim::io {
 
-void write_run(const std::string& path, const Model& model, const RunResult& result);
+/// `command` goes into the file's `history` attribute (what made it).
+void write_run(const std::string& path, const Model& model, const RunResult& result,
+               const std::string& command = "towsim run");
 
 /// "YYYY-MM-DDTHH:MM:SSZ" now.
 std::string utc_now();

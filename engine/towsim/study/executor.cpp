@@ -23,9 +23,12 @@
 #include "towsim/config/estimate.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/io/h5_file.hpp"
+#include "towsim/io/cf.hpp"
 #include "towsim/io/output_lock.hpp"
 #include "towsim/io/run_output.hpp"
 #include "towsim/run/summary.hpp"
+#include "towsim/study/progress.hpp"
+#include "towsim/study/study_file.hpp"
 #include "towsim/trim/trim.hpp"
 
 namespace towsim::study {
@@ -114,7 +117,7 @@ CaseOutcome run_case(const config::Source& base, const std::string& digest, cons
     out.summary = summarize(model, out.run);
   } catch (const config::ConfigError& e) {
     out.summary.status = "error";
-    out.summary.reason = e.what();
+    for (const config::Problem& p : e.problems()) out.summary.reason += (out.summary.reason.empty() ? "" : "; ") + p.str();
   } catch (const std::bad_alloc&) {
     out.summary.status = "error";
     out.summary.reason = "out of memory";
@@ -185,6 +188,7 @@ void write_case(const std::string& dir, std::uint64_t id, const StudyDef& s, con
     f.set_attr("/", "seed", static_cast<long long>(s.seed));
     f.set_attr("/", "wall_s", c.has_run ? c.run.wall_seconds : 0.0);
     f.set_attr("/", "fingerprint", c.fingerprint);
+    f.set_attr("/", "source", io::program_version());
     std::vector<double> values = c.summary.values, extrema = c.summary.extrema;
     values.resize(summary_quantities().size(), NAN);
     extrema.resize(4 * summary_channels().size(), NAN);
@@ -224,17 +228,21 @@ void write_case(const std::string& dir, std::uint64_t id, const StudyDef& s, con
   }
 }
 
-void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<std::uint64_t>& ids,
-                      const std::vector<std::string>& dirs, const std::string& path);
-
 // Reads the finished case files of `ids` and writes the study file (temporary name, then rename).
 // A failure to write is a WriteError naming the study file; a case file that does not read (it passed
 // its check, so it changed since) is removed, so that --resume runs it again.
 void assemble(const StudyDef& s, const CaseTable& t, const std::vector<std::uint64_t>& ids,
               const std::vector<std::string>& dirs, const std::string& output) {
   const std::string tmp = output + ".tmp";
+  std::vector<std::string> paths(ids.size());
+  for (std::size_t i = 0; i < ids.size(); ++i) {
+    for (const auto& dir : dirs)
+      if (fs::exists(case_file(dir, ids[i]))) paths[i] = case_file(dir, ids[i]);
+    if (paths[i].empty())
+      throw CaseReadError("case " + std::to_string(ids[i]) + " has no case file: run the study again with --resume");
+  }
   try {
-    write_study_file(s, t, ids, dirs, tmp);
+    write_study_file(s, t, ids, paths, tmp);
     const io::H5File back = io::H5File::open_read(tmp);  // reopened and checked before the rename
     if (back.read_ints("/case").size() != ids.size() || back.read_strings("/results/status").size() != ids.size())
       throw io::WriteError("the study file " + tmp + " does not read back after writing");
@@ -256,196 +264,14 @@ void assemble(const StudyDef& s, const CaseTable& t, const std::vector<std::uint
   }
 }
 
-// Opens a case file for assembly; an unreadable one is removed and reported.
-io::H5File open_case(const std::string& path) {
-  try {
-    return io::H5File::open_read(path);
-  } catch (const std::exception& e) {
-    remove_quietly(path);
-    throw CaseReadError("case file " + path + " is unreadable (" + e.what() +
-                        "); it was removed: run the study again with --resume to re-run that case");
-  }
-}
-
-void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<std::uint64_t>& ids,
-                      const std::vector<std::string>& dirs, const std::string& tmp) {
-  io::H5File out = io::H5File::create(tmp);
-  out.set_attr("/", "fingerprint", study_fingerprint(s));
-  out.set_attr("/", "program", std::string("towsim"));
-  out.set_attr("/", "version", std::string(TOWSIM_VERSION));
-  out.set_attr("/", "git_commit", std::string(TOWSIM_GIT_COMMIT));
-  out.set_attr("/", "created_utc", io::utc_now());
-  out.set_attr("/", "study", s.name);
-  out.set_attr("/", "study_file", fs::absolute(s.file).lexically_normal().string());
-  out.set_attr("/", "design", s.design);
-  out.set_attr("/", "seed", static_cast<long long>(s.seed));
-  out.write_strings("/study_text", {s.text});
-  {
-    std::ifstream in(s.base_path);
-    std::stringstream ss;
-    ss << in.rdbuf();
-    out.write_strings("/base_config_text", {ss.str()});
-  }
-  const std::size_t n = ids.size(), d = t.keys.size();
-  std::vector<long long> id_ll(ids.begin(), ids.end());
-  out.write("/case", id_ll, {n}, "1");
-  // The case table: one dataset per factor, dimension 0 = /case.
-  std::vector<std::string> role;
-  for (std::size_t c = 0; c < d; ++c) {
-    std::vector<double> col(n);
-    for (std::size_t i = 0; i < n; ++i) col[i] = t.rows[ids[i]][c];
-    const std::string p = "/factors/" + t.keys[c];
-    out.write(p, col, {n}, key_units(t.keys[c]));
-    out.attach_scale(p, 0, "/case", "case");
-  }
-  for (std::size_t i = 0; i < n; ++i) role.push_back(t.role.empty() ? "" : t.role[ids[i]]);
-  out.write_strings("/role", role);
-  out.write_strings("/factor_keys", t.keys);
-  out.set_attr("/", "design_factors", static_cast<long long>(s.factors.size()));
-
-  // Per-case results, case files opened in table order; the paths are found once.
-  const std::size_t nq = summary_quantities().size(), nc = summary_channels().size();
-  std::vector<std::string> path(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    for (const auto& dir : dirs)
-      if (fs::exists(case_file(dir, ids[i]))) path[i] = case_file(dir, ids[i]);
-    if (path[i].empty())
-      throw CaseReadError("case " + std::to_string(ids[i]) + " has no case file: run the study again with --resume");
-  }
-  // Time histories: one [case, time] table per channel, rows appended case by case (memory stays flat),
-  // NaN after the end of a shorter (failed) run. The longest run gives the time axis.
-  // Every run of a study has the same output times unless its duration is a factor (then the longest
-  // run's are taken), and failed runs have fewer: scan until the first complete history, or all cases.
-  std::size_t samples = 0;
-  std::vector<double> time_axis;
-  const bool varying = std::find(t.keys.begin(), t.keys.end(), "simulation.duration_s") != t.keys.end();
-  if (s.histories)
-    for (std::size_t i = 0; i < n; ++i) {
-      const io::H5File f = open_case(path[i]);
-      if (f.exists("/history") && f.shape("/history")[1] > samples) {
-        std::vector<std::size_t> dims;
-        const auto h = f.read_doubles("/history", &dims);
-        samples = dims[1];
-        time_axis.assign(h.begin(), h.begin() + static_cast<long>(samples));
-      }
-      if (!varying && samples > 0 && f.attr_string("/", "status") == "ok") break;
-    }
-  std::vector<io::RowAppender> hist;
-  if (samples > 0) {
-    out.write("/histories/time", time_axis, {samples}, "s");
-    for (const auto& ch : summary_channels()) hist.emplace_back(out, "/histories/" + ch.name, samples, ch.units, 64);
-  }
-  std::vector<std::string> status(n), reason(n);
-  std::vector<double> failure_time(n), wall(n), values(n * nq), extrema(n * nc * 4), row(samples);
-  for (std::size_t i = 0; i < n; ++i) {
-    const io::H5File f = open_case(path[i]);
-    status[i] = f.attr_string("/", "status");
-    reason[i] = f.attr_string("/", "reason");
-    failure_time[i] = f.attr_double("/", "failure_time_s");
-    wall[i] = f.attr_double("/", "wall_s");
-    const auto v = f.read_doubles("/values"), e = f.read_doubles("/extrema");
-    std::copy(v.begin(), v.end(), values.begin() + i * nq);
-    std::copy(e.begin(), e.end(), extrema.begin() + i * nc * 4);
-    std::vector<std::size_t> dims;
-    const std::vector<double> h = hist.empty() || !f.exists("/history") ? std::vector<double>{}
-                                                                          : f.read_doubles("/history", &dims);
-    for (std::size_t c = 0; c < hist.size(); ++c) {
-      std::fill(row.begin(), row.end(), NAN);
-      if (!h.empty()) {
-        const auto first = h.begin() + static_cast<long>((c + 1) * dims[1]);
-        std::copy(first, first + static_cast<long>(std::min(dims[1], samples)), row.begin());
-      }
-      hist[c].append(row.data());
-    }
-  }
-  for (auto& h : hist) h.flush();  // (a destructor could not report a failed write)
-  hist.clear();
-  for (const auto& ch : summary_channels())
-    if (samples > 0) {
-      out.attach_scale("/histories/" + ch.name, 0, "/case", "case");
-      out.attach_scale("/histories/" + ch.name, 1, "/histories/time", "time");
-    }
-  out.write_strings("/results/status", status);
-  out.write_strings("/results/reason", reason);
-  out.write("/results/failure_time", failure_time, {n}, "s");
-  out.write("/results/wall_time", wall, {n}, "s");
-  // A case's random draws come from streams keyed by (seed, case id): with /case this replays any case.
-  out.write("/results/seed", std::vector<long long>(n, static_cast<long long>(s.seed)), {n}, "1");
-  for (std::size_t q = 0; q < nq; ++q) {
-    std::vector<double> col(n);
-    for (std::size_t i = 0; i < n; ++i) col[i] = values[i * nq + q];
-    const std::string p = "/results/" + summary_quantities()[q].name;
-    out.write(p, col, {n}, summary_quantities()[q].units);
-    out.attach_scale(p, 0, "/case", "case");
-  }
-  for (std::size_t c = 0; c < nc; ++c) {
-    std::vector<double> block(n * 4);
-    for (std::size_t i = 0; i < n; ++i)
-      for (int k = 0; k < 4; ++k) block[i * 4 + k] = extrema[(i * nc + c) * 4 + k];
-    const std::string p = "/extrema/" + summary_channels()[c].name;
-    out.write(p, block, {n, 4}, summary_channels()[c].units + " (min, max); s (times)");
-    out.attach_scale(p, 0, "/case", "case");
-    io::set_column_names(out, p, {"min", "time_of_min", "max", "time_of_max"},
-                         {summary_channels()[c].units, "s", summary_channels()[c].units, "s"});
-  }
-  out.close_checked();
-}
-
-// Progress: a bar on a terminal, plain lines every 10 s otherwise.
-class Progress {
- public:
-  Progress(std::size_t total, bool on) : total_(total), on_(on), t0_(std::chrono::steady_clock::now()) {
-    if (on_) thread_ = std::thread([this] { loop(); });
-  }
-  ~Progress() {
-    {
-      std::lock_guard<std::mutex> l(m_);
-      stop_ = true;
-    }
-    cv_.notify_all();
-    if (thread_.joinable()) thread_.join();
-    if (on_) print(true);
-  }
-  std::atomic<std::size_t> done{0}, failed{0};
-
- private:
-  std::size_t total_;
-  bool on_, stop_ = false, tty_ = isatty(2) != 0;
-  std::chrono::steady_clock::time_point t0_;
-  std::mutex m_;
-  std::condition_variable cv_;
-  std::thread thread_;
-  void loop() {
-    std::unique_lock<std::mutex> l(m_);
-    while (!stop_) {
-      cv_.wait_for(l, std::chrono::milliseconds(tty_ ? 250 : 10000));
-      if (!stop_) print(false);
-    }
-  }
-  void print(bool last) {
-    const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-    const std::size_t d = done.load(), f = failed.load();
-    const double rate = el > 0 ? d / el : 0.0;
-    const double eta = rate > 0 ? (total_ - d) / rate : 0.0;
-    char line[200];
-    if (tty_) {
-      const int w = 30, fill = total_ ? static_cast<int>(w * d / total_) : w;
-      std::snprintf(line, sizeof line, "\r[%.*s%*s] %zu/%zu done, %zu failed, %.1f cases/s, ETA %.0f s ",
-                    fill, "##############################", w - fill, "", d, total_, f, rate, eta);
-      std::fputs(line, stderr);
-      if (last) std::fputs("\n", stderr);
-    } else {
-      std::snprintf(line, sizeof line, "progress: %zu/%zu done, %zu failed, %.1f cases/s, ETA %.0f s\n", d, total_, f,
-                    rate, eta);
-      std::fputs(line, stderr);
-    }
-    std::fflush(stderr);
-  }
-};
-
 }  // namespace
 
 std::string case_dir(const std::string& output) { return output + ".d"; }
+
+std::vector<std::string> command_line_set_of(const io::H5File& f) {
+  return f.has_attr("/", "command_line_set") ? f.attr_strings("/", "command_line_set")
+                                                              : std::vector<std::string>{};
+}
 
 std::string study_fingerprint(const StudyDef& s) {
   std::string base_text;
@@ -454,7 +280,9 @@ std::string study_fingerprint(const StudyDef& s) {
   } catch (const std::exception& e) {
     base_text = std::string("(unreadable: ") + e.what() + ")";
   }
-  return hash_hex({program_id(), s.text, base_text});
+  std::vector<std::string> parts{program_id(), s.text, base_text};
+  parts.insert(parts.end(), s.command_line_set.begin(), s.command_line_set.end());
+  return hash_hex(parts);
 }
 
 std::string base_digest(const config::Source& base) { return hash_hex({base.resolved_text()}); }
@@ -525,12 +353,26 @@ bool case_is_done(const std::string& dir, std::uint64_t id, const StudyDef& s, c
   return check_case_file(case_file(dir, id), id, fingerprint, s, nullptr) == FileState::ok;
 }
 
-std::string run_and_write_case(const std::string& base_config, const StudyDef& s, const CaseTable& t, std::uint64_t id,
-                               const std::string& dir) {
-  const config::Source base = config::Source::from_file(base_config);
-  const CaseOutcome c = run_case(base, base_digest(base), s, t, static_cast<std::size_t>(id), false);
+CaseFailure run_and_write_case(const config::Source& base, const std::string& digest, const StudyDef& s,
+                               const CaseTable& t, std::uint64_t id, const std::string& dir) {
+  const CaseOutcome c = run_case(base, digest, s, t, static_cast<std::size_t>(id), false);
   write_case(dir, id, s, c);
-  return c.summary.status;
+  return {id, c.summary.status, c.summary.reason};
+}
+
+void prepare_case_dir(const std::string& dir, bool resume) {
+  std::error_code ec;
+  if (fs::exists(dir) && !resume) fs::remove_all(dir, ec);
+  if (ec) throw io::WriteError("cannot clear " + dir + ": " + ec.message());
+  fs::create_directories(dir, ec);
+  if (ec) throw io::WriteError("cannot create " + dir + ": " + ec.message());
+  for (const auto& e : fs::directory_iterator(dir))  // half-written files of a killed run
+    if (e.path().extension() == ".tmp") fs::remove(e.path());
+}
+
+std::string ledger_header(const StudyDef& s, bool resume) {
+  return "# " + io::utc_now() + " pid " + std::to_string(getpid()) + " " + program_id() + " study " + s.file +
+         " fingerprint " + study_fingerprint(s) + (resume ? " (resume)" : "") + "\n";
 }
 
 void assemble_study(const StudyDef& s, const CaseTable& t, const std::vector<std::uint64_t>& ids,
@@ -546,13 +388,7 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   const std::string dir = case_dir(o.output);
   // One writer per output: a second process fails here, before it touches anything.
   const io::OutputLock lock = io::OutputLock::acquire(o.output, o.command.empty() ? "towsim study " + s.file : o.command);
-  std::error_code ec;
-  if (fs::exists(dir) && !o.resume) fs::remove_all(dir, ec);
-  if (ec) throw io::WriteError("cannot clear " + dir + ": " + ec.message());
-  fs::create_directories(dir, ec);
-  if (ec) throw io::WriteError("cannot create " + dir + ": " + ec.message());
-  for (const auto& e : fs::directory_iterator(dir))  // half-written files of a killed run
-    if (e.path().extension() == ".tmp") fs::remove(e.path());
+  prepare_case_dir(dir, o.resume);
 
   ExecReport rep;
   rep.fingerprint = study_fingerprint(s);
@@ -569,9 +405,13 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
     }
     std::string why;
     switch (check_case_file(path, id, case_fingerprint(digest, s, t, id), s, &why)) {
-      case FileState::ok:
+      case FileState::ok: {
         ++rep.skipped;
+        const io::H5File f = io::H5File::open_read(path);
+        const std::string status = f.attr_string("/", "status");
+        if (status != "ok") rep.failures.push_back({id, status, f.attr_string("/", "reason")});
         continue;
+      }
       case FileState::missing:
         break;
       case FileState::stale:
@@ -590,9 +430,7 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
 
   std::mutex ledger_mutex;
   std::ofstream ledger((fs::path(dir) / "ledger.txt").string(), std::ios::app);
-  ledger << "# " << io::utc_now() << " pid " << getpid() << " " << program_id() << " study " << s.file
-         << " fingerprint " << rep.fingerprint << (o.resume ? " (resume)" : "") << "\n"
-         << std::flush;
+  ledger << ledger_header(s, o.resume) << std::flush;
   if (!ledger) throw io::WriteError("cannot write " + (fs::path(dir) / "ledger.txt").string());
   std::atomic<bool> stop{false};
   std::atomic<std::size_t> failed{0}, ran{0};
@@ -624,13 +462,14 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
               trim_us += static_cast<long long>(c.trim_seconds * 1e6);
               write_us += std::chrono::duration_cast<std::chrono::microseconds>(c2 - c1).count();
               const bool bad = c.summary.status != "ok";
+              ++progress.done;
+              std::lock_guard<std::mutex> l(ledger_mutex);
               if (bad) {
                 ++failed;
                 ++progress.failed;
+                rep.failures.push_back({id, c.summary.status, c.summary.reason});
                 if (o.fail_fast) stop = true;
               }
-              ++progress.done;
-              std::lock_guard<std::mutex> l(ledger_mutex);
               ledger << id << " " << c.summary.status << " " << c.fingerprint << "\n" << std::flush;
             } catch (...) {
               stop = true;
@@ -641,6 +480,8 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
         },
         tbb::simple_partitioner());
   }
+  std::sort(rep.failures.begin(), rep.failures.end(),
+            [](const CaseFailure& a, const CaseFailure& b) { return a.id < b.id; });
   rep.ran = ran.load();
   rep.failed = failed.load();
   rep.case_seconds = case_us.load() * 1e-6;
@@ -664,20 +505,24 @@ void merge_shards(const std::vector<std::string>& shard_outputs, const std::stri
   if (shard_outputs.empty()) throw std::runtime_error("merge: no shard files given");
   std::vector<std::string> dirs;
   std::string text, study_file;
+  std::vector<std::string> sets;
   for (const auto& p : shard_outputs) {
     const io::H5File f = io::H5File::open_read(p);
     const std::string this_text = f.read_strings("/study_text").at(0);
+    const std::vector<std::string> this_sets = command_line_set_of(f);
     if (text.empty()) {
       text = this_text;
+      sets = this_sets;
       study_file = f.attr_string("/", "study_file");
-    } else if (this_text != text) {
-      throw std::runtime_error("merge: " + p + " belongs to a different study");
+    } else if (this_text != text || this_sets != sets) {
+      throw std::runtime_error("merge: " + p + " belongs to a different study (or was run with other --set values)");
     }
     if (!fs::is_directory(case_dir(p))) throw std::runtime_error("merge: case directory " + case_dir(p) + " is missing");
     dirs.push_back(case_dir(p));
   }
-  const StudyDef s = load_study(study_file);
+  StudyDef s = load_study(study_file);
   if (s.text != text) throw std::runtime_error("merge: " + study_file + " changed since the shards ran");
+  add_command_line_set(s, sets);
   const io::OutputLock lock = io::OutputLock::acquire(output, "towsim merge " + output);
   const CaseTable t = expand(s);
   const std::string digest = base_digest(config::Source::from_file(s.base_path));

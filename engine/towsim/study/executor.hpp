@@ -17,6 +17,7 @@
 
 #include "towsim/config/estimate.hpp"
 #include "towsim/config/source.hpp"
+#include "towsim/io/h5_file.hpp"
 #include "towsim/study/study_def.hpp"
 
 namespace towsim::study {
@@ -38,6 +39,12 @@ struct ExecOptions {
   bool allow_large = false;  ///< run cases beyond config::RunLimits (otherwise recorded as errors)
 };
 
+/// A case's status and why (a failure unless the status is ok).
+struct CaseFailure {
+  std::uint64_t id = 0;
+  std::string status, reason;
+};
+
 struct ExecReport {
   std::size_t cases = 0, ran = 0, skipped = 0, failed = 0;
   double wall_seconds = 0.0;      ///< wall time of the study
@@ -51,6 +58,7 @@ struct ExecReport {
   std::vector<std::uint64_t> stale;    ///< resume: case files made by another configuration, run again
   std::vector<std::uint64_t> invalid;  ///< resume: case files unreadable or incomplete, run again
   std::vector<std::string> invalid_reasons;
+  std::vector<CaseFailure> failures;   ///< every case of the run (or shard) not ok, by id (resumed ones too)
 };
 
 /// The size of a study (or shard) before it runs, from up to 64 of its cases spread over the table.
@@ -78,6 +86,9 @@ void merge_shards(const std::vector<std::string>& shard_outputs, const std::stri
 /// Directory of the case files of a study output.
 std::string case_dir(const std::string& output);
 
+/// The `towsim study --set` overrides a study file was made with (none: empty).
+std::vector<std::string> command_line_set_of(const io::H5File& study_file);
+
 // Building blocks for other executors (the MPI master/worker in engine/mpi/).
 /// Fingerprint of the study (program, study text, resolved base configuration), for the ledger and file.
 std::string study_fingerprint(const StudyDef& s);
@@ -88,9 +99,14 @@ std::string base_digest(const config::Source& base);
 std::string case_fingerprint(const std::string& digest, const StudyDef& s, const CaseTable& t, std::uint64_t id);
 /// True when case `id` has its file in dir, it reads back whole and carries `fingerprint`.
 bool case_is_done(const std::string& dir, std::uint64_t id, const StudyDef& s, const std::string& fingerprint);
-/// Runs case `id` of the table and writes its case file into dir; returns its status.
-std::string run_and_write_case(const std::string& base_config, const StudyDef& s, const CaseTable& t, std::uint64_t id,
-                               const std::string& dir);
+/// Runs case `id` of the table (from the resolved base and its digest) and writes its case file into dir;
+/// returns its status and reason.
+CaseFailure run_and_write_case(const config::Source& base, const std::string& digest, const StudyDef& s,
+                               const CaseTable& t, std::uint64_t id, const std::string& dir);
+/// Creates the case directory (emptied first unless `resume`) and removes half-written files of a killed run.
+void prepare_case_dir(const std::string& dir, bool resume);
+/// The ledger's header line for a run of the study (time, pid, program, study, fingerprint).
+std::string ledger_header(const StudyDef& s, bool resume);
 /// Writes the study file from the case files of `ids`, each found in one of `dirs`.
 void assemble_study(const StudyDef& s, const CaseTable& t, const std::vector<std::uint64_t>& ids,
                     const std::vector<std::string>& dirs, const std::string& output);

@@ -91,6 +91,7 @@ StudyDef parse(const config::Source& src, const std::string& text) {
       for (const auto& kv : set) {
         const std::string key = kv.first.as<std::string>();
         s.fixed.push_back(key + "=" + fixed->text(key));
+        s.key_lines[key] = kv.first.Mark().line + 1;
       }
     fixed->finish();
   }
@@ -100,8 +101,13 @@ StudyDef parse(const config::Source& src, const std::string& text) {
   s.samples = sampled ? static_cast<std::size_t>(root.integer("samples", 1, 10000000)) : 0;
   if (!sampled && root.has("samples")) root.problem("samples", "only sampled designs take samples");
   s.seed = static_cast<std::uint64_t>(root.integer("seed", 0, 0, 9007199254740991L));
+  const YAML::Node factor_nodes = src.root()["factors"];
+  std::size_t index = 0;
   for (Section f : root.list("factors")) {
     const std::string key = f.text("key");
+    if (factor_nodes.IsSequence() && index < factor_nodes.size() && factor_nodes[index]["key"])
+      s.key_lines[key] = factor_nodes[index]["key"].Mark().line + 1;
+    ++index;
     // A factor key is a configuration key path (it becomes --set key=value).
     const bool good_key = !key.empty() && key.front() != '.' && key.back() != '.' && key.find("..") == std::string::npos &&
                     key.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789_-.") ==
@@ -192,6 +198,25 @@ CaseTable expand(const StudyDef& s) {
     t.keys.push_back(tie.key);
   }
   return t;
+}
+
+void add_command_line_set(StudyDef& s, const std::vector<std::string>& overrides) {
+  std::vector<config::Problem> problems;
+  for (const std::string& o : overrides) {
+    const auto eq = o.find('=');
+    const std::string key = o.substr(0, eq);
+    if (eq == std::string::npos || eq == 0) {
+      problems.push_back({"--set", 0, o, "", "expected key.path=value"});
+      continue;
+    }
+    for (const Factor& f : s.factors)
+      if (f.key == key) problems.push_back({"--set", 0, key, o.substr(eq + 1), "is a factor of the study: change its levels in " + s.file});
+    for (const Tie& t : s.ties)
+      if (t.key == key) problems.push_back({"--set", 0, key, o.substr(eq + 1), "is a tied factor of the study (" + s.file + ")"});
+  }
+  if (!problems.empty()) throw config::ConfigError(problems);
+  s.fixed.insert(s.fixed.end(), overrides.begin(), overrides.end());
+  s.command_line_set.insert(s.command_line_set.end(), overrides.begin(), overrides.end());
 }
 
 std::vector<std::string> case_overrides(const StudyDef& s, const CaseTable& t, std::size_t r) {

@@ -17,6 +17,7 @@
 // Tied factors are not design dimensions: value = scale * (the other factor's value) + offset.
 #pragma once
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -41,6 +42,8 @@ struct StudyDef {
   std::vector<Tie> ties;
   double output_rate = 2.0;        ///< [Hz] time histories kept per case
   bool histories = true;
+  std::map<std::string, int> key_lines;  ///< line in the study file of each factor, tie and `set` key
+  std::vector<std::string> command_line_set;  ///< `towsim study --set` overrides (also in `fixed`, last)
 };
 
 /// Most cases a study file may define (a larger design is a configuration error, found before anything is
@@ -49,6 +52,10 @@ constexpr std::size_t kMaxStudyCases = 10000000;
 
 StudyDef load_study(const std::string& path);
 StudyDef load_study_string(const std::string& text, const std::string& name);
+
+/// Adds `towsim study --set key=value` overrides: applied to every case after the study's `set`, recorded in the
+/// study file and in every case's fingerprint.
+void add_command_line_set(StudyDef& s, const std::vector<std::string>& overrides);
 
 /// The case table: design columns, then tied columns (same order as the factors and ties).
 CaseTable expand(const StudyDef& s);

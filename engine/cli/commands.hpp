@@ -1,0 +1,51 @@
+// The towsim commands, one function each, called by main.cpp once the command line is parsed. Each returns
+// its exit code (common.hpp) or throws; main.cpp maps exceptions to exit codes.
+#pragma once
+#include <string>
+#include <vector>
+
+namespace towsim::cli {
+
+struct RunArgs {
+  std::string config, out;
+  std::vector<std::string> sets;
+  bool out_given = false, allow_large = false, json = false;
+};
+int run_command(const RunArgs& a);
+int trim_command(const RunArgs& a);
+int check_command(const RunArgs& a);
+
+struct StudyArgs {
+  std::string file, out, shard = "1/1", fail_on = "error";
+  std::vector<std::string> sets;
+  int jobs = 0;
+  bool out_given = false, list = false, resume = false, fail_fast = false, quiet = false, allow_large = false;
+};
+int study_command(const StudyArgs& a);
+int merge_command(const std::string& out, const std::vector<std::string>& shards);
+/// Prints case `id`'s resolved configuration (YAML) of the study file.
+int case_command(const std::string& study_h5, long long id);
+
+struct TableArgs {
+  std::string file, units = "si", quantities;
+  std::vector<std::string> thresholds;
+  bool csv = false, stats = false;
+};
+int table_command(const TableArgs& a);
+
+struct EnvelopeArgs {
+  std::string file, x, y, z, reduce, out, png, units = "si";
+  bool out_given = false;
+};
+int envelope_command(const EnvelopeArgs& a);
+int sobol_command(const std::string& file, const std::string& z, long long bootstrap, double max_width);
+
+struct PlotArgs {
+  std::string file, out, x, y, z, reduce, units = "si";
+  long long case_id = -1;
+  std::vector<double> times;
+  bool out_given = false;
+};
+int plot_command(const PlotArgs& a);
+
+}  // namespace towsim::cli

@@ -1,0 +1,121 @@
+#include "common.hpp"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <regex>
+#include <sstream>
+
+#include "towsim/io/h5_file.hpp"
+
+namespace towsim::cli {
+
+namespace fs = std::filesystem;
+
+long long parse_count(const std::string& text, long long lo, long long hi, const std::string& option) {
+  errno = 0;
+  char* end = nullptr;
+  const long long v = std::strtoll(text.c_str(), &end, 10);
+  if (text.empty() || *end != '\0' || errno == ERANGE || v < lo || v > hi || text.find_first_of(" \t") != std::string::npos)
+    throw UsageError(option + " wants a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) +
+                     ", got '" + text + "'");
+  return v;
+}
+
+CLI::Validator count_check(long long lo, long long hi, const std::string& what) {
+  return CLI::Validator(
+      [lo, hi, what](std::string& v) -> std::string {
+        try {
+          (void)parse_count(v, lo, hi, what);
+        } catch (const UsageError&) {  // (CLI11 puts the option's name in front)
+          return "wants a whole number from " + std::to_string(lo) + " to " + std::to_string(hi) + ", got '" + v + "'";
+        }
+        return "";
+      },
+      "INT in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+std::pair<int, int> parse_shard(const std::string& shard) {
+  static const std::regex re("([0-9]{1,7})/([0-9]{1,7})");
+  std::smatch m;
+  int k = 0, n = 0;
+  if (std::regex_match(shard, m, re)) {
+    k = std::stoi(m[1]);
+    n = std::stoi(m[2]);
+  }
+  if (k < 1 || n < 1 || k > n)
+    throw UsageError("--shard wants K/N with whole numbers 1 <= K <= N (e.g. 2/8), got '" + shard + "'");
+  return {k, n};
+}
+
+std::pair<std::string, double> parse_assignment(const std::string& t, const std::string& option) {
+  const auto eq = t.find('=');
+  double v = 0.0;
+  bool good = eq != std::string::npos && eq > 0 && eq + 1 < t.size();
+  if (good) {
+    const std::string num = t.substr(eq + 1);
+    errno = 0;
+    char* end = nullptr;
+    v = std::strtod(num.c_str(), &end);
+    good = *end == '\0' && errno != ERANGE && std::isfinite(v);
+  }
+  if (!good) throw UsageError(option + " wants QUANTITY=VALUE with a finite number VALUE, got '" + t + "'");
+  return {t.substr(0, eq), v};
+}
+
+void check_output(const std::string& path, const std::string& option) {
+  if (path.empty()) throw UsageError(option + ": the output file name is empty");
+  if (path.back() == '/' || fs::is_directory(path))
+    throw UsageError(option + ": '" + path + "' is a directory; give a file name");
+}
+
+void make_parent(const std::string& path) {
+  std::error_code ec;
+  if (const auto dir = fs::path(path).parent_path(); !dir.empty()) {
+    fs::create_directories(dir, ec);
+    if (ec) throw io::WriteError("cannot create the folder " + dir.string() + ": " + ec.message());
+  }
+}
+
+void remove_quietly(const std::string& path) {
+  std::error_code ec;
+  fs::remove(path, ec);
+}
+
+std::string json_number(double v) {
+  if (!std::isfinite(v)) return "null";
+  std::ostringstream os;
+  os.precision(10);
+  os << v;
+  return os.str();
+}
+
+std::string postprocess_script(const std::string& name) {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  std::vector<fs::path> places;
+  if (!ec) places.push_back(exe.parent_path().parent_path() / "share" / "towsim" / "postprocess" / name);
+  places.push_back(fs::path(TOWSIM_SOURCE_DIR) / "postprocess" / name);
+  std::string looked;
+  for (const auto& p : places) {
+    if (fs::is_regular_file(p, ec)) return p.string();
+    looked += (looked.empty() ? "" : ", ") + p.string();
+  }
+  throw std::runtime_error("cannot find the script " + name + " (looked in " + looked + ")");
+}
+
+bool run_python(const std::string& script, const std::vector<std::string>& args) {
+  auto quote = [](const std::string& s) {
+    std::string q = "'";
+    for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return q + "'";
+  };
+  std::string cmd = "MPLBACKEND=Agg " + quote(TOWSIM_PYTHON) + " " + quote(script);
+  for (const auto& a : args) cmd += " " + quote(a);
+  return std::system(cmd.c_str()) == 0;
+}
+
+}  // namespace towsim::cli

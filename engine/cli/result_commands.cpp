@@ -1,0 +1,176 @@
+// towsim table, envelope, sobol and plot: what a study or run file holds, as text and figures.
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "towsim/config/load_model.hpp"
+#include "towsim/config/source.hpp"
+#include "towsim/io/h5_file.hpp"
+#include "towsim/study/executor.hpp"
+#include "towsim/study/summaries.hpp"
+
+namespace towsim::cli {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+study::UnitSystem units_of(const std::string& name) {
+  try {
+    return study::parse_unit_system(name);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+std::string with_units(const std::string& name, const std::string& units) { return name + " [" + units + "]"; }
+
+// The PNG of an envelope through postprocess/heatmap.py; the CSV it reads is `csv`.
+void draw_envelope(const study::Envelope& e, const std::string& csv, const std::string& png) {
+  if (!run_python(postprocess_script("heatmap.py"),
+                  {csv, png, "--title", e.title(), "--xlabel", with_units(e.x, e.x_units), "--ylabel",
+                   with_units(e.y, e.y_units), "--zlabel", with_units(e.z, e.z_units.units), "--source",
+                   io::H5File::open_read(e.study_path).attr_string("/", "source")}))
+    throw std::runtime_error("the heat map " + png + " could not be drawn (postprocess/heatmap.py failed)");
+}
+
+// Writes the envelope CSV to `csv`.
+void write_csv(const study::Envelope& e, const std::string& csv) {
+  std::ofstream os(csv);
+  study::write_envelope_csv(e, os);
+  os.close();
+  if (!os) throw io::WriteError("cannot write " + csv);
+}
+
+// The PNG of an envelope, its CSV in a temporary file next to it (removed afterwards).
+void envelope_png(const study::Envelope& e, const std::string& png) {
+  make_parent(png);
+  const std::string csv = png + "." + std::to_string(getpid()) + ".csv";
+  try {
+    write_csv(e, csv);
+    draw_envelope(e, csv, png);
+  } catch (...) {
+    remove_quietly(csv);
+    throw;
+  }
+  remove_quietly(csv);
+}
+
+// The start of the turn of a configuration (s), or -1 for a straight tow.
+double turn_start(const Model& m) {
+  if (m.top.type == CableEnd::Type::vehicle) return m.top.vehicle.guidance.turn ? m.top.vehicle.guidance.turn_start : -1;
+  return m.tow.kind == TowPointMotion::Kind::turn ? m.tow.turn_start : -1;
+}
+
+// Case `id` of a study file rebuilt into its model (for the turn phase of its plot); nullopt when the study
+// or its base changed since.
+std::optional<Model> study_case_model(const std::string& study_h5, long long id) {
+  try {
+    const io::H5File f = io::H5File::open_read(study_h5);
+    study::StudyDef s = study::load_study(f.attr_string("/", "study_file"));
+    if (s.text != f.read_strings("/study_text").at(0)) return std::nullopt;
+    study::add_command_line_set(s, study::command_line_set_of(f));
+    const study::CaseTable t = study::expand(s);
+    const config::Source base = config::Source::from_file(s.base_path);
+    return config::load_model(base.with_overrides(study::case_overrides(s, t, static_cast<std::size_t>(id))), false);
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+int table_command(const TableArgs& a) {
+  std::vector<study::Threshold> th;
+  for (const auto& t : a.thresholds) {
+    const auto [q, v] = parse_assignment(t, "--exceed");
+    th.push_back({q, v});
+  }
+  if (!th.empty() && !a.stats) throw UsageError("--exceed needs --stats");
+  if (a.stats && a.csv) throw UsageError("--csv and --stats: choose one (--csv prints the table's columns)");
+  const study::UnitSystem u = units_of(a.units);
+  const auto r = study::read_study_results(a.file, "table");
+  if (a.stats) {
+    study::print_statistics(r, th, u, std::cout);
+    return kOk;
+  }
+  const auto q = a.quantities.empty() ? study::table1_quantities(r) : study::parse_quantities(r, a.quantities);
+  if (a.csv) study::print_table_csv(r, q, u, std::cout);
+  else study::print_table(r, q, u, std::cout);
+  return kOk;
+}
+
+int envelope_command(const EnvelopeArgs& a) {
+  if (a.out_given) check_output(a.out, "-o");
+  if (!a.png.empty()) check_output(a.png, "--png");
+  const auto r = study::read_study_results(a.file, "envelope");
+  study::Envelope e = study::envelope(r, a.x, a.y, a.z, a.reduce, units_of(a.units));
+  if (a.out_given) {
+    make_parent(a.out);
+    write_csv(e, a.out);
+    std::cout << "wrote " << a.out << "\n";
+  } else if (a.png.empty()) {
+    study::write_envelope_csv(e, std::cout);
+  }
+  if (!a.png.empty()) {
+    if (a.out_given) draw_envelope(e, a.out, a.png);
+    else envelope_png(e, a.png);
+    std::cout << "wrote " << a.png << "\n";
+  }
+  return kOk;
+}
+
+int sobol_command(const std::string& file, const std::string& z, long long bootstrap, double max_width) {
+  const auto r = study::read_study_results(file, "sobol");
+  const auto idx = study::study_sobol(r, z, static_cast<std::size_t>(bootstrap));
+  study::print_sobol(idx, z, max_width, std::cout);
+  return kOk;
+}
+
+int plot_command(const PlotArgs& a) {
+  if (a.out_given) check_output(a.out, "-o");
+  const io::H5File f = io::H5File::open_read(a.file);
+  const bool is_study = f.has_attr("/", "study");
+  if (!is_study && !f.exists("/history"))
+    throw std::runtime_error(a.file + " is neither a run file (towsim run) nor a study file (towsim study)");
+  const std::string out = a.out_given ? a.out : (fs::path(a.file).replace_extension("").string() +
+                                                  (a.case_id >= 0 ? "-case" + std::to_string(a.case_id) : "") + ".png");
+  make_parent(out);
+  // An envelope map of a study: the same map (and refusals) as towsim envelope --png.
+  if (!a.z.empty() || !a.x.empty() || !a.y.empty()) {
+    if (!is_study) throw UsageError("--x/--y/--z map a study file; " + a.file + " is a run file");
+    if (a.x.empty() || a.y.empty() || a.z.empty()) throw UsageError("an envelope map needs --x, --y and --z");
+    if (a.case_id >= 0) throw UsageError("--case and an envelope map (--x/--y/--z): choose one");
+    study::Envelope e = study::envelope(study::read_study_results(a.file, "plot"), a.x, a.y, a.z, a.reduce,
+                                        units_of(a.units));
+    envelope_png(e, out);
+    std::cout << "wrote " << out << "\n";
+    return kOk;
+  }
+  if (!a.reduce.empty()) throw UsageError("--reduce goes with an envelope map (--x, --y, --z)");
+  std::vector<std::string> args{a.file, out, "--units", a.units};
+  if (is_study) {
+    if (a.case_id >= 0) {
+      const auto ids = f.read_ints("/case");
+      if (std::find(ids.begin(), ids.end(), a.case_id) == ids.end())
+        throw UsageError("case " + std::to_string(a.case_id) + " is not in " + a.file);
+      args.insert(args.end(), {"--case", std::to_string(a.case_id)});
+      if (const auto m = study_case_model(a.file, a.case_id)) args.insert(args.end(), {"--turn-start", json_number(turn_start(*m))});
+    }
+    if (!a.times.empty()) throw UsageError("--times picks cable shapes of a run file; a study file keeps none");
+  } else {
+    if (a.case_id >= 0) throw UsageError("--case picks a case of a study file; " + a.file + " is a run file");
+    const Model m = config::load_model(config::Source::from_string(f.read_strings("/config").at(0), a.file), false);
+    args.insert(args.end(), {"--turn-start", json_number(turn_start(m))});
+    for (double t : a.times) args.insert(args.end(), {"--time", json_number(t)});
+  }
+  if (!run_python(postprocess_script("plot.py"), args))
+    throw std::runtime_error("the plot of " + a.file + " could not be drawn (postprocess/plot.py failed)");
+  return kOk;
+}
+
+}  // namespace towsim::cli

@@ -1,0 +1,129 @@
+// towsim run, trim and check.
+#include <unistd.h>
+
+#include <filesystem>
+#include <iostream>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "towsim/config/estimate.hpp"
+#include "towsim/config/load_model.hpp"
+#include "towsim/io/h5_file.hpp"
+#include "towsim/io/run_output.hpp"
+#include "towsim/run/run.hpp"
+#include "towsim/trim/trim.hpp"
+
+namespace towsim::cli {
+
+namespace {
+
+// towsim run's output: written under a temporary name, reopened and checked, then renamed into place,
+// so that a full disk never leaves an unreadable file at the final path.
+void write_run_checked(const std::string& out, const Model& model, const RunResult& r, const std::string& command) {
+  const std::string tmp = out + "." + std::to_string(getpid()) + ".tmp";
+  try {
+    io::write_run(tmp, model, r, command);
+    const auto back = io::H5File::open_read(tmp);
+    if (back.read_doubles("/history/time").size() != r.history.samples())
+      throw io::WriteError("'" + tmp + "' does not read back after writing");
+  } catch (const io::WriteError&) {
+    remove_quietly(tmp);
+    throw;
+  } catch (const std::exception& e) {
+    remove_quietly(tmp);
+    throw io::WriteError("cannot write '" + out + "': " + e.what());
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, out, ec);
+  if (ec) {
+    remove_quietly(tmp);
+    throw io::WriteError("cannot rename '" + tmp + "' to '" + out + "': " + ec.message());
+  }
+}
+
+void print_trim_json(const Model& m, const SteadyState& s) {
+  std::cout << "{\n  \"model\": \"" << m.name << "\",\n"
+            << "  \"tension_top_N\": " << json_number(s.tension_top) << ",\n"
+            << "  \"tension_bottom_N\": " << json_number(s.tension_bottom) << ",\n"
+            << "  \"towfish_depth_m\": " << json_number(s.depth) << ",\n"
+            << "  \"layback_m\": " << json_number(s.layback) << ",\n"
+            << "  \"cable_top_angle_deg\": " << json_number(s.top_angle * kRadToDeg) << ",\n"
+            << "  \"towfish_pitch_deg\": " << json_number(s.pitch * kRadToDeg) << ",\n"
+            << "  \"deflections_deg\": {";
+  if (m.bottom.type == CableEnd::Type::towfish)
+    for (std::size_t i = 0; i < s.deflections.size(); ++i)
+      std::cout << (i ? ", " : "") << "\"" << m.bottom.towfish.surfaces[i].name
+                << "\": " << json_number(s.deflections[i] * kRadToDeg);
+  std::cout << "},\n";
+  if (s.vehicle.present) {
+    const VehicleTrim& v = s.vehicle;
+    std::cout << "  \"vehicle\": {\"speed_m_s\": " << json_number(v.speed) << ", \"speed_kn\": "
+              << json_number(v.speed * 3600.0 / 1852.0) << ", \"depth_m\": " << json_number(v.depth)
+              << ", \"pitch_deg\": " << json_number(v.pitch * kRadToDeg) << ", \"engine_rpm\": "
+              << json_number(v.engine_rpm) << ", \"rack\": " << json_number(v.rack) << ", \"power_kW\": "
+              << json_number(v.power / 1e3) << ", \"thrust_N\": " << json_number(v.thrust)
+              << ", \"tow_tension_N\": " << json_number(v.tow_tension) << ", \"power_limited\": "
+              << (v.power_limited ? "true" : "false") << ",\n    \"deflections_deg\": {";
+    for (std::size_t i = 0; i < v.deflections.size(); ++i)
+      std::cout << (i ? ", " : "") << "\"" << m.top.vehicle.surfaces[i].name
+                << "\": " << json_number(v.deflections[i] * kRadToDeg);
+    std::cout << "}},\n";
+  }
+  std::cout << "  \"warning\": \"" << s.warning << "\"\n}\n";
+}
+
+void print_trim(const Model& model, const SteadyState& s) {
+  std::cout << "top tension " << s.tension_top << " N, bottom tension " << s.tension_bottom << " N, depth " << s.depth
+            << " m, layback " << s.layback << " m, top angle " << s.top_angle * kRadToDeg << " deg\n";
+  if (s.vehicle.present) {
+    const VehicleTrim& v = s.vehicle;
+    std::cout << "vehicle: " << v.speed << " m/s (" << v.speed * 3600.0 / 1852.0 << " kn), depth " << v.depth
+              << " m, pitch " << v.pitch * kRadToDeg << " deg, " << v.engine_rpm << " rpm, rack " << v.rack
+              << ", power " << v.power / 1e3 << " kW, thrust " << v.thrust << " N, tow tension " << v.tow_tension
+              << " N" << (v.power_limited ? ", POWER LIMITED" : "") << "\n  planes/rudder [deg]:";
+    for (std::size_t i = 0; i < v.deflections.size(); ++i)
+      std::cout << " " << model.top.vehicle.surfaces[i].name << " " << v.deflections[i] * kRadToDeg;
+    std::cout << "\n";
+  }
+  if (!s.warning.empty()) std::cout << "warning: " << s.warning << "\n";
+}
+
+}  // namespace
+
+int check_command(const RunArgs& a) {
+  const Model model = config::load_model_file(a.config, a.sets);
+  const config::RunEstimate est = config::estimate_run(model);
+  if (!a.allow_large) config::check_run_limits(est, {}, a.config);
+  std::cout << a.config << ": ok (" << model.cable.links() << " links, state size " << model.layout.size
+            << "; estimate " << est.str() << ")\n";
+  return kOk;
+}
+
+int trim_command(const RunArgs& a) {
+  const Model model = config::load_model_file(a.config, a.sets);
+  const SteadyState s = trim(model);
+  if (a.json) print_trim_json(model, s);
+  else print_trim(model, s);
+  return kOk;
+}
+
+int run_command(const RunArgs& a) {
+  if (a.out_given) check_output(a.out, "-o");
+  const Model model = config::load_model_file(a.config, a.sets);
+  if (!a.allow_large) config::check_run_limits(config::estimate_run(model), {}, a.config);
+  const std::string out = a.out_given ? a.out : "results/" + std::filesystem::path(a.config).stem().string() + ".h5";
+  make_parent(out);
+  const Eigen::VectorXd x0 = initial_state(model);
+  const RunResult r = run_simulation(model, x0);
+  std::string command = "towsim run " + a.config;
+  for (const auto& s : a.sets) command += " --set " + s;
+  write_run_checked(out, model, r, command);
+  const double simulated = r.status.code == RunStatus::Code::ok ? model.sim.duration : r.status.time;
+  std::cout << model.name << ": " << r.status.str() << "; " << simulated << " s simulated in " << r.wall_seconds
+            << " s wall (" << simulated / r.wall_seconds << "x real time), " << r.steps << " steps; max link drift "
+            << r.max_drift << "\n"
+            << "wrote " << out << "\n";
+  return r.status.code == RunStatus::Code::ok ? kOk : kDiverged;
+}
+
+}  // namespace towsim::cli

@@ -1,0 +1,148 @@
+// towsim study, merge and case.
+#include <algorithm>
+#include <iostream>
+#include <set>
+#include <sstream>
+
+#include "commands.hpp"
+#include "common.hpp"
+#include "towsim/config/error.hpp"
+#include "towsim/config/source.hpp"
+#include "towsim/io/h5_file.hpp"
+#include "towsim/study/executor.hpp"
+#include "towsim/study/failures.hpp"
+#include "towsim/study/results.hpp"
+#include "towsim/study/validate.hpp"
+
+namespace towsim::cli {
+
+namespace {
+
+std::set<std::string> fail_on_statuses(const std::string& text) {
+  try {
+    return study::parse_fail_on(text);
+  } catch (const std::invalid_argument& e) {
+    throw UsageError(e.what());
+  }
+}
+
+std::string list_ids(const std::vector<std::uint64_t>& ids) {
+  std::string s;
+  for (std::size_t i = 0; i < ids.size() && i < 20; ++i) s += (i ? ", " : "") + std::to_string(ids[i]);
+  return s + (ids.size() > 20 ? ", ..." : "");
+}
+
+}  // namespace
+
+int study_command(const StudyArgs& a) {
+  study::StudyDef def = study::load_study(a.file);
+  study::add_command_line_set(def, a.sets);
+  const auto [k, n] = parse_shard(a.shard);
+  const std::set<std::string> fail_on = fail_on_statuses(a.fail_on);
+  if (a.out_given) check_output(a.out, "-o");
+  study::CaseTable t;
+  try {
+    t = study::expand(def);
+  } catch (const std::invalid_argument& e) {  // a design that cannot be built (e.g. unequal list levels)
+    throw config::ConfigError({{a.file, 0, "factors", "", e.what()}});
+  }
+  // Before any case runs (or the table is listed): the keys and the base at each factor's first and last level.
+  study::validate_study(def, t);
+  if (a.list) {
+    std::cout << "case";
+    for (const auto& key : t.keys) std::cout << "," << key;
+    const bool roles = def.design == "saltelli";
+    std::cout << (roles ? ",role" : "") << "\n";
+    for (std::size_t r = 0; r < t.rows.size(); ++r) {
+      std::cout << t.case_id[r];
+      for (double v : t.rows[r]) std::cout << "," << json_number(v);
+      if (roles) std::cout << "," << t.role[r];
+      std::cout << "\n";
+    }
+    return kOk;
+  }
+  study::ExecOptions o;
+  o.output = a.out_given ? a.out : "results/" + def.name + ".h5";
+  o.jobs = a.jobs;
+  o.resume = a.resume;
+  o.fail_fast = a.fail_fast;
+  o.progress = !a.quiet;
+  o.allow_large = a.allow_large;
+  o.shard = k;
+  o.shards = n;
+  o.command = "towsim study " + a.file;
+  // The study's size before it starts: refused beyond the limits, and announced when it is long.
+  const study::StudyEstimate est = study::estimate_study(def, t, k, n);
+  if (!a.allow_large) study::check_study_limits(est, {}, a.jobs);
+  if (est.wall_seconds(a.jobs) > 60.0) std::cerr << def.name << ": estimate " << est.str(a.jobs) << "\n";
+  make_parent(o.output);
+  const study::ExecReport r = study::run_study(def, o);
+  if (!r.stale.empty())
+    std::cerr << "resume: " << r.stale.size() << " finished case" << (r.stale.size() == 1 ? " was" : "s were")
+              << " made by a different configuration (the study, its base or the program changed) and ran again: "
+              << list_ids(r.stale) << "\n";
+  if (!r.invalid.empty())
+    std::cerr << "resume: " << r.invalid.size() << " case file" << (r.invalid.size() == 1 ? " was" : "s were")
+              << " unreadable or incomplete and ran again: " << list_ids(r.invalid) << " (" << r.invalid_reasons[0]
+              << ")\n";
+  std::cout << def.name << ": " << r.cases << " cases (" << r.skipped << " already done, " << r.ran << " run, "
+            << r.failures.size() << " failed) in " << r.wall_seconds << " s wall; " << r.case_seconds
+            << " s of simulation\n";
+  if (r.complete) std::cout << "wrote " << o.output << "\n";
+  else if (a.fail_fast && r.failed > 0)
+    std::cout << "stopped at the first failed case (--fail-fast); --resume runs the rest\n";
+  if (r.failed > 0 && a.fail_fast) {
+    std::cerr << study::failure_summary(r.failures, r.cases);
+    return kFailFast;
+  }
+  const bool fail = std::any_of(r.failures.begin(), r.failures.end(),
+                                [&](const study::CaseFailure& f) { return fail_on.count(f.status) > 0; });
+  if (r.failures.empty()) return kOk;
+  std::string list;
+  for (const auto& s : fail_on) list += (list.empty() ? "" : ",") + s;
+  if (fail) {
+    std::cerr << study::failure_summary(r.failures, r.cases) << "exit " << kCasesFailed << ": cases ended with status "
+              << list << " (--fail-on; 'towsim case " << o.output << " ID' prints a case's configuration)\n";
+    return kCasesFailed;
+  }
+  std::cout << study::failure_summary(r.failures, r.cases);
+  return kOk;
+}
+
+int merge_command(const std::string& out, const std::vector<std::string>& shards) {
+  check_output(out, "merge OUTPUT");
+  study::merge_shards(shards, out);
+  std::cout << "merged " << shards.size() << " shards into " << out << "\n";
+  return kOk;
+}
+
+int case_command(const std::string& study_h5, long long id) {
+  study::require_study_file(study_h5, "case");
+  const io::H5File f = io::H5File::open_read(study_h5);
+  const std::vector<long long> ids = f.read_ints("/case");
+  if (std::find(ids.begin(), ids.end(), id) == ids.end())
+    throw UsageError("case " + std::to_string(id) + " is not in " + study_h5 + " (cases " + std::to_string(ids.front()) +
+                     " to " + std::to_string(ids.back()) + ")");
+  // The configuration is rebuilt from the study file and its base as they are now: both must be unchanged.
+  const std::string study_file = f.attr_string("/", "study_file");
+  study::StudyDef s = study::load_study(study_file);
+  if (s.text != f.read_strings("/study_text").at(0))
+    throw std::runtime_error(study_file + " changed since " + study_h5 + " was made: case " + std::to_string(id) +
+                             "'s configuration cannot be rebuilt");
+  study::add_command_line_set(s, study::command_line_set_of(f));
+  const config::Source base = config::Source::from_file(s.base_path);
+  if (f.has_attr("/", "base_digest") && f.attr_string("/", "base_digest") != study::base_digest(base))
+    throw std::runtime_error(s.base_path + " (or a file it includes) changed since " + study_h5 +
+                             " was made: case " + std::to_string(id) + "'s configuration cannot be rebuilt");
+  const study::CaseTable t = study::expand(s);
+  const auto row = static_cast<std::size_t>(id);
+  const std::vector<std::string> status = f.read_strings("/results/status");
+  const auto at = static_cast<std::size_t>(std::find(ids.begin(), ids.end(), id) - ids.begin());
+  std::cout << "# case " << id << " of study " << s.name << " (" << study_h5 << "), status " << status[at] << "\n#";
+  for (std::size_t c = 0; c < t.keys.size(); ++c) std::cout << " " << t.keys[c] << "=" << json_number(t.rows[row][c]);
+  std::cout << "\n# re-run it: towsim case " << study_h5 << " " << id << " > case.yaml && towsim run case.yaml\n"
+            << base.with_overrides(study::case_overrides(s, t, row)).resolved_text() << "\n";
+  return kOk;
+}
+
+}  // namespace towsim::cli

@@ -1,0 +1,237 @@
+#include "towsim/study/table.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+#include <stdexcept>
+
+#include "towsim/study/sensitivity.hpp"
+
+namespace towsim::study {
+
+namespace {
+
+std::string format(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string full(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// The shortest trailing part of each key path that no other key ends with ("depth_setpoint_m").
+std::vector<std::string> short_keys(const std::vector<std::string>& keys) {
+  auto tail = [](const std::string& key, std::size_t parts) {
+    std::size_t at = key.size();
+    for (std::size_t p = 0; p < parts && at != std::string::npos && at > 0; ++p) at = key.rfind('.', at - 1);
+    return at == std::string::npos ? key : key.substr(at + 1);
+  };
+  std::vector<std::string> out;
+  for (const auto& key : keys) {
+    std::size_t parts = 1;
+    while (true) {
+      const std::string t = tail(key, parts);
+      bool unique = true;
+      for (const auto& other : keys)
+        if (&other != &key && (other == t || (other.size() > t.size() &&
+                                              other.compare(other.size() - t.size() - 1, t.size() + 1, "." + t) == 0)))
+          unique = false;
+      if (unique || t == key) {
+        out.push_back(t);
+        break;
+      }
+      ++parts;
+    }
+  }
+  return out;
+}
+
+// Column labels of the quantities: the name, with "tension" shortened to "T".
+std::string label(const std::string& quantity) {
+  if (quantity.rfind("tension_", 0) == 0) return "T_" + quantity.substr(8);
+  return quantity;
+}
+
+struct Column {
+  std::string head, units;
+  std::vector<std::string> cells;
+  bool left = false;
+};
+
+void print_columns(const std::vector<Column>& cols, std::size_t rows, std::ostream& os) {
+  std::vector<std::size_t> width;
+  for (const Column& c : cols) {
+    std::size_t w = std::max(c.head.size(), c.units.size());
+    for (const auto& s : c.cells) w = std::max(w, s.size());
+    width.push_back(w);
+  }
+  auto line = [&](auto cell) {
+    std::string out;
+    for (std::size_t k = 0; k < cols.size(); ++k) {
+      const std::string s = cell(cols[k]);
+      const std::string pad(width[k] - s.size(), ' ');
+      out += (k ? "  " : "") + (cols[k].left ? s + pad : pad + s);
+    }
+    while (!out.empty() && out.back() == ' ') out.pop_back();
+    os << out << "\n";
+  };
+  line([](const Column& c) { return c.head; });
+  line([](const Column& c) { return c.units; });
+  for (std::size_t i = 0; i < rows; ++i) line([i](const Column& c) { return c.cells[i]; });
+}
+
+std::vector<double> ok_values(const StudyResults& r, const std::vector<double>& v) {
+  std::vector<double> x;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (r.status[i] == "ok" && std::isfinite(v[i])) x.push_back(v[i]);
+  return x;
+}
+
+bool any_finite(const std::vector<double>& v) {
+  return std::any_of(v.begin(), v.end(), [](double x) { return std::isfinite(x); });
+}
+
+}  // namespace
+
+std::vector<std::string> table1_quantities(const StudyResults& r) {
+  std::vector<std::string> q = {"tension_top_level", "tension_top_turn_min", "tension_top_turn_max",
+                                "depth_level",       "depth_turn_max",       "speed_level",
+                                "speed_turn_min",    "roll_turn_max_abs",    "pitch_turn_max_abs"};
+  const auto rpm = r.q.find("rpm_level");
+  if (rpm != r.q.end() && any_finite(rpm->second))
+    q.insert(q.end(), {"rpm_level", "rmv_depth_level", "rmv_roll_turn_extreme", "power_limited_fraction"});
+  q.erase(std::remove_if(q.begin(), q.end(), [&](const std::string& n) { return r.q.count(n) == 0; }), q.end());
+  return q;
+}
+
+std::vector<std::string> parse_quantities(const StudyResults& r, const std::string& list) {
+  std::vector<std::string> out;
+  if (list == "all") {
+    for (const auto& [name, v] : r.q) out.push_back(name);
+    return out;
+  }
+  std::stringstream ss(list);
+  for (std::string name; std::getline(ss, name, ',');) {
+    (void)r.quantity(name);  // throws naming the quantities there are
+    out.push_back(name);
+  }
+  if (out.empty()) throw std::runtime_error("--quantities wants 'all' or a comma-separated list of quantities");
+  return out;
+}
+
+void print_table(const StudyResults& r, const std::vector<std::string>& quantities, UnitSystem u, std::ostream& os) {
+  const std::size_t n = r.cases();
+  os << "Study " << r.name << " (" << r.design << ", " << n << " cases; units " << unit_system_name(u)
+     << "): level flight and turn values\n";
+  const std::vector<std::string> shorts = short_keys(r.keys);
+  std::string legend;
+  for (std::size_t c = 0; c < r.keys.size(); ++c)
+    if (shorts[c] != r.keys[c]) legend += (legend.empty() ? "" : ", ") + shorts[c] + " = " + r.keys[c];
+  if (!legend.empty()) os << "factors: " << legend << "\n";
+  std::vector<Column> cols;
+  Column id{"case", "", {}, false};
+  for (long long c : r.case_id) id.cells.push_back(std::to_string(c));
+  cols.push_back(id);
+  for (std::size_t c = 0; c < r.keys.size(); ++c) {
+    Column f{shorts[c], "[" + r.key_units[c] + "]", {}, false};
+    for (double v : r.factors[c]) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "%g", v);
+      f.cells.push_back(buf);
+    }
+    cols.push_back(f);
+  }
+  cols.push_back({"status", "", r.status, true});
+  for (const auto& name : quantities) {
+    const DisplayUnit d = display(r.units.at(name), u);
+    Column q{label(name), "[" + d.units + "]", {}, false};
+    for (double v : r.q.at(name)) q.cells.push_back(format(d.show(v), d.decimals));
+    cols.push_back(q);
+  }
+  print_columns(cols, n, os);
+}
+
+void print_table_csv(const StudyResults& r, const std::vector<std::string>& quantities, UnitSystem u,
+                     std::ostream& os) {
+  std::vector<DisplayUnit> shown;
+  os << "case";
+  for (const auto& k : r.keys) os << "," << k;
+  os << ",status";
+  for (const auto& name : quantities) {
+    shown.push_back(display(r.units.at(name), u));
+    os << "," << name << (shown.back().suffix().empty() ? "" : "_" + shown.back().suffix());
+  }
+  os << ",reason\n";
+  for (std::size_t i = 0; i < r.cases(); ++i) {
+    os << r.case_id[i];
+    for (const auto& col : r.factors) os << "," << full(col[i]);
+    os << "," << r.status[i];
+    for (std::size_t k = 0; k < quantities.size(); ++k) os << "," << full(shown[k].show(r.q.at(quantities[k])[i]));
+    std::string reason = r.reason[i];
+    std::replace(reason.begin(), reason.end(), '"', '\'');
+    os << ",\"" << reason << "\"\n";
+  }
+}
+
+std::pair<double, double> wilson_interval(std::size_t k, std::size_t n) {
+  if (n == 0) return {NAN, NAN};
+  constexpr double z = 1.959963984540054;  // two-sided 95 %
+  const double nn = static_cast<double>(n), p = static_cast<double>(k) / nn, z2 = z * z;
+  const double centre = (p + z2 / (2 * nn)) / (1 + z2 / nn);
+  const double half = z / (1 + z2 / nn) * std::sqrt(p * (1 - p) / nn + z2 / (4 * nn * nn));
+  return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
+}
+
+void print_statistics(const StudyResults& r, const std::vector<Threshold>& thresholds, UnitSystem u,
+                      std::ostream& os) {
+  std::size_t ok = 0;
+  for (const auto& s : r.status) ok += s == "ok";
+  os << "Statistics of study " << r.name << " (" << r.design << ") over the " << ok << " successful of " << r.cases()
+     << " cases; units " << unit_system_name(u) << "\n";
+  std::vector<Column> cols{{"quantity", "", {}, true}, {"units", "", {}, true}, {"n", "", {}, false},
+                           {"mean", "", {}, false},   {"sd", "", {}, false},   {"p5", "", {}, false},
+                           {"p50", "", {}, false},    {"p95", "", {}, false},  {"min", "", {}, false},
+                           {"max", "", {}, false}};
+  std::size_t rows = 0;
+  for (const auto& [name, v] : r.q) {
+    const DisplayUnit d = display(r.units.at(name), u);
+    std::vector<double> x = ok_values(r, v);
+    if (x.empty()) continue;
+    for (double& a : x) a = d.show(a);
+    double mean = 0.0, ss = 0.0;
+    for (double a : x) mean += a / static_cast<double>(x.size());
+    for (double a : x) ss += (a - mean) * (a - mean);
+    const double sd = x.size() > 1 ? std::sqrt(ss / static_cast<double>(x.size() - 1)) : NAN;
+    const int dec = d.decimals + 1;
+    const std::vector<std::string> cells = {name, d.units, std::to_string(x.size()), format(mean, dec), format(sd, dec),
+                                            format(percentile(x, 5), dec), format(percentile(x, 50), dec),
+                                            format(percentile(x, 95), dec),
+                                            format(*std::min_element(x.begin(), x.end()), dec),
+                                            format(*std::max_element(x.begin(), x.end()), dec)};
+    for (std::size_t k = 0; k < cols.size(); ++k) cols[k].cells.push_back(cells[k]);
+    ++rows;
+  }
+  print_columns(cols, rows, os);
+  for (const Threshold& th : thresholds) {
+    const std::vector<double> x = ok_values(r, r.quantity(th.quantity));
+    const DisplayUnit d = display(r.units.at(th.quantity), u);
+    const std::size_t above = static_cast<std::size_t>(std::count_if(x.begin(), x.end(), [&](double a) {
+      return d.show(a) > th.value;
+    }));
+    const auto [lo, hi] = wilson_interval(above, x.size());
+    char buf[320];
+    std::snprintf(buf, sizeof buf, "P(%s > %g %s) = %.4f (%zu of %zu cases; 95 %% interval [%.4f, %.4f])\n",
+                  th.quantity.c_str(), th.value, d.units.c_str(), x.empty() ? NAN : double(above) / double(x.size()),
+                  above, x.size(), lo, hi);
+    os << buf;
+  }
+}
+
+}  // namespace towsim::study

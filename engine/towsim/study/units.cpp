@@ -1,0 +1,40 @@
+#include "towsim/study/units.hpp"
+
+#include <stdexcept>
+
+namespace towsim::study {
+
+namespace {
+constexpr double kLbfPerNewton = 1.0 / 4.4482216152605, kKnotPerMs = 3600.0 / 1852.0,
+                 kDegPerRad = 180.0 / 3.14159265358979323846;
+}
+
+UnitSystem parse_unit_system(const std::string& name) {
+  if (name == "si") return UnitSystem::si;
+  if (name == "trials") return UnitSystem::trials;
+  throw std::invalid_argument("--units wants si (N, m, m/s, rad) or trials (lbf, m, kn, deg), got '" + name + "'");
+}
+
+const char* unit_system_name(UnitSystem u) { return u == UnitSystem::si ? "si" : "trials"; }
+
+std::string DisplayUnit::suffix() const {
+  if (units == "1") return "";
+  std::string s = units;
+  for (char& c : s)
+    if (c == '/' || c == '^' || c == ' ') c = '_';
+  return s;
+}
+
+DisplayUnit display(const std::string& si, UnitSystem u) {
+  const bool trials = u == UnitSystem::trials;
+  if (si == "N") return trials ? DisplayUnit{"lbf", kLbfPerNewton, 0} : DisplayUnit{"N", 1.0, 0};
+  if (si == "m/s") return trials ? DisplayUnit{"kn", kKnotPerMs, 2} : DisplayUnit{"m/s", 1.0, 2};
+  if (si == "rad") return trials ? DisplayUnit{"deg", kDegPerRad, 2} : DisplayUnit{"rad", 1.0, 4};
+  if (si == "m") return {"m", 1.0, 2};
+  if (si == "rpm") return {"rpm", 1.0, 0};
+  if (si == "s") return {"s", 1.0, 1};
+  if (si == "1") return {"1", 1.0, 3};
+  return {si, 1.0, 3};
+}
+
+}  // namespace towsim::study

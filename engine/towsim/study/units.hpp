@@ -1,0 +1,29 @@
+// Units in which study summaries are shown: `si` (as stored: N, m, m/s, rad, rpm, s) or `trials` (as sea
+// trials report them: force in lbf, speed in knots, angles in degrees; lengths in m). The table, its CSV,
+// the statistics and the envelope all convert through display(), so one choice holds for every output.
+#pragma once
+#include <string>
+
+namespace towsim::study {
+
+enum class UnitSystem { si, trials };
+
+/// "si" or "trials"; anything else is std::invalid_argument naming the accepted values.
+UnitSystem parse_unit_system(const std::string& name);
+const char* unit_system_name(UnitSystem u);
+
+struct DisplayUnit {
+  std::string units;   ///< shown units ("lbf", "kn", "deg", or the stored units)
+  double scale = 1.0;  ///< shown = stored * scale
+  int decimals = 2;    ///< for tables
+  double show(double stored) const { return stored * scale; }
+  /// The stored value of a value given in the shown units (an --exceed threshold).
+  double stored(double shown) const { return shown / scale; }
+  /// A suffix for column names: "N", "lbf", "m_s", "kn", "deg", ""; never contains '/'.
+  std::string suffix() const;
+};
+
+/// How a value stored in `si_units` is shown in the system `u`.
+DisplayUnit display(const std::string& si_units, UnitSystem u);
+
+}  // namespace towsim::study

@@ -1,0 +1,78 @@
+#include "towsim/study/validate.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <set>
+
+#include "towsim/config/error.hpp"
+#include "towsim/config/load_model.hpp"
+#include "towsim/config/source.hpp"
+
+namespace towsim::study {
+
+namespace {
+
+std::string fmt(double v) {
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
+}
+
+// The problems of a configuration that are not cross-checks between keys (none: empty).
+std::vector<config::Problem> own_problems(const config::Source& base, const std::vector<std::string>& overrides) {
+  try {
+    (void)config::load_model(base.with_overrides(overrides), false);
+  } catch (const config::CrossCheckError&) {
+  } catch (const config::ConfigError& e) {
+    return e.problems();
+  } catch (const std::exception& e) {
+    return {{"--set", 0, overrides.empty() ? "" : overrides.back(), "", e.what()}};
+  }
+  return {};
+}
+
+// A problem from an override names "--set": point it at the study file's line of `key` instead (a key of
+// `towsim study --set` keeps "--set"); `what` says which factor level caused it.
+config::Problem in_study_file(const StudyDef& s, config::Problem p, const std::string& key, const std::string& what) {
+  if (!what.empty()) p.message = what + ": " + p.message;
+  const auto line = s.key_lines.find(key);
+  if (p.file == "--set" && line != s.key_lines.end()) {
+    p.file = s.file;
+    p.line = line->second;
+  }
+  return p;
+}
+
+}  // namespace
+
+void validate_study(const StudyDef& s, const CaseTable& t) {
+  const config::Source base = config::Source::from_file(s.base_path);
+  std::vector<config::Problem> out;
+  // The base with the fixed overrides (as case_overrides gives them): every case starts from it.
+  std::vector<std::string> fixed = s.fixed;
+  fixed.push_back("output.rate_hz=" + fmt(s.output_rate));
+  const std::vector<config::Problem> at_base = own_problems(base, fixed);
+  for (const config::Problem& p : at_base) out.push_back(in_study_file(s, p, p.key, ""));
+  if (!out.empty()) throw config::ConfigError(out);
+  // Each factor (and tie) at its lowest and highest value, the others at the base.
+  std::set<std::string> seen;
+  for (std::size_t c = 0; c < t.keys.size(); ++c) {
+    if (t.rows.empty()) break;
+    double lo = t.rows[0][c], hi = lo;
+    for (const auto& row : t.rows) {
+      lo = std::min(lo, row[c]);
+      hi = std::max(hi, row[c]);
+    }
+    for (double level : {lo, hi}) {
+      std::vector<std::string> o = fixed;
+      o.push_back(t.keys[c] + "=" + fmt(level));
+      for (const config::Problem& p : own_problems(base, o))  // (a misspelt key once, not once per level)
+        if (seen.insert(p.key + "\n" + p.message).second)
+          out.push_back(in_study_file(s, p, t.keys[c], "factor '" + t.keys[c] + "' at " + fmt(level)));
+      if (lo == hi) break;
+    }
+  }
+  if (!out.empty()) throw config::ConfigError(out);
+}
+
+}  // namespace towsim::study

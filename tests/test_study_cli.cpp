@@ -1,0 +1,301 @@
+// The study commands as a user meets them (issue 10, items 4, 5 and 9): a mistake in a study fails before
+// any case runs and names the study file's line; failed cases are counted and listed and give a documented
+// exit code; --set and `towsim case` (whose configuration reruns the case to the bit); tables with one
+// aligned line per case and the same units in the table, its CSV, the statistics and the envelope; the
+// envelope refuses what it cannot draw.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+#include "support.hpp"
+#include "towsim/io/h5_file.hpp"
+#include "towsim/study/table.hpp"
+
+namespace fs = std::filesystem;
+using towsim::io::H5File;
+using towsim::test::TempDir;
+
+namespace {
+
+const auto sh = [](const std::string& args, int seconds = 60) { return towsim::test::towsim_cli(args, seconds); };
+const std::string kCfg = std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml";
+
+// Short runs of the prescribed tow point over depth x speed x towfish mass; a depth of 150 m is deeper than
+// the 120 m scope, so cases 4 to 7 are errors (a cross-check: the study runs them and records why).
+std::string grid_study(const std::string& extra = "") {
+  return "name: g\nbase: " + kCfg +
+         "\nset: {simulation.duration_s: 6, simulation.step_s: 0.05, tow_point.turn.start_s: 2, cable.length_m: 120}\n"
+         "design: grid\nfactors:\n"
+         "  - {key: towfish.control.depth_setpoint_m, values: [60, 150]}\n"
+         "  - {key: tow_point.speed_kn, values: [8, 10]}\n"
+         "  - {key: towfish.mass_kg, values: [500, 560]}\n"
+         "output: {rate_hz: 2}\n" +
+         extra;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+  std::vector<std::string> out;
+  std::stringstream ss(text);
+  for (std::string l; std::getline(ss, l);) out.push_back(l);
+  return out;
+}
+
+// Whitespace-separated tokens of a line with their [begin, end) columns.
+std::vector<std::pair<std::size_t, std::size_t>> spans(const std::string& line) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  std::size_t i = 0;
+  while (i < line.size()) {
+    while (i < line.size() && line[i] == ' ') ++i;
+    if (i == line.size()) break;
+    const std::size_t b = i;
+    while (i < line.size() && line[i] != ' ') ++i;
+    out.emplace_back(b, i);
+  }
+  return out;
+}
+
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> out;
+  std::stringstream ss(line);
+  for (std::string f; std::getline(ss, f, ',');) out.push_back(f);
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("a misspelt factor key or a bad level stops a study before any case runs, naming the study file's line",
+          "[study][cli]") {
+  TempDir d("loud");
+  struct Bad {
+    std::string body, message;
+  };
+  const std::string head = "name: b\nbase: " + kCfg + "\nset: {simulation.duration_s: 4}\ndesign: grid\nfactors:\n";
+  const std::vector<Bad> bad = {
+      {head + "  - {key: tow_point.speed_kn, values: [8, 10]}\n  - {key: cable.lenght_m, values: [150, 250]}\n",
+       "b.yaml:7: key 'cable.lenght_m' = '150': factor 'cable.lenght_m' at 150: unknown key"},
+      {head + "  - {key: cable.diameter_m, values: [0.01, -1]}\n",
+       "b.yaml:6: key 'cable.diameter_m' = '-1': factor 'cable.diameter_m' at -1: must be > 0"},
+      {"name: b\nbase: " + kCfg + "\nset: {simulation.duraton_s: 4}\ndesign: list\nfactors:\n"
+                                  "  - {key: tow_point.speed_kn, values: [8, 10]}\n",
+       "b.yaml:3: key 'simulation.duraton_s'"},
+  };
+  for (const Bad& b : bad) {
+    const auto r = sh("study " + d.file("b.yaml", b.body) + " -q -o " + (d / "b.h5"));
+    INFO(r.out);
+    CHECK(r.code == 2);
+    CHECK_THAT(r.out, Catch::Contains(b.message));
+    CHECK_FALSE(fs::exists(d / "b.h5"));
+    CHECK_FALSE(fs::exists(d / "b.h5.d"));  // no case ran
+  }
+  // The misspelt key is reported once, not once per level.
+  const auto r = sh("study " + d.file("b.yaml", bad[0].body) + " -q -o " + (d / "b.h5"));
+  CHECK(r.out.find("unknown key") == r.out.rfind("unknown key"));
+}
+
+TEST_CASE("failed cases are counted by status and listed, exit 9 when one errored; --set, shards and towsim case",
+          "[study][cli]") {
+  TempDir d("fails");
+  const std::string study = d.file("g.yaml", grid_study());
+  const std::string out = d / "g.h5";
+  const auto r = sh("study " + study + " -q -j 2 -o " + out);
+  INFO(r.out);
+  CHECK(r.code == 9);
+  CHECK_THAT(r.out, Catch::Contains("4 of 8 cases failed: 4 error"));
+  for (const char* id : {"error: case 4: ", "error: case 5: ", "error: case 6: ", "... and 1 more"})
+    CHECK_THAT(r.out, Catch::Contains(id));
+  CHECK_THAT(r.out, Catch::Contains("deeper than the tow point depth plus the cable scope"));
+  CHECK(fs::exists(out));  // what was computed is kept
+  // The failures are reported again on resume (from the case files), and the exit code is configurable.
+  const auto none = sh("study " + study + " -q --resume --fail-on none -o " + out);
+  CHECK(none.code == 0);
+  CHECK_THAT(none.out, Catch::Contains("8 already done"));
+  CHECK_THAT(none.out, Catch::Contains("4 of 8 cases failed: 4 error"));
+  CHECK(sh("study " + study + " -q --resume --fail-on diverged,lost_control -o " + out).code == 0);
+  CHECK(sh("study " + study + " -q --resume --fail-on error,infeasible -o " + out).code == 9);
+  CHECK(sh("study " + study + " -q --resume --fail-on bogus -o " + out).code == 2);
+
+  // --set applies to every case and is recorded; a factor key cannot be set.
+  const auto set = sh("study " + study + " -q --fail-on none --set simulation.duration_s=3 -o " + (d / "s.h5"));
+  REQUIRE(set.code == 0);
+  const H5File f = H5File::open_read(d / "s.h5");
+  CHECK(f.read_doubles("/histories/time").size() == 7);  // 3 s at 2 Hz; the study's own 6 s gives 13
+  CHECK(H5File::open_read(out).read_doubles("/histories/time").size() == 13);
+  CHECK(f.attr_strings("/", "command_line_set") == std::vector<std::string>{"simulation.duration_s=3"});
+  const auto factor = sh("study " + study + " -q --set tow_point.speed_kn=9 -o " + (d / "x.h5"));
+  CHECK(factor.code == 2);
+  CHECK_THAT(factor.out, Catch::Contains("--set: key 'tow_point.speed_kn' = '9': is a factor of the study"));
+  // Shards with the same --set merge into the same file (a fake job array: --shard K/N, then merge).
+  for (const char* k : {"1/2", "2/2"})
+    CHECK(sh("study " + study + " -q --fail-on none --set simulation.duration_s=3 --shard " + k + " -o " +
+             (d / ("part" + std::string(1, k[0]) + ".h5")))
+              .code == 0);
+  REQUIRE(sh("merge " + (d / "m.h5") + " " + (d / "part1.h5") + " " + (d / "part2.h5")).code == 0);
+  CHECK(H5File::open_read(d / "m.h5").read_doubles("/histories/tension_top") == f.read_doubles("/histories/tension_top"));
+
+  // towsim case: the resolved configuration of case 3, which towsim run reproduces to the bit.
+  const auto cas = towsim::test::towsim_cli("case " + (d / "s.h5") + " 3", 30, false);
+  REQUIRE(cas.code == 0);
+  CHECK_THAT(cas.out, Catch::Contains("# case 3 of study g"));
+  CHECK_THAT(cas.out, Catch::Contains("tow_point.speed_kn=10"));
+  const std::string yaml = d.file("case3.yaml", cas.out);
+  REQUIRE(sh("run " + yaml + " -o " + (d / "r3.h5")).code == 0);
+  const H5File run = H5File::open_read(d / "r3.h5");
+  std::vector<std::size_t> dims;
+  const auto hist = f.read_doubles("/histories/tension_top", &dims);
+  const auto row = std::vector<double>(hist.begin() + 3 * static_cast<long>(dims[1]), hist.begin() + 4 * static_cast<long>(dims[1]));
+  CHECK(run.read_doubles("/history/tension_top") == row);
+  CHECK(run.read_doubles("/history/time") == f.read_doubles("/histories/time"));
+  const auto missing = sh("case " + (d / "s.h5") + " 99");
+  CHECK(missing.code == 2);
+  CHECK_THAT(missing.out, Catch::Contains("case 99 is not in"));
+}
+
+TEST_CASE("towsim table: one aligned line per case, units on every column, the same units in CSV, stats and envelope",
+          "[study][cli][table]") {
+  TempDir d("table");
+  const std::string out = d / "g.h5";
+  REQUIRE(sh("study " + d.file("g.yaml", grid_study()) + " -q --fail-on none -o " + out).code == 0);
+
+  // The table: title, factor legend, header, units, then exactly one line per case, aligned.
+  const auto t = towsim::test::towsim_cli("table " + out + " --units trials", 30, false);
+  REQUIRE(t.code == 0);
+  const auto lines = lines_of(t.out);
+  REQUIRE(lines.size() == 4 + 8);
+  CHECK_THAT(lines[1], Catch::Contains("depth_setpoint_m = towfish.control.depth_setpoint_m"));
+  const auto head = spans(lines[2]), units = spans(lines[3]);
+  REQUIRE(lines[2].rfind("case", 0) == 0);
+  CHECK(units.size() == head.size() - 2);  // every column but the case id and the status has units
+  for (const auto& [b, e] : units) {
+    CHECK(lines[3][b] == '[');
+    CHECK(lines[3][e - 1] == ']');
+    bool under = false;
+    for (const auto& h : head) under = under || h.second == e;
+    CHECK(under);
+  }
+  for (std::size_t i = 0; i < 8; ++i) {
+    const auto cells = spans(lines[4 + i]);
+    INFO(lines[4 + i]);
+    REQUIRE(cells.size() == head.size());
+    for (std::size_t k = 0; k < cells.size(); ++k) CHECK((cells[k].second == head[k].second || cells[k].first == head[k].first));
+    CHECK(lines[4 + i].substr(cells[0].first, cells[0].second - cells[0].first) == std::to_string(i));
+  }
+  for (const char* u : {"[lbf]", "[kn]", "[deg]", "[m]"}) CHECK_THAT(lines[3], Catch::Contains(u));
+  CHECK_THAT(lines[3], !Catch::Contains("[N]"));
+
+  // The CSV: the same columns (and a reason), in the same units, at full precision.
+  const auto c = towsim::test::towsim_cli("table " + out + " --units trials --csv", 30, false);
+  REQUIRE(c.code == 0);
+  const auto rows = lines_of(c.out);
+  const auto names = csv_fields(rows[0]);
+  REQUIRE(names.size() == head.size() + 1);
+  CHECK(names.back() == "reason");
+  for (std::size_t k = 5; k < head.size(); ++k) {
+    std::string label = lines[2].substr(head[k].first, head[k].second - head[k].first);
+    if (label.rfind("T_", 0) == 0) label = "tension_" + label.substr(2);
+    CHECK(names[k].rfind(label, 0) == 0);
+  }
+  CHECK(names[5] == "tension_top_level_lbf");
+  const H5File f = H5File::open_read(out);
+  const auto T = f.read_doubles("/results/tension_top_level");
+  std::vector<double> ok_lbf;
+  for (std::size_t i = 0; i < 8; ++i) {
+    const auto v = csv_fields(rows[1 + i]);
+    if (i < 4) {
+      CHECK(std::stod(v[5]) == Approx(T[i] / 4.4482216152605).epsilon(1e-15));
+      ok_lbf.push_back(std::stod(v[5]));
+    } else {
+      CHECK(v[4] == "error");
+    }
+  }
+  const auto kn = csv_fields(rows[1])[10];
+  CHECK(std::stod(kn) == Approx(f.read_doubles("/results/speed_level")[0] * 3600 / 1852).epsilon(1e-15));
+
+  // --stats in the same units: mean and standard deviation of the successful cases, P(T > V) with its interval.
+  double mean = 0, ss = 0;
+  for (double v : ok_lbf) mean += v / 4;
+  for (double v : ok_lbf) ss += (v - mean) * (v - mean);
+  const double sd = std::sqrt(ss / 3);
+  char ex[64];
+  std::snprintf(ex, sizeof ex, "tension_top_level=%.6f", mean);
+  const double threshold = std::stod(std::string(ex).substr(18));
+  const auto s = towsim::test::towsim_cli("table " + out + " --units trials --stats --exceed " + ex, 30, false);
+  REQUIRE(s.code == 0);
+  bool found = false;
+  for (const auto& l : lines_of(s.out)) {
+    if (l.rfind("tension_top_level ", 0) != 0) continue;
+    found = true;
+    std::stringstream ls(l);
+    std::string name, unit;
+    double n = 0, m = 0, sdev = 0;
+    ls >> name >> unit >> n >> m >> sdev;
+    CHECK(unit == "lbf");
+    CHECK(n == 4);
+    CHECK(m == Approx(mean).margin(0.05));
+    CHECK(sdev == Approx(sd).margin(0.05));
+  }
+  CHECK(found);
+  const std::size_t above = static_cast<std::size_t>(std::count_if(ok_lbf.begin(), ok_lbf.end(), [&](double v) { return v > threshold; }));
+  const auto [lo, hi] = towsim::study::wilson_interval(above, 4);
+  char expect[200];
+  std::snprintf(expect, sizeof expect, "lbf) = %.4f (%zu of 4 cases; 95 %% interval [%.4f, %.4f])", above / 4.0, above, lo, hi);
+  CHECK_THAT(s.out, Catch::Contains(expect));
+
+  // The envelope in the same units; a third factor that varies within the cells needs --reduce.
+  const std::string x = " --x towfish.control.depth_setpoint_m --y tow_point.speed_kn --z tension_top_level";
+  const auto three = sh("envelope " + out + x);
+  CHECK(three.code == 1);
+  CHECK_THAT(three.out, Catch::Contains("also varies towfish.mass_kg"));
+  CHECK_THAT(three.out, Catch::Contains("--reduce max"));
+  const auto e = towsim::test::towsim_cli("envelope " + out + x + " --reduce max --units trials", 30, false);
+  REQUIRE(e.code == 0);
+  const auto erows = lines_of(e.out);
+  CHECK(erows[0] == "towfish.control.depth_setpoint_m,tow_point.speed_kn,max_tension_top_level_lbf,state");
+  CHECK(std::stod(csv_fields(erows[1])[2]) == Approx(std::max(ok_lbf[0], ok_lbf[1])).epsilon(1e-15));
+  CHECK(csv_fields(erows[2])[3] == "error");  // depth 150 m at 8 kn
+  // --png without -o: the PNG only (no CSV on standard output, no CSV left beside it).
+  const auto png = sh("envelope " + out + x + " --reduce max --png " + (d / "map.png"));
+  REQUIRE(png.code == 0);
+  CHECK_THAT(png.out, !Catch::Contains("state"));
+  CHECK(fs::file_size(d / "map.png") > 1000);
+  for (const auto& entry : fs::directory_iterator(d.path)) CHECK(entry.path().extension() != ".csv");
+  const auto same = sh("envelope " + out + " --x tow_point.speed_kn --y tow_point.speed_kn --z depth_level");
+  CHECK(same.code == 1);
+  CHECK_THAT(same.out, Catch::Contains("a map needs two different factors"));
+}
+
+TEST_CASE("Wilson score intervals match the published values", "[study][table]") {
+  // Newcombe, "Two-sided confidence intervals for the single proportion", Stat. Med. 17 (1998), Table I.
+  const auto [a0, b0] = towsim::study::wilson_interval(0, 10);
+  CHECK(a0 == 0.0);
+  CHECK(b0 == Approx(0.2775).margin(5e-5));
+  const auto [a5, b5] = towsim::study::wilson_interval(5, 10);
+  CHECK(a5 == Approx(0.2366).margin(5e-5));
+  CHECK(b5 == Approx(0.7634).margin(5e-5));
+  const auto [a10, b10] = towsim::study::wilson_interval(10, 10);
+  CHECK(a10 == Approx(0.7225).margin(5e-5));
+  CHECK(b10 == Approx(1.0).margin(1e-12));
+}
+
+TEST_CASE("table and envelope say what a run file or a Monte Carlo file is instead of failing on it",
+          "[study][cli]") {
+  TempDir d("kinds");
+  REQUIRE(sh("run " + kCfg + " --set simulation.duration_s=1 -o " + (d / "run.h5")).code == 0);
+  const auto t = sh("table " + (d / "run.h5"));
+  CHECK(t.code == 1);
+  CHECK_THAT(t.out, Catch::Contains("is a run file (towsim run), not a study file"));
+  CHECK_THAT(t.out, !Catch::Contains("attribute 'study' not found"));
+  const std::string mc = d.file("mc.yaml", "name: mc\nbase: " + kCfg +
+                                                "\nset: {simulation.duration_s: 2, simulation.step_s: 0.05}\n"
+                                                "design: monte_carlo\nsamples: 3\nfactors:\n"
+                                                "  - {key: tow_point.speed_kn, distribution: {type: uniform, low: 8, high: 10}}\n"
+                                                "  - {key: towfish.mass_kg, distribution: {type: normal, mean: 530, sd: 5}}\n");
+  REQUIRE(sh("study " + mc + " -q -o " + (d / "mc.h5")).code == 0);
+  const auto e = sh("envelope " + (d / "mc.h5") + " --x tow_point.speed_kn --y towfish.mass_kg --z depth_level");
+  CHECK(e.code == 1);
+  CHECK_THAT(e.out, Catch::Contains("is a monte_carlo design"));
+  CHECK_THAT(e.out, Catch::Contains("--stats"));
+}
