@@ -1,4 +1,5 @@
 // Study engine: random streams, inverse normal CDF, distributions, Sobol points and designs.
+#include <array>
 #include <algorithm>
 #include <boost/random/sobol.hpp>
 #include <catch2/catch.hpp>
@@ -119,7 +120,7 @@ TEST_CASE("Stream: documented key/counter layout, reproducible, order independen
   }
 }
 
-TEST_CASE("inverse normal CDF (AS 241) against high-precision values", "[study]") {
+TEST_CASE("inverse normal CDF (Boost.Math) against high-precision values", "[study]") {
   // Phi^-1 of the double p, computed with mpmath at 420 digits.
   const std::vector<std::pair<double, double>> known = {
       {0.975, 1.9599639845400538556},        {1e-10, -6.3613409024040561991},
@@ -147,6 +148,46 @@ TEST_CASE("inverse normal CDF (AS 241) against high-precision values", "[study]"
     INFO("p = " << p);
     const double z = inverse_normal_cdf(p);
     CHECK(normal_cdf(z) == Approx(p).epsilon(1e-15 * (1.0 + z * z)));
+  }
+}
+
+TEST_CASE("Boost.Math quantiles give the values of the hand-written AS 241 code they replaced", "[study]") {
+  // Printed by towsim c98db68 (AS 241 and the quantiles built on it) at 17 digits. AS 241 is accurate to
+  // about 1e-16 and Boost.Math to a few ulp: they agree to 1e-15 relative (and 1e-15 absolute near 0),
+  // so a study's samples move by at most that.
+  const std::vector<std::pair<double, double>> phi_inv = {
+      {1e-300, -37.047096299361201},      {9.9999999999999995e-21, -9.2623400897984052},
+      {1e-10, -6.3613409024040557},       {1.0000000000000001e-05, -4.2648907939228256},
+      {0.001, -3.0902323061678132},       {0.024250000000000001, -1.9729610513118845},
+      {0.074999999999999997, -1.4395314709384557}, {0.29999999999999999, -0.52440051270804067},
+      {0.5, 0},                           {0.59999999999999998, 0.25334710313579978},
+      {0.92500000000000004, 1.4395314709384559},   {0.97575000000000001, 1.9729610513118847},
+      {0.999, 3.0902323061678132},        {0.99999999989999999, 6.3613408896974208},
+      {0.99999999999999989, 8.2095361516013856}};
+  const auto close = [](double a, double b) { return std::fabs(a - b) <= 1e-15 * std::max(1.0, std::fabs(b)); };
+  for (const auto& [p, z] : phi_inv) {
+    INFO("p = " << p << ": " << inverse_normal_cdf(p) << " vs " << z);
+    CHECK(close(inverse_normal_cdf(p), z));
+  }
+  // u; normal(2, 0.5); lognormal(median 3, sigma 0.4); truncated_normal(0.2, 0.03, 0.15, 0.3);
+  // truncated_normal(0, 1, 4, inf) (far in the upper tail).
+  const std::vector<std::array<double, 5>> quantiles = {
+      {9.9999999999999998e-13, -1.5172419126505661, 0.17993110678258839, 0.15000000000028701, 4.0000000000002363},
+      {0.01, 0.83682606297957962, 1.1830231326738525, 0.15266662039641027, 4.0023777981365249},
+      {0.25, 1.6627551249019592, 2.2906059477984608, 0.18302340760040839, 4.0675654738433114},
+      {0.5, 2, 3, 0.20178180432615728, 4.1611042785978807},
+      {0.75, 2.3372448750980408, 3.9290913431225691, 0.22134626094601947, 4.3167320295267357},
+      {0.98999999999999999, 3.1631739370204204, 7.6076280771098066, 0.26985038347337453, 4.9807372809682446},
+      {0.99999999999900002, 5.5172434550239178, 50.019206050734411, 0.29999999998148658, 8.3588341509558735}};
+  const Distribution n = Distribution::normal(2.0, 0.5), ln = Distribution::lognormal(3.0, 0.4),
+                     tn = Distribution::truncated_normal(0.2, 0.03, 0.15, 0.3),
+                     tail = Distribution::truncated_normal(0.0, 1.0, 4.0, std::numeric_limits<double>::infinity());
+  for (const auto& q : quantiles) {
+    INFO("u = " << q[0]);
+    CHECK(close(n.quantile(q[0]), q[1]));
+    CHECK(close(ln.quantile(q[0]), q[2]));
+    CHECK(close(tn.quantile(q[0]), q[3]));
+    CHECK(std::fabs(tail.quantile(q[0]) - q[4]) <= 1e-12 * q[4]);  // the tail's Phi(4) loses digits
   }
 }
 

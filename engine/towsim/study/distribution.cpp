@@ -1,5 +1,8 @@
 #include "towsim/study/distribution.hpp"
 
+#include <boost/math/distributions/lognormal.hpp>
+#include <boost/math/distributions/normal.hpp>
+
 #include <algorithm>
 #include <cmath>
 #include <iomanip>
@@ -12,6 +15,10 @@
 namespace towsim::study {
 namespace {
 
+// Boost.Math with errors as values: the parameters are validated before any quantile is asked for.
+using Policy = boost::math::policies::policy<boost::math::policies::domain_error<boost::math::policies::ignore_error>,
+                                             boost::math::policies::overflow_error<boost::math::policies::ignore_error>>;
+
 template <class... Ts>
 struct Overloaded : Ts... {
   using Ts::operator()...;
@@ -20,8 +27,6 @@ template <class... Ts>
 Overloaded(Ts...) -> Overloaded<Ts...>;
 
 constexpr double kMinTruncatedMass = 1e-10;
-constexpr double kInvSqrt2 = 0.70710678118654752440;
-constexpr double kInvSqrt2Pi = 0.39894228040143267794;
 
 std::string num(double v) {
   std::ostringstream os;
@@ -35,11 +40,6 @@ std::string list(const std::vector<double>& v) {
   return s + "]";
 }
 
-// Upper tail Q(x) = 1 - Phi(x), accurate for large x.
-double upper_tail(double x) { return 0.5 * std::erfc(x * kInvSqrt2); }
-
-double normal_pdf(double x) { return std::isinf(x) ? 0.0 : kInvSqrt2Pi * std::exp(-0.5 * x * x); }
-
 // Standardised truncation a = (lo - mean)/sd, b = (hi - mean)/sd with Phi(a), Q(b) and the mass
 // Z = Phi(b) - Phi(a), Z formed from the tail on the interval's side so it keeps its digits.
 struct Truncation {
@@ -51,9 +51,9 @@ Truncation truncation(const Distribution::TruncatedNormal& t) {
   r.a = (t.lo - t.mean) / t.sd;
   r.b = (t.hi - t.mean) / t.sd;
   r.phi_a = normal_cdf(r.a);
-  r.q_b = upper_tail(r.b);
+  r.q_b = normal_upper_tail(r.b);
   if (r.a > 0.0)
-    r.mass = upper_tail(r.a) - r.q_b;
+    r.mass = normal_upper_tail(r.a) - r.q_b;
   else if (r.b < 0.0)
     r.mass = normal_cdf(r.b) - r.phi_a;
   else
@@ -169,7 +169,9 @@ double Distribution::quantile(double u) const {
   return std::visit(
       Overloaded{
           [&](const Uniform& p) { return std::clamp(p.lo + u * (p.hi - p.lo), p.lo, p.hi); },
-          [&](const Normal& p) { return p.mean + p.sd * inverse_normal_cdf(u); },
+          [&](const Normal& p) {
+            return boost::math::quantile(boost::math::normal_distribution<double, Policy>(p.mean, p.sd), u);
+          },
           [&](const TruncatedNormal& p) {
             // Phi(z) = Phi(a) + u Z, or equivalently Q(z) = Q(b) + (1 - u) Z: use the one whose
             // probability is below 1/2 so the inverse sees a well-resolved tail probability.
@@ -179,7 +181,9 @@ double Distribution::quantile(double u) const {
                                           : -inverse_normal_cdf(t.q_b + (1.0 - u) * t.mass);
             return std::clamp(p.mean + p.sd * z, p.lo, p.hi);
           },
-          [&](const LogNormal& p) { return p.median * std::exp(p.sigma * inverse_normal_cdf(u)); },
+          [&](const LogNormal& p) {
+            return boost::math::quantile(boost::math::lognormal_distribution<double, Policy>(std::log(p.median), p.sigma), u);
+          },
           [&](const Discrete& p) {
             const double total = std::accumulate(p.weights.begin(), p.weights.end(), 0.0);
             const double target = u * total;
@@ -208,7 +212,7 @@ double Distribution::cdf(double x) const {
             const Truncation t = truncation(p);
             const double s = (x - p.mean) / p.sd;
             const double f = s <= 0.0 ? (normal_cdf(s) - t.phi_a) / t.mass
-                                      : 1.0 - (upper_tail(s) - t.q_b) / t.mass;
+                                      : 1.0 - (normal_upper_tail(s) - t.q_b) / t.mass;
             return std::clamp(f, 0.0, 1.0);
           },
           [&](const LogNormal& p) {

@@ -1,6 +1,8 @@
 // Input distributions of uncertainty studies, sampled by inverse transform: every design maps its
 // uniforms u in (0, 1) through quantile(u) (Devroye, "Non-Uniform Random Variate Generation",
-// Springer 1986, ch. II.2), so stratification of the uniforms (LHS, Sobol) carries over.
+// Springer 1986, ch. II.2), so stratification of the uniforms (LHS, Sobol) carries over. The normal and
+// lognormal quantiles are Boost.Math's (boost::math::normal, boost::math::lognormal); the truncated normal
+// inverts Boost's normal CDF on the side of its interval where the tail probability keeps its digits.
 //
 //   uniform(lo, hi)                       lo < hi
 //   normal(mean, sd)                      sd > 0

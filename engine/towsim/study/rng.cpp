@@ -1,6 +1,7 @@
 #include "towsim/study/rng.hpp"
 
 #include <Random123/philox.h>
+#include <boost/math/distributions/normal.hpp>
 
 #include <cmath>
 #include <limits>
@@ -11,38 +12,10 @@ namespace towsim::study {
 
 namespace {
 
-// AS 241 (PPND16) coefficients, lowest degree first; the denominators' constant term is 1.
-constexpr std::array<double, 8> kA = {
-    3.3871328727963666080e+0, 1.3314166789178437745e+2, 1.9715909503065514427e+3,
-    1.3731693765509461125e+4, 4.5921953931549871457e+4, 6.7265770927008700853e+4,
-    3.3430575583588128105e+4, 2.5090809287301226727e+3};
-constexpr std::array<double, 8> kB = {
-    1.0,                      4.2313330701600911252e+1, 6.8718700749205790830e+2,
-    5.3941960214247511077e+3, 2.1213794301586595867e+4, 3.9307895800092710610e+4,
-    2.8729085735721942674e+4, 5.2264952788528545610e+3};
-constexpr std::array<double, 8> kC = {
-    1.42343711074968357734e+0, 4.63033784615654529590e+0, 5.76949722146069140550e+0,
-    3.64784832476320460504e+0, 1.27045825245236838258e+0, 2.41780725177450611770e-1,
-    2.27238449892691845833e-2, 7.74545014278341407640e-4};
-constexpr std::array<double, 8> kD = {
-    1.0,                       2.05319162663775882187e+0, 1.67638483018380384940e+0,
-    6.89767334985100004550e-1, 1.48103976427480074590e-1, 1.51986665636164571966e-2,
-    5.47593808499534494600e-4, 1.05075007164441684324e-9};
-constexpr std::array<double, 8> kE = {
-    6.65790464350110377720e+0, 5.46378491116411436990e+0, 1.78482653991729133580e+0,
-    2.96560571828504891230e-1, 2.65321895265761230930e-2, 1.24266094738807843860e-3,
-    2.71155556874348757815e-5, 2.01033439929228813265e-7};
-constexpr std::array<double, 8> kF = {
-    1.0,                       5.99832206555887937690e-1, 1.36929880922735805310e-1,
-    1.48753612908506148525e-2, 7.86869131145613259100e-4, 1.84631831751005468180e-5,
-    1.42151175831644588870e-7, 2.04426310338993978564e-15};
-
-// c[7] r^7 + ... + c[0] by Horner's rule, highest degree first (the evaluation order of AS 241).
-double horner(const std::array<double, 8>& c, double r) {
-  double s = c[7];
-  for (int i = 6; i >= 0; --i) s = s * r + c[i];
-  return s;
-}
+// Boost.Math with errors as values (NaN, +-inf) instead of exceptions; the callers check their arguments.
+using Policy = boost::math::policies::policy<boost::math::policies::domain_error<boost::math::policies::ignore_error>,
+                                             boost::math::policies::overflow_error<boost::math::policies::ignore_error>>;
+const boost::math::normal_distribution<double, Policy> kStandardNormal;
 
 }  // namespace
 
@@ -86,7 +59,19 @@ std::uint64_t Stream::below(std::uint64_t bound) {
 
 double Stream::normal() { return inverse_normal_cdf(uniform()); }
 
-double normal_cdf(double x) { return 0.5 * std::erfc(-x * 0.70710678118654752440); }
+double normal_cdf(double x) {
+  if (std::isnan(x)) return x;
+  if (std::isinf(x)) return x < 0 ? 0.0 : 1.0;
+  return boost::math::cdf(kStandardNormal, x);
+}
+
+double normal_upper_tail(double x) {
+  if (std::isnan(x)) return x;
+  if (std::isinf(x)) return x < 0 ? 1.0 : 0.0;
+  return boost::math::cdf(boost::math::complement(kStandardNormal, x));
+}
+
+double normal_pdf(double x) { return std::isinf(x) ? 0.0 : boost::math::pdf(kStandardNormal, x); }
 
 double inverse_normal_cdf(double p) {
   if (!(p >= 0.0 && p <= 1.0))
@@ -94,19 +79,7 @@ double inverse_normal_cdf(double p) {
                                 " is outside [0, 1]");
   if (p == 0.0) return -std::numeric_limits<double>::infinity();
   if (p == 1.0) return std::numeric_limits<double>::infinity();
-
-  // Central region |p - 0.5| <= 0.425: q times a rational function of r = 0.180625 - q^2.
-  const double q = p - 0.5;
-  if (std::fabs(q) <= 0.425) {
-    const double r = 0.180625 - q * q;
-    return q * horner(kA, r) / horner(kB, r);
-  }
-
-  // Tails: rational functions of r = sqrt(-log(min(p, 1 - p))), split at r = 5.
-  const double r = std::sqrt(-std::log(q < 0.0 ? p : 1.0 - p));
-  const double z = r <= 5.0 ? horner(kC, r - 1.6) / horner(kD, r - 1.6)
-                            : horner(kE, r - 5.0) / horner(kF, r - 5.0);
-  return q < 0.0 ? -z : z;
+  return boost::math::quantile(kStandardNormal, p);
 }
 
 }  // namespace towsim::study

@@ -8,10 +8,10 @@
 // Key and counter layout: key = {seed, case id}, counter = {stream id, block, 0, 0}; block b gives
 // the four 64-bit words at positions 4b..4b+3, returned in order.
 //
-// inverse_normal_cdf is Wichura's PPND16, "Algorithm AS 241: The percentage points of the normal
-// distribution", Applied Statistics 37 (1988) 477-484, accurate to about 1e-16 relative: plain
-// arithmetic plus std::log and std::sqrt, unlike std::normal_distribution whose output is
-// implementation-defined.
+// The normal CDF, its upper tail, density and inverse come from Boost.Math (boost::math::normal:
+// erfc and erfc_inv, a few ulp), the same on every machine, unlike std::normal_distribution whose output
+// is implementation-defined. The inverse agrees with Wichura's AS 241 ("The percentage points of the
+// normal distribution", Applied Statistics 37 (1988) 477-484), which towsim used before, to 1e-15.
 //
 // Stream-id namespaces used by the study engine (case id kDesignCase never names a real case):
 //   Stream(seed, k, j)                                     factor j of case k (MC, LHS)
@@ -54,9 +54,13 @@ class Stream {
   std::array<std::uint64_t, 4> block_{};
 };
 
-/// Standard normal CDF Phi(x) = erfc(-x / sqrt 2) / 2 (accurate in the lower tail).
+/// Standard normal CDF Phi(x) (accurate in the lower tail); 0 and 1 at -inf and +inf.
 double normal_cdf(double x);
-/// Phi^-1(p) by AS 241; -inf at p = 0, +inf at p = 1; std::invalid_argument outside [0, 1] or NaN.
+/// Q(x) = 1 - Phi(x), accurate in the upper tail.
+double normal_upper_tail(double x);
+/// Standard normal density (0 at +-inf).
+double normal_pdf(double x);
+/// Phi^-1(p); -inf at p = 0, +inf at p = 1; std::invalid_argument outside [0, 1] or NaN.
 double inverse_normal_cdf(double p);
 
 }  // namespace towsim::study

@@ -1,6 +1,7 @@
 #include "towsim/study/table.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <map>
@@ -43,7 +44,8 @@ std::vector<std::string> short_keys(const std::vector<std::string>& keys) {
         if (&other != &key && (other == t || (other.size() > t.size() &&
                                               other.compare(other.size() - t.size() - 1, t.size() + 1, "." + t) == 0)))
           unique = false;
-      if (unique || t == key) {
+      const bool index = !t.empty() && std::isdigit(static_cast<unsigned char>(t[0]));  // "tanks.0.fill", not "0.fill"
+      if ((unique && !index) || t == key) {
         out.push_back(t);
         break;
       }
