@@ -3,7 +3,7 @@
 
 Usage: /usr/bin/python3 postprocess/heatmap.py envelope.csv map.png [--title T] [--xlabel X] [--ylabel Y]
        [--zlabel Z] [--source S]
-The colour scale is clipped to the 2nd..98th percentile of the values (arrows on the colour bar say when), so
+The colour scale is clipped to Tukey's far-out fences of the values (arrows on the colour bar say when), so
 one spike does not wash out the map. Needs Debian's python3-numpy and python3-matplotlib (/usr/bin/python3).
 """
 import argparse
@@ -16,15 +16,63 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-def robust_limits(values, low=2.0, high=98.0):
-    """Colour limits that ignore a few outliers: percentiles of the finite values."""
+def robust_limits(values):
+    """Colour limits that ignore outliers: Tukey's far-out fences (quartiles -/+ 3 interquartile ranges)
+    clipped to the data, so one spike cannot wash out the map while ordinary data keep their full range."""
     finite = values[np.isfinite(values)]
     if finite.size == 0:
         return 0.0, 1.0
-    lo, hi = np.percentile(finite, [low, high]) if finite.size >= 10 else (finite.min(), finite.max())
+    q1, q3 = np.percentile(finite, [25, 75])
+    lo = max(float(finite.min()), q1 - 3 * (q3 - q1))
+    hi = min(float(finite.max()), q3 + 3 * (q3 - q1))
     if lo == hi:
         lo, hi = lo - 0.5, hi + 0.5
     return float(lo), float(hi)
+
+
+def read_csv(path):
+    """(x name, y name, z name, [(x, y, value, state)]) of an envelope CSV."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    xname, yname, zname, _ = rows[0]
+    return xname, yname, zname, [(float(r[0]), float(r[1]), float(r[2]), r[3]) for r in rows[1:]]
+
+
+def draw(data, title, xlabel, ylabel, zlabel):
+    """The heat map of [(x, y, value, state)] as a matplotlib figure."""
+    xs = sorted({d[0] for d in data})
+    ys = sorted({d[1] for d in data})
+    z = np.full((len(ys), len(xs)), np.nan)
+    state = {}
+    for x, y, v, s in data:
+        z[ys.index(y), xs.index(x)] = v
+        state[(xs.index(x), ys.index(y))] = s
+    lo, hi = robust_limits(z)
+    finite = z[np.isfinite(z)]
+    below = finite.size > 0 and finite.min() < lo
+    above = finite.size > 0 and finite.max() > hi
+    extend = {(False, False): "neither", (True, False): "min", (False, True): "max", (True, True): "both"}[(below, above)]
+    fig, ax = plt.subplots(figsize=(max(6.0, 0.45 * len(xs) + 3), max(4.5, 0.35 * len(ys) + 2.5)))
+    cmap = plt.get_cmap("viridis").copy()
+    cmap.set_bad("#dddddd")
+    mesh = ax.pcolormesh(np.arange(len(xs) + 1) - 0.5, np.arange(len(ys) + 1) - 0.5, np.ma.masked_invalid(z),
+                         shading="flat", cmap=cmap, vmin=lo, vmax=hi)
+    fig.colorbar(mesh, ax=ax, label=zlabel, extend=extend)
+    for (ix, iy), s in state.items():
+        if s == "ok":
+            continue
+        if s != "empty":
+            ax.add_patch(plt.Rectangle((ix - 0.5, iy - 0.5), 1, 1, fill=False, hatch="xx", edgecolor="red", lw=0.5))
+        label = "no case" if s == "empty" else s.replace("_", " ")
+        ax.text(ix, iy, label, ha="center", va="center", fontsize=7, color="red" if s != "empty" else "#555555")
+    ax.set_xticks(range(len(xs)), [f"{v:g}" for v in xs], rotation=45)
+    ax.set_yticks(range(len(ys)), [f"{v:g}" for v in ys])
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    clipped = "" if extend == "neither" else f"; colours clipped to [{lo:.4g}, {hi:.4g}]"
+    ax.set_title(title + f"\nhatched: failed cases, by status{clipped}", fontsize=9)
+    fig.tight_layout()
+    return fig
 
 
 def main():
@@ -37,46 +85,8 @@ def main():
     p.add_argument("--zlabel", default="")
     p.add_argument("--source", default="towsim")
     a = p.parse_args()
-    with open(a.csv, newline="") as f:
-        rows = list(csv.reader(f))
-    xname, yname, zname, _ = rows[0]
-    data = [(float(r[0]), float(r[1]), float(r[2]), r[3]) for r in rows[1:]]
-    xs = sorted({d[0] for d in data})
-    ys = sorted({d[1] for d in data})
-    z = np.full((len(ys), len(xs)), np.nan)
-    state = {}
-    for x, y, v, s in data:
-        z[ys.index(y), xs.index(x)] = v
-        state[(xs.index(x), ys.index(y))] = s
-    lo, hi = robust_limits(z)
-    finite = z[np.isfinite(z)]
-    extend = "neither"
-    if finite.size and finite.min() < lo and finite.max() > hi:
-        extend = "both"
-    elif finite.size and finite.min() < lo:
-        extend = "min"
-    elif finite.size and finite.max() > hi:
-        extend = "max"
-    fig, ax = plt.subplots(figsize=(max(6.0, 0.45 * len(xs) + 3), max(4.5, 0.35 * len(ys) + 2.5)))
-    cmap = plt.get_cmap("viridis").copy()
-    cmap.set_bad("#dddddd")
-    mesh = ax.pcolormesh(np.arange(len(xs) + 1) - 0.5, np.arange(len(ys) + 1) - 0.5, np.ma.masked_invalid(z),
-                         shading="flat", cmap=cmap, vmin=lo, vmax=hi)
-    fig.colorbar(mesh, ax=ax, label=a.zlabel or zname, extend=extend)
-    for (ix, iy), s in state.items():
-        if s == "ok":
-            continue
-        if s != "empty":
-            ax.add_patch(plt.Rectangle((ix - 0.5, iy - 0.5), 1, 1, fill=False, hatch="xx", edgecolor="red", lw=0.5))
-        label = "no case" if s == "empty" else s.replace("_", " ")
-        ax.text(ix, iy, label, ha="center", va="center", fontsize=7, color="red" if s != "empty" else "#555555")
-    ax.set_xticks(range(len(xs)), [f"{v:g}" for v in xs], rotation=45)
-    ax.set_yticks(range(len(ys)), [f"{v:g}" for v in ys])
-    ax.set_xlabel(a.xlabel or xname)
-    ax.set_ylabel(a.ylabel or yname)
-    clipped = "" if extend == "neither" else f"; colours clipped to [{lo:.4g}, {hi:.4g}]"
-    ax.set_title((a.title or zname) + f"\nhatched: failed cases, by status{clipped}", fontsize=9)
-    fig.tight_layout()
+    xname, yname, zname, data = read_csv(a.csv)
+    fig = draw(data, a.title or zname, a.xlabel or xname, a.ylabel or yname, a.zlabel or zname)
     fig.savefig(a.png, dpi=120, metadata={"Software": a.source, "Title": a.title or zname})
 
 

@@ -299,3 +299,22 @@ TEST_CASE("table and envelope say what a run file or a Monte Carlo file is inste
   CHECK_THAT(e.out, Catch::Contains("is a monte_carlo design"));
   CHECK_THAT(e.out, Catch::Contains("--stats"));
 }
+
+TEST_CASE("towsim sobol flags an index whose interval is wider than --max-width and says how many samples",
+          "[study][cli][sobol]") {
+  TempDir d("sobol");
+  const std::string study = d.file("s.yaml", "name: s\nbase: " + kCfg +
+                                                 "\nset: {simulation.duration_s: 2, simulation.step_s: 0.05}\n"
+                                                 "design: saltelli\nsamples: 8\nfactors:\n"
+                                                 "  - {key: tow_point.speed_kn, distribution: {type: uniform, low: 8, high: 10}}\n"
+                                                 "  - {key: towfish.mass_kg, distribution: {type: uniform, low: 500, high: 560}}\n");
+  REQUIRE(sh("study " + study + " -q -o " + (d / "s.h5")).code == 0);
+  const auto wide = sh("sobol " + (d / "s.h5") + " --z tension_top_level --bootstrap 200");
+  INFO(wide.out);
+  REQUIRE(wide.code == 0);
+  CHECK_THAT(wide.out, Catch::Contains("  WIDE"));
+  CHECK_THAT(wide.out, Catch::Contains("raise the study's samples from 8 to about"));
+  // With a tolerance no 8-sample interval can break, nothing is flagged.
+  const auto loose = sh("sobol " + (d / "s.h5") + " --z tension_top_level --bootstrap 200 --max-width 100");
+  CHECK_THAT(loose.out, !Catch::Contains("WIDE"));
+}

@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
   sob->add_option("--bootstrap", bootstrap, "Bootstrap resamples for the 95 % intervals (0 to 100000)")
       ->check(count_check(0, 100000, "--bootstrap"));
   sob->add_option("--max-width", max_width, "Flag an index whose interval is wider than this (default 0.1)")
-      ->check(CLI::Range(0.0, 1.0));
+      ->check(CLI::PositiveNumber);
 
   PlotArgs pa;
   auto* plot = app.add_subcommand("plot", "Plot a run or a study case (time histories, cable shapes) or an envelope map");
