@@ -20,7 +20,7 @@ double channels(const Model& m) {
 RunEstimate estimate_run(const Model& m) {
   RunEstimate e;
   const double T = m.sim.duration;
-  const double h = m.sim.method == Simulation::Method::dopri5 ? m.sim.max_step : std::min(m.sim.step, m.sim.max_step);
+  const double h = m.sim.adaptive() ? m.sim.max_step : std::min(m.sim.step, m.sim.max_step);
   e.steps = std::ceil(T / h);
   e.samples = std::floor(T * m.sim.output_rate) + 2.0;
   e.shape_samples = std::floor(T / m.sim.shape_interval) + 1.0;

@@ -166,16 +166,23 @@ void read_initial(std::optional<Section> s, Initial& in) {
   s->finish();
 }
 
+// esdirk3 defaults: the tolerances at which the benchmark maneuvers stay within 0.1 % of a converged
+// solution in peak tension and depth (bench_core, docs/config.md), and a largest step that lets a steady
+// tow coast without stepping over the onset of a maneuver unseen.
+constexpr double kImplicitRelTol = 1e-4, kImplicitAbsTol = 1e-4, kImplicitMaxStep = 5.0;
+
 void read_simulation(Section s, Simulation& sim) {
   sim.duration = s.number("duration_s", Limits::positive());
-  const std::string method = s.choice("integrator", {"rk4", "dopri5", "ros2"}, "rk4");
-  sim.method = method == "rk4"    ? Simulation::Method::rk4
-               : method == "ros2" ? Simulation::Method::ros2
-                                  : Simulation::Method::dopri5;
+  const std::string method = s.choice("integrator", {"rk4", "dopri5", "ros2", "esdirk3"}, "rk4");
+  sim.method = method == "rk4"       ? Simulation::Method::rk4
+               : method == "ros2"    ? Simulation::Method::ros2
+               : method == "esdirk3" ? Simulation::Method::esdirk3
+                                     : Simulation::Method::dopri5;
+  const bool implicit = sim.method == Simulation::Method::esdirk3;
   sim.step = s.number("step_s", 0.01, Limits::positive());
-  sim.rel_tol = s.number("relative_tolerance", 1e-6, Limits::open_above(0.0, 1.0));
-  sim.abs_tol = s.number("absolute_tolerance", 1e-6, Limits::positive());
-  sim.max_step = s.number("max_step_s", 1.0, Limits::positive());
+  sim.rel_tol = s.number("relative_tolerance", implicit ? kImplicitRelTol : 1e-6, Limits::open_above(0.0, 1.0));
+  sim.abs_tol = s.number("absolute_tolerance", implicit ? kImplicitAbsTol : 1e-6, Limits::positive());
+  sim.max_step = s.number("max_step_s", implicit ? kImplicitMaxStep : 1.0, Limits::positive());
   sim.jacobian_refresh = static_cast<int>(s.integer("jacobian_refresh_steps", 1, 1, 1000));
   sim.constraint_rate = s.number("constraint_rate_per_s", 5.0, Limits::non_negative());
   sim.drift_limit = s.number("drift_limit", 1e-3, Limits::positive());

@@ -232,8 +232,12 @@ void apply_drag_solve(const Model& m, const Scratch& s, double gh, Eigen::Ref<Ei
   }
 }
 
-void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s,
-                     Eigen::Ref<Eigen::VectorXd> xdot) {
+namespace {
+
+// Steps 1-4 and the assembly of step 5 (below): everything before the tension solve. Returns false when
+// there is no cable (the top body alone, or carrying the docked towfish), whose derivative is then complete.
+bool tension_system(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s,
+                    Eigen::Ref<Eigen::VectorXd> xdot) {
   const StateLayout& L = m.layout;
   const int N = L.links;
   const Cable& c = m.cable;
@@ -255,7 +259,7 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
     }
     s.tow_force_n.setZero();
     s.end_force_n.setZero();
-    return;
+    return false;
   }
 
   // 3. Link geometry and distributed loads (wet weight, drag, side force), mid-point velocity.
@@ -301,7 +305,7 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
   s.W[N] = s.bottom.W;
   s.b[N] = s.bottom.b;
 
-  // 5. Tridiagonal tension system, one row per link, and its solution (Thomas algorithm).
+  // 5. Tridiagonal tension system, one row per link (solved by the caller).
   s.W_e_next[0] = s.W[0] * s.e[0];
   s.W_e_self[N] = s.W[N] * s.e[N - 1];
   const double beta = m.sim.constraint_rate;
@@ -315,12 +319,14 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
     s.rhs[k - 1] = -(dv.squaredNorm() - edv * edv) / l - 2.0 * beta * edv -
                    beta * beta * (l - c.link_length[k - 1]) - e.dot(s.b[k] - s.b[k - 1]);
   }
-  for (int k = 0; k < N; ++k) {
-    const double inv = 1.0 / (s.diag[k] - (k > 0 ? s.lower[k] * s.cprime[k - 1] : 0.0));
-    s.cprime[k] = s.upper[k] * inv;
-    s.tension[k] = (s.rhs[k] - (k > 0 ? s.lower[k] * s.tension[k - 1] : 0.0)) * inv;
-  }
-  for (int k = N - 2; k >= 0; --k) s.tension[k] -= s.cprime[k] * s.tension[k + 1];
+  return true;
+}
+
+// Steps 6-7 with the tensions in s.tension.
+void finish_derivative(const Model& m, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s,
+                       Eigen::Ref<Eigen::VectorXd> xdot) {
+  const StateLayout& L = m.layout;
+  const int N = L.links;
 
   // 6. Joint accelerations and the cable's forces on the two ends (equal and opposite to the forces that
   //    the ends' tow points exert on the cable).
@@ -349,6 +355,36 @@ void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
     s.bottom.nudot = body_acceleration(s.bottom, -s.tension[N - 1] * s.e[N - 1]);
     write_pose_derivative(x, L.bottom.pose, s.bottom, xdot);
   }
+}
+
+}  // namespace
+
+void calc_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s,
+                     Eigen::Ref<Eigen::VectorXd> xdot) {
+  if (!tension_system(m, t, x, s, xdot)) return;
+  // 5. The tridiagonal tension system's solution (Thomas algorithm).
+  const int N = m.layout.links;
+  for (int k = 0; k < N; ++k) {
+    const double inv = 1.0 / (s.diag[k] - (k > 0 ? s.lower[k] * s.cprime[k - 1] : 0.0));
+    s.cprime[k] = s.upper[k] * inv;
+    s.tension[k] = (s.rhs[k] - (k > 0 ? s.lower[k] * s.tension[k - 1] : 0.0)) * inv;
+  }
+  for (int k = N - 2; k >= 0; --k) s.tension[k] -= s.cprime[k] * s.tension[k + 1];
+  finish_derivative(m, x, s, xdot);
+}
+
+void constrained_derivative(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                            const Eigen::Ref<const Eigen::VectorXd>& tension, Scratch& s,
+                            Eigen::Ref<Eigen::VectorXd> xdot, Eigen::Ref<Eigen::VectorXd> residual) {
+  if (!tension_system(m, t, x, s, xdot)) return;
+  const int N = m.layout.links;
+  for (int k = 0; k < N; ++k) {
+    s.tension[k] = tension[k];
+    residual[k] = s.diag[k] * tension[k] - s.rhs[k];
+    if (k > 0) residual[k] += s.lower[k] * tension[k - 1];
+    if (k + 1 < N) residual[k] += s.upper[k] * tension[k + 1];
+  }
+  finish_derivative(m, x, s, xdot);
 }
 
 }  // namespace towsim

@@ -20,6 +20,14 @@ namespace towsim {
 void calc_derivative(const Model& model, double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s,
                      Eigen::Ref<Eigen::VectorXd> xdot);
 
+/// The same equations with the N link tensions given instead of solved for (the DAE form of the
+/// implicit integrator's Newton matrix, coupling/newton_matrix.hpp): xdot as calc_derivative computes it
+/// with these tensions, and residual[k-1] the length constraint of link k at acceleration level (zero
+/// exactly for the tensions that calc_derivative solves for; units of acceleration, m/s^2).
+void constrained_derivative(const Model& model, double t, const Eigen::Ref<const Eigen::VectorXd>& x,
+                            const Eigen::Ref<const Eigen::VectorXd>& tension, Scratch& s,
+                            Eigen::Ref<Eigen::VectorXd> xdot, Eigen::Ref<Eigen::VectorXd> residual);
+
 /// Position of joint j (0..N) in the state x at time t.
 Eigen::Vector3d joint_position(const Model& model, double t, const Eigen::Ref<const Eigen::VectorXd>& x, int j);
 

@@ -15,6 +15,13 @@ class OdeSystem {
   /// Jacobian that the system chooses, then solve with it in place. Systems without one use J~ = 0.
   virtual void prepare_solve(double, const Eigen::Ref<const Eigen::VectorXd>&, double) {}
   virtual void solve(Eigen::Ref<Eigen::VectorXd>) {}
+  /// For implicit methods with Newton iterations (Esdirk32): keep the Jacobian J = df/dx at (t, x), factor
+  /// (I - gh J) with the kept J, and solve with the factors in place. J only steers the Newton iterations,
+  /// so an old one costs iterations, never accuracy. Systems without them cannot be integrated so.
+  virtual bool has_newton() const { return false; }
+  virtual void newton_jacobian(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& /*x*/) {}
+  virtual bool newton_factor(double /*gh*/) { return false; }
+  virtual void newton_solve(Eigen::Ref<Eigen::VectorXd> /*rhs*/) {}
   long evaluations = 0;
 };
 
@@ -70,6 +77,47 @@ class Dopri5 {
   double rtol_, atol_, err_ = 0.0, err_prev_ = 1e-4;
   bool fsal_valid_ = false;
   Eigen::VectorXd k1_, k2_, k3_, k4_, k5_, k6_, k7_, tmp_, xnew_;
+};
+
+/// What an error-controlled integrator did in one run.
+struct StepStats {
+  long accepted = 0, rejected = 0;  ///< steps; rejected: by the error test or after a Newton failure
+  long newton_failures = 0;         ///< Newton iterations that did not converge (each is a retry)
+  long newton_iterations = 0, jacobians = 0, factorizations = 0;
+  double min_step = 0.0, max_step = 0.0;  ///< smallest and largest accepted step [s] (0 before the first)
+  void accept(double h);
+};
+
+/// ESDIRK3(2)4L[2]SA, the implicit part of Kennedy & Carpenter's ARK3(2)4L[2]SA (Appl. Numer. Math. 44,
+/// 2003): four stages, the first explicit (f at the step's start), three implicit with the same diagonal
+/// gamma = 0.4358665..., L-stable, stiffly accurate (the last stage is the solution), third order with an
+/// embedded second-order solution for error control. Each implicit stage is solved by a simplified Newton
+/// iteration with (I - gamma h J) from the system; J is re-evaluated only when the iterations slow down
+/// or fail, and the matrix refactored only when gamma h changes (the step is kept when the controller
+/// would change it by less than 20 %). Error: RMS of err_i / (atol + rtol max(|x_i|, |x_new_i|)), the
+/// embedded difference filtered by (I - gamma h J)^-1 (Hairer & Wanner II, IV.8) so that stiff components
+/// do not reject steps they damp.
+class Esdirk32 {
+ public:
+  Esdirk32(int n, double rtol, double atol);
+  /// Attempts one step of size h from (t, x), given f0 = f(t, x). On acceptance x is advanced (and
+  /// projected) and true returned; h_next is the proposed next step either way.
+  bool try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h, const Eigen::VectorXd& f0,
+                double& h_next);
+  /// A first step from the size of x, f0 and f's change over an Euler step (Hairer, Norsett & Wanner I,
+  /// II.4), at most h_max.
+  double initial_step(OdeSystem& sys, double t, const Eigen::VectorXd& x, const Eigen::VectorXd& f0, double h_max);
+  const StepStats& stats() const { return stats_; }
+  StepStats& stats() { return stats_; }
+
+ private:
+  double rtol_, atol_, eta_ = 1.0, gh_factored_ = -1.0;
+  bool jac_valid_ = false, jac_fresh_ = false, jac_stale_ = false, prev_valid_ = false;
+  StepStats stats_;
+  double h_prev_ = 0.0;
+  Eigen::VectorXd k_[4], base_, z_, fz_, del_, w_, err_, x_prev_, f_prev_;
+  bool newton(OdeSystem& sys, double t, double gh);
+  double wnorm(const Eigen::VectorXd& v) const;
 };
 
 }  // namespace towsim

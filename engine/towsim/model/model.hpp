@@ -115,11 +115,12 @@ struct Initial {
 };
 
 struct Simulation {
-  enum class Method { rk4, dopri5, ros2 } method = Method::rk4;
+  enum class Method { rk4, dopri5, ros2, esdirk3 } method = Method::rk4;
   double duration = 0.0;        ///< [s]
   double step = 0.01;           ///< fixed step, or initial step for adaptive [s]
-  double rel_tol = 1e-6, abs_tol = 1e-6;
+  double rel_tol = 1e-6, abs_tol = 1e-6;  ///< dopri5 and esdirk3 (whose defaults differ, load_model.cpp)
   double max_step = 1.0;        ///< [s]
+  bool adaptive() const { return method == Method::dopri5 || method == Method::esdirk3; }
   int jacobian_refresh = 1;     ///< ros2: rebuild the implicit-drag solve every this many steps
   double constraint_rate = 5.0;  ///< Baumgarte rate for link-length drift [1/s]
   double drift_limit = 1e-3;    ///< largest |length error| / L before the run is stopped [-]

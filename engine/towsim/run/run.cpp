@@ -4,10 +4,12 @@
 #include <functional>
 #include <limits>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/coupling/end.hpp"
+#include "towsim/coupling/newton_matrix.hpp"
 #include "towsim/integrate/ode.hpp"
 #include "towsim/physics/rigid_body.hpp"
 #include "towsim/physics/tow_point.hpp"
@@ -18,7 +20,9 @@ namespace {
 
 class CoupledSystem : public OdeSystem {
  public:
-  explicit CoupledSystem(const Model& m) : m_(m), s_(m) {}
+  explicit CoupledSystem(const Model& m) : m_(m), s_(m) {
+    if (m.sim.method == Simulation::Method::esdirk3) newton_.emplace(m);
+  }
   int size() const override { return m_.layout.size; }
   void derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) override {
     calc_derivative(m_, t, x, s_, xdot);
@@ -29,12 +33,18 @@ class CoupledSystem : public OdeSystem {
     prepare_drag_solve(m_, t, x, gh, s_);
   }
   void solve(Eigen::Ref<Eigen::VectorXd> rhs) override { apply_drag_solve(m_, s_, gh_, rhs); }
-  Scratch& scratch() { return s_; }
+  bool has_newton() const override { return newton_.has_value(); }
+  void newton_jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x) override {
+    evaluations += newton_->evaluate(t, x, s_);
+  }
+  bool newton_factor(double gh) override { return newton_->factor(gh); }
+  void newton_solve(Eigen::Ref<Eigen::VectorXd> rhs) override { newton_->solve(rhs); }
 
  private:
   const Model& m_;
   Scratch s_;
   double gh_ = 0.0;
+  std::optional<NewtonMatrix> newton_;
 };
 
 // Channels recorded at every output time, computed from a derivative evaluation at that state: one list of
@@ -282,6 +292,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
   };
 
   double t = 0.0, h = std::min(m.sim.step, m.sim.max_step);
+  const bool adaptive = m.sim.method == Simulation::Method::dopri5;
   sys.derivative(t, x, f0);
   ++sys.evaluations;
   x_new = x;
@@ -291,11 +302,30 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
   Rk4 rk4(n);
   Ros2 ros2(n, m.sim.jacobian_refresh);
   Dopri5 dp(n, m.sim.rel_tol, m.sim.abs_tol);
-  const bool adaptive = m.sim.method == Simulation::Method::dopri5;
+  Esdirk32 esdirk(n, m.sim.rel_tol, m.sim.abs_tol);
+  const bool implicit = m.sim.method == Simulation::Method::esdirk3;
+  if (implicit) h = esdirk.initial_step(sys, t, x, f0, std::min(m.sim.max_step, T));
   while (res.status.code == RunStatus::Code::ok && t < T - eps) {
     double h_step;
     x_new = x;
-    if (adaptive) {
+    if (implicit) {
+      // The last step is stretched to end on T rather than leave a sliver (within 10 %).
+      double h_try = std::min(h, m.sim.max_step), h_next = h_try;
+      if (h_try >= (T - t) / 1.1) h_try = T - t;
+      bool accepted = false;
+      while (!(accepted = esdirk.try_step(sys, t, x_new, h_try, f0, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
+        x_new = x;
+        h_try = std::min(h_next, T - t);
+      }
+      if (!accepted) {
+        res.status = {RunStatus::Code::diverged, t, "integrator", "step size underflow (error control or Newton failed)"};
+        break;
+      }
+      h_step = h_try;
+      sys.derivative(t + h_step, x_new, f1);
+      ++sys.evaluations;
+      if (h_try < T - t - eps || h_next < h) h = h_next;
+    } else if (adaptive) {
       double h_try = std::min({h, m.sim.max_step, T - t}), h_next = h_try;
       bool accepted = false;
       while (!(accepted = dp.try_step(sys, t, x_new, h_try, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
@@ -319,6 +349,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
       ++sys.evaluations;
     }
     ++res.steps;
+    if (!implicit) res.stats.accept(h_step);
     const double t_new = (T - t - h_step <= eps) ? T : t + h_step;
     const double drift = link_drift(m, t_new, x_new);
     res.max_drift = std::max(res.max_drift, drift);
@@ -330,6 +361,12 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
   }
   res.final_state = x;
   res.evaluations = sys.evaluations;
+  if (implicit) {
+    res.stats = esdirk.stats();
+    res.rejected = res.stats.rejected;
+  } else {
+    res.stats.rejected = res.rejected;
+  }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;
 }

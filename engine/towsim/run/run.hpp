@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "towsim/integrate/ode.hpp"
 #include "towsim/model/model.hpp"
 
 namespace towsim {
@@ -33,6 +34,7 @@ struct RunResult {
   TimeHistory history;
   Eigen::VectorXd final_state;
   long steps = 0, rejected = 0, evaluations = 0;
+  StepStats stats;  ///< accepted and rejected steps, Newton failures, smallest and largest step
   double wall_seconds = 0.0, max_drift = 0.0;
 };
 

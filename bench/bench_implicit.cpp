@@ -1,0 +1,90 @@
+// The implicit error-controlled integrator (esdirk3) against tight-tolerance references, issue 9:
+//   (a) the 1000 m bare cable of the steady-tow oracle with its 0.736 m sphere, 100 and 200 links, towed at
+//       6 kn through one full 589 m diameter circle and then straight, 2400 s (configs/bench/turn-1000m.yaml);
+//   (b) the coupled default (configs/default.yaml: tow vehicle, 250 m / 50 links, towfish, 300 s);
+// each at the default tolerance and at tighter ones: real-time factor (one core), step statistics, peak
+// top tension, peak depth and the RMS of the depth history against the reference (esdirk3 at
+// rtol = atol = 1e-8), with RK4 at a step it is clean at for comparison. Prints figures; asserts nothing.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "towsim/config/load_model.hpp"
+#include "towsim/run/run.hpp"
+#include "towsim/trim/trim.hpp"
+
+using namespace towsim;
+
+namespace {
+
+Model load(const std::string& rel, std::vector<std::string> sets) {
+  return config::load_model_file(std::string(TOWSIM_SOURCE_DIR) + "/configs/" + rel, sets);
+}
+
+const std::vector<double>& col(const RunResult& r, const char* n) { return r.history.columns[r.history.column(n)]; }
+
+double peak(const RunResult& r, const char* n) {
+  const auto& c = col(r, n);
+  return *std::max_element(c.begin(), c.end());
+}
+
+RunResult best_of(const Model& m, int repeats) {
+  RunResult best;
+  for (int i = 0; i < repeats; ++i) {
+    RunResult r = run_simulation(m, initial_state(m));
+    if (i == 0 || r.wall_seconds < best.wall_seconds) best = std::move(r);
+  }
+  return best;
+}
+
+void report(const char* what, const Model& m, const RunResult& r, const RunResult& ref) {
+  const double T = peak(r, "tension_top"), Tr = peak(ref, "tension_top");
+  const double z = peak(r, "depth"), zr = peak(ref, "depth");
+  const auto &d = col(r, "depth"), &dr = col(ref, "depth");
+  double ss = 0.0;
+  const std::size_t n = std::min(d.size(), dr.size());
+  for (std::size_t i = 0; i < n; ++i) ss += (d[i] - dr[i]) * (d[i] - dr[i]);
+  const StepStats& s = r.stats;
+  std::printf("  %-26s %-8s %8.0fx (%.3f s) steps %5ld rej %3ld newton-fail %3ld jac %4ld lu %5ld h %.3g..%.3g | "
+              "peak T %.2f N (%+.4f %%) peak depth %.3f m (%+.4f %%) rms depth %.2e m\n",
+              what, r.status.name(), m.sim.duration / r.wall_seconds, r.wall_seconds, s.accepted, s.rejected,
+              s.newton_failures, s.jacobians, s.factorizations, s.min_step, s.max_step, T, 100.0 * (T - Tr) / Tr, z,
+              100.0 * (z - zr) / zr, std::sqrt(ss / std::max<std::size_t>(n, 1)));
+}
+
+void case_study(const char* title, const std::string& cfg, std::vector<std::string> base, const char* rk4_step) {
+  std::printf("%s\n", title);
+  auto with = [&](std::vector<std::string> more) {
+    std::vector<std::string> s = base;
+    s.insert(s.end(), more.begin(), more.end());
+    return load(cfg, s);
+  };
+  const Model ref_m = with({"simulation.integrator=esdirk3", "simulation.relative_tolerance=1e-8",
+                            "simulation.absolute_tolerance=1e-8"});
+  const RunResult ref = run_simulation(ref_m, initial_state(ref_m));
+  report("reference esdirk3 1e-8", ref_m, ref, ref);
+  const Model rk = with({"simulation.integrator=rk4", std::string("simulation.step_s=") + rk4_step});
+  report((std::string("rk4 h = ") + rk4_step + " s").c_str(), rk, best_of(rk, 1), ref);
+  for (const char* tol : {"default", "1e-5", "1e-6"}) {
+    std::vector<std::string> s = {"simulation.integrator=esdirk3"};
+    if (std::string(tol) != "default") {
+      s.push_back(std::string("simulation.relative_tolerance=") + tol);
+      s.push_back(std::string("simulation.absolute_tolerance=") + tol);
+    }
+    const Model m = with(s);
+    report((std::string("esdirk3 tol ") + (std::string(tol) == "default" ? "default (1e-4)" : tol)).c_str(), m,
+           best_of(m, 3), ref);
+  }
+}
+
+}  // namespace
+
+int main() {
+  std::printf("towsim %s (%s) implicit-integrator benchmark, one core\n", TOWSIM_VERSION, TOWSIM_GIT_COMMIT);
+  case_study("(a) 1000 m bare cable, 100 links, 6 kn, 589 m circle, 2400 s", "bench/turn-1000m.yaml", {}, "0.05");
+  case_study("(a) the same, 200 links", "bench/turn-1000m.yaml", {"cable.links=200"}, "0.025");
+  case_study("(b) coupled default: tow vehicle + 250 m / 50 links + towfish, 300 s", "default.yaml", {}, "0.05");
+  return 0;
+}

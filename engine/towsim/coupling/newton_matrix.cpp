@@ -1,0 +1,151 @@
+#include "towsim/coupling/newton_matrix.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "towsim/coupling/derivative.hpp"
+
+namespace towsim {
+
+namespace {
+
+// A contiguous range [begin, end) of augmented unknowns, and the ranges its rows depend on.
+struct Group {
+  int begin = 0, end = 0;
+  std::vector<int> deps;
+};
+
+}  // namespace
+
+NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
+  const StateLayout& L = m.layout;
+  const int N = L.links, nf = L.free_joints;
+  n_ = L.size;
+  nt_ = N;
+  na_ = n_ + nt_;
+  pos_state_.assign(n_, -1);
+  pos_tension_.assign(nt_, -1);
+  is_constraint_.assign(na_, 0);
+
+  // Augmented order: top body, then per link k its tension and its lower joint k (if held in x), then
+  // what is left of the state (the bottom body). Group ids: top, joint j, tension k, bottom.
+  std::vector<Group> groups;
+  int next = 0;
+  auto add_states = [&](int from, int to) {
+    Group g{next, next + (to - from), {}};
+    for (int i = from; i < to; ++i) pos_state_[i] = next++;
+    groups.push_back(g);
+    return static_cast<int>(groups.size()) - 1;
+  };
+  const int top = L.top.present() ? add_states(L.top.begin, L.top.end) : -1;
+  std::vector<int> joint(N + 1, -1), tension(N + 2, -1);
+  for (int k = 1; k <= N; ++k) {
+    groups.push_back(Group{next, next + 1, {}});
+    is_constraint_[next] = 1;
+    pos_tension_[k - 1] = next++;
+    tension[k] = static_cast<int>(groups.size()) - 1;
+    if (k <= nf) joint[k] = add_states(L.joint(k), L.joint(k) + 6);
+  }
+  const int bottom = L.bottom.present() ? add_states(L.bottom.begin, L.bottom.end) : -1;
+  if (top >= 0) joint[0] = top;
+  if (bottom >= 0 && N > 0) joint[N] = bottom;
+  // Any state not yet placed (none with the present layouts) goes last, in its own group.
+  for (int i = 0; i < n_; ++i)
+    if (pos_state_[i] < 0) add_states(i, i + 1);
+
+  auto dep_joints = [&](Group& g, int a, int b) {
+    for (int j = std::max(a, 0); j <= std::min(b, N); ++j)
+      if (joint[j] >= 0) g.deps.push_back(joint[j]);
+  };
+  auto dep_tensions = [&](Group& g, int a, int b) {
+    for (int k = std::max(a, 1); k <= std::min(b, N); ++k) g.deps.push_back(tension[k]);
+  };
+  for (int j = 1; j <= nf; ++j) {
+    dep_joints(groups[joint[j]], j - 1, j + 1);
+    dep_tensions(groups[joint[j]], j, j + 1);
+  }
+  for (int k = 1; k <= N; ++k) {
+    dep_joints(groups[tension[k]], k - 2, k + 1);
+    dep_tensions(groups[tension[k]], k - 1, k + 1);
+  }
+  if (top >= 0) {
+    groups[top].deps.push_back(top);
+    dep_joints(groups[top], 1, 1);
+    dep_tensions(groups[top], 1, 1);
+  }
+  if (bottom >= 0) {
+    groups[bottom].deps.push_back(bottom);
+    dep_joints(groups[bottom], N - 1, N - 1);
+    dep_tensions(groups[bottom], N, N);
+  }
+  for (Group& g : groups)
+    if (g.deps.empty()) g.deps.push_back(static_cast<int>(&g - groups.data()));
+  for (const Group& g : groups)
+    for (int d : g.deps) {
+      kl_ = std::max(kl_, (g.end - 1) - groups[d].begin);
+      ku_ = std::max(ku_, (groups[d].end - 1) - g.begin);
+    }
+  kl_ = std::min(kl_, std::max(na_ - 1, 0));
+  ku_ = std::min(ku_, std::max(na_ - 1, 0));
+
+  jac_.assign(static_cast<std::size_t>(kl_ + ku_ + 1) * na_, 0.0);
+  lu_.resize(na_, kl_, ku_);
+  u0_.resize(na_);
+  r0_.resize(na_);
+  u_.resize(na_);
+  r_.resize(na_);
+  x_.resize(n_);
+  T_.resize(nt_);
+  xdot_.resize(n_);
+  res_.resize(nt_);
+  b_.resize(na_);
+}
+
+void NewtonMatrix::residual(double t, Scratch& s) {
+  for (int i = 0; i < n_; ++i) x_[i] = u_[pos_state_[i]];
+  for (int k = 0; k < nt_; ++k) T_[k] = u_[pos_tension_[k]];
+  constrained_derivative(m_, t, x_, T_, s, xdot_, res_);
+  for (int i = 0; i < n_; ++i) r_[pos_state_[i]] = xdot_[i];
+  for (int k = 0; k < nt_; ++k) r_[pos_tension_[k]] = res_[k];
+}
+
+int NewtonMatrix::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s) {
+  calc_derivative(m_, t, x, s, xdot_);
+  for (int i = 0; i < n_; ++i) u0_[pos_state_[i]] = x[i];
+  for (int k = 0; k < nt_; ++k) u0_[pos_tension_[k]] = s.tension[k];
+  u_ = u0_;
+  residual(t, s);
+  r0_ = r_;
+  int evals = 2;
+  const double sq = std::sqrt(std::numeric_limits<double>::epsilon());
+  const int width = std::min(kl_ + ku_ + 1, na_);
+  for (int g = 0; g < width; ++g) {
+    u_ = u0_;
+    for (int j = g; j < na_; j += width) u_[j] += sq * std::max(std::abs(u0_[j]), 1.0);
+    residual(t, s);
+    ++evals;
+    for (int j = g; j < na_; j += width) {
+      const double inv = 1.0 / (u_[j] - u0_[j]);
+      for (int i = std::max(0, j - ku_); i <= std::min(na_ - 1, j + kl_); ++i) jac(i, j) = (r_[i] - r0_[i]) * inv;
+    }
+  }
+  return evals;
+}
+
+bool NewtonMatrix::factor(double gh) {
+  lu_.clear();
+  for (int j = 0; j < na_; ++j)
+    for (int i = std::max(0, j - ku_); i <= std::min(na_ - 1, j + kl_); ++i)
+      lu_.at(i, j) = is_constraint_[i] ? gh * jac(i, j) : (i == j ? 1.0 : 0.0) - gh * jac(i, j);
+  return lu_.factor();
+}
+
+void NewtonMatrix::solve(Eigen::Ref<Eigen::VectorXd> rhs) {
+  b_.setZero();
+  for (int i = 0; i < n_; ++i) b_[pos_state_[i]] = rhs[i];
+  lu_.solve(b_);
+  for (int i = 0; i < n_; ++i) rhs[i] = b_[pos_state_[i]];
+}
+
+}  // namespace towsim

@@ -1,0 +1,56 @@
+// The Newton matrix (I - gh J) of the coupled equations for implicit integrators, factored in O(N).
+//
+// calc_derivative solves the link tensions inside f, so the Jacobian J = df/dx of the ODE is dense in the
+// joints (each tension depends on every joint through the tridiagonal solve). The same J is the Schur
+// complement of a banded matrix: with u = (x, T) and the residual R(u) = (xdot(x, T), c(x, T)) of
+// constrained_derivative (c the links' length constraints at acceleration level, solved by T(x)),
+//
+//   [ I - gh F_x   -gh F_T ] [dx]   [rhs]          (I - gh J) dx = rhs,  J = F_x - F_T C_T^-1 C_x,
+//   [  gh C_x       gh C_T ] [dT] = [ 0 ]   gives
+//
+// exactly. Every block of R is local: a joint's acceleration depends on its two neighbours and its two
+// links' tensions, a link's constraint on four joints and three tensions, a body on itself, its end
+// joint's neighbour and its end link's tension. Ordered joint by joint with each link's tension before its
+// lower joint and the bodies at the ends of the chain (top body, T_1, joint 1, T_2, joint 2, ..., T_N,
+// bottom body), the augmented matrix is banded: half-bandwidths about 20 for a cable with point ends,
+// about the body block's size (30-40) with a tow vehicle or a towfish. Its Jacobian is taken by forward
+// differences with Curtis-Powell-Reid column groups (kl + ku + 1 evaluations of R for any N) and
+// factored by banded LU with partial pivoting. The constraint rows are scaled by gh so that both row
+// kinds have the same magnitude; that does not change the solution.
+#pragma once
+#include <Eigen/Core>
+#include <vector>
+
+#include "towsim/coupling/scratch.hpp"
+#include "towsim/integrate/band_lu.hpp"
+#include "towsim/model/model.hpp"
+
+namespace towsim {
+
+class NewtonMatrix {
+ public:
+  explicit NewtonMatrix(const Model& model);
+  /// Jacobian of R at (t, x) and the tensions that calc_derivative solves for there. Returns the number of
+  /// evaluations of the equations it used.
+  int evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s);
+  /// Factors the augmented matrix for this gh with the last evaluated Jacobian; false if singular.
+  bool factor(double gh);
+  /// rhs <- (I - gh J)^-1 rhs.
+  void solve(Eigen::Ref<Eigen::VectorXd> rhs);
+  int lower() const { return kl_; }
+  int upper() const { return ku_; }
+  int size() const { return na_; }
+
+ private:
+  const Model& m_;
+  int n_ = 0, nt_ = 0, na_ = 0, kl_ = 0, ku_ = 0;
+  std::vector<int> pos_state_, pos_tension_;  ///< augmented index of state i, of the tension of link k
+  std::vector<char> is_constraint_;           ///< per augmented index
+  std::vector<double> jac_;                   ///< band of dR/du, (kl + ku + 1) x na, column-major
+  BandLu lu_;
+  Eigen::VectorXd u0_, r0_, u_, r_, x_, T_, xdot_, res_, b_;
+  double& jac(int i, int j) { return jac_[static_cast<std::size_t>(j) * (kl_ + ku_ + 1) + ku_ + i - j]; }
+  void residual(double t, Scratch& s);  ///< r_ = R(u_)
+};
+
+}  // namespace towsim

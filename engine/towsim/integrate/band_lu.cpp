@@ -1,0 +1,62 @@
+#include "towsim/integrate/band_lu.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <utility>
+
+namespace towsim {
+
+void BandLu::resize(int n, int kl, int ku) {
+  n_ = n;
+  kl_ = kl;
+  ku_ = ku;
+  ld_ = 2 * kl + ku + 1;
+  ab_.assign(static_cast<std::size_t>(ld_) * static_cast<std::size_t>(std::max(n, 0)), 0.0);
+  piv_.assign(static_cast<std::size_t>(std::max(n, 0)), 0);
+}
+
+void BandLu::clear() { std::fill(ab_.begin(), ab_.end(), 0.0); }
+
+bool BandLu::factor() {
+  // U gets kl + ku super-diagonals from the interchanges; those rows of the storage start at zero.
+  int ju = 0;
+  for (int j = 0; j < n_; ++j) {
+    const int km = std::min(kl_, n_ - 1 - j);
+    int p = j;
+    double big = std::abs(at(j, j));
+    for (int i = j + 1; i <= j + km; ++i)
+      if (std::abs(at(i, j)) > big) {
+        big = std::abs(at(i, j));
+        p = i;
+      }
+    piv_[j] = p;
+    if (big == 0.0) return false;
+    ju = std::max(ju, std::min(j + ku_ + (p - j), n_ - 1));
+    if (p != j)
+      for (int c = j; c <= ju; ++c) std::swap(at(p, c), at(j, c));
+    const double inv = 1.0 / at(j, j);
+    for (int i = j + 1; i <= j + km; ++i) at(i, j) *= inv;
+    for (int c = j + 1; c <= ju; ++c) {
+      const double u = at(j, c);
+      if (u == 0.0) continue;
+      for (int i = j + 1; i <= j + km; ++i) at(i, c) -= at(i, j) * u;
+    }
+  }
+  return true;
+}
+
+void BandLu::solve(Eigen::Ref<Eigen::VectorXd> b) const {
+  for (int j = 0; j < n_; ++j) {
+    const int km = std::min(kl_, n_ - 1 - j);
+    if (piv_[j] != j) std::swap(b[piv_[j]], b[j]);
+    const double bj = b[j];
+    for (int i = j + 1; i <= j + km; ++i) b[i] -= get(i, j) * bj;
+  }
+  for (int j = n_ - 1; j >= 0; --j) {
+    b[j] /= get(j, j);
+    const double bj = b[j];
+    for (int i = std::max(0, j - kl_ - ku_); i < j; ++i) b[i] -= get(i, j) * bj;
+  }
+}
+
+}  // namespace towsim

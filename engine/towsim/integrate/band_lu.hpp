@@ -1,0 +1,36 @@
+// LU factorisation with partial pivoting of a banded matrix (kl sub-, ku super-diagonals) and the solve
+// with it: O(n kl (kl + ku)) to factor, O(n (2 kl + ku)) to solve. The storage is LAPACK's band layout
+// (dgbtrf/dgbtrs), column-major with 2 kl + ku + 1 rows so that row interchanges have room for the fill-in;
+// the algorithm is LAPACK's unblocked dgbtf2, written out so that the result does not depend on which
+// BLAS is installed, nor on its thread count.
+#pragma once
+#include <Eigen/Core>
+#include <vector>
+
+namespace towsim {
+
+class BandLu {
+ public:
+  BandLu() = default;
+  BandLu(int n, int kl, int ku) { resize(n, kl, ku); }
+  void resize(int n, int kl, int ku);
+  int size() const { return n_; }
+  int lower() const { return kl_; }
+  int upper() const { return ku_; }
+  /// Sets every entry to zero (before filling in a new matrix).
+  void clear();
+  /// Entry (i, j) of the matrix before factor(); |i - j| within the band (i - j <= kl, j - i <= ku).
+  double& at(int i, int j) { return ab_[static_cast<std::size_t>(j) * ld_ + kl_ + ku_ + i - j]; }
+  /// Factors in place; false if a pivot is exactly zero (singular).
+  bool factor();
+  /// b <- A^-1 b with the factors.
+  void solve(Eigen::Ref<Eigen::VectorXd> b) const;
+
+ private:
+  int n_ = 0, kl_ = 0, ku_ = 0, ld_ = 1;
+  std::vector<double> ab_;
+  std::vector<int> piv_;
+  double get(int i, int j) const { return ab_[static_cast<std::size_t>(j) * ld_ + kl_ + ku_ + i - j]; }
+};
+
+}  // namespace towsim

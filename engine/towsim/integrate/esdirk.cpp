@@ -1,0 +1,155 @@
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "towsim/integrate/ode.hpp"
+
+namespace towsim {
+
+namespace {
+
+// ESDIRK3(2)4L[2]SA (Kennedy & Carpenter 2003, table of ARK3(2)4L[2]SA, implicit part).
+constexpr double kGamma = 1767732205903.0 / 4055673282236.0;
+constexpr double kA[4][3] = {{0, 0, 0},
+                             {kGamma, 0, 0},
+                             {2746238789719.0 / 10658868560708.0, -640167445237.0 / 6845629431997.0, 0},
+                             {1471266399579.0 / 7840856788654.0, -4482444167858.0 / 7529755066697.0,
+                              11266239266428.0 / 11593286722821.0}};
+constexpr double kC[4] = {0.0, 2.0 * kGamma, 3.0 / 5.0, 1.0};
+// b = the last row of A with gamma (stiffly accurate); bh the embedded second-order weights.
+constexpr double kB[4] = {kA[3][0], kA[3][1], kA[3][2], kGamma};
+constexpr double kBh[4] = {2756255671327.0 / 12835298489170.0, -10771552573575.0 / 22201958757719.0,
+                           9247589265047.0 / 10645013368117.0, 2193209047091.0 / 5459859503100.0};
+constexpr int kMaxIterations = 7;
+constexpr double kNewtonTol = 0.1;  // of the error tolerance, in the same weighted norm
+
+}  // namespace
+
+void StepStats::accept(double h) {
+  min_step = accepted == 0 ? h : std::min(min_step, h);
+  max_step = std::max(max_step, h);
+  ++accepted;
+}
+
+Esdirk32::Esdirk32(int n, double rtol, double atol)
+    : rtol_(rtol), atol_(atol), base_(n), z_(n), fz_(n), del_(n), w_(n), err_(n) {
+  for (auto& k : k_) k.resize(n);
+}
+
+double Esdirk32::wnorm(const Eigen::VectorXd& v) const {
+  return std::sqrt((v.array() * w_.array()).square().sum() / static_cast<double>(std::max<Eigen::Index>(1, v.size())));
+}
+
+double Esdirk32::initial_step(OdeSystem& sys, double t, const Eigen::VectorXd& x, const Eigen::VectorXd& f0,
+                              double h_max) {
+  w_ = 1.0 / (atol_ + rtol_ * x.array().abs());
+  const double d0 = wnorm(x), d1 = wnorm(f0);
+  double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
+  h0 = std::min(h0, h_max);
+  z_ = x + h0 * f0;
+  sys.derivative(t + h0, z_, fz_);
+  ++sys.evaluations;
+  del_ = fz_ - f0;
+  const double d2 = wnorm(del_) / h0;
+  const double big = std::max(d1, d2);
+  const double h1 = big <= 1e-15 ? std::max(1e-6, 1e-3 * h0) : std::pow(0.01 / big, 1.0 / 3.0);
+  return std::min({100.0 * h0, h1, h_max});
+}
+
+bool Esdirk32::newton(OdeSystem& sys, double t, double gh) {
+  double eta = std::pow(std::max(eta_, std::numeric_limits<double>::epsilon()), 0.8), prev = 0.0;
+  for (int it = 0; it < kMaxIterations; ++it) {
+    sys.derivative(t, z_, fz_);
+    ++sys.evaluations;
+    ++stats_.newton_iterations;
+    del_ = base_ + gh * fz_ - z_;
+    sys.newton_solve(del_);
+    z_ += del_;
+    const double nd = wnorm(del_);
+    if (!std::isfinite(nd)) return false;
+    if (it > 0) {
+      const double theta = nd / prev;
+      if (theta >= 0.9) return false;
+      eta = theta / (1.0 - theta);
+      if (theta > 0.6 || it >= 4) jac_stale_ = true;  // slow: a new Jacobian for the next step
+    }
+    prev = nd;
+    if (eta * nd <= kNewtonTol || nd == 0.0) {
+      eta_ = eta;
+      return true;
+    }
+  }
+  return false;
+}
+
+bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h, const Eigen::VectorXd& f0,
+                        double& h_next) {
+  w_ = 1.0 / (atol_ + rtol_ * x.array().abs());
+  if (!jac_valid_ || jac_stale_) {
+    sys.newton_jacobian(t, x);
+    ++stats_.jacobians;
+    jac_valid_ = jac_fresh_ = true;
+    jac_stale_ = false;
+    gh_factored_ = -1.0;
+  }
+  const double gh = kGamma * h;
+  if (gh != gh_factored_) {
+    ++stats_.factorizations;
+    if (!sys.newton_factor(gh)) {
+      ++stats_.newton_failures;
+      ++stats_.rejected;
+      gh_factored_ = -1.0;
+      h_next = 0.25 * h;
+      return false;
+    }
+    gh_factored_ = gh;
+  }
+  k_[0] = f0;
+  for (int i = 1; i < 4; ++i) {
+    base_ = x;
+    for (int j = 0; j < i; ++j) base_ += (h * kA[i][j]) * k_[j];
+    // Predictor: the cubic through the last step's ends, extrapolated; else the previous stage's slope.
+    if (prev_valid_)
+      hermite(x_prev_, f_prev_, x, f0, h_prev_, 1.0 + kC[i] * h / h_prev_, z_);
+    else
+      z_ = base_ + gh * k_[i - 1];
+    if (!newton(sys, t + kC[i] * h, gh)) {
+      ++stats_.newton_failures;
+      ++stats_.rejected;
+      if (!jac_fresh_) {  // first a Jacobian at this step's start, with the same step
+        jac_stale_ = true;
+        h_next = h;
+      } else {
+        h_next = 0.25 * h;
+      }
+      return false;
+    }
+    k_[i] = (z_ - base_) / gh;
+  }
+  // z_ is the solution (stiffly accurate). Embedded error, filtered.
+  err_.setZero();
+  for (int i = 0; i < 4; ++i) err_ += (h * (kB[i] - kBh[i])) * k_[i];
+  sys.newton_solve(err_);
+  w_ = 1.0 / (atol_ + rtol_ * x.array().abs().max(z_.array().abs()));
+  double err = wnorm(err_);
+  if (!std::isfinite(err)) err = 1e10;
+  double fac = 0.9 * std::pow(std::max(err, 1e-10), -1.0 / 3.0);
+  if (err <= 1.0) {
+    fac = std::min(fac, 5.0);
+    h_next = fac < 1.2 ? h : h * fac;
+    x_prev_ = x;
+    f_prev_ = f0;
+    h_prev_ = h;
+    prev_valid_ = true;
+    x = z_;
+    sys.project(t + h, x);
+    stats_.accept(h);
+    jac_fresh_ = false;
+    return true;
+  }
+  ++stats_.rejected;
+  h_next = h * std::max(0.2, fac);
+  return false;
+}
+
+}  // namespace towsim
