@@ -47,9 +47,9 @@ void report(const char* what, const Model& m, const RunResult& r, const RunResul
   const std::size_t n = std::min(d.size(), dr.size());
   for (std::size_t i = 0; i < n; ++i) ss += (d[i] - dr[i]) * (d[i] - dr[i]);
   const StepStats& s = r.stats;
-  std::printf("  %-26s %-8s %8.0fx (%.3f s) steps %5ld rej %3ld newton-fail %3ld jac %4ld lu %5ld h %.3g..%.3g | "
+  std::printf("  %-26s %-8s %8.0fx (%.3f s) evals %6ld steps %5ld rej %3ld newton-fail %3ld jac %4ld lu %5ld h %.3g..%.3g | "
               "peak T %.2f N (%+.4f %%) peak depth %.3f m (%+.4f %%) rms depth %.2e m\n",
-              what, r.status.name(), m.sim.duration / r.wall_seconds, r.wall_seconds, s.accepted, s.rejected,
+              what, r.status.name(), m.sim.duration / r.wall_seconds, r.wall_seconds, r.evaluations, s.accepted, s.rejected,
               s.newton_failures, s.jacobians, s.factorizations, s.min_step, s.max_step, T, 100.0 * (T - Tr) / Tr, z,
               100.0 * (z - zr) / zr, std::sqrt(ss / std::max<std::size_t>(n, 1)));
 }
@@ -81,10 +81,12 @@ void case_study(const char* title, const std::string& cfg, std::vector<std::stri
 
 }  // namespace
 
-int main() {
+int main(int argc, char** argv) {
+  // An optional argument picks the cases to run: any of the letters a (100 links), A (200 links), b.
+  const std::string pick = argc > 1 ? argv[1] : "aAb";
   std::printf("towsim %s (%s) implicit-integrator benchmark, one core\n", TOWSIM_VERSION, TOWSIM_GIT_COMMIT);
-  case_study("(a) 1000 m bare cable, 100 links, 6 kn, 589 m circle, 2400 s", "bench/turn-1000m.yaml", {}, "0.05");
-  case_study("(a) the same, 200 links", "bench/turn-1000m.yaml", {"cable.links=200"}, "0.025");
-  case_study("(b) coupled default: tow vehicle + 250 m / 50 links + towfish, 300 s", "default.yaml", {}, "0.05");
+  if (pick.find('a') != std::string::npos) case_study("(a) 1000 m bare cable, 100 links, 6 kn, 589 m circle, 2400 s", "bench/turn-1000m.yaml", {}, "0.05");
+  if (pick.find('A') != std::string::npos) case_study("(a) the same, 200 links", "bench/turn-1000m.yaml", {"cable.links=200"}, "0.025");
+  if (pick.find('b') != std::string::npos) case_study("(b) coupled default: tow vehicle + 250 m / 50 links + towfish, 300 s", "default.yaml", {}, "0.05");
   return 0;
 }

@@ -151,6 +151,21 @@ void project_state(const Model& m, double t, Eigen::Ref<Eigen::VectorXd> x) {
     r_prev = Vector3d(r[0], r[1], r[2]);
     v_prev = Vector3d(v[0], v[1], v[2]);
   }
+  // A body at the bottom end: the last link is put right by translating the body (its origin moves by the
+  // link's length error, its velocity loses the relative velocity along the link), so that no link is
+  // left to the Baumgarte terms alone (steps of seconds would let it drift).
+  const int N = m.layout.links;
+  if (!m.layout.bottom.present() || m.layout.free_joints != N - 1) return;
+  const int o = m.layout.bottom.pose;
+  const BodyPose p = body_pose(x, o);
+  const Vector3d tow_b = end_tow_point(m.bottom);
+  Vector3d d = p.r_o + p.R * tow_b - r_prev;
+  const double scale = 0.5 * (3.0 - d.squaredNorm() * m.cable.inv_length_sq[N - 1]);
+  x.segment<3>(o) += (scale - 1.0) * d;
+  d *= scale;
+  const Vector3d v_end = p.R * (p.nu.head<3>() + p.nu.tail<3>().cross(tow_b));
+  const double along = d.dot(v_end - v_prev) * m.cable.inv_length_sq[N - 1];
+  x.segment<3>(o + 7) -= p.R.transpose() * (along * d);
 }
 
 double mechanical_energy(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {

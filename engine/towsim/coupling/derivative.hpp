@@ -48,7 +48,7 @@ void apply_drag_solve(const Model& model, const Scratch& s, double gh, Eigen::Re
 
 /// Post-step projection: renormalises the towfish quaternion and, marching down from the tow point, puts
 /// every joint held in x back at its link's exact length and removes the relative velocity along each
-/// link. The last link of a towfish (whose end is the body) is left to the Baumgarte terms.
+/// link. The last link of a towfish (whose end is the body) is put right by translating the towfish.
 void project_state(const Model& model, double t, Eigen::Ref<Eigen::VectorXd> x);
 
 }  // namespace towsim

@@ -89,6 +89,37 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
   kl_ = std::min(kl_, std::max(na_ - 1, 0));
   ku_ = std::min(ku_, std::max(na_ - 1, 0));
 
+  // Rows touched by a column of group g: the groups whose rows depend on g. Columns whose rows do not
+  // overlap share an evaluation (greedy colouring, in augmented order): about the size of the largest
+  // body block, or 4 joints' worth of unknowns, whichever is more.
+  std::vector<std::vector<int>> touched(groups.size());
+  for (std::size_t r = 0; r < groups.size(); ++r)
+    for (int d : groups[r].deps) touched[d].push_back(static_cast<int>(r));
+  rows_.assign(na_, {});
+  for (std::size_t g = 0; g < groups.size(); ++g) {
+    std::vector<std::pair<int, int>> ranges;
+    for (int r : touched[g]) ranges.emplace_back(groups[r].begin, groups[r].end);
+    std::sort(ranges.begin(), ranges.end());
+    for (int j = groups[g].begin; j < groups[g].end; ++j) rows_[j] = ranges;
+  }
+  std::vector<std::vector<char>> used;
+  for (int j = 0; j < na_; ++j) {
+    std::size_t c = 0;
+    for (; c < used.size(); ++c) {
+      bool free = true;
+      for (const auto& [a, b] : rows_[j])
+        for (int i = a; i < b && free; ++i) free = !used[c][i];
+      if (free) break;
+    }
+    if (c == used.size()) {
+      used.emplace_back(na_, 0);
+      colours_.emplace_back();
+    }
+    for (const auto& [a, b] : rows_[j])
+      for (int i = a; i < b; ++i) used[c][i] = 1;
+    colours_[c].push_back(j);
+  }
+
   jac_.assign(static_cast<std::size_t>(kl_ + ku_ + 1) * na_, 0.0);
   lu_.resize(na_, kl_, ku_);
   u0_.resize(na_);
@@ -119,15 +150,15 @@ int NewtonMatrix::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
   r0_ = r_;
   int evals = 2;
   const double sq = std::sqrt(std::numeric_limits<double>::epsilon());
-  const int width = std::min(kl_ + ku_ + 1, na_);
-  for (int g = 0; g < width; ++g) {
+  for (const std::vector<int>& colour : colours_) {
     u_ = u0_;
-    for (int j = g; j < na_; j += width) u_[j] += sq * std::max(std::abs(u0_[j]), 1.0);
+    for (int j : colour) u_[j] += sq * std::max(std::abs(u0_[j]), 1.0);
     residual(t, s);
     ++evals;
-    for (int j = g; j < na_; j += width) {
+    for (int j : colour) {
       const double inv = 1.0 / (u_[j] - u0_[j]);
-      for (int i = std::max(0, j - ku_); i <= std::min(na_ - 1, j + kl_); ++i) jac(i, j) = (r_[i] - r0_[i]) * inv;
+      for (const auto& [a, b] : rows_[j])
+        for (int i = a; i < b; ++i) jac(i, j) = (r_[i] - r0_[i]) * inv;
     }
   }
   return evals;

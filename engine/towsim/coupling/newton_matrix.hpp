@@ -14,11 +14,14 @@
 // lower joint and the bodies at the ends of the chain (top body, T_1, joint 1, T_2, joint 2, ..., T_N,
 // bottom body), the augmented matrix is banded: half-bandwidths about 20 for a cable with point ends,
 // about the body block's size (30-40) with a tow vehicle or a towfish. Its Jacobian is taken by forward
-// differences with Curtis-Powell-Reid column groups (kl + ku + 1 evaluations of R for any N) and
+// differences, columns whose rows do not overlap perturbed together (Curtis, Powell & Reid; about 30
+// evaluations of R for a cable with point ends, the largest body block's size plus a few with bodies,
+// whatever N), and
 // factored by banded LU with partial pivoting. The constraint rows are scaled by gh so that both row
 // kinds have the same magnitude; that does not change the solution.
 #pragma once
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 #include "towsim/coupling/scratch.hpp"
@@ -40,12 +43,15 @@ class NewtonMatrix {
   int lower() const { return kl_; }
   int upper() const { return ku_; }
   int size() const { return na_; }
+  int colours() const { return static_cast<int>(colours_.size()); }
 
  private:
   const Model& m_;
   int n_ = 0, nt_ = 0, na_ = 0, kl_ = 0, ku_ = 0;
   std::vector<int> pos_state_, pos_tension_;  ///< augmented index of state i, of the tension of link k
   std::vector<char> is_constraint_;           ///< per augmented index
+  std::vector<std::vector<std::pair<int, int>>> rows_;  ///< per column: the row ranges it can touch
+  std::vector<std::vector<int>> colours_;     ///< columns perturbed together in one evaluation
   std::vector<double> jac_;                   ///< band of dR/du, (kl + ku + 1) x na, column-major
   BandLu lu_;
   Eigen::VectorXd u0_, r0_, u_, r_, x_, T_, xdot_, res_, b_;

@@ -119,8 +119,9 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
       if (!jac_fresh_) {  // first a Jacobian at this step's start, with the same step
         jac_stale_ = true;
         h_next = h;
-      } else {
-        h_next = 0.25 * h;
+      } else {  // then half the step, and the steps stay below this one for a while (kinks in f)
+        h_next = 0.5 * h;
+        h_cap_ = 0.75 * h;
       }
       return false;
     }
@@ -137,6 +138,10 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
   if (err <= 1.0) {
     fac = std::min(fac, 5.0);
     h_next = fac < 1.2 ? h : h * fac;
+    if (h_cap_ > 0.0) {
+      h_next = std::min(h_next, h_cap_);
+      h_cap_ *= 1.02;
+    }
     x_prev_ = x;
     f_prev_ = f0;
     h_prev_ = h;
