@@ -1,4 +1,4 @@
-# One Catch2 executable; each TEST_CASE becomes a ctest test. Tests tagged [long] are hidden from
+# One Catch2 executable; each TEST_CASE becomes a ctest test. Tests tagged [.long] are hidden from
 # the default run and carry the ctest label "long".
 file(GLOB TOWSIM_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(towsim_tests ${TOWSIM_TEST_SOURCES})
@@ -13,3 +13,7 @@ if(TOWSIM_MPI)
 endif()
 include(Catch)
 catch_discover_tests(towsim_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+# Hidden [.long] test cases (not discovered above) run as one ctest test with the label "long":
+# ctest --preset release -L long (the release preset excludes the label).
+add_test(NAME long-tests COMMAND towsim_tests "[long]")
+set_tests_properties(long-tests PROPERTIES LABELS long WORKING_DIRECTORY ${CMAKE_BINARY_DIR})

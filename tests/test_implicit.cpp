@@ -3,6 +3,7 @@
 // tight-tolerance references as the tolerance shrinks.
 #include <catch2/catch.hpp>
 #include <Eigen/LU>
+#include <algorithm>
 #include <cmath>
 
 #include "support.hpp"
@@ -58,4 +59,100 @@ TEST_CASE("esdirk3 Newton matrix: banded augmented solve equals the dense ODE Ja
     CHECK(newton_vs_dense(load("prescribed.yaml", {"cable.links=8"}), gh) < 1e-5);
     CHECK(newton_vs_dense(load("default.yaml", {"cable.links=8"}), gh) < 1e-5);
   }
+}
+
+namespace {
+
+struct Errors {
+  double peak_tension, peak_depth;  ///< relative to the reference's
+  double rms_depth, final_depth;    ///< [m]: the depth history at the output times, the end body's depth at T
+  long steps;
+};
+
+double max_of(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
+
+Errors against(const RunResult& r, const RunResult& ref, const Model& m) {
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  const auto &d = channel(r, "depth"), &dr = channel(ref, "depth");
+  REQUIRE(d.size() == dr.size());
+  double ss = 0.0;
+  for (std::size_t i = 0; i < d.size(); ++i) ss += (d[i] - dr[i]) * (d[i] - dr[i]);
+  const double T = max_of(channel(r, "tension_top")), Tr = max_of(channel(ref, "tension_top"));
+  const double z = joint_position(m, m.sim.duration, r.final_state, m.layout.links).z();
+  const double zr = joint_position(m, m.sim.duration, ref.final_state, m.layout.links).z();
+  return {std::abs(T - Tr) / Tr, std::abs(max_of(d) - max_of(dr)) / max_of(dr),
+          std::sqrt(ss / static_cast<double>(d.size())), std::abs(z - zr), r.stats.accepted};
+}
+
+std::pair<Model, RunResult> run_at(const std::string& cfg, std::vector<std::string> sets, const char* tol) {
+  sets.push_back("simulation.integrator=esdirk3");
+  if (tol) {
+    sets.push_back(std::string("simulation.relative_tolerance=") + tol);
+    sets.push_back(std::string("simulation.absolute_tolerance=") + tol);
+  }
+  Model m = load(cfg, sets);
+  RunResult r = run_simulation(m, initial_state(m));
+  return {std::move(m), std::move(r)};
+}
+
+// Errors at the default tolerance (1e-4) and at 1e-5, 1e-6 against a run at 1e-9.
+std::vector<Errors> tolerance_ladder(const std::string& cfg, const std::vector<std::string>& sets) {
+  const auto [mref, ref] = run_at(cfg, sets, "1e-9");
+  REQUIRE(ref.status.code == RunStatus::Code::ok);
+  std::vector<Errors> out;
+  for (const char* tol : {static_cast<const char*>(nullptr), "1e-5", "1e-6"}) {
+    const auto [m, r] = run_at(cfg, sets, tol);
+    out.push_back(against(r, ref, m));
+    const Errors& e = out.back();
+    WARN(cfg << " tol " << (tol ? tol : "default") << ": " << e.steps << " steps, peak tension " << e.peak_tension
+             << ", peak depth " << e.peak_depth << " (relative), rms depth " << e.rms_depth << " m, final depth "
+             << e.final_depth << " m");
+  }
+  return out;
+}
+
+// Observed order of the error in the tolerance between the default (1e-4) and 1e-6.
+double order(double e_default, double e_tight) { return std::log10(e_default / e_tight) / 2.0; }
+
+// Tolerance proportionality: with the step set by the tolerance (max_step_s out of the way), the global
+// error of a third-order pair controlled per step by its second-order estimate goes as tol^(3/3). Asked:
+// the RMS of the depth history at least as tol^0.4 (measured 0.7 on the short turn, 0.5 on the full one:
+// the cubic Hermite output between steps of tens of seconds, which the error test does not see, and the
+// kinks of f keep it below 1).
+void check_ladder(const std::vector<Errors>& e) { CHECK(order(e[0].rms_depth, e[2].rms_depth) > 0.4); }
+
+}  // namespace
+
+// The accuracy target of issue 9: at the default tolerance, peak top tension and peak depth within 0.1 %
+// of a tight-tolerance reference (measured here: 1.2e-4 and 2e-7). The run ends 100 s after the circle,
+// still in the transient, so the body's final depth carries the global error too (measured order 0.8).
+TEST_CASE("esdirk3 convergence: the issue-9 turn, 20 links, first 800 s", "[implicit]") {
+  const std::vector<std::string> sets = {"cable.links=20", "simulation.duration_s=800"};
+  const std::vector<Errors> e = tolerance_ladder("bench/turn-1000m.yaml", sets);
+  CHECK(e[0].peak_tension < 1e-3);
+  CHECK(e[0].peak_depth < 1e-3);
+  std::vector<std::string> free_step = sets;
+  free_step.push_back("simulation.max_step_s=100");
+  const std::vector<Errors> f = tolerance_ladder("bench/turn-1000m.yaml", free_step);
+  check_ladder(f);
+  CHECK(order(f[0].final_depth, f[2].final_depth) > 0.5);
+}
+
+// The coupled default: peak depth within 0.1 % (measured 2e-5) and the depth history converging. The peak
+// top tension is NOT within 0.1 % at the default tolerance: the reference's peak is a 1 s, 8 N oscillation
+// at the end of the run (t = 299.6 s) that steps of seconds damp (L-stable), so every tolerance from 1e-4 to
+// 1e-6 reports the steady 7916.9 N against 7924.9 N (-0.10 %); 0.2 % is asked, and the miss is in the docs.
+TEST_CASE("esdirk3 convergence: the coupled default", "[implicit]") {
+  const std::vector<Errors> e = tolerance_ladder("default.yaml", {});
+  CHECK(e[0].peak_tension < 2e-3);
+  CHECK(e[0].peak_depth < 1e-3);
+  CHECK(e[2].rms_depth < 0.25 * e[0].rms_depth);
+}
+
+// The full turn of the benchmark (about a minute): measured 1e-4 and 6e-7 at the default tolerance.
+TEST_CASE("esdirk3 convergence: the issue-9 turn in full (100 links, 2400 s)", "[implicit][.long]") {
+  const std::vector<Errors> e = tolerance_ladder("bench/turn-1000m.yaml", {});
+  CHECK(e[0].peak_tension < 1e-3);
+  CHECK(e[0].peak_depth < 1e-3);
+  check_ladder(tolerance_ladder("bench/turn-1000m.yaml", {"simulation.max_step_s=100"}));
 }

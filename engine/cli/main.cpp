@@ -425,7 +425,9 @@ int main(int argc, char** argv) {
     const double simulated = r.status.code == towsim::RunStatus::Code::ok ? model.sim.duration : r.status.time;
     std::cout << model.name << ": " << r.status.str() << "; " << simulated << " s simulated in "
               << r.wall_seconds << " s wall (" << simulated / r.wall_seconds << "x real time), "
-              << r.steps << " steps; max link drift " << r.max_drift << "\n"
+              << r.steps << " steps (" << r.stats.rejected << " rejected, " << r.stats.newton_failures
+              << " Newton failures, h " << r.stats.min_step << " .. " << r.stats.max_step << " s); max link drift "
+              << r.max_drift << "\n"
               << "wrote " << out << "\n";
     return r.status.code == towsim::RunStatus::Code::ok ? kOk : kDiverged;
   } catch (const towsim::config::ConfigError& e) {

@@ -31,6 +31,15 @@ void write_run(const std::string& path, const Model& m, const RunResult& r) {
   f.set_attr("/", "evaluations", static_cast<long long>(r.evaluations));
   f.set_attr("/", "wall_s", r.wall_seconds);
   f.set_attr("/", "max_link_drift", r.max_drift);
+  const StepStats& st = r.stats;
+  f.set_attr("/", "steps_accepted", static_cast<long long>(st.accepted));
+  f.set_attr("/", "steps_rejected", static_cast<long long>(st.rejected));
+  f.set_attr("/", "newton_failures", static_cast<long long>(st.newton_failures));
+  f.set_attr("/", "newton_iterations", static_cast<long long>(st.newton_iterations));
+  f.set_attr("/", "jacobians", static_cast<long long>(st.jacobians));
+  f.set_attr("/", "factorizations", static_cast<long long>(st.factorizations));
+  f.set_attr("/", "step_min_s", st.min_step);
+  f.set_attr("/", "step_max_s", st.max_step);
   f.write_strings("/config", {m.config_text});
 
   const TimeHistory& h = r.history;

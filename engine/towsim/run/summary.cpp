@@ -14,7 +14,10 @@ const std::vector<Quantity>& summary_quantities() {
       {"rpm_level", "rpm"},         {"rpm_turn_max", "rpm"},       {"rmv_depth_level", "m"},
       {"rmv_depth_turn_min", "m"},  {"rmv_pitch_level", "rad"},    {"rmv_pitch_turn_max", "rad"},
       {"rmv_roll_level", "rad"},    {"rmv_roll_turn_extreme", "rad"}, {"power_limited_fraction", "1"},
-      {"rmv_speed_level", "m/s"}};
+      {"rmv_speed_level", "m/s"},
+      // The integrator's step statistics (run.hpp StepStats).
+      {"steps_accepted", "1"},      {"steps_rejected", "1"},       {"newton_failures", "1"},
+      {"step_min", "s"},            {"step_max", "s"}};
   return q;
 }
 
@@ -79,6 +82,10 @@ CaseSummary summarize(const Model& m, const RunResult& r) {
                    turn_reduce("rmv_depth", 0), at_level("rmv_pitch"), turn_reduce("rmv_pitch", 1),
                    at_level("rmv_roll"), turn_extreme("rmv_roll"),
                    vehicle && !t.empty() ? limited / static_cast<double>(t.size()) : nan, at_level("rmv_speed")});
+  const StepStats& st = r.stats;
+  s.values.insert(s.values.end(), {static_cast<double>(st.accepted), static_cast<double>(st.rejected),
+                                   static_cast<double>(st.newton_failures), st.accepted ? st.min_step : nan,
+                                   st.accepted ? st.max_step : nan});
   for (const Quantity& c : summary_channels()) {
     const std::vector<double>& v = col(c.name.c_str());
     double lo = nan, hi = nan, tlo = nan, thi = nan;

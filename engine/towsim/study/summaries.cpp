@@ -46,6 +46,7 @@ StudyResults read_study_results(const std::string& path) {
   r.reason = f.read_strings("/results/reason");
   r.role = f.read_strings("/role");
   for (const auto& qd : summary_quantities()) {
+    if (!f.exists("/results/" + qd.name)) continue;  // a study file of an earlier version
     r.q[qd.name] = f.read_doubles("/results/" + qd.name);
     r.units[qd.name] = qd.units;
   }
