@@ -74,7 +74,7 @@ void case_study(const char* title, const std::string& cfg, std::vector<std::stri
       s.push_back(std::string("simulation.absolute_tolerance=") + tol);
     }
     const Model m = with(s);
-    report((std::string("esdirk3 tol ") + (std::string(tol) == "default" ? "default (1e-4)" : tol)).c_str(), m,
+    report((std::string("esdirk3 tol ") + (std::string(tol) == "default" ? "default 1e-4/1e-6" : tol)).c_str(), m,
            best_of(m, 3), ref);
   }
 }

@@ -95,12 +95,13 @@ std::pair<Model, RunResult> run_at(const std::string& cfg, std::vector<std::stri
   return {std::move(m), std::move(r)};
 }
 
-// Errors at the default tolerance (1e-4) and at 1e-5, 1e-6 against a run at 1e-9.
+// Errors at the default tolerances (rtol 1e-4, atol 1e-6), then at rtol = atol = 1e-4, 1e-5, 1e-6,
+// against a run at 1e-9.
 std::vector<Errors> tolerance_ladder(const std::string& cfg, const std::vector<std::string>& sets) {
   const auto [mref, ref] = run_at(cfg, sets, "1e-9");
   REQUIRE(ref.status.code == RunStatus::Code::ok);
   std::vector<Errors> out;
-  for (const char* tol : {static_cast<const char*>(nullptr), "1e-5", "1e-6"}) {
+  for (const char* tol : {static_cast<const char*>(nullptr), "1e-4", "1e-5", "1e-6"}) {
     const auto [m, r] = run_at(cfg, sets, tol);
     out.push_back(against(r, ref, m));
     const Errors& e = out.back();
@@ -111,7 +112,7 @@ std::vector<Errors> tolerance_ladder(const std::string& cfg, const std::vector<s
   return out;
 }
 
-// Observed order of the error in the tolerance between the default (1e-4) and 1e-6.
+// Observed order of the error in the tolerance between 1e-4 and 1e-6.
 double order(double e_default, double e_tight) { return std::log10(e_default / e_tight) / 2.0; }
 
 // Tolerance proportionality: with the step set by the tolerance (max_step_s out of the way), the global
@@ -119,7 +120,7 @@ double order(double e_default, double e_tight) { return std::log10(e_default / e
 // the RMS of the depth history at least as tol^0.4 (measured 0.7 on the short turn, 0.5 on the full one:
 // the cubic Hermite output between steps of tens of seconds, which the error test does not see, and the
 // kinks of f keep it below 1).
-void check_ladder(const std::vector<Errors>& e) { CHECK(order(e[0].rms_depth, e[2].rms_depth) > 0.4); }
+void check_ladder(const std::vector<Errors>& e) { CHECK(order(e[1].rms_depth, e[3].rms_depth) > 0.4); }
 
 }  // namespace
 
@@ -135,18 +136,19 @@ TEST_CASE("esdirk3 convergence: the issue-9 turn, 20 links, first 800 s", "[impl
   free_step.push_back("simulation.max_step_s=100");
   const std::vector<Errors> f = tolerance_ladder("bench/turn-1000m.yaml", free_step);
   check_ladder(f);
-  CHECK(order(f[0].final_depth, f[2].final_depth) > 0.5);
+  CHECK(order(f[1].final_depth, f[3].final_depth) > 0.5);
 }
 
 // The coupled default: peak depth within 0.1 % (measured 2e-5) and the depth history converging. The peak
 // top tension is NOT within 0.1 % at the default tolerance: the reference's peak is a 1 s, 8 N oscillation
 // at the end of the run (t = 299.6 s) that steps of seconds damp (L-stable), so every tolerance from 1e-4 to
 // 1e-6 reports the steady 7916.9 N against 7924.9 N (-0.10 %); 0.2 % is asked, and the miss is in the docs.
+// The RMS depth error falls by more than 4 from 1e-4 to 1e-6 (measured 18).
 TEST_CASE("esdirk3 convergence: the coupled default", "[implicit]") {
   const std::vector<Errors> e = tolerance_ladder("default.yaml", {});
   CHECK(e[0].peak_tension < 2e-3);
   CHECK(e[0].peak_depth < 1e-3);
-  CHECK(e[2].rms_depth < 0.25 * e[0].rms_depth);
+  CHECK(e[3].rms_depth < 0.25 * e[1].rms_depth);
 }
 
 // The full turn of the benchmark (about a minute): measured 1e-4 and 6e-7 at the default tolerance.

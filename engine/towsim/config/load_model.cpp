@@ -166,10 +166,12 @@ void read_initial(std::optional<Section> s, Initial& in) {
   s->finish();
 }
 
-// esdirk3 defaults: the tolerances at which the benchmark maneuvers stay within 0.1 % of a converged
-// solution in peak tension and depth (bench_core, docs/config.md), and a largest step that lets a steady
-// tow coast without stepping over the onset of a maneuver unseen.
-constexpr double kImplicitRelTol = 1e-4, kImplicitAbsTol = 1e-4, kImplicitMaxStep = 5.0;
+// esdirk3 defaults (docs/config.md, bench_implicit): rtol 1e-4 holds the benchmark maneuvers' peak
+// tension and depth within about 0.1 % of converged solutions; atol 1e-6 because the towfish's roll
+// instability in a tight turn of the default study grows from perturbations of that size, which a looser
+// atol lets the L-stable steps damp away (lost control missed); a largest step that lets a steady tow
+// coast without stepping over the onset of a maneuver unseen.
+constexpr double kImplicitRelTol = 1e-4, kImplicitAbsTol = 1e-6, kImplicitMaxStep = 5.0;
 
 void read_simulation(Section s, Simulation& sim) {
   sim.duration = s.number("duration_s", Limits::positive());
