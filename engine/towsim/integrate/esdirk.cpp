@@ -71,7 +71,9 @@ bool Esdirk32::newton(OdeSystem& sys, double t, double gh) {
       const double theta = nd / prev;
       if (theta >= 0.9) return false;
       eta = theta / (1.0 - theta);
-      if (theta > 0.6 || it >= 4) jac_stale_ = true;  // slow: a new Jacobian for the next step
+      // Slow with a Jacobian from an earlier step: a new one for the next step (with this step's own
+      // Jacobian, slowness is the nonlinearity of f and a new one would not help).
+      if (!jac_fresh_ && (theta > 0.6 || it >= 4)) jac_stale_ = true;
     }
     prev = nd;
     if (eta * nd <= kNewtonTol || nd == 0.0) {
