@@ -4,7 +4,8 @@
 //   (b) the coupled default (configs/default.yaml: tow vehicle, 250 m / 50 links, towfish, 300 s);
 // each at the default tolerance and at tighter ones: real-time factor (one core), step statistics, peak
 // top tension, peak depth and the RMS of the depth history against the reference (esdirk3 at
-// rtol = atol = 1e-8), with RK4 at a step it is clean at for comparison. Prints figures; asserts nothing.
+// rtol = atol = 1e-8), with RK4 at a step it is clean at for comparison; (s) a sweep of (a) over tow speed
+// and turn diameter. `bench_implicit [aAbs]` runs some of them. Prints figures; asserts nothing.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -79,14 +80,36 @@ void case_study(const char* title, const std::string& cfg, std::vector<std::stri
   }
 }
 
+// The turn case over tow speeds 2 to 12 kn and turn diameters 0.3, 1 and 3 times the 1000 m scope, at the
+// default tolerances: whether each run completes, and at what cost.
+void sweep() {
+  std::printf("(s) sweep of the 100-link turn at the default tolerances: speed x turn diameter\n");
+  int failed = 0;
+  for (double kn : {2.0, 4.0, 6.0, 8.0, 10.0, 12.0})
+    for (double dia : {300.0, 1000.0, 3000.0}) {
+      const Model m = load("bench/turn-1000m.yaml", {"tow_point.speed_m_s=" + std::to_string(kn * 1852.0 / 3600.0),
+                                                     "tow_point.turn.diameter_m=" + std::to_string(dia)});
+      const RunResult r = run_simulation(m, initial_state(m));
+      failed += r.status.code != RunStatus::Code::ok;
+      const double simulated = r.status.code == RunStatus::Code::ok ? m.sim.duration : r.status.time;
+      std::printf("  %4.0f kn %5.0f m: %-8s %7.0fx steps %4ld rej %3ld newton-fail %3ld h %.3g..%.3g peak T %8.1f N "
+                  "peak depth %6.1f m %s\n",
+                  kn, dia, r.status.name(), simulated / r.wall_seconds, r.stats.accepted, r.stats.rejected,
+                  r.stats.newton_failures, r.stats.min_step, r.stats.max_step, peak(r, "tension_top"), peak(r, "depth"),
+                  r.status.code == RunStatus::Code::ok ? "" : r.status.str().c_str());
+    }
+  std::printf("  %d of 18 runs did not complete\n", failed);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
-  // An optional argument picks the cases to run: any of the letters a (100 links), A (200 links), b.
-  const std::string pick = argc > 1 ? argv[1] : "aAb";
+  // An optional argument picks the cases to run: any of the letters a (100 links), A (200 links), b, s.
+  const std::string pick = argc > 1 ? argv[1] : "aAbs";
   std::printf("towsim %s (%s) implicit-integrator benchmark, one core\n", TOWSIM_VERSION, TOWSIM_GIT_COMMIT);
   if (pick.find('a') != std::string::npos) case_study("(a) 1000 m bare cable, 100 links, 6 kn, 589 m circle, 2400 s", "bench/turn-1000m.yaml", {}, "0.05");
   if (pick.find('A') != std::string::npos) case_study("(a) the same, 200 links", "bench/turn-1000m.yaml", {"cable.links=200"}, "0.025");
   if (pick.find('b') != std::string::npos) case_study("(b) coupled default: tow vehicle + 250 m / 50 links + towfish, 300 s", "default.yaml", {}, "0.05");
+  if (pick.find('s') != std::string::npos) sweep();
   return 0;
 }
