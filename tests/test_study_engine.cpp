@@ -51,10 +51,11 @@ std::size_t ledger_cases(const std::string& dir) {
 }
 
 // A study file in `dir` over the default Aurora case, with short runs.
-std::string write_study(const fs::path& dir, const std::string& body, const std::string& duration = "20") {
+std::string write_study(const fs::path& dir, const std::string& body, const std::string& duration = "20",
+                        const std::string& more_sets = "") {
   const std::string text = "name: t\nbase: " + std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml\n" +
                            "set: {simulation.duration_s: " + duration +
-                           ", simulation.step_s: 0.05, tow_point.turn.start_s: 5}\n" + body;
+                           ", simulation.step_s: 0.05, tow_point.turn.start_s: 5" + more_sets + "}\n" + body;
   const fs::path p = dir / "study.yaml";
   std::ofstream(p) << text;
   return p.string();
@@ -75,7 +76,8 @@ void require_same_results(const std::string& a, const std::string& b) {
   for (const auto& k : fa.read_strings("/factor_keys"))
     REQUIRE(fa.read_doubles("/factors/" + k) == fb.read_doubles("/factors/" + k));
   for (const char* q : {"tension_top_level", "tension_top_turn_min", "tension_top_turn_max", "depth_turn_max",
-                        "speed_turn_min", "roll_turn_max_abs"}) {
+                        "speed_turn_min", "roll_turn_max_abs", "steps_accepted", "steps_rejected",
+                        "newton_failures", "step_min", "step_max"}) {
     const auto va = fa.read_doubles(std::string("/results/") + q), vb = fb.read_doubles(std::string("/results/") + q);
     REQUIRE(va.size() == vb.size());
     for (std::size_t i = 0; i < va.size(); ++i)  // bit-identical (NaN for failed cases on both sides)
@@ -191,6 +193,22 @@ TEST_CASE("a study gives the same results on 1 and 2 threads, and from shards me
   CHECK(dims[1] == f.read_doubles("/histories/time").size());
   CHECK(f.attr_string("/histories/tension_top", "units") == "N");
   CHECK(hist[3 * dims[1]] == Approx(res.q.at("tension_top_level")[3]).epsilon(0.05));
+}
+
+// The implicit integrator in a study: each case is integrated by one thread with its own Newton matrix,
+// so the results (and step statistics) are bit-identical whatever the thread count.
+TEST_CASE("an esdirk3 study gives the same results on 1 and 2 threads", "[study][engine][implicit]") {
+  const fs::path d = temp_dir("esdirk3");
+  const StudyDef s = load_study(write_study(d, kGrid, "40", ", simulation.integrator: esdirk3"));
+  const auto r1 = run_study(s, options((d / "j1.h5").string(), 1));
+  const auto r2 = run_study(s, options((d / "j2.h5").string(), 2));
+  REQUIRE(r1.complete);
+  REQUIRE(r2.complete);
+  CHECK(r1.failed == 0);
+  require_same_results((d / "j1.h5").string(), (d / "j2.h5").string());
+  const auto res = read_study_results((d / "j1.h5").string());
+  CHECK(res.q.at("steps_accepted")[0] > 0);
+  CHECK(res.q.at("step_max")[0] > 0.05);  // larger than the fixed step of the base: the tolerance sets it
 }
 
 TEST_CASE("a Saltelli study gives Sobol indices of a Table 1 quantity", "[study][engine][sobol]") {
