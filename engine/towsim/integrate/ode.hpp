@@ -1,5 +1,6 @@
-// What an integrator sees of a system: a state size, a derivative, and an optional projection after each
-// accepted step. Integrators know nothing else of the physics.
+// What an integrator sees of a system: a state size, a derivative, an optional projection after each
+// accepted step, and optional linear solves with (I - gh J) for the (linearly) implicit methods.
+// Integrators know nothing else of the physics.
 #pragma once
 #include <Eigen/Core>
 
