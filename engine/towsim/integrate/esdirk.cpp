@@ -20,8 +20,9 @@ constexpr double kC[4] = {0.0, 2.0 * kGamma, 3.0 / 5.0, 1.0};
 constexpr double kB[4] = {kA[3][0], kA[3][1], kA[3][2], kGamma};
 constexpr double kBh[4] = {2756255671327.0 / 12835298489170.0, -10771552573575.0 / 22201958757719.0,
                            9247589265047.0 / 10645013368117.0, 2193209047091.0 / 5459859503100.0};
-constexpr int kMaxIterations = 7;
+constexpr int kMaxIterations = 10;
 constexpr double kNewtonTol = 0.1;  // of the error tolerance, in the same weighted norm
+constexpr int kFreshSteps = 4;      // steps that get a new Jacobian each after one failed with an old one
 
 }  // namespace
 
@@ -118,8 +119,9 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
     if (!newton(sys, t + kC[i] * h, gh)) {
       ++stats_.newton_failures;
       ++stats_.rejected;
-      if (!jac_fresh_) {  // first a Jacobian at this step's start, with the same step
-        jac_stale_ = true;
+      if (!jac_fresh_) {  // first a Jacobian at this step's start, with the same step, and at the next
+        jac_stale_ = true;  // few steps' starts too (J changes quickly here)
+        fresh_steps_ = kFreshSteps;
         h_next = h;
       } else {  // then half the step, and the steps stay below this one for a while (kinks in f)
         h_next = 0.5 * h;
@@ -152,6 +154,10 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
     sys.project(t + h, x);
     stats_.accept(h);
     jac_fresh_ = false;
+    if (fresh_steps_ > 0) {
+      --fresh_steps_;
+      jac_stale_ = true;
+    }
     return true;
   }
   ++stats_.rejected;

@@ -94,7 +94,8 @@ struct StepStats {
 /// gamma = 0.4358665..., L-stable, stiffly accurate (the last stage is the solution), third order with an
 /// embedded second-order solution for error control. Each implicit stage is solved by a simplified Newton
 /// iteration with (I - gamma h J) from the system, started from the cubic through the last step's ends;
-/// J is re-evaluated only when the iterations slow down or fail, and the matrix refactored only when
+/// J is re-evaluated only when the iterations slow down or fail (then also at the next 4 steps' starts),
+/// up to 10 iterations a stage, and the matrix refactored only when
 /// gamma h changes (the step is kept when the controller would change it by less than 20 %). A Newton
 /// failure with a fresh J halves the step and holds later steps below 3/4 of the failed one, a bound that
 /// grows 2 % per accepted step (a kink in f, such as an actuator's rate limit, makes a large step fail
@@ -117,6 +118,7 @@ class Esdirk32 {
  private:
   double rtol_, atol_, eta_ = 1.0, gh_factored_ = -1.0;
   bool jac_valid_ = false, jac_fresh_ = false, jac_stale_ = false, prev_valid_ = false;
+  int fresh_steps_ = 0;  ///< steps still to start with a new Jacobian
   StepStats stats_;
   double h_prev_ = 0.0, h_cap_ = 0.0;  ///< h_cap_: steps held below a size Newton failed at (grows 2 % a step)
   Eigen::VectorXd k_[4], base_, z_, fz_, del_, w_, err_, x_prev_, f_prev_;
