@@ -120,8 +120,9 @@ int run_command(const RunArgs& a) {
   write_run_checked(out, model, r, command);
   const double simulated = r.status.code == RunStatus::Code::ok ? model.sim.duration : r.status.time;
   std::cout << model.name << ": " << r.status.str() << "; " << simulated << " s simulated in " << r.wall_seconds
-            << " s wall (" << simulated / r.wall_seconds << "x real time), " << r.steps << " steps; max link drift "
-            << r.max_drift << "\n"
+            << " s wall (" << simulated / r.wall_seconds << "x real time), " << r.steps << " steps ("
+            << r.stats.rejected << " rejected, " << r.stats.newton_failures << " Newton failures, h " << r.stats.min_step
+            << " .. " << r.stats.max_step << " s); max link drift " << r.max_drift << "\n"
             << "wrote " << out << "\n";
   return r.status.code == RunStatus::Code::ok ? kOk : kDiverged;
 }

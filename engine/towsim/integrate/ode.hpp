@@ -1,5 +1,6 @@
-// What an integrator sees of a system: a state size, a derivative, and an optional projection after each
-// accepted step. Integrators know nothing else of the physics.
+// What an integrator sees of a system: a state size, a derivative, an optional projection after each
+// accepted step, and optional linear solves with (I - gh J) for the (linearly) implicit methods.
+// Integrators know nothing else of the physics.
 #pragma once
 #include <Eigen/Core>
 
@@ -15,6 +16,13 @@ class OdeSystem {
   /// Jacobian that the system chooses, then solve with it in place. Systems without one use J~ = 0.
   virtual void prepare_solve(double, const Eigen::Ref<const Eigen::VectorXd>&, double) {}
   virtual void solve(Eigen::Ref<Eigen::VectorXd>) {}
+  /// For implicit methods with Newton iterations (Esdirk32): keep the Jacobian J = df/dx at (t, x), factor
+  /// (I - gh J) with the kept J, and solve with the factors in place. J only steers the Newton iterations,
+  /// so an old one costs iterations, never accuracy. Systems without them cannot be integrated so.
+  virtual bool has_newton() const { return false; }
+  virtual void newton_jacobian(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& /*x*/) {}
+  virtual bool newton_factor(double /*gh*/) { return false; }
+  virtual void newton_solve(Eigen::Ref<Eigen::VectorXd> /*rhs*/) {}
   long evaluations = 0;
 };
 
@@ -70,6 +78,52 @@ class Dopri5 {
   double rtol_, atol_, err_ = 0.0, err_prev_ = 1e-4;
   bool fsal_valid_ = false;
   Eigen::VectorXd k1_, k2_, k3_, k4_, k5_, k6_, k7_, tmp_, xnew_;
+};
+
+/// What an error-controlled integrator did in one run.
+struct StepStats {
+  long accepted = 0, rejected = 0;  ///< steps; rejected: by the error test or after a Newton failure
+  long newton_failures = 0;         ///< Newton iterations that did not converge (each is a retry)
+  long newton_iterations = 0, jacobians = 0, factorizations = 0;
+  double min_step = 0.0, max_step = 0.0;  ///< smallest and largest accepted step [s] (0 before the first)
+  void accept(double h);
+};
+
+/// ESDIRK3(2)4L[2]SA, the implicit part of Kennedy & Carpenter's ARK3(2)4L[2]SA (Appl. Numer. Math. 44,
+/// 2003): four stages, the first explicit (f at the step's start), three implicit with the same diagonal
+/// gamma = 0.4358665..., L-stable, stiffly accurate (the last stage is the solution), third order with an
+/// embedded second-order solution for error control. Each implicit stage is solved by a simplified Newton
+/// iteration with (I - gamma h J) from the system, started from the cubic through the last step's ends;
+/// J is re-evaluated only when the iterations slow down or fail (then also at the next 4 steps' starts),
+/// up to 10 iterations a stage, and the matrix refactored only when
+/// gamma h changes (the step is kept when the controller would change it by less than 20 %). A Newton
+/// failure with a fresh J halves the step and holds later steps below 3/4 of the failed one, a bound that
+/// grows 2 % per accepted step (a kink in f, such as an actuator's rate limit, makes a large step fail
+/// again and again otherwise). Error: RMS of err_i / (atol + rtol max(|x_i|, |x_new_i|)), the
+/// embedded difference filtered by (I - gamma h J)^-1 (Hairer & Wanner II, IV.8) so that stiff components
+/// do not reject steps they damp.
+class Esdirk32 {
+ public:
+  Esdirk32(int n, double rtol, double atol);
+  /// Attempts one step of size h from (t, x), given f0 = f(t, x). On acceptance x is advanced (and
+  /// projected) and true returned; h_next is the proposed next step either way.
+  bool try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h, const Eigen::VectorXd& f0,
+                double& h_next);
+  /// A first step from the size of x, f0 and f's change over an Euler step (Hairer, Norsett & Wanner I,
+  /// II.4), at most h_max.
+  double initial_step(OdeSystem& sys, double t, const Eigen::VectorXd& x, const Eigen::VectorXd& f0, double h_max);
+  const StepStats& stats() const { return stats_; }
+  StepStats& stats() { return stats_; }
+
+ private:
+  double rtol_, atol_, eta_ = 1.0, gh_factored_ = -1.0;
+  bool jac_valid_ = false, jac_fresh_ = false, jac_stale_ = false, prev_valid_ = false;
+  int fresh_steps_ = 0;  ///< steps still to start with a new Jacobian
+  StepStats stats_;
+  double h_prev_ = 0.0, h_cap_ = 0.0;  ///< h_cap_: steps held below a size Newton failed at (grows 2 % a step)
+  Eigen::VectorXd k_[4], base_, z_, fz_, del_, w_, err_, x_prev_, f_prev_;
+  bool newton(OdeSystem& sys, double t, double gh);
+  double wnorm(const Eigen::VectorXd& v) const;
 };
 
 }  // namespace towsim

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "towsim/integrate/ode.hpp"
 #include "towsim/model/model.hpp"
 #include "towsim/run/events.hpp"
 
@@ -35,6 +36,7 @@ struct RunResult {
   std::vector<Event> events;  ///< in time order (run/events.hpp)
   Eigen::VectorXd final_state;
   long steps = 0, rejected = 0, evaluations = 0;
+  StepStats stats;  ///< accepted and rejected steps, Newton failures, smallest and largest step
   double wall_seconds = 0.0, max_drift = 0.0;
 };
 

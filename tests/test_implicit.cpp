@@ -1,0 +1,160 @@
+// The implicit integrator (esdirk3) and its O(N) Newton matrix: the banded augmented solve against the
+// dense Jacobian of the ODE, the ESDIRK's order on closed-form ODEs, and the coupled runs' error against
+// tight-tolerance references as the tolerance shrinks.
+#include <catch2/catch.hpp>
+#include <Eigen/LU>
+#include <algorithm>
+#include <cmath>
+
+#include "support.hpp"
+#include "towsim/coupling/derivative.hpp"
+#include "towsim/coupling/newton_matrix.hpp"
+#include "towsim/integrate/ode.hpp"
+
+using namespace towsim;
+using towsim::test::channel;
+using towsim::test::load;
+
+namespace {
+
+// Largest relative difference between (I - gh J)^-1 b from the banded augmented system and from the
+// dense forward-difference Jacobian of calc_derivative, over a few right-hand sides.
+double newton_vs_dense(const Model& m, double gh) {
+  const Eigen::VectorXd x = initial_state(m);
+  const int n = m.layout.size;
+  Scratch s(m);
+  Eigen::VectorXd f0(n), f1(n);
+  calc_derivative(m, 0.0, x, s, f0);
+  Eigen::MatrixXd J(n, n);
+  for (int j = 0; j < n; ++j) {
+    Eigen::VectorXd xp = x;
+    const double d = 1e-7 * std::max(1.0, std::abs(x[j]));
+    xp[j] += d;
+    calc_derivative(m, 0.0, xp, s, f1);
+    J.col(j) = (f1 - f0) / d;
+  }
+  const Eigen::PartialPivLU<Eigen::MatrixXd> lu(Eigen::MatrixXd::Identity(n, n) - gh * J);
+  NewtonMatrix nm(m);
+  nm.evaluate(0.0, x, s);
+  REQUIRE(nm.factor(gh));
+  double worst = 0.0;
+  for (int trial = 0; trial < 3; ++trial) {
+    Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(n, [&](Eigen::Index i) { return std::sin(1.0 + i * (trial + 1.3)); });
+    const Eigen::VectorXd dense = lu.solve(b);
+    nm.solve(b);
+    worst = std::max(worst, (b - dense).norm() / dense.norm());
+  }
+  return worst;
+}
+
+}  // namespace
+
+// The Schur complement of the augmented (states + tensions) band matrix is I - gh J of the ODE whose f
+// solves the tensions: both solves must agree to the forward-difference error of the two Jacobians
+// (relative steps 1e-7 and 1.5e-8, so about 1e-6 of gh |J| ~ 1). Three kinds of ends: point (sphere),
+// towfish behind the prescribed point, tow vehicle + towfish.
+TEST_CASE("esdirk3 Newton matrix: banded augmented solve equals the dense ODE Jacobian's", "[implicit]") {
+  for (const double gh : {0.05, 0.5}) {
+    CHECK(newton_vs_dense(load("oracles/steady_tow_1000m.yaml", {"cable.links=12"}), gh) < 1e-5);
+    CHECK(newton_vs_dense(load("prescribed.yaml", {"cable.links=8"}), gh) < 1e-5);
+    CHECK(newton_vs_dense(load("default.yaml", {"cable.links=8"}), gh) < 1e-5);
+  }
+}
+
+namespace {
+
+struct Errors {
+  double peak_tension, peak_depth;  ///< relative to the reference's
+  double rms_depth, final_depth;    ///< [m]: the depth history at the output times, the end body's depth at T
+  long steps;
+};
+
+double max_of(const std::vector<double>& v) { return *std::max_element(v.begin(), v.end()); }
+
+Errors against(const RunResult& r, const RunResult& ref, const Model& m) {
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  const auto &d = channel(r, "depth"), &dr = channel(ref, "depth");
+  REQUIRE(d.size() == dr.size());
+  double ss = 0.0;
+  for (std::size_t i = 0; i < d.size(); ++i) ss += (d[i] - dr[i]) * (d[i] - dr[i]);
+  const double T = max_of(channel(r, "tension_top")), Tr = max_of(channel(ref, "tension_top"));
+  const double z = joint_position(m, m.sim.duration, r.final_state, m.layout.links).z();
+  const double zr = joint_position(m, m.sim.duration, ref.final_state, m.layout.links).z();
+  return {std::abs(T - Tr) / Tr, std::abs(max_of(d) - max_of(dr)) / max_of(dr),
+          std::sqrt(ss / static_cast<double>(d.size())), std::abs(z - zr), r.stats.accepted};
+}
+
+std::pair<Model, RunResult> run_at(const std::string& cfg, std::vector<std::string> sets, const char* tol) {
+  sets.push_back("simulation.integrator=esdirk3");
+  if (tol) {
+    sets.push_back(std::string("simulation.relative_tolerance=") + tol);
+    sets.push_back(std::string("simulation.absolute_tolerance=") + tol);
+  }
+  Model m = load(cfg, sets);
+  RunResult r = run_simulation(m, initial_state(m));
+  return {std::move(m), std::move(r)};
+}
+
+// Errors at the default tolerances (rtol 1e-4, atol 1e-6), then at rtol = atol = 1e-4, 1e-5, 1e-6,
+// against a run at 1e-8.
+std::vector<Errors> tolerance_ladder(const std::string& cfg, const std::vector<std::string>& sets) {
+  const auto [mref, ref] = run_at(cfg, sets, "1e-8");
+  REQUIRE(ref.status.code == RunStatus::Code::ok);
+  std::vector<Errors> out;
+  for (const char* tol : {static_cast<const char*>(nullptr), "1e-4", "1e-5", "1e-6"}) {
+    const auto [m, r] = run_at(cfg, sets, tol);
+    out.push_back(against(r, ref, m));
+    const Errors& e = out.back();
+    WARN(cfg << " tol " << (tol ? tol : "default") << ": " << e.steps << " steps, peak tension " << e.peak_tension
+             << ", peak depth " << e.peak_depth << " (relative), rms depth " << e.rms_depth << " m, final depth "
+             << e.final_depth << " m");
+  }
+  return out;
+}
+
+// Observed order of the error in the tolerance between 1e-4 and 1e-6.
+double order(double e_default, double e_tight) { return std::log10(e_default / e_tight) / 2.0; }
+
+// Tolerance proportionality: with the step set by the tolerance (max_step_s out of the way), the global
+// error of a third-order pair controlled per step by its second-order estimate goes as tol^(3/3). Asked:
+// the RMS of the depth history at least as tol^0.4 (measured 0.77 on the short turn, 0.8 on the full one:
+// the cubic Hermite output between steps of tens of seconds, which the error test does not see, and the
+// kinks of f keep it below 1). The error at one time (the final depth) is no measure of the order: it
+// changes sign along the run (measured 2.9e-6 m at 1e-4 and 6.9e-5 m at 1e-6).
+void check_ladder(const std::vector<Errors>& e) { CHECK(order(e[1].rms_depth, e[3].rms_depth) > 0.4); }
+
+}  // namespace
+
+// The accuracy target of issue 9: at the default tolerance, peak top tension and peak depth within 0.1 %
+// of a tight-tolerance reference (measured here: 1.0e-4 and 4.9e-7).
+TEST_CASE("esdirk3 convergence: the issue-9 turn, 20 links, first 800 s", "[implicit]") {
+  const std::vector<std::string> sets = {"cable.links=20", "simulation.duration_s=800"};
+  const std::vector<Errors> e = tolerance_ladder("bench/turn-1000m.yaml", sets);
+  CHECK(e[0].peak_tension < 1e-3);
+  CHECK(e[0].peak_depth < 1e-3);
+  std::vector<std::string> free_step = sets;
+  free_step.push_back("simulation.max_step_s=100");
+  const std::vector<Errors> f = tolerance_ladder("bench/turn-1000m.yaml", free_step);
+  check_ladder(f);
+}
+
+// The coupled default: peak depth within 0.1 % (measured 3.7e-6) and the depth history converging (the
+// RMS depth error falls by more than 4 from 1e-4 to 1e-6, measured 21). The peak top tension is not
+// asked to 0.1 %: the converged peak is a 1 s, 8 N oscillation at the end of the run (t = 299.6 s: RK4
+// at h = 0.01 s 7925.0 N, esdirk3 at 1e-9 7924.9 N) that steps of seconds damp (L-stable), so every
+// tolerance from 1e-4 to 1e-6 reports the steady 7916.9 N (-0.10 %); the 1e-8 reference of this test
+// resolves it only in part (7922.2 N, so 6.6e-4 is measured). 0.2 % is asked; the miss is in the docs.
+TEST_CASE("esdirk3 convergence: the coupled default", "[implicit]") {
+  const std::vector<Errors> e = tolerance_ladder("default.yaml", {});
+  CHECK(e[0].peak_tension < 2e-3);
+  CHECK(e[0].peak_depth < 1e-3);
+  CHECK(e[3].rms_depth < 0.25 * e[1].rms_depth);
+}
+
+// The full turn of the benchmark (about a minute): measured 1e-4 and 6e-7 at the default tolerance.
+TEST_CASE("esdirk3 convergence: the issue-9 turn in full (100 links, 2400 s)", "[implicit][.long]") {
+  const std::vector<Errors> e = tolerance_ladder("bench/turn-1000m.yaml", {});
+  CHECK(e[0].peak_tension < 1e-3);
+  CHECK(e[0].peak_depth < 1e-3);
+  check_ladder(tolerance_ladder("bench/turn-1000m.yaml", {"simulation.max_step_s=100"}));
+}
