@@ -356,3 +356,22 @@ TEST_CASE("towsim preview and towsim summary", "[navigation][cli]") {
   CHECK(towsim::test::towsim_cli("preview " + std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml -o " + (d / "x.csv").string()).code == 1);
   fs::remove_all(d);
 }
+
+TEST_CASE("the prescribed tow point's turn has phases and events too", "[navigation][phases]") {
+  // prescribed.yaml: 10 kn, a 360 deg turn of 250 m diameter from 60 s: pi 250 / 5.144 = 152.7 s of turn,
+  // then 30 s of transition (phases.settle_s) and level flight again.
+  const Model m = load("prescribed.yaml", {"simulation.duration_s=260"});
+  const RunResult r = fly(m);
+  const double end = 60.0 + kPi * 250.0 / m.tow.speed;
+  const auto &t = channel(r, "time"), &ph = channel(r, "phase");
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    const double expect = t[i] < 60.0 ? 0 : t[i] < end ? 1 : t[i] < end + 30.0 ? 2 : 0;
+    if (std::abs(t[i] - 60.0) > 0.06 && std::abs(t[i] - end) > 0.06 && std::abs(t[i] - end - 30.0) > 0.06)
+      CHECK(ph[i] == expect);
+  }
+  REQUIRE(r.events.size() == 2);
+  CHECK(r.events[0].kind == "turn_start");
+  CHECK(r.events[0].time == Approx(60.0).margin(0.05));  // found after the step that enters the turn
+  CHECK(r.events[1].kind == "turn_end");
+  CHECK(r.events[1].time == Approx(end).margin(0.05));
+}
