@@ -24,7 +24,7 @@ bool has(const std::vector<towsim::config::Problem>& ps, const std::string& key,
 }  // namespace
 
 TEST_CASE("cross-key checks: trim with a table, straight start at an anchor, duplicate fin names", "[config]") {
-  const auto table = problems("prescribed.yaml", {"tow_point.motion=table", "tow_point.table.time_s=[0, 400]",
+  const auto table = problems("prescribed.yaml", {"tow_point.motion=table", "tow_point.speed_kn=null", "tow_point.heading_deg=null", "tow_point.depth_m=null", "tow_point.turn=null", "tow_point.table.time_s=[0, 400]",
                                                "tow_point.table.position_m=[0, 0, 3, 2000, 0, 3]"});
   CHECK(has(table, "initial.shape", "with a table give initial.shape: straight"));
   const auto anchor = problems("oracles/catenary.yaml", {"initial.shape=straight"});
@@ -32,8 +32,13 @@ TEST_CASE("cross-key checks: trim with a table, straight start at an anchor, dup
   const auto fins = problems("prescribed.yaml", {"towfish.fins.1.name=fin_stbd"});
   CHECK(has(fins, "towfish.fins", "'fin_stbd' is used twice"));
   // The table's first position is the tow point's start, so the depth check uses it.
-  const auto deep = problems("prescribed.yaml", {"tow_point.motion=table", "tow_point.table.time_s=[0, 400]",
+  const auto deep = problems("prescribed.yaml", {"tow_point.motion=table", "tow_point.speed_kn=null", "tow_point.heading_deg=null", "tow_point.depth_m=null", "tow_point.turn=null", "tow_point.table.time_s=[0, 400]",
                                               "tow_point.table.position_m=[0, 0, 50, 2000, 0, 50]",
                                               "initial.shape=straight", "towfish.control.depth_setpoint_m=290"});
   CHECK(deep.empty());
+  // The table gives the motion: a speed, heading or start depth beside it is refused, not ignored.
+  const auto speed = problems("prescribed.yaml", {"tow_point.motion=table", "tow_point.table.time_s=[0, 400]",
+                                               "tow_point.table.position_m=[0, 0, 3, 2000, 0, 3]", "initial.shape=straight"});
+  CHECK(has(speed, "tow_point.speed_kn", "unknown key under motion: table"));
+  CHECK(has(speed, "tow_point.heading_deg", "unknown key under motion: table"));
 }

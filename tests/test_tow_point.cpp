@@ -21,7 +21,7 @@ TEST_CASE("a tow-point table through a turn reproduces the analytic turn", "[tow
     t << (i ? ", " : "") << ti;
     p << (i ? ", " : "") << s.p.x() << ", " << s.p.y() << ", " << s.p.z();
   }
-  const Model table = load("prescribed.yaml", {"simulation.duration_s=120", "tow_point.motion=table",
+  const Model table = load("prescribed.yaml", {"simulation.duration_s=120", "tow_point.motion=table", "tow_point.speed_kn=null", "tow_point.heading_deg=null", "tow_point.depth_m=null", "tow_point.turn=null", 
                                             "tow_point.table.time_s=[" + t.str() + "]",
                                             "tow_point.table.position_m=[" + p.str() + "]", "initial.shape=straight",
                                             "initial.angle_deg=20"});

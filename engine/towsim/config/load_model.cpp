@@ -104,10 +104,15 @@ void read_tow_point(Section s, TowPointMotion& tow) {
   tow.kind = motion == "straight" ? TowPointMotion::Kind::straight
              : motion == "turn"   ? TowPointMotion::Kind::turn
                                   : TowPointMotion::Kind::table;
-  // Speed, heading and start depth: required for straight and turn, validated if given with a table.
+  // Speed, heading and start depth: required for straight and turn; the table sets them itself, so they are
+  // refused with it (docs/config.md: unknown keys under motion: table).
   const bool kn = s.has("speed_kn"), ms = s.has("speed_m_s");
-  if (tow.kind != TowPointMotion::Kind::table && kn == ms)
+  if (tow.kind == TowPointMotion::Kind::table) {
+    for (const char* k : {"speed_kn", "speed_m_s", "heading_deg", "depth_m"})
+      if (s.has(k)) s.problem(k, "unknown key under motion: table (the table gives the tow point's motion)");
+  } else if (kn == ms) {
     s.problem(kn ? "speed_m_s" : "speed_kn", "give exactly one of speed_kn and speed_m_s");
+  }
   const double speed_kn = s.number("speed_kn", 0.0, Limits::non_negative());
   const double speed_ms = s.number("speed_m_s", 0.0, Limits::non_negative());
   tow.speed = kn ? speed_kn * kKnot : speed_ms;
