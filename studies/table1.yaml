@@ -1,0 +1,14 @@
+# The sea-trials cases of the paper's Table 1 (data/trials-table1-inputs.csv): DOLPHIN Mk 2 towing Aurora
+# through a figure 8 (a straight leg, a full circle to starboard, one to port) at each case's towfish
+# depth, cable scope, turn diameter and rpm set point; RMV depth set point 3.0 m, pitch 0 deg. Not yet
+# calibrated (issue 8): `towsim table results/table1.h5` prints towsim's predictions alone.
+name: table1
+base: ../configs/figure8.yaml
+set: {simulation.duration_s: 620, vehicle.guidance.figure8.leg_length_m: 400}
+design: list
+factors:
+  - {key: towfish.control.depth_setpoint_m, values: [20, 40, 60, 80, 80, 100, 100, 100, 100, 120, 120, 120]}
+  - {key: cable.length_m, values: [50, 100, 120, 160, 240, 200, 200, 250, 250, 260, 300, 300]}
+  - {key: vehicle.guidance.figure8.turn_diameter_m, values: [250, 250, 250, 250, 250, 250, 300, 250, 300, 250, 300, 400]}
+  - {key: vehicle.propulsion.governor.rpm_setpoint, values: [1895, 1837, 2102, 2215, 2290, 2335, 2437, 2437, 2437, 2637, 2582, 2475]}
+output: {rate_hz: 2}
