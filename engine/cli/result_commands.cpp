@@ -10,6 +10,7 @@
 #include "towsim/config/load_model.hpp"
 #include "towsim/config/source.hpp"
 #include "towsim/io/h5_file.hpp"
+#include "towsim/study/trials.hpp"
 #include "towsim/study/executor.hpp"
 #include "towsim/study/summaries.hpp"
 
@@ -96,6 +97,12 @@ int table_command(const TableArgs& a) {
   const auto r = study::read_study_results(a.file, "table");
   if (a.stats) {
     study::print_statistics(r, th, u, std::cout);
+    return kOk;
+  }
+  if (a.trials || (r.name == "table1" && !a.csv && a.quantities.empty())) {
+    const std::string data = std::string(TOWSIM_SOURCE_DIR) + "/data/";
+    const auto trials = study::read_trials(data + "trials-table1-inputs.csv", data + "trials-table1-calibration.csv");
+    study::print_trials_tables(r, trials, std::cout);
     return kOk;
   }
   const auto q = a.quantities.empty() ? study::table1_quantities(r) : study::parse_quantities(r, a.quantities);

@@ -1,0 +1,173 @@
+#include "towsim/study/trials.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+namespace towsim::study {
+
+namespace {
+
+constexpr double kLbPerN = 1.0 / 4.4482216152605, kDegPerRad = 180.0 / 3.14159265358979323846;
+
+std::vector<std::vector<std::string>> read_csv(const std::string& path, std::vector<std::string>& header) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error(path + ": cannot open");
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  for (int no = 1; std::getline(in, line); ++no) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
+    if (line.empty()) continue;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (header.empty()) {
+      header = cells;
+      continue;
+    }
+    if (cells.size() != header.size())
+      throw std::runtime_error(path + ":" + std::to_string(no) + ": " + std::to_string(cells.size()) +
+                               " fields, the header has " + std::to_string(header.size()));
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+double number(const std::string& path, const std::string& cell) {
+  char* end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  if (end == cell.c_str() || *end != '\0') throw std::runtime_error(path + ": '" + cell + "' is not a number");
+  return v;
+}
+
+// One row of Tables 1a-c: a towsim quantity against a trials column. Ratios for magnitudes, differences
+// for angles (the paper's convention); SIMRMS given as a ratio to the trials value or as its own value.
+struct Row {
+  const char* label;
+  const char* quantity;   ///< towsim summary quantity
+  const char* trials;     ///< calibration column of the trials value
+  const char* simrms;     ///< calibration column of SIMRMS's figure
+  bool simrms_is_ratio;   ///< SIMRMS published as ratio to trials
+  bool difference;        ///< compare by difference (angles), else by ratio
+  double scale;           ///< towsim SI value -> the table's unit
+  const char* unit;
+};
+
+const Row kRows[] = {
+    {"1a engine rpm, level", "rpm_level", "rpm_level_trials", "rpm_level_simrms_ratio", true, false, 1.0, "rpm"},
+    {"1a engine rpm, turn max", "rpm_turn_max", "rpm_turnmax_trials", "rpm_turnmax_simrms_ratio", true, false, 1.0, "rpm"},
+    {"1a RMV tow tension, level", "tension_top_level", "tension_level_trials_lb", "tension_level_simrms_ratio", true, false, kLbPerN, "lb"},
+    {"1a RMV tow tension, turn min", "tension_top_turn_min", "tension_turnmin_trials_lb", "tension_turnmin_simrms_ratio", true, false, kLbPerN, "lb"},
+    {"1b RMV depth, level", "rmv_depth_level", "rmv_depth_level_trials_m", "rmv_depth_level_simrms_ratio", true, false, 1.0, "m"},
+    {"1b RMV depth, turn min", "rmv_depth_turn_min", "rmv_depth_turnmin_trials_m", "rmv_depth_turnmin_simrms_ratio", true, false, 1.0, "m"},
+    {"1b RMV pitch, level", "rmv_pitch_level", "rmv_pitch_level_trials_deg", "rmv_pitch_level_simrms_deg", false, true, kDegPerRad, "deg"},
+    {"1b RMV pitch, turn max", "rmv_pitch_turn_max", "rmv_pitch_turnmax_trials_deg", "rmv_pitch_turnmax_simrms_deg", false, true, kDegPerRad, "deg"},
+    {"1c RMV roll, level", "rmv_roll_level", "rmv_roll_level_trials_deg", "rmv_roll_level_simrms_deg", false, true, kDegPerRad, "deg"},
+    {"1c RMV roll, turn extreme", "rmv_roll_turn_extreme", "rmv_roll_turnext_trials_deg", "rmv_roll_turnext_simrms_deg", false, true, kDegPerRad, "deg"},
+    {"1c towfish speed, level", "speed_level", "vdt_speed_level_trials_mps", "vdt_speed_level_simrms_ratio", true, false, 1.0, "m/s"},
+    {"1c towfish speed, turn min", "speed_turn_min", "vdt_speed_turnmin_trials_mps", "vdt_speed_turnmin_simrms_ratio", true, false, 1.0, "m/s"},
+};
+
+std::size_t column_ending(const StudyResults& r, const std::vector<std::string>& names) {
+  for (const std::string& n : names)
+    for (std::size_t c = 0; c < r.keys.size(); ++c)
+      if (r.keys[c] == n) return c;
+  std::string all;
+  for (const std::string& n : names) all += (all.empty() ? "" : " or ") + n;
+  throw std::runtime_error("study " + r.name + " has no factor " + all + ": the trials tables match cases by them");
+}
+
+}  // namespace
+
+std::vector<TrialsCase> read_trials(const std::string& inputs_csv, const std::string& calibration_csv) {
+  std::vector<std::string> hi, hc;
+  const auto inputs = read_csv(inputs_csv, hi);
+  const auto published = read_csv(calibration_csv, hc);
+  if (hi != std::vector<std::string>{"case", "vdt_depth_m", "scope_m", "turn_dia_m", "rpm_setpoint"})
+    throw std::runtime_error(inputs_csv + ": expected the header case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint");
+  std::vector<TrialsCase> out;
+  for (const auto& row : inputs) {
+    TrialsCase c;
+    c.number = static_cast<int>(number(inputs_csv, row[0]));
+    c.depth = number(inputs_csv, row[1]);
+    c.scope = number(inputs_csv, row[2]);
+    c.turn_diameter = number(inputs_csv, row[3]);
+    c.rpm = number(inputs_csv, row[4]);
+    for (const auto& p : published)
+      if (static_cast<int>(number(calibration_csv, p[0])) == c.number)
+        for (std::size_t k = 5; k < hc.size(); ++k) c.published[hc[k]] = number(calibration_csv, p[k]);
+    out.push_back(c);
+  }
+  return out;
+}
+
+void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& trials, std::ostream& os) {
+  const std::size_t cd = column_ending(r, {"towfish.control.depth_setpoint_m"});
+  const std::size_t cs = column_ending(r, {"cable.length_m"});
+  const std::size_t ct = column_ending(r, {"vehicle.guidance.figure8.turn_diameter_m", "vehicle.guidance.turn.diameter_m"});
+  const std::size_t cr = column_ending(r, {"vehicle.propulsion.governor.rpm_setpoint"});
+  // The study row of each trials case (-1: not in the study).
+  std::vector<long> row_of(trials.size(), -1);
+  for (std::size_t k = 0; k < trials.size(); ++k)
+    for (std::size_t i = 0; i < r.cases(); ++i)
+      if (r.factors[cd][i] == trials[k].depth && r.factors[cs][i] == trials[k].scope &&
+          r.factors[ct][i] == trials[k].turn_diameter && r.factors[cr][i] == trials[k].rpm)
+        row_of[k] = static_cast<long>(i);
+  char buf[256];
+  os << "Sea-trials comparison (Table 1 of Seto, Watt and Hopkin), study " << r.name << "\n"
+     << "ratio = towsim / trials (difference towsim - trials for angles); SIMRMS as published\n";
+  const char* current = "";
+  for (const Row& q : kRows) {
+    if (std::string(q.label).substr(0, 2) != std::string(current).substr(0, 2)) {
+      os << "\nTable " << std::string(q.label).substr(0, 2) << "\n";
+      std::snprintf(buf, sizeof buf, "%-30s %4s %11s %11s %11s %11s %11s\n", "quantity", "case", "trials", "towsim",
+                    q.difference ? "difference" : "ratio", "SIMRMS", q.difference ? "SIMRMS diff" : "SIMRMS ratio");
+      os << buf;
+    }
+    current = q.label;
+    double err_t = 0, err_s = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < trials.size(); ++k) {
+      const long i = row_of[k];
+      const double towsim = i < 0 || r.status[i] != "ok" || !r.q.count(q.quantity) ? NAN : r.q.at(q.quantity)[i] * q.scale;
+      const auto tv = trials[k].published.find(q.trials);
+      const std::string label = std::string(q.label).substr(3) + " [" + q.unit + "]";
+      if (tv == trials[k].published.end()) {
+        std::snprintf(buf, sizeof buf, "%-30s %4d %11s %11.3f %11s %11s %11s%s\n", label.c_str(), trials[k].number, "-",
+                      towsim, "-", "-", "-", i < 0 ? "  (not in the study)" : "");
+        os << buf;
+        continue;
+      }
+      const double trial = tv->second, sv = trials[k].published.at(q.simrms);
+      const double simrms = q.simrms_is_ratio ? sv * trial : sv;
+      const double cmp = q.difference ? towsim - trial : towsim / trial;
+      const double cmp_s = q.difference ? simrms - trial : simrms / trial;
+      std::snprintf(buf, sizeof buf, "%-30s %4d %11.3f %11.3f %11.3f %11.3f %11.3f%s\n", label.c_str(), trials[k].number,
+                    trial, towsim, cmp, simrms, cmp_s, i >= 0 && r.status[i] != "ok" ? ("  (" + r.status[i] + ")").c_str() : "");
+      os << buf;
+      if (!std::isnan(towsim)) {
+        err_t += std::abs(towsim - trial);
+        err_s += std::abs(simrms - trial);
+        ++n;
+      }
+    }
+    std::snprintf(buf, sizeof buf, "%-30s      mean absolute error over %d published cases: towsim %.3f, SIMRMS %.3f %s\n",
+                  "", n, n ? err_t / n : NAN, n ? err_s / n : NAN, q.unit);
+    os << buf;
+  }
+  os << "\nPower limited (largest fraction of the run with the rack saturated below the set point):";
+  const auto pl = r.q.find("power_limited_fraction");
+  for (std::size_t k = 0; k < trials.size(); ++k) {
+    const long i = row_of[k];
+    if (i < 0 || pl == r.q.end() || r.status[i] != "ok")
+      std::snprintf(buf, sizeof buf, " case %d - (%s)", trials[k].number, i < 0 ? "not in the study" : r.status[i].c_str());
+    else
+      std::snprintf(buf, sizeof buf, " case %d %.2f%s", trials[k].number, pl->second[i], pl->second[i] > 0 ? " LIMITED" : "");
+    os << (k ? ";" : "") << buf;
+  }
+  os << "\n";
+}
+
+}  // namespace towsim::study

@@ -1,0 +1,31 @@
+// The sea-trials comparison of the paper's Table 1 (Seto, Watt and Hopkin, "A Fully Interactive Dynamic
+// Simulation of a Semi-Submersible Towing a Large Towfish"): for each case of a study over the trials
+// inputs (towfish depth, scope, turn diameter, rpm set point), the trials value, towsim's prediction, their
+// ratio (or difference, for angles) and SIMRMS's published figure, laid out as Tables 1a, 1b and 1c; then
+// the mean absolute error of towsim and of SIMRMS per quantity over the published cases, and which cases
+// are power limited. Cases without published measurements show towsim's prediction alone.
+#pragma once
+#include <map>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "towsim/study/results.hpp"
+
+namespace towsim::study {
+
+struct TrialsCase {
+  int number = 0;                          ///< the paper's case number
+  double depth = 0, scope = 0, turn_diameter = 0, rpm = 0;  ///< inputs [m], [m], [m], [rpm]
+  std::map<std::string, double> published;  ///< calibration columns (trials values, SIMRMS figures)
+};
+
+/// The inputs CSV (case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint) joined with the calibration CSV's
+/// published columns by case number. Throws std::runtime_error naming file and line.
+std::vector<TrialsCase> read_trials(const std::string& inputs_csv, const std::string& calibration_csv);
+
+/// Tables 1a-c and the error summary. The study's factors must include the towfish depth, the cable length,
+/// a turn diameter and the rpm set point; its cases are matched to the trials cases by those values.
+void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& trials, std::ostream& os);
+
+}  // namespace towsim::study

@@ -1,0 +1,42 @@
+// The sea-trials tables (study/trials.hpp): the published data read from data/, cases matched by their
+// inputs, towsim's value, ratio or difference, and SIMRMS's figure as the paper gives it.
+#include <catch2/catch.hpp>
+
+#include <sstream>
+
+#include "towsim/study/trials.hpp"
+
+using namespace towsim::study;
+
+TEST_CASE("trials tables: published cases matched by inputs, ratios and differences, SIMRMS beside them", "[trials]") {
+  const std::string data = std::string(TOWSIM_SOURCE_DIR) + "/data/";
+  const auto trials = read_trials(data + "trials-table1-inputs.csv", data + "trials-table1-calibration.csv");
+  REQUIRE(trials.size() == 12);
+  CHECK(trials[0].published.at("tension_level_trials_lb") == 597.0);
+  CHECK(trials[1].published.empty());  // case 2: withheld (blind validation)
+  // A study holding cases 1 and 2 (in the other order) with made-up predictions.
+  StudyResults r;
+  r.name = "t";
+  r.keys = {"towfish.control.depth_setpoint_m", "cable.length_m", "vehicle.guidance.figure8.turn_diameter_m",
+            "vehicle.propulsion.governor.rpm_setpoint"};
+  r.factors = {{40, 20}, {100, 50}, {250, 250}, {1837, 1895}};
+  r.case_id = {0, 1};
+  r.status = {"ok", "ok"};
+  r.q["tension_top_level"] = {1000.0, 597.0 * 4.4482216152605 * 1.1};  // case 1 at 1.1 times the trials
+  r.q["rmv_pitch_level"] = {0.0, (-0.62 + 2.0) * 3.14159265358979323846 / 180.0};  // 2 deg above the trials
+  r.q["power_limited_fraction"] = {0.0, 0.25};
+  std::ostringstream os;
+  print_trials_tables(r, trials, os);
+  const std::string out = os.str();
+  INFO(out);
+  // Case 1: trials 597 lb, towsim 656.7 (ratio 1.100), SIMRMS 0.873 x 597 = 521.181.
+  CHECK_THAT(out, Catch::Contains("RMV tow tension, level [lb]       1     597.000     656.700       1.100     521.181       0.873"));
+  // Pitch by difference: towsim - trials = 2.000; SIMRMS published as a value, 1.43 deg.
+  CHECK_THAT(out, Catch::Contains("RMV pitch, level [deg]            1      -0.620       1.380       2.000       1.430       2.050"));
+  // Case 2 has no published data: towsim alone.
+  CHECK_THAT(out, Catch::Contains("RMV tow tension, level [lb]       2           -     224.809           -           -           -"));
+  CHECK_THAT(out, Catch::Contains("mean absolute error over 1 published cases: towsim 59.700, SIMRMS 75.819 lb"));
+  CHECK_THAT(out, Catch::Contains("case 1 0.25 LIMITED"));
+  CHECK_THAT(out, Catch::Contains("case 2 0.00"));
+  CHECK_THAT(out, Catch::Contains("case 3 - "));
+}
