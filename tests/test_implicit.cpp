@@ -9,6 +9,7 @@
 #include "support.hpp"
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/coupling/newton_matrix.hpp"
+#include "towsim/integrate/band_lu.hpp"
 #include "towsim/integrate/ode.hpp"
 
 using namespace towsim;
@@ -16,6 +17,41 @@ using towsim::test::channel;
 using towsim::test::load;
 
 namespace {
+
+// A linear ODE x' = A x with the exact Jacobian, solved densely: the integrator's contract on its own.
+struct Linear : OdeSystem {
+  Eigen::MatrixXd A;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu;
+  explicit Linear(Eigen::MatrixXd a) : A(std::move(a)) {}
+  int size() const override { return static_cast<int>(A.rows()); }
+  void derivative(double, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> d) override {
+    d = A * x;
+  }
+  bool has_newton() const override { return true; }
+  bool newton_factor(double gh) override {
+    lu.compute(Eigen::MatrixXd::Identity(A.rows(), A.cols()) - gh * A);
+    return true;
+  }
+  void newton_solve(Eigen::Ref<Eigen::VectorXd> rhs) override { rhs = lu.solve(Eigen::VectorXd(rhs)); }
+};
+
+// Integrates to T with error control; returns the state at T (the last step ends on T).
+Eigen::VectorXd esdirk_to(Linear& sys, Eigen::VectorXd x, double T, double tol, StepStats* stats = nullptr) {
+  Esdirk32 es(sys.size(), tol, tol);
+  Eigen::VectorXd f(sys.size());
+  double t = 0.0;
+  sys.derivative(t, x, f);
+  double h = es.initial_step(sys, t, x, f, T);
+  while (t < T) {
+    double h_try = std::min(h, T - t), h_next = h_try;
+    while (!es.try_step(sys, t, x, h_try, f, h_next)) h_try = std::min(h_next, T - t);
+    t = (h_try == T - t) ? T : t + h_try;
+    sys.derivative(t, x, f);
+    h = h_next;
+  }
+  if (stats) *stats = es.stats();
+  return x;
+}
 
 // Largest relative difference between (I - gh J)^-1 b from the banded augmented system and from the
 // dense forward-difference Jacobian of calc_derivative, over a few right-hand sides.
@@ -48,6 +84,53 @@ double newton_vs_dense(const Model& m, double gh) {
 }
 
 }  // namespace
+
+// y' = A y, A = [-1000 999; 0 -1], y(0) = (1, 1): y1 = y2 = exp(-t). L-stable: the step follows the slow
+// mode, not 1/1000 (explicit schemes need h < 0.003); the error at t = 10 is within 10 tol of exp(-10)
+// relative to the solution's scale (the global error of a per-step control is of order tol).
+TEST_CASE("esdirk3 on a stiff linear system: L-stable steps, error of the order of the tolerance", "[implicit]") {
+  Eigen::MatrixXd A(2, 2);
+  A << -1000.0, 999.0, 0.0, -1.0;
+  Linear sys(A);
+  StepStats st;
+  const Eigen::VectorXd x = esdirk_to(sys, Eigen::Vector2d(1.0, 1.0), 10.0, 1e-6, &st);
+  CHECK(std::abs(x[0] - std::exp(-10.0)) < 1e-5);
+  CHECK(std::abs(x[1] - std::exp(-10.0)) < 1e-5);
+  CHECK(st.accepted < 200);
+  CHECK(st.max_step > 0.05);
+  CHECK(st.newton_failures == 0);  // linear: one Newton iteration converges exactly
+}
+
+// x'' = -x: the global error at t = 10 falls with the tolerance (tol^1 expected for a third-order pair
+// under per-step control of its second-order estimate; at least 100x over 3 decades asked, i.e. order 2/3).
+TEST_CASE("esdirk3 tolerance proportionality on the harmonic oscillator", "[implicit]") {
+  Eigen::MatrixXd A(2, 2);
+  A << 0.0, 1.0, -1.0, 0.0;
+  auto err = [&](double tol) {
+    Linear sys(A);
+    const Eigen::VectorXd x = esdirk_to(sys, Eigen::Vector2d(1.0, 0.0), 10.0, tol);
+    return std::hypot(x[0] - std::cos(10.0), x[1] + std::sin(10.0));
+  };
+  const double e4 = err(1e-4), e7 = err(1e-7);
+  WARN("harmonic oscillator: error " << e4 << " at 1e-4, " << e7 << " at 1e-7");
+  CHECK(e7 < 1e-5);
+  CHECK(e4 / e7 > 100.0);
+}
+
+// BandLu against a dense LU on a banded matrix that needs row interchanges (zero diagonal).
+TEST_CASE("band LU with partial pivoting solves like a dense LU", "[implicit]") {
+  const int n = 40, kl = 3, ku = 2;
+  BandLu b(n, kl, ku);
+  Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
+  for (int j = 0; j < n; ++j)
+    for (int i = std::max(0, j - ku); i <= std::min(n - 1, j + kl); ++i)
+      D(i, j) = b.at(i, j) = (i == j) ? 0.0 : std::sin(1.0 + 3 * i + 7 * j);
+  REQUIRE(b.factor());
+  Eigen::VectorXd rhs = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+  const Eigen::VectorXd dense = D.partialPivLu().solve(rhs);
+  b.solve(rhs);
+  CHECK((rhs - dense).norm() < 1e-10 * dense.norm());
+}
 
 // The Schur complement of the augmented (states + tensions) band matrix is I - gh J of the ODE whose f
 // solves the tensions: both solves must agree to the forward-difference error of the two Jacobians

@@ -1,6 +1,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "towsim/integrate/ode.hpp"
 
@@ -87,6 +88,7 @@ bool Esdirk32::newton(OdeSystem& sys, double t, double gh) {
 
 bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h, const Eigen::VectorXd& f0,
                         double& h_next) {
+  if (!sys.has_newton()) throw std::invalid_argument("esdirk3: the system offers no Newton solves");
   w_ = 1.0 / (atol_ + rtol_ * x.array().abs());
   if (!jac_valid_ || jac_stale_) {
     sys.newton_jacobian(t, x);
