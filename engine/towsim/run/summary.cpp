@@ -15,7 +15,7 @@ const std::vector<Quantity>& summary_quantities() {
       {"rmv_depth_turn_min", "m"},  {"rmv_pitch_level", "rad"},    {"rmv_pitch_turn_max", "rad"},
       {"rmv_roll_level", "rad"},    {"rmv_roll_turn_extreme", "rad"}, {"power_limited_fraction", "1"},
       {"rmv_speed_level", "m/s"},
-      // The integrator's step statistics (run.hpp StepStats).
+      // The integrator's step statistics (StepStats, integrate/ode.hpp).
       {"steps_accepted", "1"},      {"steps_rejected", "1"},       {"newton_failures", "1"},
       {"step_min", "s"},            {"step_max", "s"}};
   return q;
