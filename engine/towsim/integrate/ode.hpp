@@ -113,7 +113,6 @@ class Esdirk32 {
   /// II.4), at most h_max.
   double initial_step(OdeSystem& sys, double t, const Eigen::VectorXd& x, const Eigen::VectorXd& f0, double h_max);
   const StepStats& stats() const { return stats_; }
-  StepStats& stats() { return stats_; }
 
  private:
   double rtol_, atol_, eta_ = 1.0, gh_factored_ = -1.0;
