@@ -59,28 +59,5 @@ TEST_CASE("towsim run writes time histories with units, the config and the versi
   std::vector<std::size_t> dims;
   (void)f.read_doubles("/shapes/position", &dims);
   CHECK(dims == std::vector<std::size_t>{1, 51, 3});
-  CHECK(f.attr_int("/", "steps_accepted") == 100);  // RK4 at 0.05 s over 5 s
-  CHECK(f.attr_int("/", "newton_failures") == 0);
-  CHECK(f.attr_double("/", "step_max_s") == Approx(0.05));
-  std::filesystem::remove(out);
-}
-
-// The implicit integrator's step statistics in the run file and on the command's line: a steady tow
-// lets the step grow to max_step_s (5 s by default) within 60 s.
-TEST_CASE("towsim run with esdirk3 writes its step statistics", "[cli][h5][implicit]") {
-  const auto out = std::filesystem::temp_directory_path() / "towsim-cli-esdirk3.h5";
-  const Result r = sh("run " + cfg("oracles/steady_tow_1000m.yaml") +
-                      " --set simulation.duration_s=60 --set simulation.integrator=esdirk3 -o " + out.string());
-  REQUIRE(r.code == 0);
-  CHECK_THAT(r.out, Catch::Contains("Newton failures"));
-  auto f = towsim::io::H5File::open_read(out.string());
-  const long long accepted = f.attr_int("/", "steps_accepted");
-  CHECK(accepted == f.attr_int("/", "steps"));
-  CHECK(accepted < 100);
-  CHECK(f.attr_int("/", "jacobians") >= 1);
-  CHECK(f.attr_int("/", "factorizations") >= 1);
-  CHECK(f.attr_int("/", "newton_iterations") >= 3 * accepted);  // three implicit stages a step
-  CHECK(f.attr_double("/", "step_max_s") == Approx(5.0));
-  CHECK(f.attr_double("/", "step_min_s") < f.attr_double("/", "step_max_s"));
   std::filesystem::remove(out);
 }

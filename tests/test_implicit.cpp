@@ -5,11 +5,13 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <filesystem>
 
 #include "support.hpp"
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/coupling/newton_matrix.hpp"
 #include "towsim/integrate/band_lu.hpp"
+#include "towsim/io/h5_file.hpp"
 #include "towsim/integrate/ode.hpp"
 
 using namespace towsim;
@@ -240,4 +242,34 @@ TEST_CASE("esdirk3 convergence: the issue-9 turn in full (100 links, 2400 s)", "
   CHECK(e[0].peak_tension < 1e-3);
   CHECK(e[0].peak_depth < 1e-3);
   check_ladder(tolerance_ladder("bench/turn-1000m.yaml", {"simulation.max_step_s=100"}));
+}
+
+// Step statistics in the run file and on the command's line. RK4: every step accepted at its fixed size.
+// esdirk3: a steady tow lets the step grow to max_step_s (5 s by default) within 60 s.
+TEST_CASE("towsim run writes the integrator's step statistics", "[cli][h5][implicit]") {
+  const auto out = std::filesystem::temp_directory_path() / "towsim-step-stats.h5";
+  const std::string cfg = std::string(TOWSIM_CONFIG_DIR) + "/oracles/steady_tow_1000m.yaml";
+  const auto rk4 = towsim::test::towsim_cli("run " + cfg + " --set simulation.duration_s=5 --set simulation.integrator=rk4 "
+                                            "--set simulation.step_s=0.05 -o " + out.string());
+  REQUIRE(rk4.code == 0);
+  {
+    const auto f = towsim::io::H5File::open_read(out.string());
+    CHECK(f.attr_int("/", "steps_accepted") == 100);
+    CHECK(f.attr_int("/", "newton_failures") == 0);
+    CHECK(f.attr_double("/", "step_max_s") == Approx(0.05));
+  }
+  const auto es = towsim::test::towsim_cli("run " + cfg + " --set simulation.duration_s=60 "
+                                           "--set simulation.integrator=esdirk3 -o " + out.string());
+  REQUIRE(es.code == 0);
+  CHECK_THAT(es.out, Catch::Contains("Newton failures"));
+  const auto f = towsim::io::H5File::open_read(out.string());
+  const long long accepted = f.attr_int("/", "steps_accepted");
+  CHECK(accepted == f.attr_int("/", "steps"));
+  CHECK(accepted < 100);
+  CHECK(f.attr_int("/", "jacobians") >= 1);
+  CHECK(f.attr_int("/", "factorizations") >= 1);
+  CHECK(f.attr_int("/", "newton_iterations") >= 3 * accepted);  // three implicit stages a step
+  CHECK(f.attr_double("/", "step_max_s") == Approx(5.0));
+  CHECK(f.attr_double("/", "step_min_s") < f.attr_double("/", "step_max_s"));
+  std::filesystem::remove(out);
 }
