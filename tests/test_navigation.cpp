@@ -328,9 +328,15 @@ TEST_CASE("preview: a survey's geometry holds exactly, interleaved lanes keep th
     }
   }
   CHECK(arcs > 20);
-  // 7 lanes 100 m apart with 250 m turns: interleaved (no two consecutive lanes adjacent).
+  // 7 lanes 100 m apart with 250 m turns: interleaved, every change at least 3 lanes wide, no keyhole.
   for (std::size_t i = 0; i + 1 < p.lane_order.size(); ++i)
-    if (p.turn_kind[i] == "u-turn") CHECK(std::abs(p.lane_order[i + 1] - p.lane_order[i]) >= 3);
+    CHECK(std::abs(p.lane_order[i + 1] - p.lane_order[i]) >= 3);
+  CHECK(std::count(p.turn_kind.begin(), p.turn_kind.end(), "keyhole") == 0);
+  // 6 lanes cannot all be joined by changes of 3 or more starting from lane 0 (0-3 and 0-4-1-5-2 dead-end):
+  // exactly one keyhole.
+  s.sweeps = 6;
+  const SurveyPattern six = survey_pattern(s);
+  CHECK(std::count(six.turn_kind.begin(), six.turn_kind.end(), "keyhole") == 1);
 }
 
 TEST_CASE("towsim preview and towsim summary", "[navigation][cli]") {

@@ -55,6 +55,62 @@ double sweep(const V2& c, const V2& a, const V2& b, double dir) {
   return dir * ang;
 }
 
+// The order in which to fly the lanes, starting on lane 0: fewest keyholes (lane changes narrower than the
+// turn diameter), then least lateral transit. Exact over all orders by dynamic programming on (lanes flown,
+// last lane) up to 12 lanes; beyond, greedy (the lowest-numbered lane left at least a diameter away, else
+// the nearest).
+std::vector<int> lane_order(int n, double spacing, double diameter) {
+  auto narrow = [&](int a, int b) { return std::abs(a - b) * spacing < diameter - 1e-9; };
+  std::vector<int> order = {0};
+  if (n > 12) {
+    std::vector<bool> done(n, false);
+    done[0] = true;
+    for (int k = 1; k < n; ++k) {
+      int next = -1;
+      for (int l = 0; l < n && next < 0; ++l)
+        if (!done[l] && !narrow(l, order.back())) next = l;
+      for (int l = 0; l < n && next < 0; ++l)
+        if (!done[l] && (next < 0 || std::abs(l - order.back()) < std::abs(next - order.back()))) next = l;
+      for (int l = 0; l < n; ++l)
+        if (next < 0 && !done[l]) next = l;
+      done[next] = true;
+      order.push_back(next);
+    }
+    return order;
+  }
+  const std::size_t full = (std::size_t{1} << n) - 1;
+  using Cost = std::pair<int, int>;  // keyholes, lanes of lateral transit
+  const Cost inf{1 << 20, 1 << 20};
+  std::vector<Cost> best((full + 1) * n, inf);
+  std::vector<int> from((full + 1) * n, -1);
+  best[1 * n + 0] = {0, 0};
+  for (std::size_t mask = 1; mask <= full; ++mask)
+    for (int last = 0; last < n; ++last) {
+      const Cost c = best[mask * n + last];
+      if (c == inf) continue;
+      for (int l = 0; l < n; ++l) {
+        if (mask & (std::size_t{1} << l)) continue;
+        const std::size_t m2 = mask | (std::size_t{1} << l);
+        const Cost c2{c.first + (narrow(last, l) ? 1 : 0), c.second + std::abs(l - last)};
+        if (c2 < best[m2 * n + l]) {
+          best[m2 * n + l] = c2;
+          from[m2 * n + l] = last;
+        }
+      }
+    }
+  int last = 0;
+  for (int l = 1; l < n; ++l)
+    if (best[full * n + l] < best[full * n + last]) last = l;
+  std::vector<int> rev;
+  for (std::size_t mask = full; last >= 0;) {
+    rev.push_back(last);
+    const int prev = from[mask * n + last];
+    mask &= ~(std::size_t{1} << last);
+    last = prev;
+  }
+  return {rev.rbegin(), rev.rend()};
+}
+
 }  // namespace
 
 std::vector<Waypoint> figure8_waypoints(const Figure8& f) {
@@ -77,22 +133,16 @@ SurveyPattern survey_pattern(const Survey& s) {
     const V2 base = s.start + lane * s.lane_spacing * n;
     return dir > 0 ? base : V2(base + s.swath_length * u);
   };
-  std::vector<bool> done(s.sweeps, false);
+  out.lane_order = lane_order(s.sweeps, s.lane_spacing, D);
   Path p(s.start, s.spacing);
-  int lane = 0, turn = 0;
+  int turn = 0;
   double dir = 1.0;
   for (int flown = 0; flown < s.sweeps; ++flown) {
-    done[lane] = true;
-    out.lane_order.push_back(lane);
+    const int lane = out.lane_order[flown];
     p.line(lane_start(lane, dir) + dir * s.swath_length * u, 0);
     if (flown + 1 == s.sweeps) break;
-    int next = -1;
-    for (int l = 0; l < s.sweeps && next < 0; ++l)
-      if (!done[l] && std::abs(l - lane) * s.lane_spacing >= D - 1e-9) next = l;
-    const bool keyhole = next < 0;
-    if (keyhole)
-      for (int l = 0; l < s.sweeps; ++l)
-        if (!done[l] && (next < 0 || std::abs(l - lane) < std::abs(next - lane))) next = l;
+    const int next = out.lane_order[flown + 1];
+    const bool keyhole = std::abs(next - lane) * s.lane_spacing < D - 1e-9;
     ++turn;
     // At the lane's end heading h; the next lane lies a distance d to side sigma (+1 starboard of h).
     const V2 h = dir * u, sb = starboard(h), E = p.at();
@@ -114,7 +164,6 @@ SurveyPattern survey_pattern(const Survey& s) {
       p.arc(c3, sweep(c3, p.at(), target, -sigma), turn);
       out.turn_kind.push_back("keyhole");
     }
-    lane = next;
     dir = -dir;
   }
   out.waypoints = p.waypoints();

@@ -3,11 +3,11 @@
 //   figure8  the trials maneuver: a straight leg, a full circle one way, a full circle the other way
 //            (turns 1 and 2, meeting at the leg's end), and the same leg again
 //   survey   preview mode's minehunting pattern (the paper's Fig. 2): parallel lanes of the swath length at
-//            the lane spacing, flown in alternate directions. Where adjacent lanes are closer than the
-//            minimum turn diameter allows, the lanes are interleaved (each next lane the lowest-numbered one
-//            left that is at least a turn diameter away); when none is left that far, a keyhole (omega)
-//            turn of three arcs reaches the nearest. Every arc has the minimum turn diameter; a lane change
-//            wider than it is two quarter circles and a straight between them.
+//            the lane spacing, flown in alternate directions from lane 0. Where adjacent lanes are closer
+//            than the minimum turn diameter allows, the lanes are interleaved: the order has the fewest lane
+//            changes narrower than a turn diameter, then the least transit (exact up to 12 lanes, greedy
+//            beyond). A narrow change is a keyhole (omega) turn of three arcs. Every arc has the minimum
+//            turn diameter; a lane change wider than it is two quarter circles and a straight between them.
 // Waypoints lie at the given spacing along straight lines (the last gap of a line is its remainder) and at
 // equal angles no more than the spacing apart along arcs.
 #pragma once
