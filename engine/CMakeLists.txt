@@ -31,6 +31,10 @@ target_compile_definitions(towsim_core PUBLIC
 target_link_libraries(towsim_core PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb OpenMP::OpenMP_CXX
   ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})
 target_compile_options(towsim_core PRIVATE -Wall -Wextra)
+# The Python module links the library into a shared object.
+if(TOWSIM_PYTHON_PACKAGE)
+  set_target_properties(towsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+endif()
 
 add_executable(towsim cli/main.cpp cli/common.cpp cli/run_commands.cpp cli/study_commands.cpp cli/result_commands.cpp)
 target_compile_definitions(towsim PRIVATE TOWSIM_PYTHON="${TOWSIM_PYTHON}")

@@ -26,3 +26,11 @@ towsim_python_test("python: study and run files open in xarray and h5py" test_xa
                    $<TARGET_FILE:towsim> ${CMAKE_SOURCE_DIR}/configs ${TOWSIM_PY_WORK})
 towsim_python_test("python: docs cite sources and point at nothing outside the repository" test_doc_paths.py
                    ${CMAKE_SOURCE_DIR})
+if(TOWSIM_PYTHON_PACKAGE)
+  add_test(NAME "python: the towsim package runs, trims and studies as the command line does"
+           COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python
+                   ${TOWSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_package.py
+                   $<TARGET_FILE:towsim> ${CMAKE_SOURCE_DIR}/configs ${TOWSIM_PY_WORK})
+  set_tests_properties("python: the towsim package runs, trims and studies as the command line does"
+                       PROPERTIES TIMEOUT 300)
+endif()

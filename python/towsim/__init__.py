@@ -1,0 +1,113 @@
+"""towsim for Python: run, trim and study the towed system, and load run and study files as xarray/pandas.
+
+    import towsim
+    ds = towsim.run("configs/default.yaml", set={"simulation.duration_s": 60})   # xarray.Dataset on time
+    towsim.trim("configs/default.yaml")["tension_top_N"]
+    table = towsim.study("studies/default.yaml", output="results/default.h5")  # pandas.DataFrame per case
+    towsim.open_run("results/default.h5")["history"]                            # what towsim run wrote
+    towsim.open_study("results/default.h5", "histories")                        # a group of a study file
+
+Everything is in SI as the engine computes it (N, m, m/s, rad); each variable carries `units` and
+`long_name`. The numbers are those of the command line: `run` equals `towsim run`'s run file, `study`
+writes the same study file as `towsim study`. Needs Debian's python3-numpy, python3-xarray,
+python3-h5netcdf and python3-pandas (/usr/bin/python3).
+"""
+import h5py
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+from . import _towsim
+
+__version__ = _towsim.version()
+__all__ = ["run", "trim", "study", "open_run", "open_study", "study_table", "__version__"]
+
+
+def _overrides(set):
+    """{key: value} (or an iterable of "key=value") as --set overrides; None removes a key."""
+    if set is None:
+        return []
+    if isinstance(set, dict):
+        def text(v):
+            if v is None:
+                return "null"
+            if isinstance(v, bool):
+                return "true" if v else "false"
+            if isinstance(v, float):
+                return repr(v)
+            if isinstance(v, (list, tuple)):
+                return "[" + ", ".join(text(x) for x in v) + "]"
+            return str(v)
+        return [f"{k}={text(v)}" for k, v in set.items()]
+    return [str(s) for s in set]
+
+
+def run(config, set=None, allow_large=False):
+    """Simulate `config` (a YAML file) with overrides `set`; an xarray.Dataset of the time histories.
+
+    Coordinates: `time` [s]; variables: every channel of `towsim run` with units and long_name; the cable
+    shapes as `north`, `east`, `down` on (`shape_time`, `joint`). Attributes: model, status (ok,
+    diverged, lost_control), status_reason, status_component, status_time_s, steps, wall_s, config (the
+    resolved YAML), source (version). A run that fails keeps what it computed (see `status`).
+    """
+    r = _towsim.run(str(config), _overrides(set), allow_large)
+    data = {name: ("time", values, {"units": units, "long_name": long})
+            for name, (values, units, long) in r["channels"].items()}
+    shapes = r["shapes"]
+    coords = {"time": ("time", r["time"], {"units": "s", "long_name": "time since the start of the run",
+                                             "standard_name": "time"})}
+    if len(r["shape_time"]):
+        coords["shape_time"] = ("shape_time", r["shape_time"], {"units": "s", "long_name": "time of the cable shape"})
+        coords["joint"] = ("joint", np.arange(shapes.shape[1]), {"units": "1", "long_name": "cable joint index"})
+        for k, axis in enumerate(("north", "east", "down")):
+            data[axis] = (("shape_time", "joint"), shapes[:, :, k],
+                          {"units": "m", "long_name": f"cable joint position, {axis} (NED)"})
+    attrs = {k: r[k] for k in ("model", "status", "status_reason", "status_component", "status_time_s", "steps",
+                               "wall_s", "config")}
+    attrs["source"] = __version__
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def trim(config, set=None):
+    """The steady straight tow of `config`: a dict in SI (tensions [N], depth and layback [m], angles [rad],
+    deflections per surface [rad], and with a tow vehicle its speed, rpm, power and thrust)."""
+    return _towsim.trim(str(config), _overrides(set))
+
+
+def study(study_file, output=None, jobs=0, set=None, resume=False, progress=False, allow_large=False):
+    """Run a study as `towsim study` does (validated first; a bad key is a ValueError naming the study file's
+    line) and return its case table joined with the results (study_table). `output` defaults to
+    results/<study name>.h5; failed cases are in the table with their status and reason."""
+    r = _towsim.study(str(study_file), "" if output is None else str(output), int(jobs), _overrides(set),
+                      bool(resume), bool(progress), bool(allow_large))
+    if not r["complete"]:
+        raise RuntimeError(f"the study {study_file} did not complete: {r}")
+    return study_table(r["output"])
+
+
+def open_run(path):
+    """A run file: {"history": Dataset on time, "shapes": Dataset on (time, joint)} (no "shapes" without
+    snapshots), each with the file's attributes."""
+    with h5py.File(path, "r") as f:
+        groups = [g for g in ("history", "shapes") if g in f]
+    out = {}
+    for g in groups:
+        ds = xr.open_dataset(path, group=g, engine="h5netcdf")
+        ds.attrs.update(xr.open_dataset(path, engine="h5netcdf").attrs)
+        out[g] = ds.load()
+    return out
+
+
+def open_study(path, group="results"):
+    """One group of a study file as an xarray.Dataset: "results", "extrema", "histories", "factors" or "/"
+    (the case coordinate, roles, the study text). Factor values are coordinates on `case`."""
+    return xr.open_dataset(path, group=group, engine="h5netcdf").load()
+
+
+def study_table(path):
+    """The case table joined with the results: a pandas.DataFrame indexed by case with one column per factor
+    (its configuration key), status, reason and every summary quantity (SI)."""
+    res = open_study(path, "results")
+    keys = list(open_study(path, "/")["factor_keys"].values)
+    df = res.to_dataframe()
+    return df[keys + [c for c in df.columns if c not in keys]]

@@ -1,0 +1,80 @@
+#!/usr/bin/python3
+"""The towsim Python package runs the default case, trims, and runs a 4-case study with labelled results
+equal to the command line's.
+
+Usage: PYTHONPATH=build/python /usr/bin/python3 tests/python/test_package.py TOWSIM_BINARY CONFIG_DIR WORK_DIR
+"""
+import json
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pandas as pd
+import xarray as xr
+
+import towsim
+
+TOWSIM, CONFIGS, WORK = sys.argv[1:4]
+DEFAULT = os.path.join(CONFIGS, "default.yaml")
+
+
+def cli(*args):
+    r = subprocess.run([TOWSIM, *args], capture_output=True, text=True)
+    assert r.returncode == 0, f"towsim {' '.join(args)}: {r.returncode}\n{r.stdout}{r.stderr}"
+    return r.stdout
+
+
+assert towsim.__version__ == cli("--version").strip(), (towsim.__version__, cli("--version"))
+
+# A run: the same channels, units and values as the run file of `towsim run`, to the bit.
+ds = towsim.run(DEFAULT, set={"simulation.duration_s": 4.0})
+run_h5 = os.path.join(WORK, "pkg-run.h5")
+cli("run", DEFAULT, "--set", "simulation.duration_s=4.0", "-o", run_h5)
+f = towsim.open_run(run_h5)
+h = f["history"]
+assert isinstance(ds, xr.Dataset) and ds.attrs["status"] == "ok" and ds.attrs["model"] == h.attrs["model"]
+assert np.array_equal(ds["time"].values, h["time"].values)
+assert set(ds.data_vars) - {"north", "east", "down"} == set(h.data_vars), set(ds.data_vars) ^ set(h.data_vars)
+for name in h.data_vars:
+    assert np.array_equal(ds[name].values, h[name].values), name
+    assert ds[name].attrs["units"] == h[name].attrs["units"] and ds[name].attrs["long_name"] == h[name].attrs["long_name"]
+assert np.array_equal(ds["down"].values, f["shapes"]["down"].values)
+assert ds.attrs["config"] == xr.open_dataset(run_h5, engine="h5netcdf")["config"].item()
+# Overrides in Python types; a bad key is a ValueError naming it.
+assert towsim.run(DEFAULT, set={"simulation.duration_s": 1, "vehicle.guidance.turn": None}).sizes["time"] == 11
+try:
+    towsim.run(DEFAULT, set={"cable.diameter_m": -1})
+    raise AssertionError("no error for a negative diameter")
+except ValueError as e:
+    assert "cable.diameter_m" in str(e) and "must be > 0" in str(e), e
+
+# A trim: the numbers of `towsim trim --json` (which prints 10 digits).
+t = towsim.trim(DEFAULT)
+j = json.loads(cli("trim", DEFAULT, "--json"))
+for key in ("tension_top_N", "tension_bottom_N", "towfish_depth_m", "layback_m"):
+    assert abs(t[key] - j[key]) <= 1e-9 * abs(j[key]), (key, t[key], j[key])
+assert abs(t["vehicle"]["engine_rpm"] - j["vehicle"]["engine_rpm"]) <= 1e-6
+
+# A 4-case study: the table equals the command line's study file, case by case.
+study = os.path.join(WORK, "pkg.yaml")
+DEPTH, SPEED = "towfish.control.depth_setpoint_m", "tow_point.speed_kn"
+with open(study, "w") as fh:
+    fh.write(f"name: pkg\nbase: {CONFIGS}/prescribed.yaml\n"
+             "set: {simulation.duration_s: 6, simulation.step_s: 0.05, tow_point.turn.start_s: 2}\n"
+             f"design: grid\nfactors:\n  - {{key: {DEPTH}, values: [60, 80]}}\n  - {{key: {SPEED}, values: [8, 10]}}\n")
+table = towsim.study(study, output=os.path.join(WORK, "pkg-py.h5"), jobs=2)
+cli("study", study, "-q", "-o", os.path.join(WORK, "pkg-cli.h5"))
+ref = towsim.study_table(os.path.join(WORK, "pkg-cli.h5"))
+assert isinstance(table, pd.DataFrame) and list(table.index) == [0, 1, 2, 3]
+assert list(table.columns[:2]) == [DEPTH, SPEED] and list(table[SPEED]) == [8.0, 10.0, 8.0, 10.0]
+assert (table["status"] == "ok").all()
+pd.testing.assert_frame_equal(table.drop(columns="wall_time"), ref.drop(columns="wall_time"))
+hist = towsim.open_study(os.path.join(WORK, "pkg-py.h5"), "histories")
+assert hist["tension_top"].dims == ("case", "time") and DEPTH in hist.coords
+try:
+    towsim.study(study.replace("pkg.yaml", "nope.yaml"))
+    raise AssertionError("no error for a missing study file")
+except ValueError as e:
+    assert "nope.yaml" in str(e), e
+print("ok:", towsim.__version__)
