@@ -34,3 +34,5 @@ if(TOWSIM_PYTHON_PACKAGE)
   set_tests_properties("python: the towsim package runs, trims and studies as the command line does"
                        PROPERTIES TIMEOUT 300)
 endif()
+towsim_python_test("python: heat maps and run panels label units, reductions, failures and the turn" test_plots.py
+                   ${CMAKE_SOURCE_DIR})
