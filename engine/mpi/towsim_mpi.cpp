@@ -12,6 +12,7 @@
 
 #include <CLI/CLI.hpp>
 #include <atomic>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -35,6 +36,7 @@ namespace {
 using namespace towsim::study;
 
 constexpr int kTagReady = 1, kTagWork = 2;
+constexpr auto kPoll = std::chrono::milliseconds(2);  // rank 0's wait between looks for a request
 // A finished case travels to rank 0 as {case id, index of its status in kStatuses} ({-1, 0}: none yet).
 const std::vector<std::string> kStatuses = {"ok", "error", "infeasible", "diverged", "lost_control"};
 
@@ -91,12 +93,17 @@ void lead(const StudyDef& s, const CaseTable& t, const Args& a, int size, const 
         next = todo.size();  // the workers are told to stop
       }
     });
-    // Serve work requests until every worker has been told to stop (-1).
+    // Serve work requests until every worker has been told to stop (-1). A blocking receive spins a core in
+    // OpenMPI, which the local thread needs: poll, and sleep between polls.
     int stopped = 0;
     while (stopped < size - 1) {
       long long done[2] = {-1, 0};
       MPI_Status st;
-      MPI_Recv(done, 2, MPI_LONG_LONG, MPI_ANY_SOURCE, kTagReady, MPI_COMM_WORLD, &st);
+      for (int ready = 0; !ready;) {
+        MPI_Iprobe(MPI_ANY_SOURCE, kTagReady, MPI_COMM_WORLD, &ready, &st);
+        if (!ready) std::this_thread::sleep_for(kPoll);
+      }
+      MPI_Recv(done, 2, MPI_LONG_LONG, st.MPI_SOURCE, kTagReady, MPI_COMM_WORLD, &st);
       if (done[0] >= 0) record(st.MPI_SOURCE, static_cast<std::uint64_t>(done[0]), kStatuses[static_cast<std::size_t>(done[1])]);
       const std::size_t k = next++;
       long long id = k < todo.size() ? static_cast<long long>(todo[k]) : -1;
