@@ -5,6 +5,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_INSTALL_RPATH_USE_LINK_PATH ON)  # installed programs find Debian's serial HDF5 as the built ones do
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
@@ -90,4 +91,14 @@ else()
   endif()
   add_subdirectory(tests)
   add_subdirectory(bench)
+endif()
+
+# `cmake --install build --prefix DIR`: the programs in DIR/bin and the plot scripts in DIR/share/towsim/postprocess,
+# where `towsim plot` and `towsim envelope --png` look first (then in the source tree).
+if(NOT TOWSIM_FUZZ)
+  install(TARGETS towsim RUNTIME DESTINATION bin)
+  if(TOWSIM_MPI)
+    install(TARGETS towsim-mpi RUNTIME DESTINATION bin)
+  endif()
+  install(FILES postprocess/plot.py postprocess/heatmap.py postprocess/units.py DESTINATION share/towsim/postprocess)
 endif()

@@ -186,6 +186,16 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
   for (const char* u : {"[lbf]", "[kn]", "[deg]", "[m]"}) CHECK_THAT(lines[3], Catch::Contains(u));
   CHECK_THAT(lines[3], !Catch::Contains("[N]"));
 
+  // --quantities picks the columns (the same in the CSV); an unknown one is named with the ones there are.
+  const auto two = towsim::test::towsim_cli("table " + out + " --quantities depth_level,speed_level", 30, false);
+  REQUIRE(two.code == 0);
+  CHECK(spans(lines_of(two.out)[2]).size() == 5 + 2);
+  CHECK(csv_fields(lines_of(sh("table " + out + " --quantities depth_level --csv").out)[0]).size() == 5 + 1 + 1);
+  const auto bogus = sh("table " + out + " --quantities depth_levle");
+  CHECK(bogus.code == 1);
+  CHECK_THAT(bogus.out, Catch::Contains("no quantity 'depth_levle'"));
+  CHECK_THAT(bogus.out, Catch::Contains("depth_level"));
+
   // The CSV: the same columns (and a reason), in the same units, at full precision.
   const auto c = towsim::test::towsim_cli("table " + out + " --units trials --csv", 30, false);
   REQUIRE(c.code == 0);
