@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""Heat map of a `towsim envelope` CSV: value over two factors, failed cells hatched and labelled by status.
+"""Heat map of a `towsim envelope` CSV: value over two factors, failed cells hatched and labelled by status,
+the power-limited region (cells where the engine ran out of power) outlined.
 
 Usage: /usr/bin/python3 postprocess/heatmap.py envelope.csv map.png [--title T] [--xlabel X] [--ylabel Y]
        [--zlabel Z] [--source S]
@@ -34,12 +35,21 @@ def read_csv(path):
     """(x name, y name, z name, [(x, y, value, state)]) of an envelope CSV."""
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
-    xname, yname, zname, _ = rows[0]
+    xname, yname, zname = rows[0][:3]
     return xname, yname, zname, [(float(r[0]), float(r[1]), float(r[2]), r[3]) for r in rows[1:]]
 
 
-def draw(data, title, xlabel, ylabel, zlabel):
-    """The heat map of [(x, y, value, state)] as a matplotlib figure."""
+def read_power_limited(path):
+    """The (x, y) cells of an envelope CSV whose largest power-limited fraction is above 0."""
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    if len(rows[0]) < 5:
+        return set()
+    return {(float(r[0]), float(r[1])) for r in rows[1:] if np.isfinite(float(r[4])) and float(r[4]) > 0.0}
+
+
+def draw(data, title, xlabel, ylabel, zlabel, limited=()):
+    """The heat map of [(x, y, value, state)] as a matplotlib figure; the cells in `limited` outlined."""
     xs = sorted({d[0] for d in data})
     ys = sorted({d[1] for d in data})
     z = np.full((len(ys), len(xs)), np.nan)
@@ -65,12 +75,17 @@ def draw(data, title, xlabel, ylabel, zlabel):
             ax.add_patch(plt.Rectangle((ix - 0.5, iy - 0.5), 1, 1, fill=False, hatch="xx", edgecolor="red", lw=0.5))
         label = "no case" if s == "empty" else s.replace("_", " ")
         ax.text(ix, iy, label, ha="center", va="center", fontsize=7, color="red" if s != "empty" else "#555555")
+    for x, y in limited:
+        ix, iy = xs.index(x), ys.index(y)
+        ax.add_patch(plt.Rectangle((ix - 0.45, iy - 0.45), 0.9, 0.9, fill=False, edgecolor="white", lw=2))
+        ax.text(ix, iy + 0.3, "power limited", ha="center", va="center", fontsize=7, color="white")
     ax.set_xticks(range(len(xs)), [f"{v:g}" for v in xs], rotation=45)
     ax.set_yticks(range(len(ys)), [f"{v:g}" for v in ys])
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     clipped = "" if extend == "neither" else f"; colours clipped to [{lo:.4g}, {hi:.4g}]"
-    ax.set_title(title + f"\nhatched: failed cases, by status{clipped}", fontsize=9)
+    boxed = "; white box: power limited" if limited else ""
+    ax.set_title(title + f"\nhatched: failed cases, by status{boxed}{clipped}", fontsize=9)
     fig.tight_layout()
     return fig
 
@@ -86,7 +101,8 @@ def main():
     p.add_argument("--source", default="towsim")
     a = p.parse_args()
     xname, yname, zname, data = read_csv(a.csv)
-    fig = draw(data, a.title or zname, a.xlabel or xname, a.ylabel or yname, a.zlabel or zname)
+    fig = draw(data, a.title or zname, a.xlabel or xname, a.ylabel or yname, a.zlabel or zname,
+               read_power_limited(a.csv))
     fig.savefig(a.png, dpi=120, metadata={"Software": a.source, "Title": a.title or zname})
 
 

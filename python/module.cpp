@@ -52,6 +52,9 @@ py::dict run(const std::string& config, const std::vector<std::string>& sets, bo
   out["channels"] = channels;
   out["shape_time"] = array(h.shape_time);
   out["shapes"] = array(h.shapes, {static_cast<py::ssize_t>(h.shape_time.size()), nj, 3});
+  py::list events;
+  for (const towsim::Event& e : r.events) events.append(py::make_tuple(e.time, e.kind, e.detail));
+  out["events"] = events;
   out["config"] = model.config_text;
   out["steps"] = r.steps;
   out["wall_s"] = r.wall_seconds;

@@ -249,11 +249,11 @@ TEST_CASE("every documented exit code is reached", "[cli][exit]") {
   }
   const std::string errs = d.file("e.yaml", study_text("design: list\nfactors:\n  - {key: towfish.control.depth_setpoint_m, "
                                                         "values: [80, 400]}\n"));
-  seen[9] = sh("study " + errs + " -q -o " + (d / "e.h5"));
+  seen[9] = sh("study " + errs + " -q --fail-on infeasible -o " + (d / "e.h5"));
   const std::map<int, std::string> message = {
       {0, "ok"}, {1, "error: "}, {2, "must be > 0"}, {3, "diverged"}, {4, "cannot be reached"},
       {5, "--fail-fast"}, {6, "error: output not written"}, {7, "refused: "}, {8, "in use by another towsim"},
-      {9, "1 of 2 cases failed: 1 error"}};
+      {9, "1 of 2 cases failed: 1 infeasible"}};
   for (const auto& [code, r] : seen) {
     INFO("exit code " << code << ": " << r.out);
     CHECK(r.code == code);

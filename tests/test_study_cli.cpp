@@ -25,7 +25,7 @@ const auto sh = [](const std::string& args, int seconds = 60) { return towsim::t
 const std::string kCfg = std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml";
 
 // Short runs of the prescribed tow point over depth x speed x towfish mass; a depth of 150 m is deeper than
-// the 120 m scope, so cases 4 to 7 are errors (a cross-check: the study runs them and records why).
+// the 120 m scope, so cases 4 to 7 are infeasible (a cross-check: the study runs them and records why).
 std::string grid_study(const std::string& extra = "") {
   return "name: g\nbase: " + kCfg +
          "\nset: {simulation.duration_s: 6, simulation.step_s: 0.05, tow_point.turn.start_s: 2, cable.length_m: 120}\n"
@@ -96,16 +96,16 @@ TEST_CASE("a misspelt factor key or a bad level stops a study before any case ru
   CHECK(r.out.find("unknown key") == r.out.rfind("unknown key"));
 }
 
-TEST_CASE("failed cases are counted by status and listed, exit 9 when one errored; --set, shards and towsim case",
+TEST_CASE("failed cases are counted by status and listed, exit 9 when one failed as --fail-on says; --set, shards and towsim case",
           "[study][cli]") {
   TempDir d("fails");
   const std::string study = d.file("g.yaml", grid_study());
   const std::string out = d / "g.h5";
-  const auto r = sh("study " + study + " -q -j 2 -o " + out);
+  const auto r = sh("study " + study + " -q -j 2 --fail-on error,infeasible -o " + out);
   INFO(r.out);
   CHECK(r.code == 9);
-  CHECK_THAT(r.out, Catch::Contains("4 of 8 cases failed: 4 error"));
-  for (const char* id : {"error: case 4: ", "error: case 5: ", "error: case 6: ", "... and 1 more"})
+  CHECK_THAT(r.out, Catch::Contains("4 of 8 cases failed: 4 infeasible"));
+  for (const char* id : {"infeasible: case 4: ", "infeasible: case 5: ", "infeasible: case 6: ", "... and 1 more"})
     CHECK_THAT(r.out, Catch::Contains(id));
   CHECK_THAT(r.out, Catch::Contains("deeper than the tow point depth plus the cable scope"));
   CHECK(fs::exists(out));  // what was computed is kept
@@ -113,7 +113,8 @@ TEST_CASE("failed cases are counted by status and listed, exit 9 when one errore
   const auto none = sh("study " + study + " -q --resume --fail-on none -o " + out);
   CHECK(none.code == 0);
   CHECK_THAT(none.out, Catch::Contains("8 already done"));
-  CHECK_THAT(none.out, Catch::Contains("4 of 8 cases failed: 4 error"));
+  CHECK_THAT(none.out, Catch::Contains("4 of 8 cases failed: 4 infeasible"));
+  CHECK(sh("study " + study + " -q --resume -o " + out).code == 0);  // infeasible is an outcome, not an error
   CHECK(sh("study " + study + " -q --resume --fail-on diverged,lost_control -o " + out).code == 0);
   CHECK(sh("study " + study + " -q --resume --fail-on error,infeasible -o " + out).code == 9);
   CHECK(sh("study " + study + " -q --resume --fail-on bogus -o " + out).code == 2);
@@ -218,7 +219,7 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
       CHECK(std::stod(v[5]) == Approx(T[i] / 4.4482216152605).epsilon(1e-15));
       ok_lbf.push_back(std::stod(v[5]));
     } else {
-      CHECK(v[4] == "error");
+      CHECK(v[4] == "infeasible");
     }
   }
   const auto kn = csv_fields(rows[1])[10];
@@ -263,9 +264,10 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
   const auto e = towsim::test::towsim_cli("envelope " + out + x + " --reduce max --units trials", 30, false);
   REQUIRE(e.code == 0);
   const auto erows = lines_of(e.out);
-  CHECK(erows[0] == "towfish.control.depth_setpoint_m,tow_point.speed_kn,max_tension_top_level_lbf,state");
+  CHECK(erows[0] == "towfish.control.depth_setpoint_m,tow_point.speed_kn,max_tension_top_level_lbf,state,"
+                    "power_limited_fraction");
   CHECK(std::stod(csv_fields(erows[1])[2]) == Approx(std::max(ok_lbf[0], ok_lbf[1])).epsilon(1e-15));
-  CHECK(csv_fields(erows[2])[3] == "error");  // depth 150 m at 8 kn
+  CHECK(csv_fields(erows[2])[3] == "infeasible");  // depth 150 m at 8 kn
   // --png without -o: the PNG only (no CSV on standard output, no CSV left beside it).
   const auto png = sh("envelope " + out + x + " --reduce max --png " + (d / "map.png"));
   REQUIRE(png.code == 0);

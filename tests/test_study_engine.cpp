@@ -12,6 +12,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <thread>
 
 #include "towsim/config/error.hpp"
@@ -51,10 +52,11 @@ std::size_t ledger_cases(const std::string& dir) {
 }
 
 // A study file in `dir` over the default Aurora case, with short runs.
-std::string write_study(const fs::path& dir, const std::string& body, const std::string& duration = "20") {
+std::string write_study(const fs::path& dir, const std::string& body, const std::string& duration = "20",
+                        const std::string& more_sets = "") {
   const std::string text = "name: t\nbase: " + std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml\n" +
                            "set: {simulation.duration_s: " + duration +
-                           ", simulation.step_s: 0.05, tow_point.turn.start_s: 5}\n" + body;
+                           ", simulation.step_s: 0.05, tow_point.turn.start_s: 5" + more_sets + "}\n" + body;
   const fs::path p = dir / "study.yaml";
   std::ofstream(p) << text;
   return p.string();
@@ -75,7 +77,8 @@ void require_same_results(const std::string& a, const std::string& b) {
   for (const auto& k : fa.read_strings("/factor_keys"))
     REQUIRE(fa.read_doubles("/factors/" + k) == fb.read_doubles("/factors/" + k));
   for (const char* q : {"tension_top_level", "tension_top_turn_min", "tension_top_turn_max", "depth_turn_max",
-                        "speed_turn_min", "roll_turn_max_abs"}) {
+                        "speed_turn_min", "roll_turn_max_abs", "steps_accepted", "steps_rejected",
+                        "newton_failures", "step_min", "step_max"}) {
     const auto va = fa.read_doubles(std::string("/results/") + q), vb = fb.read_doubles(std::string("/results/") + q);
     REQUIRE(va.size() == vb.size());
     for (std::size_t i = 0; i < va.size(); ++i)  // bit-identical (NaN for failed cases on both sides)
@@ -196,6 +199,22 @@ TEST_CASE("a study gives the same results on 1 and 2 threads, and from shards me
   CHECK(hist[3 * dims[1]] == Approx(res.q.at("tension_top_level")[3]).epsilon(0.05));
 }
 
+// The implicit integrator in a study: each case is integrated by one thread with its own Newton matrix,
+// so the results (and step statistics) are bit-identical whatever the thread count.
+TEST_CASE("an esdirk3 study gives the same results on 1 and 2 threads", "[study][engine][implicit]") {
+  const fs::path d = temp_dir("esdirk3");
+  const StudyDef s = load_study(write_study(d, kGrid, "40", ", simulation.integrator: esdirk3"));
+  const auto r1 = run_study(s, options((d / "j1.h5").string(), 1));
+  const auto r2 = run_study(s, options((d / "j2.h5").string(), 2));
+  REQUIRE(r1.complete);
+  REQUIRE(r2.complete);
+  CHECK(r1.failed == 0);
+  require_same_results((d / "j1.h5").string(), (d / "j2.h5").string());
+  const auto res = read_study_results((d / "j1.h5").string());
+  CHECK(res.q.at("steps_accepted")[0] > 0);
+  CHECK(res.q.at("step_max")[0] > 0.05);  // larger than the fixed step of the base: the tolerance sets it
+}
+
 TEST_CASE("a Saltelli study gives Sobol indices of a Table 1 quantity", "[study][engine][sobol]") {
   const fs::path d = temp_dir("sobol");
   const StudyDef s = load_study(write_study(
@@ -254,15 +273,18 @@ TEST_CASE("MPI master/worker with 2 ranks gives the same results", "[study][engi
 TEST_CASE("a failing case is recorded with its reason and the study goes on", "[study][engine][failure]") {
   const fs::path d = temp_dir("fail");
   const StudyDef s = load_study(write_study(
-      d, "design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 5.0, 0.05]}\n"
-         "  - {key: towfish.control.depth_setpoint_m, values: [80, 80, 240]}\n"));
+      d, "design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 5.0, 0.05, 0.05]}\n"
+         "  - {key: towfish.control.depth_setpoint_m, values: [80, 80, 240, 400]}\n"));
   const auto r = run_study(s, options((d / "f.h5").string(), 2));
   REQUIRE(r.complete);
-  CHECK(r.failed == 2);
+  CHECK(r.failed == 3);
   const auto res = read_study_results((d / "f.h5").string());
-  CHECK(res.status == std::vector<std::string>{"ok", "diverged", "infeasible"});
+  // 240 m: within the 253 m the cable reaches, but no steady tow holds it (the trim fails); 400 m: beyond
+  // reach, refused by the loader's cross-check, and infeasible all the same (not an error).
+  CHECK(res.status == std::vector<std::string>{"ok", "diverged", "infeasible", "infeasible"});
   CHECK_THAT(res.reason[1], Catch::Contains("cable"));
   CHECK_THAT(res.reason[2], Catch::Contains("cannot be reached"));
+  CHECK_THAT(res.reason[3], Catch::Contains("deeper than the tow point depth plus the cable scope"));
   const auto f = towsim::io::H5File::open_read((d / "f.h5").string());
   CHECK(f.read_doubles("/results/failure_time")[1] > 0.0);
   // Histories: the diverged run's row ends in NaN, the successful one's does not; infeasible has none.
@@ -283,6 +305,7 @@ TEST_CASE("a failing case is recorded with its reason and the study goes on", "[
   const auto e = envelope(res, "simulation.step_s", "towfish.control.depth_setpoint_m", "tension_top_level", "max");
   CHECK(e.state[0][1] == "diverged");
   CHECK(e.state[1][0] == "infeasible");
+  CHECK(e.state[2][0] == "infeasible");
   CHECK(e.state[0][0] == "ok");
 }
 
@@ -338,4 +361,32 @@ TEST_CASE("a study killed at random moments resumes to the uninterrupted result"
   require_same_results(ref, out);
   const auto ids = towsim::io::H5File::open_read(out).read_ints("/case");
   CHECK(ids == std::vector<long long>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
+}
+
+TEST_CASE("the envelope draws the power-limited region of a coupled study", "[study][engine][vehicle]") {
+  // DOLPHIN Mk 2's engine gives 261 kW from 2700 rpm: a 3200 rpm set point is beyond the power curve
+  // (the rack saturates from the trim on), 2300 rpm is well inside it.
+  const fs::path d = temp_dir("power");
+  const std::string text = "name: p\nbase: " + std::string(TOWSIM_CONFIG_DIR) + "/default.yaml\n" +
+                           "set: {simulation.duration_s: 12, vehicle.guidance.turn.start_s: 6}\n"
+                           "design: grid\nfactors:\n"
+                           "  - {key: vehicle.propulsion.governor.rpm_setpoint, values: [2300, 3200]}\n"
+                           "  - {key: towfish.control.depth_setpoint_m, values: [80, 100]}\n";
+  std::ofstream(d / "study.yaml") << text;
+  const StudyDef s = load_study((d / "study.yaml").string());
+  REQUIRE(run_study(s, options((d / "p.h5").string(), 2)).complete);
+  const auto res = read_study_results((d / "p.h5").string());
+  const auto e = envelope(res, "vehicle.propulsion.governor.rpm_setpoint", "towfish.control.depth_setpoint_m",
+                          "rpm_level", "max");
+  for (std::size_t iy = 0; iy < 2; ++iy) {
+    CHECK(e.state[iy][0] == "ok");
+    CHECK(e.state[iy][1] == "ok");
+    CHECK(e.power_limited[iy][0] == 0.0);
+    CHECK(e.power_limited[iy][1] == 1.0);  // limited in every sample
+    CHECK(e.value[iy][1] < 3200.0 * 0.99);
+  }
+  std::ostringstream csv;
+  write_envelope_csv(e, csv);
+  CHECK_THAT(csv.str(), Catch::StartsWith("vehicle.propulsion.governor.rpm_setpoint,towfish.control.depth_setpoint_m,"
+                                          "max_rpm_level_rpm,state,power_limited_fraction\n"));
 }

@@ -126,7 +126,7 @@ TEST_CASE("towsim plot draws a run, a study case, every case and an envelope map
   const auto none = sh("plot " + (d / "g.h5") + " --case 2");
   CHECK(none.code == 1);
   CHECK_THAT(none.out, Catch::Contains("nothing to plot: study g, case 2"));
-  CHECK_THAT(none.out, Catch::Contains("error"));
+  CHECK_THAT(none.out, Catch::Contains("infeasible"));
   const auto wrong = sh("plot " + (d / "r.h5") + " --case 1");
   CHECK(wrong.code == 2);
   CHECK_THAT(wrong.out, Catch::Contains("is a run file"));

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "nav_commands.hpp"
 #include "towsim/config/error.hpp"
 #include "towsim/io/cf.hpp"
 #include "towsim/io/h5_file.hpp"
@@ -40,6 +41,19 @@ int main(int argc, char** argv) {
   check->add_option("config", ra.config, "Run configuration (YAML)")->required()->check(CLI::ExistingFile);
   check->add_option("--set", ra.sets, set_help);
   check->add_flag("--allow-large", ra.allow_large, large_help);
+
+  auto* preview = app.add_subcommand("preview", "Write the waypoints of a configuration's pattern (survey, figure 8, list) to CSV and PNG");
+  std::string preview_png, preview_csv;
+  preview->add_option("config", ra.config, "Run configuration (YAML) with vehicle.guidance in a waypoint mode")->required()->check(CLI::ExistingFile);
+  preview->add_option("--set", ra.sets, set_help);
+  auto* preview_out = preview->add_option("-o,--output", preview_csv, "Waypoint CSV (default results/<name>-waypoints.csv)");
+  preview->add_option("--png", preview_png, "Also draw the pattern (Debian python3-matplotlib)");
+
+  auto* summary = app.add_subcommand("summary", "Print the Table 1 quantities and events stored in a run file");
+  std::string run_h5;
+  bool summary_json = false;
+  summary->add_option("file", run_h5, "Run HDF5 file (towsim run)")->required()->check(CLI::ExistingFile);
+  summary->add_flag("--json", summary_json, "As JSON");
 
   StudyArgs sa;
   auto* study = app.add_subcommand("study", "Run a study: expand its cases and run them on all cores");
@@ -142,10 +156,16 @@ int main(int argc, char** argv) {
     if (*table) return table_command(ta);
     if (*env) return envelope_command(ea);
     if (*sob) return sobol_command(study_h5, sobol_z, bootstrap, max_width);
+    if (*preview) {
+      if (preview_out->count() > 0) check_output(preview_csv, "-o");
+      else make_parent("results/x");
+      return preview_command(ra.config, ra.sets, preview_csv, preview_png);
+    }
+    if (*summary) return summary_command(run_h5, summary_json);
     return plot_command(pa);
   } catch (const towsim::config::ConfigError& e) {
     std::cerr << e.what() << "\n";
-    return kInput;
+    return e.infeasible() ? kNoTrim : kInput;
   } catch (const UsageError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return kInput;

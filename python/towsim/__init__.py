@@ -46,7 +46,8 @@ def run(config, set=None, allow_large=False):
     """Simulate `config` (a YAML file) with overrides `set`; an xarray.Dataset of the time histories.
 
     Coordinates: `time` [s]; variables: every channel of `towsim run` with units and long_name; the cable
-    shapes as `north`, `east`, `down` on (`shape_time`, `joint`). Attributes: model, status (ok,
+    shapes as `north`, `east`, `down` on (`shape_time`, `joint`); the run's events (waypoints, turns, power
+    limit, failure) as `event_time`, `event_kind`, `event_detail` on `event`. Attributes: model, status (ok,
     diverged, lost_control), status_reason, status_component, status_time_s, steps, wall_s, config (the
     resolved YAML), source (version). A run that fails keeps what it computed (see `status`).
     """
@@ -62,6 +63,12 @@ def run(config, set=None, allow_large=False):
         for k, axis in enumerate(("north", "east", "down")):
             data[axis] = (("shape_time", "joint"), shapes[:, :, k],
                           {"units": "m", "long_name": f"cable joint position, {axis} (NED)"})
+    events = r["events"]
+    data["event_time"] = ("event", np.array([e[0] for e in events], dtype=float), {"units": "s", "long_name": "time of the event"})
+    data["event_kind"] = ("event", np.array([e[1] for e in events], dtype=object),
+                          {"long_name": "waypoint, turn_start, turn_end, power_limited, power_restored, lost_control, diverged"})
+    data["event_detail"] = ("event", np.array([e[2] for e in events], dtype=object),
+                            {"long_name": "which waypoint or turn, or the reason"})
     attrs = {k: r[k] for k in ("model", "status", "status_reason", "status_component", "status_time_s", "steps",
                                "wall_s", "config")}
     attrs["source"] = __version__
@@ -86,10 +93,10 @@ def study(study_file, output=None, jobs=0, set=None, resume=False, progress=Fals
 
 
 def open_run(path):
-    """A run file: {"history": Dataset on time, "shapes": Dataset on (time, joint)} (no "shapes" without
-    snapshots), each with the file's attributes."""
+    """A run file: a Dataset per group ("history" on time, "shapes" on (time, joint), "summary", "events",
+    and "waypoints" where the file has them), each with the file's attributes."""
     with h5py.File(path, "r") as f:
-        groups = [g for g in ("history", "shapes") if g in f]
+        groups = [g for g in f if isinstance(f[g], h5py.Group)]
     out = {}
     for g in groups:
         ds = xr.open_dataset(path, group=g, engine="h5netcdf")

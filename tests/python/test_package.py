@@ -35,11 +35,15 @@ f = towsim.open_run(run_h5)
 h = f["history"]
 assert isinstance(ds, xr.Dataset) and ds.attrs["status"] == "ok" and ds.attrs["model"] == h.attrs["model"]
 assert np.array_equal(ds["time"].values, h["time"].values)
-assert set(ds.data_vars) - {"north", "east", "down"} == set(h.data_vars), set(ds.data_vars) ^ set(h.data_vars)
+assert set(ds.data_vars) - {"north", "east", "down", "event_time", "event_kind", "event_detail"} == set(h.data_vars), \
+    set(ds.data_vars) ^ set(h.data_vars)
 for name in h.data_vars:
     assert np.array_equal(ds[name].values, h[name].values), name
     assert ds[name].attrs["units"] == h[name].attrs["units"] and ds[name].attrs["long_name"] == h[name].attrs["long_name"]
 assert np.array_equal(ds["down"].values, f["shapes"]["down"].values)
+if "events" in f:
+    assert list(ds["event_kind"].values) == list(f["events"]["kind"].values)
+    assert np.array_equal(ds["event_time"].values, f["events"]["time"].values)
 assert ds.attrs["config"] == xr.open_dataset(run_h5, engine="h5netcdf")["config"].item()
 # Overrides in Python types; a bad key is a ValueError naming it.
 assert towsim.run(DEFAULT, set={"simulation.duration_s": 1, "vehicle.guidance.turn": None}).sizes["time"] == 11

@@ -88,7 +88,7 @@ def open_all(path):
     return out
 
 
-# The study: depth 60 and 250 m (250 m is deeper than the 160 m scope: an error case) x two rpm.
+# The study: depth 60 and 250 m (250 m is deeper than the 160 m scope: an infeasible case) x two rpm.
 study = os.path.join(WORK, "xr.yaml")
 with open(study, "w") as f:
     f.write(f"""name: xr
@@ -109,7 +109,10 @@ table = {int(row[0]): (float(row[1]), float(row[2])) for row in listing[1:]}
 
 check_h5py(study_h5)
 ds = open_all(study_h5)
-assert set(ds) == {"/", "/factors", "/results", "/extrema", "/histories"}, set(ds)
+assert set(ds) == {"/", "/factors", "/results", "/extrema", "/histories", "/events"}, set(ds)
+ev = ds["/events"]
+assert ev["time"].dims == ("event",) and ev["time"].attrs["units"] == "s"
+assert set(ev["case_row"].values) <= {0, 1} and "turn_start" in list(ev["kind"].values), list(ev["kind"].values)
 assert list(ds["/"]["factor_keys"].values) == [DEPTH, RPM]
 for g in ("/factors", "/results", "/extrema", "/histories"):
     assert list(ds[g]["case"].values) == sorted(table), g
@@ -124,7 +127,8 @@ assert hist["time"].attrs["units"] == "s" and hist["time"].attrs["standard_name"
 assert np.allclose(hist["time"].values, np.arange(0, 12.01, 0.5)), hist["time"].values
 assert hist["tension_top"].dims == ("case", "time")
 status = dict(zip(res["case"].values, res["status"].values))
-assert status[2] == "error" and status[3] == "error" and status[0] == "ok" and status[1] == "ok", status
+# 250 m is deeper than the tow depth plus the scope: out of reach, so infeasible (not an error).
+assert status[2] == "infeasible" and status[3] == "infeasible" and status[0] == "ok" and status[1] == "ok", status
 
 # Select a case by its factor values (a MultiIndex over the factors), and the grid as a 2-D array.
 one = res.set_index(case=[DEPTH, RPM]).sel({DEPTH: 60.0, RPM: 2600.0})
@@ -150,7 +154,8 @@ run_h5 = os.path.join(WORK, "run.h5")
 towsim("run", f"{CONFIGS}/default.yaml", "--set", "simulation.duration_s=3", "-o", run_h5)
 check_h5py(run_h5)
 rd = open_all(run_h5)
-assert set(rd) == {"/", "/history", "/shapes"}, set(rd)
+assert set(rd) == {"/", "/history", "/shapes", "/summary"}, set(rd)
+assert rd["/summary"]["tension_top_level"].attrs["units"] == "N"
 assert "towsim run" in xr.open_dataset(run_h5, engine="h5netcdf").attrs["history"]
 h = rd["/history"]
 assert h["time"].attrs["units"] == "s" and np.allclose(np.diff(h["time"].values), 0.1)

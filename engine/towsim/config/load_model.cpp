@@ -104,10 +104,15 @@ void read_tow_point(Section s, TowPointMotion& tow) {
   tow.kind = motion == "straight" ? TowPointMotion::Kind::straight
              : motion == "turn"   ? TowPointMotion::Kind::turn
                                   : TowPointMotion::Kind::table;
-  // Speed, heading and start depth: required for straight and turn, validated if given with a table.
+  // Speed, heading and start depth: required for straight and turn; the table sets them itself, so they are
+  // refused with it (docs/config.md: unknown keys under motion: table).
   const bool kn = s.has("speed_kn"), ms = s.has("speed_m_s");
-  if (tow.kind != TowPointMotion::Kind::table && kn == ms)
+  if (tow.kind == TowPointMotion::Kind::table) {
+    for (const char* k : {"speed_kn", "speed_m_s", "heading_deg", "depth_m"})
+      if (s.has(k)) s.problem(k, "unknown key under motion: table (the table gives the tow point's motion)");
+  } else if (kn == ms) {
     s.problem(kn ? "speed_m_s" : "speed_kn", "give exactly one of speed_kn and speed_m_s");
+  }
   const double speed_kn = s.number("speed_kn", 0.0, Limits::non_negative());
   const double speed_ms = s.number("speed_m_s", 0.0, Limits::non_negative());
   tow.speed = kn ? speed_kn * kKnot : speed_ms;
@@ -166,16 +171,25 @@ void read_initial(std::optional<Section> s, Initial& in) {
   s->finish();
 }
 
+// esdirk3 defaults (docs/config.md, bench_implicit): rtol 1e-4 holds the benchmark maneuvers' peak
+// tension and depth within about 0.1 % of converged solutions; atol 1e-6 because the towfish's roll
+// instability in a tight turn of the default study grows from perturbations of that size, which a looser
+// atol lets the L-stable steps damp away (lost control missed); a largest step that lets a steady tow
+// coast without stepping over the onset of a maneuver unseen.
+constexpr double kImplicitRelTol = 1e-4, kImplicitAbsTol = 1e-6, kImplicitMaxStep = 5.0;
+
 void read_simulation(Section s, Simulation& sim) {
   sim.duration = s.number("duration_s", Limits::positive());
-  const std::string method = s.choice("integrator", {"rk4", "dopri5", "ros2"}, "rk4");
-  sim.method = method == "rk4"    ? Simulation::Method::rk4
-               : method == "ros2" ? Simulation::Method::ros2
-                                  : Simulation::Method::dopri5;
+  const std::string method = s.choice("integrator", {"rk4", "dopri5", "ros2", "esdirk3"}, "rk4");
+  sim.method = method == "rk4"       ? Simulation::Method::rk4
+               : method == "ros2"    ? Simulation::Method::ros2
+               : method == "esdirk3" ? Simulation::Method::esdirk3
+                                     : Simulation::Method::dopri5;
+  const bool implicit = sim.method == Simulation::Method::esdirk3;
   sim.step = s.number("step_s", 0.01, Limits::positive());
-  sim.rel_tol = s.number("relative_tolerance", 1e-6, Limits::open_above(0.0, 1.0));
-  sim.abs_tol = s.number("absolute_tolerance", 1e-6, Limits::positive());
-  sim.max_step = s.number("max_step_s", 1.0, Limits::positive());
+  sim.rel_tol = s.number("relative_tolerance", implicit ? kImplicitRelTol : 1e-6, Limits::open_above(0.0, 1.0));
+  sim.abs_tol = s.number("absolute_tolerance", implicit ? kImplicitAbsTol : 1e-6, Limits::positive());
+  sim.max_step = s.number("max_step_s", implicit ? kImplicitMaxStep : 1.0, Limits::positive());
   sim.jacobian_refresh = static_cast<int>(s.integer("jacobian_refresh_steps", 1, 1, 1000));
   sim.constraint_rate = s.number("constraint_rate_per_s", 5.0, Limits::non_negative());
   sim.drift_limit = s.number("drift_limit", 1e-3, Limits::positive());
@@ -198,7 +212,7 @@ void cross_check(Model& m, Section& root) {
     const double reach = top_depth + scope;
     if (m.bottom.towfish.control.depth_setpoint > reach) {
       Section t = root.sub("towfish").sub("control");
-      t.problem("depth_setpoint_m", "deeper than the tow point depth plus the cable scope (" +
+      t.infeasible("depth_setpoint_m", "deeper than the tow point depth plus the cable scope (" +
                                         std::to_string(reach) + " m): no cable shape can reach it");
     }
   }
@@ -258,6 +272,11 @@ Model load_model(const Source& source, bool keep_text) {
   read_simulation(root.sub("simulation"), m.sim);
   read_output(root.optional_sub("output"), m.sim);
   read_limits(root.optional_sub("limits"), m.sim);
+  if (auto ph = root.optional_sub("phases")) {
+    m.phases.settle = ph->number("settle_s", m.phases.settle, Limits::non_negative());
+    m.phases.level_window = ph->number("level_window_s", m.phases.level_window, Limits::positive());
+    ph->finish();
+  }
   root.finish();
   reader.throw_if_any();
   cross_check(m, root);

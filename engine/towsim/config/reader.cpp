@@ -4,6 +4,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <sstream>
 
 namespace towsim::config {
@@ -50,10 +51,10 @@ double Limits::safe_value() const {
 Section Reader::root() { return Section(*this, source_.root(), ""); }
 
 void Reader::add(const std::string& key_path, const YAML::Node& at, const std::string& value,
-                 const std::string& message) {
+                 const std::string& message, bool infeasible) {
   const std::string file = source_.file_of(key_path);
   const int line = (file == "--set" || !at || at.Mark().is_null()) ? 0 : at.Mark().line + 1;
-  problems_.push_back({file, line, key_path, value, message});
+  problems_.push_back({file, line, key_path, value, message, infeasible});
 }
 
 void Reader::throw_if_any() const {
@@ -95,6 +96,12 @@ void Section::problem(const std::string& key, const std::string& message) {
   const bool present = node_.IsMap() && node_[key];
   const YAML::Node n = present ? node_[key] : node_;
   reader_->add(key_path(key), n, present ? scalar_text(n) : "", message);
+}
+
+void Section::infeasible(const std::string& key, const std::string& message) {
+  const bool present = node_.IsMap() && node_[key];
+  const YAML::Node n = present ? node_[key] : node_;
+  reader_->add(key_path(key), n, present ? scalar_text(n) : "", message, true);
 }
 
 std::optional<double> Section::scalar_number(const YAML::Node& n, const std::string& key, Limits lim) {
@@ -177,6 +184,15 @@ bool Section::boolean(const std::string& key, bool fallback) {
   if (n.IsScalar() && (n.Scalar() == "true" || n.Scalar() == "false")) return n.Scalar() == "true";
   reader_->add(key_path(key), n, scalar_text(n), "must be true or false");
   return fallback;
+}
+
+std::string Section::file_path(const std::string& key) {
+  const std::string name = text(key);
+  if (name.empty()) return name;
+  const std::filesystem::path p(name);
+  const std::string holder = reader_->source().file_of(key_path(key));
+  if (p.is_absolute() || holder == "--set") return name;
+  return (std::filesystem::path(holder).parent_path() / p).string();
 }
 
 std::string Section::text(const std::string& key) {

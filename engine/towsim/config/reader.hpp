@@ -36,7 +36,8 @@ class Reader {
  public:
   explicit Reader(const Source& source) : source_(source) {}
   Section root();
-  void add(const std::string& key_path, const YAML::Node& at, const std::string& value, const std::string& message);
+  void add(const std::string& key_path, const YAML::Node& at, const std::string& value, const std::string& message,
+           bool infeasible = false);
   bool ok() const { return problems_.empty(); }
   void throw_if_any() const;
   const Source& source() const { return source_; }
@@ -61,6 +62,9 @@ class Section {
   long integer(const std::string& key, long fallback, long lo, long hi);
   bool boolean(const std::string& key, bool fallback);
   std::string text(const std::string& key);
+  /// A file name, relative to the directory of the file that holds the key (to the working directory for
+  /// a --set override); "" when missing (and recorded).
+  std::string file_path(const std::string& key);
   std::string choice(const std::string& key, const std::vector<std::string>& allowed);
   std::string choice(const std::string& key, const std::vector<std::string>& allowed, const std::string& fallback);
   Eigen::Vector3d vec3(const std::string& key);
@@ -72,6 +76,8 @@ class Section {
 
   // Records one problem at this key (for cross-checks done by the loader).
   void problem(const std::string& key, const std::string& message);
+  // Records a set point at this key that no physical state can reach (ConfigError::infeasible).
+  void infeasible(const std::string& key, const std::string& message);
   // Records every key of this mapping that was never read. Call once all keys are read.
   void finish();
 

@@ -4,6 +4,7 @@
 
 #include "towsim/io/cf.hpp"
 #include "towsim/io/h5_file.hpp"
+#include "towsim/run/summary.hpp"
 
 namespace towsim::io {
 
@@ -14,6 +15,69 @@ std::string utc_now() {
   char buf[32];
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
   return buf;
+}
+
+namespace {
+
+std::vector<long long> index_coordinate(std::size_t n) {
+  std::vector<long long> k(n);
+  for (std::size_t i = 0; i < n; ++i) k[i] = static_cast<long long>(i);
+  return k;
+}
+
+// The Table 1 quantities as scalars, and a waypoint mode's list on its own `waypoint` dimension.
+void write_summary_and_waypoints(H5File& f, const Model& m, const RunResult& r) {
+  const CaseSummary s = summarize(m, r);
+  for (std::size_t q = 0; q < summary_quantities().size(); ++q) {
+    const std::string p = "/summary/" + summary_quantities()[q].name;
+    f.write(p, std::vector<double>{s.values[q]}, {}, summary_quantities()[q].units);
+    set_long_name(f, p, long_name(summary_quantities()[q].name));
+  }
+  if (m.top.type != CableEnd::Type::vehicle || m.top.vehicle.guidance.mode != Guidance::Mode::waypoints) return;
+  const auto& w = m.top.vehicle.guidance.waypoints;
+  std::vector<double> x, y;
+  std::vector<long long> turn;
+  for (const Waypoint& p : w) {
+    x.push_back(p.x);
+    y.push_back(p.y);
+    turn.push_back(p.turn);
+  }
+  write_coordinate(f, "/waypoints", "waypoint", index_coordinate(w.size()), "1", "waypoint index");
+  f.write("/waypoints/x", x, {w.size()}, "m");
+  f.write("/waypoints/y", y, {w.size()}, "m");
+  f.write("/waypoints/turn", turn, {w.size()}, "1");
+  set_long_name(f, "/waypoints/x", "waypoint north (NED)");
+  set_long_name(f, "/waypoints/y", "waypoint east (NED)");
+  set_long_name(f, "/waypoints/turn", "turn the line ending here belongs to (0: straight leg)");
+  for (const char* v : {"/waypoints/x", "/waypoints/y", "/waypoints/turn"}) attach_dims(f, v, "/waypoints", {"waypoint"});
+  f.set_attr("/waypoints", "pattern", m.top.vehicle.guidance.pattern);
+}
+
+}  // namespace
+
+void write_events(H5File& f, const std::string& group, const std::vector<Event>& events,
+                  const std::vector<long long>* cases) {
+  std::vector<double> t;
+  std::vector<std::string> kind, detail;
+  for (const Event& e : events) {
+    t.push_back(e.time);
+    kind.push_back(e.kind);
+    detail.push_back(e.detail);
+  }
+  write_coordinate(f, group, "event", index_coordinate(events.size()), "1", "event index");
+  f.write(group + "/time", t, {t.size()}, "s");
+  set_long_name(f, group + "/time", "time of the event");
+  f.write_strings(group + "/kind", kind);
+  set_long_name(f, group + "/kind", "waypoint, turn_start, turn_end, power_limited, power_restored, lost_control, diverged");
+  f.write_strings(group + "/detail", detail);
+  set_long_name(f, group + "/detail", "which waypoint or turn, or the reason");
+  std::vector<std::string> vars = {"/time", "/kind", "/detail"};
+  if (cases) {
+    f.write(group + "/case_row", *cases, {cases->size()}, "1");
+    set_long_name(f, group + "/case_row", "row of the case in the study's case table");
+    vars.push_back("/case_row");
+  }
+  for (const std::string& v : vars) attach_dims(f, group + v, group, {"event"});
 }
 
 void write_run(const std::string& path, const Model& m, const RunResult& r, const std::string& command) {
@@ -29,6 +93,15 @@ void write_run(const std::string& path, const Model& m, const RunResult& r, cons
   f.set_attr("/", "evaluations", static_cast<long long>(r.evaluations));
   f.set_attr("/", "wall_s", r.wall_seconds);
   f.set_attr("/", "max_link_drift", r.max_drift);
+  const StepStats& st = r.stats;
+  f.set_attr("/", "steps_accepted", static_cast<long long>(st.accepted));
+  f.set_attr("/", "steps_rejected", static_cast<long long>(st.rejected));
+  f.set_attr("/", "newton_failures", static_cast<long long>(st.newton_failures));
+  f.set_attr("/", "newton_iterations", static_cast<long long>(st.newton_iterations));
+  f.set_attr("/", "jacobians", static_cast<long long>(st.jacobians));
+  f.set_attr("/", "factorizations", static_cast<long long>(st.factorizations));
+  f.set_attr("/", "step_min_s", st.min_step);
+  f.set_attr("/", "step_max_s", st.max_step);
   f.write_string("/config", m.config_text);
   set_long_name(f, "/config", "resolved run configuration (YAML)");
 
@@ -42,6 +115,9 @@ void write_run(const std::string& path, const Model& m, const RunResult& r, cons
     set_long_name(f, p, long_name(h.names[c]));
     attach_dims(f, p, "/history", {"time"});
   }
+
+  if (!r.events.empty()) write_events(f, "/events", r.events);
+  write_summary_and_waypoints(f, m, r);
 
   // Cable shapes: joint positions at the snapshot times, one variable per NED axis.
   const std::size_t ns = h.shape_time.size(), nj = static_cast<std::size_t>(m.layout.links) + 1;

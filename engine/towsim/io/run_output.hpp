@@ -9,6 +9,9 @@
 //   /shapes/time      cable shape snapshot times [s] (its own dimension `time`)
 //   /shapes/joint     joint index 0 (tow point) .. N (lower end), coordinate of dimension `joint`
 //   /shapes/north, /shapes/east, /shapes/down   joint positions [time, joint] in NED [m]
+//   /events/time, kind, detail   what happened when (run/events.hpp) on dimension `event`, when anything did
+//   /summary/<name>   the Table 1 quantities of run/summary.hpp, scalars with units
+//   /waypoints/x, y, turn        the tow vehicle's waypoints on dimension `waypoint` (waypoint modes)
 #pragma once
 #include <string>
 
@@ -23,5 +26,11 @@ void write_run(const std::string& path, const Model& model, const RunResult& res
 
 /// "YYYY-MM-DDTHH:MM:SSZ" now.
 std::string utc_now();
+
+class H5File;
+/// Events under `group` on their own dimension `event`: time [s], kind, detail, and (a study's table)
+/// the case row of each.
+void write_events(H5File& f, const std::string& group, const std::vector<Event>& events,
+                  const std::vector<long long>* cases = nullptr);
 
 }  // namespace towsim::io

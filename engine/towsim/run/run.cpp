@@ -4,13 +4,16 @@
 #include <functional>
 #include <limits>
 #include <cmath>
+#include <optional>
 #include <sstream>
 
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/coupling/end.hpp"
+#include "towsim/coupling/newton_matrix.hpp"
 #include "towsim/integrate/ode.hpp"
 #include "towsim/physics/rigid_body.hpp"
 #include "towsim/physics/tow_point.hpp"
+#include "towsim/run/events.hpp"
 
 namespace towsim {
 
@@ -18,7 +21,9 @@ namespace {
 
 class CoupledSystem : public OdeSystem {
  public:
-  explicit CoupledSystem(const Model& m) : m_(m), s_(m) {}
+  explicit CoupledSystem(const Model& m) : m_(m), s_(m) {
+    if (m.sim.method == Simulation::Method::esdirk3) newton_.emplace(m);
+  }
   int size() const override { return m_.layout.size; }
   void derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) override {
     calc_derivative(m_, t, x, s_, xdot);
@@ -29,12 +34,18 @@ class CoupledSystem : public OdeSystem {
     prepare_drag_solve(m_, t, x, gh, s_);
   }
   void solve(Eigen::Ref<Eigen::VectorXd> rhs) override { apply_drag_solve(m_, s_, gh_, rhs); }
-  Scratch& scratch() { return s_; }
+  bool has_newton() const override { return newton_.has_value(); }
+  void newton_jacobian(double t, const Eigen::Ref<const Eigen::VectorXd>& x) override {
+    evaluations += newton_->evaluate(t, x, s_);
+  }
+  bool newton_factor(double gh) override { return newton_->factor(gh); }
+  void newton_solve(Eigen::Ref<Eigen::VectorXd> rhs) override { newton_->solve(rhs); }
 
  private:
   const Model& m_;
   Scratch s_;
   double gh_ = 0.0;
+  std::optional<NewtonMatrix> newton_;
 };
 
 // Channels recorded at every output time, computed from a derivative evaluation at that state: one list of
@@ -46,15 +57,19 @@ struct Sample {
   const Eigen::VectorXd& x;
   const Scratch& s;
   double drift;
+  Phase phase;
+  int turn;  ///< the turn a turn or transition sample belongs to (1, 2, ...), 0 in level flight
 };
 
 class Recorder {
  public:
-  Recorder(const Model& m, TimeHistory& h) : m_(m), h_(h), xdot_(m.layout.size) {
+  Recorder(const Model& m, TimeHistory& h) : m_(m), h_(h), xdot_(m.layout.size), phases_(m.phases) {
     const int N = m.layout.links;
     const bool fish = m.layout.bottom.present();
     const bool veh = m.top.type == CableEnd::Type::vehicle;
     add("time", "s", [](const Sample& q) { return q.t; });
+    add("phase", "1", [](const Sample& q) { return static_cast<double>(q.phase); });
+    add("turn", "1", [](const Sample& q) { return static_cast<double>(q.turn); });
     add("tension_top", "N", [](const Sample& q) { return q.s.tow_force_n.norm(); });
     add("tension_bottom", "N", [](const Sample& q) { return q.s.end_force_n.norm(); });
     for (int i = 0; i < 3; ++i)
@@ -102,7 +117,8 @@ class Recorder {
     veh_add("rmv_thrust", "N", [](const Sample& q) { return q.s.top_out.propulsion.effective_thrust; });
     veh_add("rmv_mast_immersion", "m", [](const Sample& q) { return q.s.top_out.mast.immersion; });
     veh_add("rmv_heading_command", "rad", [](const Sample& q) { return q.x[q.m.layout.top.guidance]; });
-    veh_add("rmv_turning", "1", [](const Sample& q) { return q.s.top_out.control.turning ? 1.0 : 0.0; });
+    veh_add("rmv_waypoint", "1", [](const Sample& q) { return q.x[q.m.layout.top.guidance + 2]; });
+    veh_add("rmv_cross_track", "m", [](const Sample& q) { return q.s.top_out.control.guidance.cross_track; });
     veh_add("rmv_mass", "kg", [](const Sample& q) { return q.s.top_out.mass.mass; });
     veh_add("rmv_bg", "m", [](const Sample& q) { return q.s.top_out.mass.cg_b.z(); });
     veh_add("rmv_fuel_fill", "1", [](const Sample& q) { return q.x[q.m.layout.top.fuel]; });
@@ -119,7 +135,8 @@ class Recorder {
 
   void record(double t, const Eigen::VectorXd& x, Scratch& s, double drift) {
     calc_derivative(m_, t, x, s, xdot_);
-    const Sample q{m_, t, x, s, drift};
+    const Phase ph = phases_.phase(t, turn_state(m_, t, x));
+    const Sample q{m_, t, x, s, drift, ph, ph == Phase::level ? 0 : phases_.turn_number()};
     for (std::size_t c = 0; c < fn_.size(); ++c) h_.columns[c].push_back(fn_[c](q));
   }
 
@@ -135,6 +152,7 @@ class Recorder {
   const Model& m_;
   TimeHistory& h_;
   Eigen::VectorXd xdot_;
+  PhaseTracker phases_;
   std::vector<std::function<double(const Sample&)>> fn_;
   void add(const std::string& n, const std::string& u, std::function<double(const Sample&)> f) {
     h_.names.push_back(n);
@@ -282,20 +300,41 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
   };
 
   double t = 0.0, h = std::min(m.sim.step, m.sim.max_step);
+  const bool adaptive = m.sim.method == Simulation::Method::dopri5;
   sys.derivative(t, x, f0);
   ++sys.evaluations;
   x_new = x;
   f1 = f0;
   res.max_drift = link_drift(m, t, x);
   if (healthy(m, t, x, res.max_drift, res.status)) emit(t, 0.0);
+  StepObserver observer(m, t, x);
   Rk4 rk4(n);
   Ros2 ros2(n, m.sim.jacobian_refresh);
   Dopri5 dp(n, m.sim.rel_tol, m.sim.abs_tol);
-  const bool adaptive = m.sim.method == Simulation::Method::dopri5;
+  Esdirk32 esdirk(n, m.sim.rel_tol, m.sim.abs_tol);
+  const bool implicit = m.sim.method == Simulation::Method::esdirk3;
+  if (implicit) h = esdirk.initial_step(sys, t, x, f0, std::min(m.sim.max_step, T));
   while (res.status.code == RunStatus::Code::ok && t < T - eps) {
     double h_step;
     x_new = x;
-    if (adaptive) {
+    if (implicit) {
+      // The last step is stretched to end on T rather than leave a sliver (within 10 %).
+      double h_try = std::min(h, m.sim.max_step), h_next = h_try;
+      if (h_try >= (T - t) / 1.1) h_try = T - t;
+      bool accepted = false;
+      while (!(accepted = esdirk.try_step(sys, t, x_new, h_try, f0, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
+        x_new = x;
+        h_try = std::min(h_next, T - t);
+      }
+      if (!accepted) {
+        res.status = {RunStatus::Code::diverged, t, "integrator", "step size underflow (error control or Newton failed)"};
+        break;
+      }
+      h_step = h_try;
+      sys.derivative(t + h_step, x_new, f1);
+      ++sys.evaluations;
+      if (h_try < T - t - eps || h_next < h) h = h_next;
+    } else if (adaptive) {
       double h_try = std::min({h, m.sim.max_step, T - t}), h_next = h_try;
       bool accepted = false;
       while (!(accepted = dp.try_step(sys, t, x_new, h_try, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
@@ -319,17 +358,32 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
       ++sys.evaluations;
     }
     ++res.steps;
+    if (!implicit) res.stats.accept(h_step);
     const double t_new = (T - t - h_step <= eps) ? T : t + h_step;
     const double drift = link_drift(m, t_new, x_new);
     res.max_drift = std::max(res.max_drift, drift);
     if (!healthy(m, t_new, x_new, drift, res.status)) break;
     emit(t, t_new - t);
+    if (observer.after_step(t_new, x_new)) {  // a discrete guidance change: f at the step's end anew
+      sys.derivative(t_new, x_new, f1);
+      ++sys.evaluations;
+      dp.reset();
+    }
     x = x_new;
     f0 = f1;
     t = t_new;
   }
+  observer.finish(res.status.code == RunStatus::Code::ok ? t : res.status.time, res.status.name(),
+                  res.status.component + ": " + res.status.reason);
+  res.events = std::move(observer.events);
   res.final_state = x;
   res.evaluations = sys.evaluations;
+  if (implicit) {
+    res.stats = esdirk.stats();
+    res.rejected = res.stats.rejected;
+  } else {
+    res.stats.rejected = res.rejected;
+  }
   res.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
   return res;
 }

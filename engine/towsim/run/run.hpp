@@ -6,7 +6,9 @@
 #include <string>
 #include <vector>
 
+#include "towsim/integrate/ode.hpp"
 #include "towsim/model/model.hpp"
+#include "towsim/run/events.hpp"
 
 namespace towsim {
 
@@ -31,8 +33,10 @@ struct RunStatus {
 struct RunResult {
   RunStatus status;
   TimeHistory history;
+  std::vector<Event> events;  ///< in time order (run/events.hpp)
   Eigen::VectorXd final_state;
   long steps = 0, rejected = 0, evaluations = 0;
+  StepStats stats;  ///< accepted and rejected steps, Newton failures, smallest and largest step
   double wall_seconds = 0.0, max_drift = 0.0;
 };
 

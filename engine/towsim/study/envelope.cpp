@@ -85,6 +85,9 @@ Envelope envelope(const StudyResults& r, const std::string& x, const std::string
   }
   e.value.assign(e.ys.size(), std::vector<double>(e.xs.size(), NAN));
   e.state.assign(e.ys.size(), std::vector<std::string>(e.xs.size(), "empty"));
+  e.power_limited.assign(e.ys.size(), std::vector<double>(e.xs.size(), NAN));
+  const auto pl = r.q.find("power_limited_fraction");  // absent from files of older versions
+  const std::vector<double> P = pl != r.q.end() ? pl->second : std::vector<double>(r.cases(), NAN);
   for (std::size_t i = 0; i < r.cases(); ++i) {
     std::string& st = e.state[index_of(e.ys, Y[i])][index_of(e.xs, X[i])];
     double& v = e.value[index_of(e.ys, Y[i])][index_of(e.xs, X[i])];
@@ -95,6 +98,8 @@ Envelope envelope(const StudyResults& r, const std::string& x, const std::string
     if (st == "empty") st = "ok";
     const double shown = e.z_units.show(Z[i]);
     if (std::isnan(v) || (reduce == "min" ? shown < v : shown > v)) v = shown;
+    double& p = e.power_limited[index_of(e.ys, Y[i])][index_of(e.xs, X[i])];
+    if (!std::isnan(P[i]) && (std::isnan(p) || P[i] > p)) p = P[i];
   }
   return e;
 }
@@ -102,12 +107,12 @@ Envelope envelope(const StudyResults& r, const std::string& x, const std::string
 void write_envelope_csv(const Envelope& e, std::ostream& os) {
   const std::string suffix = e.z_units.suffix();
   os << e.x << "," << e.y << "," << (e.reduce.empty() ? "" : e.reduce + "_") << e.z << (suffix.empty() ? "" : "_" + suffix)
-     << ",state\n";
+     << ",state,power_limited_fraction\n";
   char buf[128];
   for (std::size_t iy = 0; iy < e.ys.size(); ++iy)
     for (std::size_t ix = 0; ix < e.xs.size(); ++ix) {
-      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%s\n", e.xs[ix], e.ys[iy], e.value[iy][ix],
-                    e.state[iy][ix].c_str());
+      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%s,%.17g\n", e.xs[ix], e.ys[iy], e.value[iy][ix],
+                    e.state[iy][ix].c_str(), e.power_limited[iy][ix]);
       os << buf;
     }
 }

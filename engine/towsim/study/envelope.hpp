@@ -21,6 +21,9 @@ struct Envelope {
   std::vector<double> xs, ys;
   std::vector<std::vector<double>> value;       ///< value[iy][ix] in z_units, NaN where no successful case
   std::vector<std::vector<std::string>> state;  ///< "ok", a failure status, or "empty"
+  /// The power-limited region: each cell's largest power_limited_fraction [-] over its successful cases
+  /// (> 0: the engine ran out of power); NaN without a tow vehicle.
+  std::vector<std::vector<double>> power_limited;
   /// Title of the map: quantity, reduction and study.
   std::string title() const;
 };
@@ -31,7 +34,7 @@ struct Envelope {
 Envelope envelope(const StudyResults& r, const std::string& x, const std::string& y, const std::string& z,
                   const std::string& reduce, UnitSystem u = UnitSystem::si);
 
-/// x, y, <reduce>_<z>_<units>, state (full precision).
+/// x, y, <reduce>_<z>_<units>, state, power_limited_fraction (full precision).
 void write_envelope_csv(const Envelope& e, std::ostream& os);
 
 }  // namespace towsim::study

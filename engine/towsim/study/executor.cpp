@@ -116,7 +116,7 @@ CaseOutcome run_case(const config::Source& base, const std::string& digest, cons
     out.has_run = true;
     out.summary = summarize(model, out.run);
   } catch (const config::ConfigError& e) {
-    out.summary.status = "error";
+    out.summary.status = e.infeasible() ? "infeasible" : "error";
     for (const config::Problem& p : e.problems()) out.summary.reason += (out.summary.reason.empty() ? "" : "; ") + p.str();
   } catch (const std::bad_alloc&) {
     out.summary.status = "error";
@@ -211,6 +211,7 @@ void write_case(const std::string& dir, std::uint64_t id, const StudyDef& s, con
       f.write_uncompressed("/history", block, {summary_channels().size() + 1, h.samples()},
                            "time [s], then per summary_channels()");
     }
+    if (c.has_run && !c.run.events.empty()) write_events(f, "/events", c.run.events);
     f.set_attr("/", "complete", 1LL);
     f.commit(tmp);
   }

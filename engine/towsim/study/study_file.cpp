@@ -9,6 +9,8 @@
 #include "towsim/config/source.hpp"
 #include "towsim/io/cf.hpp"
 #include "towsim/io/h5_file.hpp"
+#include "towsim/io/run_output.hpp"
+#include "towsim/io/run_output.hpp"
 #include "towsim/run/summary.hpp"
 #include "towsim/study/executor.hpp"
 
@@ -136,8 +138,16 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
   }
   std::vector<std::string> status(n), reason(n);
   std::vector<double> failure_time(n), wall(n), values(n * nq), extrema(n * nc * 4), row(samples);
+  std::vector<Event> events;  // every case's, in one table with each event's case row
+  std::vector<long long> event_case;
   for (std::size_t i = 0; i < n; ++i) {
     const io::H5File f = open_case(case_paths[i]);
+    if (f.exists("/events/time")) {
+      const auto et = f.read_doubles("/events/time");
+      const auto ek = f.read_strings("/events/kind"), ed = f.read_strings("/events/detail");
+      for (std::size_t k = 0; k < et.size(); ++k) events.push_back({et[k], ek[k], ed[k]});
+      event_case.insert(event_case.end(), et.size(), static_cast<long long>(i));
+    }
     status[i] = f.attr_string("/", "status");
     reason[i] = f.attr_string("/", "reason");
     failure_time[i] = f.attr_double("/", "failure_time_s");
@@ -192,6 +202,7 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
                             what + io::long_name(ch.name) + " over the run");
     }
   }
+  if (!events.empty()) io::write_events(out, "/events", events, &event_case);
   out.close_checked();
 }
 
