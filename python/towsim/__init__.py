@@ -14,7 +14,6 @@ python3-h5netcdf and python3-pandas (/usr/bin/python3).
 """
 import h5py
 import numpy as np
-import pandas as pd
 import xarray as xr
 
 from . import _towsim
