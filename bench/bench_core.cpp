@@ -11,30 +11,12 @@
 #include <cstdio>
 #include <string>
 
-#include "towsim/config/load_model.hpp"
-#include "towsim/run/run.hpp"
-#include "towsim/trim/trim.hpp"
+#include "bench_support.hpp"
 
 using namespace towsim;
-
-namespace {
-
-Model load(const std::string& rel, std::vector<std::string> sets) {
-  return config::load_model_file(std::string(TOWSIM_SOURCE_DIR) + "/configs/" + rel, sets);
-}
-
-const std::vector<double>& col(const RunResult& r, const char* n) { return r.history.columns[r.history.column(n)]; }
-
-RunResult best_of(const Model& m, int repeats) {
-  RunResult best;
-  for (int i = 0; i < repeats; ++i) {
-    RunResult r = run_simulation(m, initial_state(m));
-    if (i == 0 || r.wall_seconds < best.wall_seconds) best = std::move(r);
-  }
-  return best;
-}
-
-}  // namespace
+using towsim::bench::best_of;
+using towsim::bench::col;
+using towsim::bench::load;
 
 int main() {
   std::printf("towsim %s (%s) engine-core benchmark, one core\n", TOWSIM_VERSION, TOWSIM_GIT_COMMIT);

@@ -12,32 +12,18 @@
 #include <string>
 #include <vector>
 
-#include "towsim/config/load_model.hpp"
-#include "towsim/run/run.hpp"
-#include "towsim/trim/trim.hpp"
+#include "bench_support.hpp"
 
 using namespace towsim;
+using towsim::bench::best_of;
+using towsim::bench::col;
+using towsim::bench::load;
 
 namespace {
-
-Model load(const std::string& rel, std::vector<std::string> sets) {
-  return config::load_model_file(std::string(TOWSIM_SOURCE_DIR) + "/configs/" + rel, sets);
-}
-
-const std::vector<double>& col(const RunResult& r, const char* n) { return r.history.columns[r.history.column(n)]; }
 
 double peak(const RunResult& r, const char* n) {
   const auto& c = col(r, n);
   return *std::max_element(c.begin(), c.end());
-}
-
-RunResult best_of(const Model& m, int repeats) {
-  RunResult best;
-  for (int i = 0; i < repeats; ++i) {
-    RunResult r = run_simulation(m, initial_state(m));
-    if (i == 0 || r.wall_seconds < best.wall_seconds) best = std::move(r);
-  }
-  return best;
 }
 
 void report(const char* what, const Model& m, const RunResult& r, const RunResult& ref) {

@@ -91,12 +91,23 @@ void require_same_results(const std::string& a, const std::string& b) {
     }
 }
 
+
 ExecOptions options(const std::string& out, int jobs) {
   ExecOptions o;
   o.output = out;
   o.jobs = jobs;
   o.progress = false;
   return o;
+}
+
+// Runs study s on 1 and on 2 threads into d and requires the two files to hold the same results.
+void require_same_on_1_and_2_threads(const StudyDef& s, const fs::path& d) {
+  const auto r1 = run_study(s, options((d / "j1.h5").string(), 1));
+  const auto r2 = run_study(s, options((d / "j2.h5").string(), 2));
+  REQUIRE(r1.complete);
+  REQUIRE(r2.complete);
+  CHECK(r1.failed == 0);
+  require_same_results((d / "j1.h5").string(), (d / "j2.h5").string());
 }
 
 }  // namespace
@@ -166,12 +177,7 @@ TEST_CASE("bad study files: one error per class, naming file, line and key", "[s
 TEST_CASE("a study gives the same results on 1 and 2 threads, and from shards merged", "[study][engine]") {
   const fs::path d = temp_dir("threads");
   const StudyDef s = load_study(write_study(d, kGrid));
-  const auto r1 = run_study(s, options((d / "j1.h5").string(), 1));
-  const auto r2 = run_study(s, options((d / "j2.h5").string(), 2));
-  REQUIRE(r1.complete);
-  REQUIRE(r2.complete);
-  CHECK(r1.failed == 0);
-  require_same_results((d / "j1.h5").string(), (d / "j2.h5").string());
+  require_same_on_1_and_2_threads(s, d);
   // Two shards, then merge; a merge with a shard missing is refused with the missing case ids.
   ExecOptions a = options((d / "s1.h5").string(), 1), b = options((d / "s2.h5").string(), 1);
   a.shard = 1;
@@ -204,12 +210,7 @@ TEST_CASE("a study gives the same results on 1 and 2 threads, and from shards me
 TEST_CASE("an esdirk3 study gives the same results on 1 and 2 threads", "[study][engine][implicit]") {
   const fs::path d = temp_dir("esdirk3");
   const StudyDef s = load_study(write_study(d, kGrid, "40", ", simulation.integrator: esdirk3"));
-  const auto r1 = run_study(s, options((d / "j1.h5").string(), 1));
-  const auto r2 = run_study(s, options((d / "j2.h5").string(), 2));
-  REQUIRE(r1.complete);
-  REQUIRE(r2.complete);
-  CHECK(r1.failed == 0);
-  require_same_results((d / "j1.h5").string(), (d / "j2.h5").string());
+  require_same_on_1_and_2_threads(s, d);
   const auto res = read_study_results((d / "j1.h5").string());
   CHECK(res.q.at("steps_accepted")[0] > 0);
   CHECK(res.q.at("step_max")[0] > 0.05);  // larger than the fixed step of the base: the tolerance sets it

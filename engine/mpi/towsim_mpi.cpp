@@ -64,9 +64,9 @@ struct Args {
 void lead(const StudyDef& s, const CaseTable& t, const Args& a, int size, const std::string& dir) {
   const towsim::config::Source base = towsim::config::Source::from_file(s.base_path);
   const std::string digest = base_digest(base);
-  std::vector<std::uint64_t> todo;
+  std::vector<std::uint64_t> to_run;
   for (std::uint64_t id : t.case_id)
-    if (!case_is_done(dir, id, s, case_fingerprint(digest, s, t, id))) todo.push_back(id);
+    if (!case_is_done(dir, id, s, case_fingerprint(digest, s, t, id))) to_run.push_back(id);
   std::ofstream ledger(dir + "/ledger.txt", std::ios::app);
   ledger << ledger_header(s, a.resume) << std::flush;
   if (!ledger) throw towsim::io::WriteError("cannot write " + dir + "/ledger.txt");
@@ -75,7 +75,7 @@ void lead(const StudyDef& s, const CaseTable& t, const Args& a, int size, const 
   std::vector<std::size_t> ran(static_cast<std::size_t>(size), 0);
   std::exception_ptr local_error;
   {
-    Progress progress(todo.size(), !a.quiet, s.name);
+    Progress progress(to_run.size(), !a.quiet, s.name);
     const auto record = [&](int rank, std::uint64_t id, const std::string& status) {
       std::lock_guard<std::mutex> l(m);
       ledger << id << " " << status << " " << case_fingerprint(digest, s, t, id) << "\n" << std::flush;
@@ -85,12 +85,12 @@ void lead(const StudyDef& s, const CaseTable& t, const Args& a, int size, const 
     };
     std::thread local([&] {
       try {
-        for (std::size_t k = next++; k < todo.size(); k = next++)
-          record(0, todo[k], run_and_write_case(base, digest, s, t, todo[k], dir).status);
+        for (std::size_t k = next++; k < to_run.size(); k = next++)
+          record(0, to_run[k], run_and_write_case(base, digest, s, t, to_run[k], dir).status);
       } catch (...) {
         std::lock_guard<std::mutex> l(m);
         local_error = std::current_exception();
-        next = todo.size();  // the workers are told to stop
+        next = to_run.size();  // the workers are told to stop
       }
     });
     // Serve work requests until every worker has been told to stop (-1). A blocking receive spins a core in
@@ -106,7 +106,7 @@ void lead(const StudyDef& s, const CaseTable& t, const Args& a, int size, const 
       MPI_Recv(done, 2, MPI_LONG_LONG, st.MPI_SOURCE, kTagReady, MPI_COMM_WORLD, &st);
       if (done[0] >= 0) record(st.MPI_SOURCE, static_cast<std::uint64_t>(done[0]), kStatuses[static_cast<std::size_t>(done[1])]);
       const std::size_t k = next++;
-      long long id = k < todo.size() ? static_cast<long long>(todo[k]) : -1;
+      long long id = k < to_run.size() ? static_cast<long long>(to_run[k]) : -1;
       if (id < 0) ++stopped;
       MPI_Send(&id, 1, MPI_LONG_LONG, st.MPI_SOURCE, kTagWork, MPI_COMM_WORLD);
     }
@@ -114,8 +114,8 @@ void lead(const StudyDef& s, const CaseTable& t, const Args& a, int size, const 
   }
   if (local_error) std::rethrow_exception(local_error);
   assemble_study(s, t, t.case_id, {dir}, a.out);
-  std::cout << s.name << ": " << t.case_id.size() << " cases (" << t.case_id.size() - todo.size() << " already done, "
-            << todo.size() << " run on " << size << " ranks:";
+  std::cout << s.name << ": " << t.case_id.size() << " cases (" << t.case_id.size() - to_run.size() << " already done, "
+            << to_run.size() << " run on " << size << " ranks:";
   for (int r = 0; r < size; ++r) std::cout << (r ? ", " : " ") << "rank " << r << " " << ran[static_cast<std::size_t>(r)];
   std::cout << "); wrote " << a.out << "\n";
 }

@@ -191,6 +191,7 @@ std::vector<Waypoint> read_waypoints_csv(const std::string& path) {
   std::vector<Waypoint> w;
   std::string line;
   for (int no = 1; std::getline(in, line); ++no) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
     if (line.empty() || line[0] == '#') continue;
     std::stringstream ss(line);
     std::string cell;

@@ -1,0 +1,30 @@
+// What the benchmarks share: a shipped configuration with overrides, a channel of a run, and the fastest
+// of several identical runs (the figure least disturbed by other work on the machine).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "towsim/config/load_model.hpp"
+#include "towsim/run/run.hpp"
+#include "towsim/trim/trim.hpp"
+
+namespace towsim::bench {
+
+inline Model load(const std::string& rel, std::vector<std::string> sets) {
+  return config::load_model_file(std::string(TOWSIM_SOURCE_DIR) + "/configs/" + rel, sets);
+}
+
+inline const std::vector<double>& col(const RunResult& r, const char* n) {
+  return r.history.columns[r.history.column(n)];
+}
+
+inline RunResult best_of(const Model& m, int repeats) {
+  RunResult best;
+  for (int i = 0; i < repeats; ++i) {
+    RunResult r = run_simulation(m, initial_state(m));
+    if (i == 0 || r.wall_seconds < best.wall_seconds) best = std::move(r);
+  }
+  return best;
+}
+
+}  // namespace towsim::bench
