@@ -42,9 +42,10 @@ def channels_of(group, spec):
 
 
 def turn_spans(time, group, turn_start):
-    """Time spans of the turn: from the tow vehicle's turn flag, else from the configured start to the end."""
-    if "rmv_turning" in group:
-        on = np.asarray(group["rmv_turning"][:]) > 0.5
+    """Time spans of the turn: from the samples' phase (1 = turn) where the file has it, else (a file of an
+    older version) from the configured start to the end."""
+    if "phase" in group:
+        on = np.asarray(group["phase"][:]) == 1
         edges = np.flatnonzero(np.diff(np.concatenate([[0], on.astype(int), [0]])))
         return [(time[a], time[min(b, len(time)) - 1]) for a, b in zip(edges[::2], edges[1::2])]
     if turn_start is not None and turn_start >= 0 and len(time) and turn_start < time[-1]:

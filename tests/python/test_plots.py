@@ -32,9 +32,10 @@ labels = {t.get_text() for t in ax.texts}
 assert {"lost control", "error"} <= labels, labels
 assert heatmap.robust_limits(np.array([1.0, 2.0, np.nan])) == (1.0, 2.0)
 
-# The run panel: the turn is shaded from the vehicle's turn flag, or from the configured start.
+# The run panel: the turn is shaded where the samples are in the turn phase (a transition after it is not),
+# or, for a file without phases, from the configured start.
 time = np.linspace(0, 100, 201)
-spans = plot.turn_spans(time, {"rmv_turning": (time >= 30) & (time <= 70)}, None)
+spans = plot.turn_spans(time, {"phase": np.where((time >= 30) & (time <= 70), 1, np.where(time > 70, 2, 0))}, None)
 assert spans == [(30.0, 70.0)], spans
 assert plot.turn_spans(time, {}, 40.0) == [(40.0, 100.0)]
 assert plot.turn_spans(time, {}, -1.0) == []

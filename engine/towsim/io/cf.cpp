@@ -42,7 +42,10 @@ const std::map<std::string, std::string>& channel_names() {
       {"rmv_thrust", "tow vehicle propeller thrust"},
       {"rmv_mast_immersion", "tow vehicle mast immersion"},
       {"rmv_heading_command", "tow vehicle commanded heading"},
-      {"rmv_turning", "tow vehicle in the turn (1) or not (0)"},
+      {"phase", "phase of the run: 0 level flight, 1 turn, 2 transition after a turn"},
+      {"turn", "the turn a turn or transition sample belongs to (0 in level flight)"},
+      {"rmv_waypoint", "tow vehicle active waypoint (the line from waypoint k - 1 to k)"},
+      {"rmv_cross_track", "tow vehicle distance to starboard of the active waypoint line"},
       {"rmv_mass", "tow vehicle mass"},
       {"rmv_bg", "tow vehicle centre of gravity below the body origin"},
       {"rmv_fuel_fill", "tow vehicle fuel bag fill fraction"},
@@ -64,7 +67,7 @@ const std::vector<std::pair<std::string, std::string>>& reductions() {
   static const std::vector<std::pair<std::string, std::string>> r = {
       {"_turn_max_abs", "largest magnitude in the turn of "}, {"_turn_extreme", "signed extreme in the turn of "},
       {"_turn_min", "minimum in the turn of "},           {"_turn_max", "maximum in the turn of "},
-      {"_level", "level flight (start of the turn) value of "}};
+      {"_level", "level flight (mean over the level window before the first turn) value of "}};
   return r;
 }
 

@@ -80,18 +80,22 @@ GuidanceOutput guidance_law(const Guidance& g, const GuidanceInput& in, const do
       const int k = std::clamp(static_cast<int>(std::lround(state[2])), 1, n);
       const Waypoint& a = g.waypoints[(k < n ? k : n - 1) - 1];
       const Waypoint& b = g.waypoints[k < n ? k : n - 1];
-      const double alpha = std::atan2(b.y - a.y, b.x - a.x);
+      double alpha = std::atan2(b.y - a.y, b.x - a.x);
       double target = alpha, feed_forward = 0.0;
       if (k < n) {
-        out.cross_track = line_coordinates(a, b, in.position).x();
-        target = alpha - std::atan2(out.cross_track, g.lookahead);
-        // On a turn's arc of waypoints: the path's own turn rate U kappa, kappa the heading change to the
-        // next line over this line's length.
+        const Eigen::Vector2d lc = line_coordinates(a, b, in.position);
+        out.cross_track = lc.x();
+        // On a turn's arc of waypoints: the arc's own heading, which turns from alpha - turn/2 to
+        // alpha + turn/2 along each chord (turn: the heading change to the next line), so the target does
+        // not jump at every waypoint; and the arc's turn rate U kappa as a feed-forward.
         if (b.turn > 0 && k + 1 < n && g.waypoints[k + 1].turn == b.turn) {
           const Waypoint& c = g.waypoints[k + 1];
           const double turn = std::remainder(std::atan2(c.y - b.y, c.x - b.x) - alpha, kTwoPi);
-          feed_forward = in.speed * turn / std::hypot(b.x - a.x, b.y - a.y);
+          const double L = std::hypot(b.x - a.x, b.y - a.y);
+          alpha += turn * (std::clamp(lc.y() / L, 0.0, 1.0) - 0.5);
+          feed_forward = in.speed * turn / L;
         }
+        target = alpha - std::atan2(out.cross_track, g.lookahead);
       }
       out.psi_rate = track(g, target, psi_c, in.speed, out, feed_forward);
       out.turn_id = k < n ? b.turn : 0;
