@@ -126,6 +126,7 @@ TEST_CASE("study files expand into a stable case table with tied factors", "[stu
   CHECK(key_units("cable.length_m") == "m");
   CHECK(key_units("tow_point.speed_kn") == "kn");
   CHECK(key_units("cable.loading.normal_drag_coeff") == "1");
+  CHECK(key_units("vehicle.propulsion.governor.rpm_setpoint") == "rpm");  // the unit is the key's name
   // A range by step and by count.
   const StudyDef r = load_study(write_study(d, "design: grid\nfactors:\n  - {key: tow_point.speed_kn, range: {from: 6, to: 10, step: 0.5}}\n"
                                                "  - {key: towfish.mass_kg, range: {from: 500, to: 560, count: 4}}\n"));

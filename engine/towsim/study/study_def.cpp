@@ -230,7 +230,7 @@ std::string key_units(const std::string& key) {
   static const std::vector<std::pair<std::string, std::string>> suffix = {
       {"_m_s", "m/s"}, {"_kn", "kn"},     {"_deg_s", "deg/s"}, {"_deg", "deg"}, {"_kg_m3", "kg/m^3"},
       {"_kg_m2", "kg m^2"}, {"_kg_m", "kg/m"}, {"_N_m", "N/m"}, {"_kg", "kg"}, {"_m2", "m^2"}, {"_m3", "m^3"},
-      {"_hz", "Hz"}, {"_N", "N"}, {"_s", "s"}, {"_m", "m"}};
+      {"_hz", "Hz"}, {"_N", "N"}, {"_s", "s"}, {"_m", "m"}, {".rpm_setpoint", "rpm"}};
   for (const auto& [suf, u] : suffix)
     if (key.size() > suf.size() && key.compare(key.size() - suf.size(), suf.size(), suf) == 0) return u;
   return "1";
