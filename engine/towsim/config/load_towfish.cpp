@@ -88,6 +88,7 @@ void read_towfish(Section s, Towfish& f, const Environment& env) {
   f.mass_rb = rigid_body_mass(f.mass, f.cg_b, f.inertia_cg);
   f.mass_total = f.mass_rb;
   if (env.fluid_loads) f.mass_total += f.added_mass;
+  f.mass_total_inv = f.mass_total.inverse();
   if (f.fins() >= 1) make_mixing(f);
 }
 

@@ -54,6 +54,7 @@ void towfish_eval(const Model& m, const Towfish& f, const BodySlots& slots,
   for (int i = 0; i < f.fins(); ++i) out.command[i + 1] = f.fin_mixing.row(i).dot(u.channel);
   surfaces_derivative(f.surfaces, slots, x, out, xdot);
   es.M = f.mass_total;
+  es.M_inv = &f.mass_total_inv;
   es.tau = towfish_loads(f, m.env, p.R, p.nu, out.deflection.data());
 }
 

@@ -281,7 +281,7 @@ bool tension_system(const Model& m, double t, const Eigen::Ref<const Eigen::Vect
   for (int k = 1; k <= N; ++k) {
     const Vector3d d = s.r[k] - s.r[k - 1];
     s.len[k - 1] = d.norm();
-    s.e[k - 1] = d / s.len[k - 1];
+    s.e[k - 1] = d * (1.0 / s.len[k - 1]);
     s.f[k - 1] = link_load(c, m.env, s.e[k - 1], 0.5 * (s.v[k] + s.v[k - 1]), c.link_length[k - 1]);
   }
 
@@ -303,8 +303,8 @@ bool tension_system(const Model& m, double t, const Eigen::Ref<const Eigen::Vect
     const double a = ma * La, bb = ma * Lb, cc = (c.mass_per_length + ma) * (La + Lb);
     const Vector3d &e = s.e[j - 1], &f = s.e[j];
     const double g = e.dot(f);
-    const double k11 = cc - a, k12 = -g * bb, k21 = -g * a, k22 = cc - bb, inv_det = 1.0 / (k11 * k22 - k12 * k21);
-    const double inv_c = 1.0 / cc;
+    const double k11 = cc - a, k12 = -g * bb, k21 = -g * a, k22 = cc - bb, det = k11 * k22 - k12 * k21;
+    const double inv_cdet = 1.0 / (cc * det), inv_det = cc * inv_cdet, inv_c = det * inv_cdet;  // one division
     auto mobility = [&](const Vector3d& v) {
       const double p1 = e.dot(v), p2 = f.dot(v);
       const double z1 = (k22 * p1 - k12 * p2) * inv_det, z2 = (k11 * p2 - k21 * p1) * inv_det;

@@ -78,9 +78,22 @@ void end_mobility(const CableEnd& end, const Environment& env, const Matrix3d& M
       es.J.leftCols<3>() = es.pose.R;
       es.J.rightCols<3>() = -es.pose.R * skew(rt);
       es.bias = es.pose.R * w.cross(es.pose.nu.head<3>() + w.cross(rt));
-      es.A.compute(es.M + es.J.transpose() * M_j * es.J);
-      es.nudot_free = es.A.solve(es.tau + es.J.transpose() * (F_j - M_j * es.bias));
-      es.W = es.J * es.A.solve(es.J.transpose());
+      // A = M + J^T M_j J by Woodbury (end.hpp): only 3x3 systems beyond M^-1, which is the model's when
+      // constant. A^-1 g = y - P Q M_j J y with y = M^-1 g (M symmetric, so P^T g = J y).
+      const Vec6 g = es.tau + es.J.transpose() * (F_j - M_j * es.bias);
+      Vec6 y;
+      if (es.M_inv) {
+        es.P = *es.M_inv * es.J.transpose();
+        y = *es.M_inv * g;
+      } else {
+        es.M_llt.compute(es.M);
+        es.P = es.M_llt.solve(es.J.transpose());
+        y = es.M_llt.solve(g);
+      }
+      const Matrix3d W0 = es.J * es.P;
+      es.Q = (Matrix3d::Identity() + M_j * W0).inverse();
+      es.nudot_free = y - es.P * (es.Q * (M_j * (es.J * y)));
+      es.W = W0 * es.Q;
       es.b = es.J * es.nudot_free + es.bias;
       break;
     }

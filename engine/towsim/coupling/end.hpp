@@ -34,10 +34,15 @@ struct EndState {
   BodyPose pose;
   Eigen::Vector3d tow_b = Eigen::Vector3d::Zero();  ///< tow point, body [m]
   Mat6 M = Mat6::Zero();   ///< body mass matrix with added mass (without the lumped link)
+  const Mat6* M_inv = nullptr;  ///< M's inverse when it is constant (the towfish's); else M is factored here
+  Eigen::LLT<Mat6> M_llt;
   Vec6 tau = Vec6::Zero(); ///< every non-cable load
   Mat36 J = Mat36::Zero();
   Eigen::Vector3d bias = Eigen::Vector3d::Zero();
-  Eigen::LLT<Mat6> A;
+  // The body with the end joint's lumped mass M_j carried at its tow point has A = M + J^T M_j J. By
+  // Woodbury, with P = M^-1 J^T and Q = (I + M_j J P)^-1: A^-1 J^T = P Q and J A^-1 J^T = J P Q.
+  Eigen::Matrix<double, 6, 3> P = Eigen::Matrix<double, 6, 3>::Zero();
+  Eigen::Matrix3d Q = Eigen::Matrix3d::Identity();
   Vec6 nudot_free = Vec6::Zero(), nudot = Vec6::Zero();
   // Mobility
   Eigen::Matrix3d W = Eigen::Matrix3d::Zero();
@@ -54,14 +59,14 @@ void end_kinematics(const CableEnd& end, const BodySlots& slots, const Eigen::Re
 /// The tow point's body-fixed position of a 6-DOF end.
 const Eigen::Vector3d& end_tow_point(const CableEnd& end);
 
-/// Fills W and b (and, for a body, J, bias, A, nudot_free) from the end's lumped link mass M_j and load F_j.
+/// Fills W and b (and, for a body, J, bias, P, Q, nudot_free) from the end's lumped link mass M_j and load F_j.
 /// For a prescribed end, es.b must hold the prescribed acceleration on entry.
 void end_mobility(const CableEnd& end, const Environment& env, const Eigen::Matrix3d& M_j,
                   const Eigen::Vector3d& F_j, EndState& es);
 
 /// A 6-DOF end's body acceleration under the cable force f (NED) at its tow point.
 inline Vec6 body_acceleration(const EndState& es, const Eigen::Vector3d& f) {
-  return es.nudot_free + es.A.solve(es.J.transpose() * f);
+  return es.nudot_free + es.P * (es.Q * f);
 }
 
 /// Writes the pose derivatives (position, quaternion with a pull back to |q| = 1, nudot) of a body block.

@@ -68,6 +68,7 @@ struct Towfish {
   // Derived in the loader
   Eigen::Matrix<double, 6, 6> mass_rb = Eigen::Matrix<double, 6, 6>::Zero();  ///< about the origin
   Eigen::Matrix<double, 6, 6> mass_total = Eigen::Matrix<double, 6, 6>::Zero();
+  Eigen::Matrix<double, 6, 6> mass_total_inv = Eigen::Matrix<double, 6, 6>::Zero();  ///< constant: no factorization per evaluation
   int fins() const { return static_cast<int>(surfaces.size()) - 1; }
 };
 
