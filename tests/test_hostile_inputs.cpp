@@ -134,7 +134,10 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
       {"baddoc.yaml", "a: [1, 2\n", 2, "YAML syntax error"},
       // A second document was ignored without a word.
       {"twodocs.yaml", "include: " + kCfg + "\n---\ncable: {links: 3}\n", 2,
-       "twodocs.yaml:3: key '(document)': a second YAML document ('---'): a file holds one configuration"},
+       "twodocs.yaml:2: key '(document)': a second YAML document ('---'): a file holds one configuration"},
+      // yaml-cpp 0.7's LoadAll never returns on a token that no document consumes (found by the fuzzer).
+      {"comma.yaml", ",", 2, "comma.yaml:1: key '(document)': YAML syntax error: a ',' or other token"},
+      {"tagcomma.yaml", "!!str ,\n", 2, "YAML syntax error: a ',' or other token that belongs inside"},
       {"binary.yaml", std::string("\0\1\2binary\xff\xfe", 11), 2, "a configuration must be a mapping"},
       {"empty.yaml", "", 2, "empty.yaml:1: key '(document)': a configuration must be a mapping"},
       {"yaml2.yaml", "%YAML 2.0\n---\ninclude: " + kCfg + "\n", 2, "YAML syntax error: YAML major version too large"},

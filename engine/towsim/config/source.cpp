@@ -4,6 +4,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <yaml-cpp/eventhandler.h>
+
 #include "towsim/config/error.hpp"
 
 namespace towsim::config {
@@ -47,17 +49,47 @@ void check_keys(const YAML::Node& node, const std::string& path, const std::stri
   }
 }
 
+// Where each document of a YAML stream starts, and nothing else (no nodes are built).
+struct DocumentStarts : YAML::EventHandler {
+  YAML::Mark start;
+  void OnDocumentStart(const YAML::Mark& mark) override { start = mark; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnAlias(const YAML::Mark&, YAML::anchor_t) override {}
+  void OnScalar(const YAML::Mark&, const std::string&, YAML::anchor_t, const std::string&) override {}
+  void OnSequenceStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark&, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {}
+  void OnMapEnd() override {}
+};
+
+// A file must hold one document: YAML::Load would read the first and ignore the rest without a word. This
+// does not use YAML::LoadAll, which never returns on a document that consumes no token (a lone ',':
+// yaml-cpp issue 1040, fixed upstream after the 0.7 that Debian ships): a document that starts where the
+// previous one did is such a token, and an error.
+void check_one_document(const std::string& text, const std::string& name) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  if (!parser.HandleNextDocument(starts)) return;
+  YAML::Mark previous = starts.start;
+  if (!parser.HandleNextDocument(starts)) return;
+  const YAML::Mark second = starts.start;
+  // A stuck token makes every later document start at the same place (the second, or the third after a
+  // first document that ended just before the token).
+  const bool stuck = second.pos == previous.pos || (parser.HandleNextDocument(starts) && starts.start.pos == second.pos);
+  if (stuck)
+    throw ConfigError({{name, starts.start.line + 1, "(document)", "",
+                        "YAML syntax error: a ',' or other token that belongs inside [ ] or { }"}});
+  throw ConfigError({{name, second.line + 1, "(document)", "",
+                      "a second YAML document ('---'): a file holds one configuration"}});
+}
+
 YAML::Node parse(const std::string& text, const std::string& name) {
   YAML::Node root;
   try {
-    // Every document: YAML::Load would read the first and ignore the rest of the file without a word.
-    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
-    if (docs.size() > 1) {
-      const YAML::Mark at = docs[1].Mark();
-      throw ConfigError({{name, at.is_null() ? 0 : at.line + 1, "(document)", "",
-                          "a second YAML document ('---'): a file holds one configuration"}});
-    }
-    if (!docs.empty()) root.reset(docs[0]);
+    check_one_document(text, name);
+    root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
     throw ConfigError({{name, e.mark.line + 1, "(document)", "", "YAML syntax error: " + e.msg}});
   } catch (const YAML::Exception& e) {
