@@ -1,7 +1,8 @@
 // Study-engine benchmark on the studies/envelope.yaml grid (1089 cases): the overhead per case (building
 // its configuration and model, writing its case file, its share of the final assembly) against its
 // simulation time (trim + integration), the peak memory after 100 and after all cases, and the parallel
-// efficiency T1 / (2 T2) on 300 of the cases. Takes about 5 minutes; prints figures, asserts nothing.
+// efficiency T1 / (2 T2) on 300 of the cases; then the parallel efficiency of the coupled default study
+// (studies/default.yaml). Takes about 6 minutes; prints figures, asserts nothing.
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -71,6 +72,17 @@ int main() {
   }
   std::printf("300 cases: best of 3 on 1 thread %.2f s, on 2 threads %.2f s; parallel efficiency T1 / (2 T2) = %.3f\n",
               t1, t2, t1 / (2.0 * t2));
+
+  // The built-in default study: the coupled system (tow vehicle, cable, towfish), issue 6's target.
+  const StudyDef coupled = load_study(std::string(TOWSIM_SOURCE_DIR) + "/studies/default.yaml");
+  double c1 = 1e300, c2 = 1e300;
+  for (int rep = 0; rep < 3; ++rep) {
+    c1 = std::min(c1, run(coupled, 1, dir + "/c1.h5").wall_seconds);
+    c2 = std::min(c2, run(coupled, 2, dir + "/c2.h5").wall_seconds);
+  }
+  std::printf("%s (coupled, %zu cases): best of 3 on 1 thread %.2f s, on 2 threads %.2f s; parallel efficiency "
+              "T1 / (2 T2) = %.3f; peak RSS of this process %.1f MB\n",
+              coupled.name.c_str(), expand(coupled).rows.size(), c1, c2, c1 / (2.0 * c2), peak_mb());
   std::filesystem::remove_all(dir);
   return 0;
 }

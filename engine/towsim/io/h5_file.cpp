@@ -404,7 +404,7 @@ T read_numeric_attribute(hid_t obj, const Where& w, hid_t mem_type, bool allow_f
 // `units` empty, which only the string writers pass).
 Dataset create_dataset(hid_t file, const Where& w, hid_t file_type,
                        const std::vector<hsize_t>& dims, const std::vector<hsize_t>& maxdims,
-                       const std::vector<hsize_t>& chunk, const std::string& units) {
+                       const std::vector<hsize_t>& chunk, const std::string& units, hid_t dapl = H5P_DEFAULT) {
   const bool text = H5Tget_class(file_type) == H5T_STRING;
   if (!text) require_units(w, units);
   if (w.obj == "/") w.fail("the root group cannot be a dataset");
@@ -422,7 +422,7 @@ Dataset create_dataset(hid_t file, const Where& w, hid_t file_type,
   }
   PropList lcpl = link_props(w);
   Dataset dset(w.id(H5Dcreate2(file, w.obj.c_str(), file_type, space.get(), lcpl.get(),
-                               dcpl.get(), H5P_DEFAULT),
+                               dcpl.get(), dapl),
                     "cannot create dataset"));
   try {
     if (!text) write_string_attribute(dset.get(), Where{w.file, w.obj, "units"}, units);
@@ -1001,7 +1001,13 @@ RowAppender::RowAppender(H5File& file, const std::string& path, std::size_t ncol
   const std::vector<hsize_t> maxdims{H5S_UNLIMITED, ncols};
   const std::vector<hsize_t> chunk{chunk_rows, ncols};
   buffer_.resize(chunk_rows * ncols);
-  dset_ = create_dataset(fid, w, H5T_IEEE_F64LE, dims, maxdims, chunk, units).release();
+  // Rows arrive in order and a whole chunk is written at once, so no chunk is read back: without a chunk
+  // cache (1 MiB per dataset by default, filled by every chunk written) the memory of a study's assembly
+  // does not grow with its case count.
+  PropList dapl(w.id(H5Pcreate(H5P_DATASET_ACCESS), "cannot create dataset access properties"));
+  w.ok(H5Pset_chunk_cache(dapl.get(), H5D_CHUNK_CACHE_NSLOTS_DEFAULT, 0, H5D_CHUNK_CACHE_W0_DEFAULT),
+       "cannot set the chunk cache");
+  dset_ = create_dataset(fid, w, H5T_IEEE_F64LE, dims, maxdims, chunk, units, dapl.get()).release();
 }
 
 RowAppender::RowAppender(RowAppender&& other) noexcept
