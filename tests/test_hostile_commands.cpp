@@ -116,6 +116,9 @@ TEST_CASE("hostile command lines: every subcommand refuses what it cannot do, wi
       {"sobol " + f.saltelli + " --z " + tension + " --max-width -1", 2, "--max-width: wants a positive number, got '-1'"},
       {"sobol " + f.saltelli + " --z " + tension + " --max-width 1e999", 2, "--max-width: wants a positive number, got '1e999'"},
       {"sobol " + f.saltelli + " --z " + tension + " --bootstrap 1.5", 2, "--bootstrap: wants a whole number from 0 to 100000"},
+      // A flag takes no value (CLI11 read --allow-large=3 as true).
+      {"study " + f.list_yaml + " --allow-large=3", 2, "--allow-large is a flag and takes no value (give it alone)"},
+      {"study " + f.list_yaml + " --resume=false", 2, "--resume is a flag and takes no value"},
       {"sobol " + f.run + " --z " + tension, 1, "is a run file (towsim run), not a study file"},
       // case
       {"case " + f.list + " -1", 2, "wants a whole number from 0 to 9999999, got '-1'"},

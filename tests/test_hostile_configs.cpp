@@ -186,7 +186,7 @@ TEST_CASE("hostile configurations: schedules out of range and parts that do not 
   const std::vector<HostileCase> corpus = {
       // Ballast tank schedules
       {check(kCoupled, {"vehicle.tanks.0.schedule=[{start_s: 10, duration_s: 1e9, rate_m3_s: 0.01}]"}), 2,
-       "tank 'bow': a command from 10.000000 s for 1000000000.000000 s ends after simulation.duration_s"},
+       "tank 'bow': a command from 10 s for 1000000000 s ends after simulation.duration_s"},
       {check(kCoupled, {"vehicle.tanks.0.schedule=[{start_s: -1, duration_s: 5, rate_m3_s: 0.01}]"}), 2,
        "key 'vehicle.tanks.0.schedule.0.start_s' = '-1': must be >= 0"},
       {check(kCoupled, {"vehicle.tanks.0.schedule=[{start_s: 1, duration_s: 0, rate_m3_s: 0.01}]"}), 2,

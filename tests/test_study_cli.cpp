@@ -329,4 +329,12 @@ TEST_CASE("towsim sobol flags an index whose interval is wider than --max-width 
   // With a tolerance no 8-sample interval can break, nothing is flagged.
   const auto loose = sh("sobol " + (d / "s.h5") + " --z tension_top_level --bootstrap 200 --max-width 100");
   CHECK_THAT(loose.out, !Catch::Contains("WIDE"));
+
+  // Without resamples there are no intervals to print (they were NaN): the indices alone.
+  const auto none = sh("sobol " + (d / "s.h5") + " --z tension_top_level --bootstrap 0");
+  INFO(none.out);
+  CHECK(none.code == 0);
+  CHECK_THAT(none.out, Catch::Contains("(no bootstrap: no intervals)"));
+  CHECK_THAT(none.out, Catch::Contains("towfish.mass_kg"));
+  CHECK_THAT(none.out, !Catch::Contains("nan"));
 }

@@ -25,6 +25,7 @@ constexpr long long kMaxCaseId = static_cast<long long>(towsim::study::kMaxStudy
 int main(int argc, char** argv) {
   CLI::App app{"towsim: coupled tow vehicle, cable and towfish simulation"};
   app.require_subcommand(1);
+  app.option_defaults()->disable_flag_override();  // a flag takes no value: --allow-large=3 is an error
   app.set_version_flag("--version", towsim::io::program_version(), "Print the version and git commit, and exit");
   const std::string large_help = "Run even when the estimated size is beyond the limits (docs/exit-codes.md)";
   const std::string set_help = "Override a configuration key: key.path=value (repeatable)";
@@ -177,7 +178,11 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // Every command-line mistake is exit 2 (CLI11's own codes are not used).
-    std::cerr << "error: " << e.what() << "\nrun 'towsim --help' or 'towsim COMMAND --help' for the options\n";
+    std::string what = e.what();
+    const std::string override_text = " was given a disallowed flag override";
+    if (const auto at = what.find(override_text); at != std::string::npos)
+      what = "--" + what.substr(0, at) + " is a flag and takes no value (give it alone)";
+    std::cerr << "error: " << what << "\nrun 'towsim --help' or 'towsim COMMAND --help' for the options\n";
     return kInput;
   }
   try {

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "towsim/model/number_text.hpp"
 #include "towsim/physics/tow_point.hpp"
 
 namespace towsim::config {
@@ -219,7 +220,7 @@ void cross_check(Model& m, Section& root) {
     if (m.bottom.towfish.control.depth_setpoint > reach) {
       Section t = root.sub("towfish").sub("control");
       t.infeasible("depth_setpoint_m", "deeper than the tow point depth plus the cable scope (" +
-                                        std::to_string(reach) + " m): no cable shape can reach it");
+                                        number_text(reach) + " m): no cable shape can reach it");
     }
   }
   if (vehicle && m.initial.shape != Initial::Shape::trim)
@@ -232,10 +233,10 @@ void cross_check(Model& m, Section& root) {
     for (const BallastTank& t : v.tanks)
       for (const BallastTank::Command& c : t.schedule)
         if (c.start + c.duration > m.sim.duration + 1e-9)
-          root.sub("vehicle").problem("tanks", "tank '" + t.name + "': a command from " + std::to_string(c.start) +
-                                                   " s for " + std::to_string(c.duration) +
+          root.sub("vehicle").problem("tanks", "tank '" + t.name + "': a command from " + number_text(c.start) +
+                                                   " s for " + number_text(c.duration) +
                                                    " s ends after simulation.duration_s (" +
-                                                   std::to_string(m.sim.duration) + " s)");
+                                                   number_text(m.sim.duration) + " s)");
     if (m.bottom.type == CableEnd::Type::anchor)
       root.sub("end_body").problem("type", "a tow vehicle cannot tow an anchored cable");
   }

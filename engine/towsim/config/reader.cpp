@@ -7,6 +7,8 @@
 #include <filesystem>
 #include <sstream>
 
+#include "towsim/model/number_text.hpp"
+
 namespace towsim::config {
 
 namespace {
@@ -182,7 +184,7 @@ long Section::integer(const std::string& key, long fallback, long lo, long hi) {
     return fallback;
   }
   if (v < lo || v > hi) {
-    reader_->add(key_path(key), n, n.Scalar(), "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    reader_->add(key_path(key), n, n.Scalar(), "must be in [" + number_text(lo) + ", " + number_text(hi) + "]");
     return fallback;
   }
   return v;

@@ -11,6 +11,7 @@
 #include "towsim/coupling/end.hpp"
 #include "towsim/coupling/newton_matrix.hpp"
 #include "towsim/integrate/ode.hpp"
+#include "towsim/model/number_text.hpp"
 #include "towsim/physics/rigid_body.hpp"
 #include "towsim/physics/tow_point.hpp"
 #include "towsim/run/events.hpp"
@@ -213,21 +214,21 @@ bool healthy(const Model& m, double t, const Eigen::VectorXd& x, double drift, R
     const double roll = euler_zyx(p.R).x();
     const Vehicle& v = m.top.vehicle;
     if (std::abs(roll) > v.roll_limit)
-      return lost("tow vehicle", "roll " + std::to_string(roll * kDeg) + " deg beyond vehicle.limits.roll_deg " +
-                                     std::to_string(v.roll_limit * kDeg));
+      return lost("tow vehicle", "roll " + number_text(roll * kDeg) + " deg beyond vehicle.limits.roll_deg " +
+                                     number_text(v.roll_limit * kDeg));
     if (p.r_o.z() < v.broach_depth)
-      return lost("tow vehicle", "broached: hull axis at " + std::to_string(p.r_o.z()) + " m depth, the hull top out of the water");
+      return lost("tow vehicle", "broached: hull axis at " + number_text(p.r_o.z()) + " m depth, the hull top out of the water");
   }
   if (m.layout.bottom.present()) {
     const BodyPose p = body_pose(x, m.layout.bottom.pose);
     const double roll = euler_zyx(p.R).x();
     if (std::abs(roll) > m.sim.towfish_roll_limit)
-      return lost("towfish", "roll " + std::to_string(roll * kDeg) + " deg beyond limits.towfish_roll_deg " +
-                                 std::to_string(m.sim.towfish_roll_limit * kDeg));
+      return lost("towfish", "roll " + number_text(roll * kDeg) + " deg beyond limits.towfish_roll_deg " +
+                                 number_text(m.sim.towfish_roll_limit * kDeg));
     const double speed = (p.R * p.nu.head<3>() - m.env.current_n).norm();
     if (m.env.fluid_loads && towed(m) && speed < m.sim.towfish_min_speed)
-      return lost("towfish", "speed through water " + std::to_string(speed) + " m/s below limits.towfish_min_speed_m_s " +
-                                 std::to_string(m.sim.towfish_min_speed));
+      return lost("towfish", "speed through water " + number_text(speed) + " m/s below limits.towfish_min_speed_m_s " +
+                                 number_text(m.sim.towfish_min_speed));
   }
   return true;
 }

@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "towsim/model/number_text.hpp"
+
 namespace towsim::study {
 
 namespace {
@@ -75,7 +77,7 @@ double normal_pdf(double x) { return std::isinf(x) ? 0.0 : boost::math::pdf(kSta
 
 double inverse_normal_cdf(double p) {
   if (!(p >= 0.0 && p <= 1.0))
-    throw std::invalid_argument("inverse_normal_cdf: probability " + std::to_string(p) +
+    throw std::invalid_argument("inverse_normal_cdf: probability " + number_text(p) +
                                 " is outside [0, 1]");
   if (p == 0.0) return -std::numeric_limits<double>::infinity();
   if (p == 1.0) return std::numeric_limits<double>::infinity();

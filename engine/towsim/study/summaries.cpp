@@ -27,6 +27,19 @@ SobolIndices study_sobol(const StudyResults& r, const std::string& z, std::size_
 
 void print_sobol(const SobolIndices& idx, const std::string& z, double max_width, std::ostream& os) {
   char buf[256];
+  if (idx.bootstrap == 0) {
+    // No resamples, no intervals (they would be NaN): the indices alone.
+    std::snprintf(buf, sizeof buf, "Sobol indices of %s over %zu base samples (no bootstrap: no intervals)\n",
+                  z.c_str(), idx.n);
+    os << buf;
+    std::snprintf(buf, sizeof buf, "%-40s %8s %8s\n", "factor", "S1", "ST");
+    os << buf;
+    for (const auto& f : idx.factors) {
+      std::snprintf(buf, sizeof buf, "%-40s %8.4f %8.4f\n", f.key.c_str(), f.first, f.total);
+      os << buf;
+    }
+    return;
+  }
   std::snprintf(buf, sizeof buf, "Sobol indices of %s over %zu base samples (%zu bootstrap resamples, %.0f %% intervals)\n",
                 z.c_str(), idx.n, idx.bootstrap, idx.level * 100);
   os << buf;
