@@ -14,7 +14,9 @@ if(TOWSIM_MPI)
                                                   TOWSIM_MPIRUN="${MPIEXEC_EXECUTABLE}")
 endif()
 include(Catch)
-catch_discover_tests(towsim_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR})
+# --warn NoTests: a ctest entry whose name does not select its test case (a ';' in a name is a CMake list
+# separator and cut it short) fails instead of passing with "No tests ran".
+catch_discover_tests(towsim_tests WORKING_DIRECTORY ${CMAKE_BINARY_DIR} EXTRA_ARGS --warn NoTests)
 
 # Python tests, run by Debian's python3 (TOWSIM_PYTHON) with the apt packages.
 function(towsim_python_test name script)

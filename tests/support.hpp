@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <array>
+#include <cstring>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -16,6 +17,11 @@
 #include "towsim/trim/trim.hpp"
 
 namespace towsim::test {
+
+/// The same values, bit for bit (NaN padding included, which == on doubles never finds equal).
+inline bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && (a.empty() || std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0);
+}
 
 /// A temporary folder of this process, removed with everything in it when the object goes.
 struct TempDir {

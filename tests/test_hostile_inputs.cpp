@@ -202,6 +202,9 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
       {"s14.yaml", study_text("design: monte_carlo\nsamples: 4\nfactors:\n  - {key: towfish.mass_kg, distribution: {type: uniform, low: 500, high: 510}}\nseed: 1e30\n"), 2, "key 'seed' = '1e30': must be an integer"},
       {"s15.yaml", study_text("design: monte_carlo\nsamples: 4\nfactors:\n  - {key: towfish.mass_kg, distribution: {type: uniform, low: 510, high: 500}}\n"), 2, "lo must be < hi"},
       {"s16.yaml", study_text("design: monte_carlo\nsamples: 4\nfactors:\n  - {key: towfish.mass_kg, distribution: {type: normal, mean: .inf, sd: 1}}\n"), 2, "must be a number"},
+      // An unreadable bound is one problem, without a follow-on "lo must be < hi" from its stand-in 0.
+      {"s17.yaml", study_text("design: monte_carlo\nsamples: 4\nfactors:\n  - {key: towfish.mass_kg, distribution: {type: uniform, low: 5, high: abc}}\n"), 2, "1 configuration error:"},
+      {"s18.yaml", study_text("design: monte_carlo\nsamples: 4\nfactors:\n  - {key: towfish.mass_kg, distribution: {type: truncated_normal, mean: 1, sd: 1, low: 0}}\n"), 2, "1 configuration error:"},
       {"s17.yaml", study_text("design: monte_carlo\nsamples: 4\nfactors:\n  - {key: towfish.mass_kg, distribution: {type: discrete, values: [1, 2], weights: [0, 0]}}\n"), 2, "weights must have a positive finite sum"},
       {"s18.yaml", study_text("design: monte_carlo\nsamples: 4\nfactors:\n  - {key: towfish.mass_kg, distribution: {type: truncated_normal, mean: 0, sd: 1, low: 50, high: 60}}\n"), 2, "check the bounds and units"},
       {"s19.yaml", study_text(kList + "output: {histories: yes}\n"), 2, "must be true or false"},

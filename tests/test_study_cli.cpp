@@ -18,6 +18,7 @@
 namespace fs = std::filesystem;
 using towsim::io::H5File;
 using towsim::test::TempDir;
+using towsim::test::same_bits;
 
 namespace {
 
@@ -96,7 +97,7 @@ TEST_CASE("a misspelt factor key or a bad level stops a study before any case ru
   CHECK(r.out.find("unknown key") == r.out.rfind("unknown key"));
 }
 
-TEST_CASE("failed cases are counted by status and listed, exit 9 when one failed as --fail-on says; --set, shards and towsim case",
+TEST_CASE("failed cases are counted by status and listed, exit 9 when one failed as --fail-on says, then --set, shards and towsim case",
           "[study][cli]") {
   TempDir d("fails");
   const std::string study = d.file("g.yaml", grid_study());
@@ -135,7 +136,8 @@ TEST_CASE("failed cases are counted by status and listed, exit 9 when one failed
              (d / ("part" + std::string(1, k[0]) + ".h5")))
               .code == 0);
   REQUIRE(sh("merge " + (d / "m.h5") + " " + (d / "part1.h5") + " " + (d / "part2.h5")).code == 0);
-  CHECK(H5File::open_read(d / "m.h5").read_doubles("/histories/tension_top") == f.read_doubles("/histories/tension_top"));
+  CHECK(same_bits(H5File::open_read(d / "m.h5").read_doubles("/histories/tension_top"),
+                  f.read_doubles("/histories/tension_top")));
 
   // towsim case: the resolved configuration of case 3, which towsim run reproduces to the bit.
   const auto cas = towsim::test::towsim_cli("case " + (d / "s.h5") + " 3", 30, false);

@@ -69,7 +69,7 @@ TEST_CASE("Sobol indices of the Ishigami function", "[study]") {
   CHECK(covered >= 5);
 }
 
-TEST_CASE("Sobol indices of an additive model; shift invariance; reproducible bootstrap",
+TEST_CASE("Sobol indices of an additive model, their shift invariance and a reproducible bootstrap",
           "[study]") {
   // y = 2 x1 + x2, x ~ U(0, 1): S1 = ST1 = 4/5, S2 = ST2 = 1/5.
   const CaseTable t = saltelli_design(uniform_factors(2, 0.0, 1.0), 1024, 9);

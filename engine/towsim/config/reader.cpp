@@ -71,6 +71,8 @@ bool Section::has(const std::string& key) const {
   return map.IsMap() && map[key];
 }
 
+std::size_t Section::problem_count() const { return reader_->problem_count(); }
+
 int Section::line_of(const std::string& key) const {
   const YAML::Node& map = node_;
   if (!map.IsMap() || !map[key] || map[key].Mark().is_null()) return 0;

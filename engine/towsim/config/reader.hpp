@@ -39,6 +39,7 @@ class Reader {
   void add(const std::string& key_path, const YAML::Node& at, const std::string& value, const std::string& message,
            bool infeasible = false);
   bool ok() const { return problems_.empty(); }
+  std::size_t problem_count() const { return problems_.size(); }
   void throw_if_any() const;
   const Source& source() const { return source_; }
 
@@ -51,6 +52,8 @@ class Section {
  public:
   Section(Reader& reader, YAML::Node node, std::string path);
   const std::string& path() const { return path_; }
+  /// Problems found so far in the whole file (to tell whether this section's values read cleanly).
+  std::size_t problem_count() const;
   std::string key_path(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
   bool has(const std::string& key) const;
   /// The line (1-based) of `key` in its file; 0 when the key is not there or came without a mark.

@@ -43,6 +43,7 @@ std::vector<double> read_levels(Section& f) {
 }
 
 Distribution read_distribution(Section d) {
+  const std::size_t problems_before = d.problem_count();
   const std::string type = d.choice("type", {"uniform", "normal", "truncated_normal", "lognormal", "discrete"});
   Distribution out = Distribution::uniform(0.0, 1.0);
   if (type == "uniform") {
@@ -60,11 +61,13 @@ Distribution read_distribution(Section d) {
     if (d.has("weights")) w = d.numbers("weights", Limits::non_negative(), 1);
     out = Distribution::discrete(v, w);
   }
-  try {
-    out.validate();
-  } catch (const std::exception& e) {
-    d.problem("type", e.what());
-  }
+  // The parameters' consistency only when each read cleanly (a missing or unreadable one stands in as 0,
+  // which would add a follow-on "lo must be < hi").
+  if (d.problem_count() == problems_before) try {
+      out.validate();
+    } catch (const std::exception& e) {
+      d.problem("type", e.what());
+    }
   d.finish();
   return out;
 }
