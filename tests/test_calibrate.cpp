@@ -91,6 +91,37 @@ TEST_CASE("calibrate: the fit recovers the parameters that made the measurements
   CHECK(src.file_of("cable.loading.normal_drag_coeff") == d / "fitted.yaml");
 }
 
+TEST_CASE("a killed calibration's scratch folder is removed by the next calibration, a live one's is kept",
+          "[calibrate][cli]") {
+  TempDir d("calibrate-scratch");
+  const std::string header = "case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint,tension_level_trials_lb";
+  // A target without its measurement column is a named error (it was "map::at").
+  const std::string no_speed = synthetic_setup(d, header + "\n1,60,150,250,2200,1\n2,100,250,250,2437,1\n");
+  const auto missing = towsim::test::towsim_cli("calibrate " + no_speed + " --evaluate-only -q", 120);
+  CHECK(missing.code != 0);
+  CHECK_THAT(missing.out, Catch::Contains("target speed_level: case 1 has no value in column 'vdt_speed_level_trials_mps'"));
+  const std::string path =
+      synthetic_setup(d, header + ",vdt_speed_level_trials_mps\n1,60,150,250,2200,1,1\n2,100,250,250,2437,1,1\n");
+  // A process that has ended: kill -9 left its folder behind.
+  const pid_t child = fork();
+  if (child == 0) _exit(0);
+  REQUIRE(child > 0);
+  waitpid(child, nullptr, 0);
+  const auto tmp = std::filesystem::temp_directory_path();
+  const auto dead = tmp / ("towsim-calibrate-" + std::to_string(child));
+  const auto live = tmp / ("towsim-calibrate-" + std::to_string(getpid()));
+  for (const auto& p : {dead, live}) {
+    std::filesystem::create_directories(p);
+    std::ofstream(p / "case.h5") << "left behind";
+  }
+  const auto r = towsim::test::towsim_cli("calibrate " + path + " --evaluate-only -q", 120);
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK(!std::filesystem::exists(dead));
+  CHECK(std::filesystem::exists(live / "case.h5"));  // this test process still runs
+  std::filesystem::remove_all(live);
+}
+
 TEST_CASE("calibration files: the calibrated values win over included estimates, the including file wins over both",
           "[calibrate][config]") {
   TempDir d("calibration-key");

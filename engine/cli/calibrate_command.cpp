@@ -19,7 +19,9 @@ int calibrate_command(const CalibrateArgs& a) {
   if (a.out_given) check_output(a.out, "-o");
   const std::string out = a.out_given ? a.out : "results/calibration/" + def.name + ".yaml";
   make_parent(out);
-  // The evaluations' study files: scratch, removed at the end (in the temporary folder, not beside the output).
+  // The evaluations' study files: scratch, removed at the end (in the temporary folder, not beside the output),
+  // and those of earlier calibrations that were killed, at the start.
+  remove_stale_scratch("towsim-calibrate-");
   const std::string work =
       (std::filesystem::temp_directory_path() / ("towsim-calibrate-" + std::to_string(::getpid()))).string();
   // Removed however the command ends (a case with an error throws out of the fit).

@@ -1,5 +1,6 @@
 #include "common.hpp"
 
+#include <signal.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -106,6 +107,22 @@ void make_parent(const std::string& path) {
 void remove_quietly(const std::string& path) {
   std::error_code ec;
   fs::remove(path, ec);
+}
+
+void remove_stale_scratch(const std::string& prefix) {
+  try {  // a tidy-up: nothing here may fail the command
+    for (const auto& e : fs::directory_iterator(fs::temp_directory_path())) {
+      const std::string name = e.path().filename().string();
+      if (name.size() <= prefix.size() || name.compare(0, prefix.size(), prefix) != 0) continue;
+      const std::string digits = name.substr(prefix.size());
+      if (digits.size() > 9 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+      const pid_t pid = static_cast<pid_t>(std::stol(digits));
+      if (pid <= 0 || pid == ::getpid() || ::kill(pid, 0) == 0 || errno != ESRCH) continue;
+      std::error_code ec;
+      fs::remove_all(e.path(), ec);
+    }
+  } catch (const std::exception&) {
+  }
 }
 
 std::string json_number(double v) {

@@ -47,6 +47,9 @@ void check_output(const std::string& path, const std::string& option);
 /// Creates the folder of an output file.
 void make_parent(const std::string& path);
 void remove_quietly(const std::string& path);
+/// Removes the scratch folders `<temp>/<prefix><pid>` whose process no longer runs (a command killed with
+/// kill -9 cannot remove its own); a live process's folder, or one that another user owns, is left.
+void remove_stale_scratch(const std::string& prefix);
 
 std::string json_number(double v);
 

@@ -99,6 +99,12 @@ Calibrator::Calibrator(const CalibrationDef& def, std::string work_dir, int jobs
     if (study_row_[k] < 0)
       throw std::runtime_error(def.file + ": case " + std::to_string(trials_[k].number) + " is not in study " +
                                def.study_path);
+    for (const Target& t : def.targets) {
+      const study::TrialsQuantity& q = *study::find_trials_quantity(t.quantity);  // (validated by the loader)
+      if (trials_[k].published.count(q.trials) == 0)
+        throw std::runtime_error(def.file + ": target " + t.quantity + ": case " + std::to_string(trials_[k].number) +
+                                 " has no value in column '" + q.trials + "' of " + def.measurements_csv);
+    }
     fit_cases_.push_back(trials_[k].number);
   }
   for (int c : def.cases)

@@ -4,12 +4,19 @@
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
 namespace towsim::study {
 
 namespace {
+
+// A published figure of a case, NaN where the measurements file leaves it blank.
+double published_or_nan(const TrialsCase& c, const std::string& column) {
+  const auto it = c.published.find(column);
+  return it == c.published.end() ? std::numeric_limits<double>::quiet_NaN() : it->second;
+}
 
 constexpr double kLbPerN = 1.0 / 4.4482216152605, kDegPerRad = 180.0 / 3.14159265358979323846;
 
@@ -177,7 +184,7 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
         os << buf;
         continue;
       }
-      const double trial = tv->second, sv = trials[k].published.at(q.simrms);
+      const double trial = tv->second, sv = published_or_nan(trials[k], q.simrms);
       const double simrms = q.simrms_is_ratio ? sv * trial : sv;
       const double cmp = q.difference ? towsim - trial : towsim / trial;
       const double cmp_s = q.difference ? simrms - trial : simrms / trial;
@@ -220,7 +227,7 @@ void write_trials_csv(const StudyResults& r, const std::vector<TrialsCase>& tria
       const double towsim = towsim_value(r, q, i);
       double trial = NAN, simrms = NAN;
       if (const auto tv = trials[k].published.find(q.trials); tv != trials[k].published.end()) {
-        const double sv = trials[k].published.at(q.simrms);
+        const double sv = published_or_nan(trials[k], q.simrms);
         trial = tv->second / q.scale;  // the table's unit -> SI
         simrms = q.simrms_is_ratio ? sv * trial : sv / q.scale;
       }
