@@ -27,12 +27,14 @@ std::vector<double> read_levels(Section& f) {
     r.problem("step", "give exactly one of step and count");
   } else if (r.has("step")) {
     const double step = r.number("step", Limits::positive());
-    if (to < from) r.problem("to", "must be >= from");
-    const double levels = std::floor((to - from) / step + 1e-9) + 1.0;  // (a double: 1/1e-300 fits no long)
-    const long n = levels <= 1e6 ? static_cast<long>(levels) : 0;
-    if (!(levels <= 1e6)) r.problem("step", "gives more than a million levels");
+    // (the count is a double until it is known to fit: 1/1e-300 fits no long, nor does a negative one)
+    const double levels = std::floor((to - from) / step + 1e-9) + 1.0;
+    if (to < from)
+      r.problem("to", "must be >= from");
+    else if (!(levels <= 1e6))
+      r.problem("step", "gives more than a million levels");
     else
-      for (long i = 0; i < n; ++i) v.push_back(from + static_cast<double>(i) * step);
+      for (long i = 0, n = static_cast<long>(levels); i < n; ++i) v.push_back(from + static_cast<double>(i) * step);
   } else {
     const long n = r.integer("count", 2, 1000000);
     for (long i = 0; i < n; ++i) v.push_back(n == 1 ? from : from + (to - from) * static_cast<double>(i) / (n - 1));
