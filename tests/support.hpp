@@ -64,9 +64,17 @@ struct CliResult {
 
 /// Any program (`command`: the program and its arguments) under the same timeout; `with_stderr` false keeps
 /// standard output only.
+// A command's time limit catches a hang; under AddressSanitizer (the debug-asan preset, unoptimised) the
+// same work takes 10 to 30 times as long, so the limit grows with it (a figure 8 run took over 30 s).
+#if defined(__SANITIZE_ADDRESS__)
+constexpr int kSlowdown = 30;
+#else
+constexpr int kSlowdown = 1;
+#endif
+
 inline CliResult shell(const std::string& command, int seconds = 30, bool with_stderr = true) {
-  const std::string cmd =
-      "timeout -s KILL " + std::to_string(seconds) + " " + command + (with_stderr ? " 2>&1" : " 2>/dev/null");
+  const std::string cmd = "timeout -s KILL " + std::to_string(seconds * kSlowdown) + " " + command +
+                          (with_stderr ? " 2>&1" : " 2>/dev/null");
   FILE* p = popen(cmd.c_str(), "r");
   if (!p) throw std::runtime_error("cannot start " + cmd);
   std::string out;
