@@ -63,14 +63,17 @@ TEST_CASE("towsim --help prints to standard output and exits 0 for every command
     CHECK_THAT(h.out, Catch::Contains("Usage:"));
   }
 #ifdef TOWSIM_MPI_BINARY
-  const auto m = towsim::test::shell(std::string(TOWSIM_MPI_BINARY) + " --help", 20, false);
+  // Under ASan, OpenMPI's leaks at exit are suppressed by library (tests/sanitizers/lsan.supp) only when the
+  // full allocation stacks are recorded; otherwise LeakSanitizer ends the process before stdout is flushed.
+  const std::string mpi = "env ASAN_OPTIONS=fast_unwind_on_malloc=0 " + std::string(TOWSIM_MPI_BINARY);
+  const auto m = towsim::test::shell(mpi + " --help", 20, false);
   CHECK(m.code == 0);
   CHECK_THAT(m.out, Catch::Contains("Usage:"));
   CHECK_THAT(m.out, Catch::Contains("--resume"));
-  const auto mv = towsim::test::shell(std::string(TOWSIM_MPI_BINARY) + " --version", 20, false);
+  const auto mv = towsim::test::shell(mpi + " --version", 20, false);
   CHECK(mv.code == 0);
   CHECK(mv.out == kVersion + "\n");
-  const auto bad = towsim::test::shell(std::string(TOWSIM_MPI_BINARY) + " --frobnicate", 20);
+  const auto bad = towsim::test::shell(mpi + " --frobnicate", 20);
   CHECK(bad.code == 2);
 #endif
 }
