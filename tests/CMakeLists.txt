@@ -30,7 +30,10 @@ towsim_python_test("python: study and run files open in xarray and h5py" test_xa
                    $<TARGET_FILE:towsim> ${CMAKE_SOURCE_DIR}/configs ${TOWSIM_PY_WORK})
 towsim_python_test("python: docs cite sources and point at nothing outside the repository" test_doc_paths.py
                    ${CMAKE_SOURCE_DIR})
-if(TOWSIM_PYTHON_PACKAGE)
+# Not under the sanitizers: Debian's python3 is not built with ASan, and with libasan preloaded the first
+# C++ exception that crosses the module fails ASan's own __cxa_throw interceptor check (a CHECK inside
+# libsanitizer, before any towsim code runs). The module's C++ is the library the other tests exercise.
+if(TOWSIM_PYTHON_PACKAGE AND NOT TOWSIM_SANITIZE)
   add_test(NAME "python: the towsim package runs, trims and studies as the command line does"
            COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${CMAKE_BINARY_DIR}/python
                    ${TOWSIM_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/python/test_package.py
