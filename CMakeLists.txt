@@ -103,5 +103,5 @@ if(NOT TOWSIM_FUZZ)
   endif()
   install(FILES postprocess/plot.py postprocess/heatmap.py postprocess/units.py postprocess/preview.py
                 postprocess/figures.py postprocess/time_histories.py postprocess/trials_comparison.py
-                postprocess/uncertainty_bands.py DESTINATION share/towsim/postprocess)
+                postprocess/uncertainty_bands.py postprocess/csv_figure.py DESTINATION share/towsim/postprocess)
 endif()

@@ -8,7 +8,6 @@ status,trials,towsim,simrms, one row per quantity and trials case, empty cells w
 Cases without published trials values, and cases not in the study, are not plotted. SI inside; shown in
 the paper's units (lb, deg, m, m/s). Needs Debian's python3-numpy and python3-matplotlib.
 """
-import argparse
 import csv
 import math
 import os
@@ -21,6 +20,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import csv_figure  # noqa: E402
 from units import display  # noqa: E402
 
 # Issue 8's targets on the published cases, (kind, half width in SI): relative to the trials value, or absolute.
@@ -148,18 +148,7 @@ def draw(quantities, title):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("csv")
-    p.add_argument("out")
-    p.add_argument("--title", default="Predicted against trials (Table 1 of Seto, Watt and Hopkin)")
-    a = p.parse_args()
-    try:
-        quantities = read(a.csv)
-    except (OSError, ValueError) as e:
-        sys.exit(f"error: {e}")
-    fig = draw(quantities, a.title)
-    fig.savefig(a.out, dpi=100, metadata={"Software": "towsim postprocess/trials_comparison.py"})
-    print(f"wrote {a.out}")
+    csv_figure.main(__doc__, "Predicted against trials (Table 1 of Seto, Watt and Hopkin)", read, draw, "trials_comparison.py")
 
 
 if __name__ == "__main__":

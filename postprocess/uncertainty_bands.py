@@ -10,7 +10,6 @@ rmv_roll_turn_extreme, ...); units: its SI units (m, rad); p5, p50, p95: the 5th
 percentiles over the samples of that case; trials: the published value in the same units, empty when
 there is none (a withheld case). Shown in the paper's units (m, deg). Needs python3-numpy, -matplotlib.
 """
-import argparse
 import csv
 import math
 import os
@@ -23,6 +22,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import csv_figure  # noqa: E402
 from units import display  # noqa: E402
 
 COLUMNS = ["case", "quantity", "units", "p5", "p50", "p95", "trials"]
@@ -86,19 +86,7 @@ def draw(quantities, title):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    p.add_argument("csv")
-    p.add_argument("out")
-    p.add_argument("--title", default="Uncertainty bands against the sea trials")
-    a = p.parse_args()
-    try:
-        quantities = read(a.csv)
-    except (OSError, ValueError) as e:
-        sys.exit(f"error: {e}")
-    if not quantities:
-        sys.exit(f"error: {a.csv}: no rows")
-    draw(quantities, a.title).savefig(a.out, dpi=100, metadata={"Software": "towsim postprocess/uncertainty_bands.py"})
-    print(f"wrote {a.out}")
+    csv_figure.main(__doc__, "Uncertainty bands against the sea trials", read, draw, "uncertainty_bands.py")
 
 
 if __name__ == "__main__":
