@@ -8,20 +8,34 @@
 
 using namespace towsim::study;
 
-TEST_CASE("trials tables: published cases matched by inputs, ratios and differences, SIMRMS beside them", "[trials]") {
+namespace {
+
+std::vector<TrialsCase> shipped_trials() {
   const std::string data = std::string(TOWSIM_SOURCE_DIR) + "/data/";
-  const auto trials = read_trials(data + "trials-table1-inputs.csv", data + "trials-table1-calibration.csv");
-  REQUIRE(trials.size() == 12);
-  CHECK(trials[0].published.at("tension_level_trials_lb") == 597.0);
-  CHECK(trials[1].published.empty());  // case 2: withheld (blind validation)
-  // A study holding cases 1 and 2 (in the other order) with made-up predictions.
+  return read_trials(data + "trials-table1-inputs.csv", data + "trials-table1-calibration.csv");
+}
+
+// A study holding trials cases 2 and 1 (in that order: matched by their inputs), with the given statuses.
+StudyResults two_case_study(const std::string& status_of_case_1) {
   StudyResults r;
   r.name = "t";
   r.keys = {"towfish.control.depth_setpoint_m", "cable.length_m", "vehicle.guidance.figure8.turn_diameter_m",
             "vehicle.propulsion.governor.rpm_setpoint"};
   r.factors = {{40, 20}, {100, 50}, {250, 250}, {1837, 1895}};
   r.case_id = {0, 1};
-  r.status = {"ok", "ok"};
+  r.status = {"ok", status_of_case_1};
+  return r;
+}
+
+}  // namespace
+
+TEST_CASE("trials tables: published cases matched by inputs, ratios and differences, SIMRMS beside them", "[trials]") {
+  const auto trials = shipped_trials();
+  REQUIRE(trials.size() == 12);
+  CHECK(trials[0].published.at("tension_level_trials_lb") == 597.0);
+  CHECK(trials[1].published.empty());  // case 2: withheld (blind validation)
+  // Made-up predictions.
+  StudyResults r = two_case_study("ok");
   r.q["tension_top_level"] = {1000.0, 597.0 * 4.4482216152605 * 1.1};  // case 1 at 1.1 times the trials
   r.q["rmv_pitch_level"] = {0.0, (-0.62 + 2.0) * 3.14159265358979323846 / 180.0};  // 2 deg above the trials
   r.q["power_limited_fraction"] = {0.0, 0.25};
@@ -42,15 +56,8 @@ TEST_CASE("trials tables: published cases matched by inputs, ratios and differen
 }
 
 TEST_CASE("trials CSV: one row per quantity and case, SI values, empty cells where there is no value", "[trials]") {
-  const std::string data = std::string(TOWSIM_SOURCE_DIR) + "/data/";
-  const auto trials = read_trials(data + "trials-table1-inputs.csv", data + "trials-table1-calibration.csv");
-  StudyResults r;
-  r.name = "t";
-  r.keys = {"towfish.control.depth_setpoint_m", "cable.length_m", "vehicle.guidance.figure8.turn_diameter_m",
-            "vehicle.propulsion.governor.rpm_setpoint"};
-  r.factors = {{40, 20}, {100, 50}, {250, 250}, {1837, 1895}};
-  r.case_id = {0, 1};
-  r.status = {"ok", "diverged"};
+  const auto trials = shipped_trials();
+  StudyResults r = two_case_study("diverged");
   // Case 1 diverged before the end of its level window (no level values), except a depth made up to show
   // that a failed case's level value, where it has one, is kept (the window was flown before the failure).
   r.q["tension_top_level"] = {1000.0, NAN};
