@@ -1,10 +1,13 @@
-// Towfish: actuator step response against its closed form, set-point holding in steady tow, recovery after
-// a depth set-point step, hydrostatic equilibrium in still water, and trim that reports no equilibrium.
+// Towfish: actuator step response against its closed form, the wing's lift curve through the stall,
+// set-point holding in steady tow and through the deepest trials turn, recovery after a depth set-point
+// step, hydrostatic equilibrium in still water, and trim that reports no equilibrium.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "support.hpp"
 #include "towsim/physics/actuator.hpp"
+#include "towsim/physics/lifting_surface.hpp"
 
 using namespace towsim;
 using towsim::test::channel;
@@ -33,6 +36,72 @@ std::vector<double> actuator_response(const Actuator& a, double cmd, double T, s
   return out;
 }
 }  // namespace
+
+TEST_CASE("lift curve: attached law exact below the stall, peak at the stall angle, Viterna-Corrigan past it", "[towfish][stall]") {
+  const Model m = load("prescribed.yaml");
+  const LiftingSurface& wing = m.bottom.towfish.surfaces[0];  // Aurora's wing: C_La 4.53, A 6, stall 16 deg
+  const double as = wing.stall_angle, cla = wing.lift_slope, cd_max = 1.11 + 0.018 * wing.aspect_ratio;
+  // Below a_s - 0.03 rad: Whicker & Fehlner exactly (no blend leaks into attached flow).
+  for (double a : {0.0, 0.05, 0.1, as - 0.031}) {
+    const SurfaceCoefficients c = surface_coefficients(wing, a);
+    const double cl = cla * a + wing.crossflow_drag_coeff / wing.aspect_ratio * a * std::abs(a);
+    CHECK(c.lift == cl);
+    CHECK(c.drag == wing.drag_coeff_zero + cl * cl / (3.14159265358979323846 * wing.oswald * wing.aspect_ratio));
+  }
+  // The curve rises up to the stall angle and its peak is the attached value there: the old logistic blend
+  // into a flat plate peaked 2.3 deg early at C_L 0.78 for a 14 deg stall, so a depth loop holding the wing
+  // near its limit ran on a falling lift curve. Sampled every 0.01 deg; the blend may overshoot by 1 %.
+  double peak = 0.0, at_peak = 0.0;
+  for (double a = 0.0; a < 0.5 * 3.14159265358979323846; a += 0.01 * kDeg) {
+    const double cl = surface_coefficients(wing, a).lift;
+    if (cl > peak) peak = cl, at_peak = a;
+  }
+  CHECK(std::abs(at_peak - as) < 0.03);
+  CHECK(peak == Approx(cla * as).epsilon(0.01));
+  // Past the stall the lift falls gradually (Viterna-Corrigan): at 30 deg still 75 % of the peak for A = 6
+  // (a flat plate with C_N = 1.2 sin a, the old law, gives 0.52 against 1.27).
+  CHECK(surface_coefficients(wing, 30.0 * kDeg).lift > 0.7 * peak);
+  // At 90 deg: no lift, the drag of a plate of aspect ratio A, C_D,max = 1.11 + 0.018 A; continuous there
+  // into the reverse-flow plate, which ends at 180 deg with C_L 0 and C_D0.
+  const SurfaceCoefficients c90 = surface_coefficients(wing, 0.5 * 3.14159265358979323846);
+  CHECK(c90.lift == Approx(0.0).margin(1e-12));
+  CHECK(c90.drag == Approx(cd_max).epsilon(1e-12));
+  for (double d : {-1e-7, 1e-7}) {
+    const SurfaceCoefficients c = surface_coefficients(wing, 0.5 * 3.14159265358979323846 + d);
+    CHECK(c.lift == Approx(0.0).margin(1e-6));
+    CHECK(c.drag == Approx(cd_max).epsilon(1e-6));
+  }
+  const SurfaceCoefficients c180 = surface_coefficients(wing, 3.14159265358979323846);
+  CHECK(c180.lift == Approx(0.0).margin(1e-12));
+  CHECK(c180.drag == Approx(wing.drag_coeff_zero).epsilon(1e-12));
+  // Lift odd and drag even in alpha, at every angle.
+  for (double a = 0.0; a < 3.14159265358979323846; a += 0.37 * kDeg) {
+    const SurfaceCoefficients p = surface_coefficients(wing, a), n = surface_coefficients(wing, -a);
+    CHECK(n.lift == -p.lift);
+    CHECK(n.drag == p.drag);
+  }
+}
+
+TEST_CASE("the deepest trials turn (case 10: 120 m on 260 m, 250 m figure 8) keeps the towfish at depth", "[towfish][stall]") {
+  // At its slowest the towfish needs the wing near its limit. On the old lift curve, which peaked below the
+  // stall angle, it stalled, pitched nose-up and rolled past 60 deg at t = 304 s (lost_control). The trials
+  // flew it with a slowest towfish speed of 3.28 m/s.
+  const Model m = load("figure8.yaml", {"simulation.duration_s=620", "vehicle.guidance.figure8.leg_length_m=400",
+                                        "towfish.control.depth_setpoint_m=120", "cable.length_m=260", "cable.links=52",
+                                        "vehicle.propulsion.governor.rpm_setpoint=2637"});
+  const RunResult r = run_simulation(m, trim(m).x);
+  INFO(r.status.str());
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  const auto& depth = channel(r, "depth");
+  const auto& roll = channel(r, "roll");
+  const auto [dmin, dmax] = std::minmax_element(depth.begin(), depth.end());
+  // Bounds: the depth loop holds 120 m within 3 m and the roll within 5 deg through both circles.
+  CHECK(*dmin > 117.0);
+  CHECK(*dmax < 123.0);
+  double roll_max = 0.0;
+  for (double p : roll) roll_max = std::max(roll_max, std::abs(p));
+  CHECK(roll_max < 5.0 * kDeg);
+}
 
 TEST_CASE("actuator step response matches the second-order closed form", "[towfish][actuator]") {
   Actuator a{8.0, 0.6, 10.0, 0.5};  // rate limit far away

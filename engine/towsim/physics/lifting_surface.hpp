@@ -3,8 +3,12 @@
 // Flow angle alpha_flow = atan2(w_p . n, -w_p . x), w_p the water velocity relative to the surface with its
 // spanwise part removed, n the lift direction at positive incidence; alpha = alpha_flow + delta.
 // Attached flow (Whicker & Fehlner): C_L = C_La alpha + (C_Dc / A) alpha |alpha|, C_D = C_D0 + C_L^2/(pi e A).
-// Past stall the coefficients blend (logistic, width 0.03 rad) into a flat plate: C_L = C_N sin a cos a,
-// C_D = C_D0 + C_N sin^2 a, C_N = 1.2. Lift acts along w_p x span, drag along w_p.
+// Past the stall angle a_s (Viterna & Corrigan 1982, matched to the attached values at a_s):
+//   C_L = C_Dmax sin a cos a + A2 cos^2 a / sin a,  C_D = C_Dmax sin^2 a + B2 cos a,  C_Dmax = 1.11 + 0.018 A,
+// and beyond 90 deg (reverse flow) a flat plate C_L = C_Dmax sin a cos a, C_D = C_Dmax sin^2 a + C_D0 cos^2 a,
+// which meets it at 90 deg in value and slope. The two join through a C1 smoothstep over a_s -+ 0.03 rad
+// (C_L peaks at the stall angle at about C_La a_s); below a_s - 0.03 rad the attached law is exact.
+// Lift acts along w_p x span, drag along w_p.
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
