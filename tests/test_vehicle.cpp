@@ -1,6 +1,7 @@
 // The tow vehicle (RMV) and the two general cable ends: propulsion against the open-water curves, the
 // infinitely-heavy-vehicle limit, Newton's third law at both tow points, momentum conservation, the power
-// limit, depth and pitch hold, mast heave stiffness, Kirchhoff's equations for a general added mass, and
+// limit, depth and pitch hold, anti-windup (continuous, and held by esdirk3 at the limits in a steady tow),
+// mast heave stiffness, Kirchhoff's equations for a general added mass, and
 // located config errors.
 #include <catch2/catch.hpp>
 #include <array>
@@ -12,6 +13,7 @@
 #include "towsim/config/error.hpp"
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/physics/mass_properties.hpp"
+#include "towsim/physics/pid.hpp"
 #include "towsim/physics/propulsion.hpp"
 #include "towsim/physics/towfish_loads.hpp"
 #include "towsim/physics/rigid_body.hpp"
@@ -89,6 +91,59 @@ TEST_CASE("power limit: an rpm set point inside the power curve is reached, one 
   // Steady trim: the rpm stays where trim put it (0.5 rpm over 25 s of straight flight).
   const auto& rpm = channel(r, "rmv_engine_rpm");
   CHECK(std::abs(rpm[200] - lim.vehicle.engine_rpm) < 0.5);
+}
+
+TEST_CASE("anti-windup: the integral's rate is continuous through its limit and zero at the steady integral", "[vehicle][control]") {
+  // Back-calculation (physics/pid.hpp): with a steady error pushing outward, dI/dt changes by O(eps) across
+  // ki I = limit, where conditional integration jumped from e to 0; at steady_integral it is zero.
+  Pid k;
+  k.kp = 0.15, k.ki = 0.03, k.kd = 0.3, k.integrator_limit = 0.04;
+  const double e = 0.4, eps = 1e-9, at_limit = k.integrator_limit / k.ki;
+  double below = 0.0, above = 0.0, steady = 0.0;
+  const double u_below = pid_loop(k, e, 0.0, at_limit - eps, below);
+  const double u_above = pid_loop(k, e, 0.0, at_limit + eps, above);
+  CHECK(std::abs(above - below) < 1e-6 * e);
+  CHECK(u_above == Approx(u_below).margin(1e-9));
+  const double u = pid_loop(k, e, 0.0, steady_integral(k, k.integrator_limit + 1.0, e), steady);
+  CHECK(steady == Approx(0.0).margin(1e-12));
+  CHECK(u == Approx(k.kp * e + k.integrator_limit).epsilon(1e-12));  // the output held at the limit
+  // Inside the limit the loop integrates the error as a plain PI.
+  double inside = 0.0;
+  pid_loop(k, e, 0.0, 0.5 * at_limit, inside);
+  CHECK(inside == e);
+}
+
+TEST_CASE("esdirk3 holds a trimmed steady tow whose depth loop and governor sit at their limits", "[vehicle][control][implicit]") {
+  // 100 m on 160 m at 2600 rpm: power limited (the governor's rack at 1) and the RMV's depth loop at its
+  // calibrated integral limit, both with a steady error. With conditional integration the integrals' rates
+  // jumped there, and esdirk3 at its default tolerances needed about 190 steps in the first 5 s of this
+  // tow and 10 000 in the 200 s default-study case (default-study case 29); on 2026-12-17 the same kind of
+  // jump moved the level RMV depth of default-study case 33 by 0.4 m. Bounds: a steady tow needs no more
+  // than a few steps per max_step_s (5 s), and follows RK4 at its shipped 0.05 s (the fuel burn moves the
+  // tow slowly) within 1 mm of RMV depth and 1e-5 of tension.
+  const std::vector<std::string> sets{"vehicle.guidance.turn=null", "simulation.duration_s=120", "cable.length_m=160",
+                                      "towfish.control.depth_setpoint_m=100", "vehicle.propulsion.governor.rpm_setpoint=2600",
+                                      "vehicle.fuel.fill=0.1", "vehicle.tanks.0.fill=0.8"};
+  std::vector<std::string> implicit = sets;
+  implicit.push_back("simulation.integrator=esdirk3");
+  const Model m = load("default.yaml", implicit), ref = load("default.yaml", sets);
+  const SteadyState ss = trim(m);
+  REQUIRE(ss.vehicle.power_limited);
+  const RunResult r = run_simulation(m, ss.x), rk4 = run_simulation(ref, ss.x);
+  INFO(r.status.str() << "; " << r.stats.accepted << " steps, " << r.stats.rejected << " rejected");
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  REQUIRE(rk4.status.code == RunStatus::Code::ok);
+  CHECK(r.stats.accepted < 80);
+  const auto &depth = channel(r, "rmv_depth"), &depth_ref = channel(rk4, "rmv_depth");
+  const auto &tension = channel(r, "tension_top"), &tension_ref = channel(rk4, "tension_top");
+  REQUIRE(depth.size() == depth_ref.size());
+  double depth_err = 0.0, tension_err = 0.0;
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    depth_err = std::max(depth_err, std::abs(depth[i] - depth_ref[i]));
+    tension_err = std::max(tension_err, std::abs(tension[i] / tension_ref[i] - 1.0));
+  }
+  CHECK(depth_err < 1e-3);
+  CHECK(tension_err < 1e-5);
 }
 
 TEST_CASE("RMV alone: steady speed rises with rpm", "[vehicle]") {

@@ -1,7 +1,7 @@
 // Propulsion of the tow vehicle: engine, rpm governor, shaft and open-water propellers.
 //   engine rpm  N_e = 60 i n (n the propeller shaft speed [rev/s], i the gear ratio)
-//   governor    rack = clamp(kp e + ki I, 0, 1), e = N_set - N_e; dI/dt = e unless the rack is saturated
-//               and e pushes further (anti-windup)
+//   governor    rack = clamp(kp e + ki I, 0, 1), e = N_set - N_e; dI/dt = e - (demand - rack) / (ki T_t)
+//               (back-calculation anti-windup, T_t of physics/pid.hpp)
 //   engine      Q_e = rack Q_max(N_e), Q_max = P_max(N_e) / (2 pi N_e / 60) (table; constant torque below it)
 //   propeller   J = V_a / (n D), V_a = u_p (1 - w); per rotor T = KT rho n^2 D^4, Q = KQ rho n^2 D^5
 //   shaft       2 pi I dn/dt = eta i Q_e - Q_prop

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "towsim/physics/cable_loads.hpp"
+#include "towsim/physics/pid.hpp"
 #include "towsim/physics/rigid_body.hpp"
 #include "towsim/trim/format.hpp"
 #include "towsim/physics/tow_point.hpp"
@@ -197,9 +198,8 @@ double integral_for(const Pid& k, double command, std::string& warning, const ch
   if (k.ki == 0.0 || std::abs(need) > k.integrator_limit) {
     warning += std::string(warning.empty() ? "" : "; ") + "the " + loop + " loop cannot hold its trim command of " +
                fmt(command * 180.0 / kPi) + " deg (feed-forward + integral limit)";
-    return k.ki == 0.0 ? 0.0 : std::copysign(k.integrator_limit, need) / k.ki;
   }
-  return need / k.ki;
+  return steady_integral(k, need, 0.0);
 }
 
 }  // namespace

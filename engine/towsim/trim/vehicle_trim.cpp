@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "towsim/coupling/derivative.hpp"
+#include "towsim/physics/pid.hpp"
 #include "towsim/physics/propulsion.hpp"
 #include "towsim/physics/rigid_body.hpp"
 #include "towsim/trim/format.hpp"
@@ -52,7 +53,10 @@ class VehicleTrimmer {
     const Propulsion& p = v_.propulsion;
     x[B.engine] = c.n;
     const double err = p.rpm_setpoint - 60.0 * p.gear_ratio * c.n;
-    x[B.engine + 1] = p.governor_ki > 0 ? ((limited ? 1.0 : rack_) - p.governor_kp * err) / p.governor_ki : 0.0;
+    // The governor's integral in equilibrium (physics/pid.hpp): at full rack, the demand exceeds 1 by
+    // err ki T_t, where the back-calculation balances the rpm error.
+    const double demand = limited ? 1.0 + err * p.governor_ki * kAntiWindupTracking : rack_;
+    x[B.engine + 1] = p.governor_ki > 0 ? (demand - p.governor_kp * err) / p.governor_ki : 0.0;
     for (int i = 0; i < B.tank_count; ++i) x[B.tanks + i] = v_.tanks[i].initial;
     x[B.fuel] = v_.fuel.initial_fill;
     x[B.guidance] = v_.guidance.heading;
@@ -104,8 +108,8 @@ class VehicleTrimmer {
   }
   double integral(const Pid& k, double command) {
     const double need = command - k.feed_forward;
-    if (std::abs(need) < 1e-15 || k.ki == 0.0) return 0.0;
-    return held(k, need) / k.ki;
+    if (std::abs(need) < 1e-15) return 0.0;
+    return steady_integral(k, need, steady_error(k, command));
   }
 
   // Cable and towfish trimmed behind a prescribed point at the vehicle's tow point and velocity.
