@@ -2,7 +2,11 @@
 // with it: O(n kl (kl + ku)) to factor, O(n (2 kl + ku)) to solve. The storage is LAPACK's band layout
 // (dgbtrf/dgbtrs), column-major with 2 kl + ku + 1 rows so that row interchanges have room for the fill-in;
 // the algorithm is LAPACK's unblocked dgbtf2, written out so that the result does not depend on which
-// BLAS is installed, nor on its thread count.
+// BLAS is installed, nor on its thread count. Within the band, the loops run only over the rows that can
+// be nonzero (each column's lowest nonzero row, followed through the fill-in of the elimination, and the
+// first nonzero row of each column of U): a coupled system whose bodies widen the band at its two ends,
+// and a cable of narrow band between them, costs what its profile holds. The skipped entries are exact
+// zeros, so the factors and solutions are those of the full band (up to the sign of an exact zero).
 #pragma once
 #include <Eigen/Core>
 #include <vector>
@@ -30,6 +34,8 @@ class BandLu {
   int n_ = 0, kl_ = 0, ku_ = 0, ld_ = 1;
   std::vector<double> ab_;
   std::vector<int> piv_;
+  std::vector<int> low_;  ///< per column: the last row of L that may be nonzero
+  std::vector<int> top_;  ///< per column: the first row of U that is nonzero
   double get(int i, int j) const { return ab_[static_cast<std::size_t>(j) * ld_ + kl_ + ku_ + i - j]; }
 };
 

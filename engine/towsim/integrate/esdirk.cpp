@@ -147,6 +147,7 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
     if (h_cap_ > 0.0) {
       h_next = std::min(h_next, h_cap_);
       h_cap_ *= 1.02;
+      if (h_next > h && h_next < 1.2 * h) h_next = h;  // grow in steps of 20 %, not 2 % (a refactoring each)
     }
     x_prev_ = x;
     f_prev_ = f0;
