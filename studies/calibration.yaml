@@ -7,12 +7,17 @@ trials: {inputs: ../data/trials-table1-inputs.csv, measurements: ../data/trials-
 parameters:
   # Level tension against towfish speed: the faired cable's normal drag (on the fairing thickness).
   - {key: cable.loading.normal_drag_coeff, initial: 0.5, lower: 0.15, upper: 1.2}
-  # Speed at a given rpm and tow load: the RMV's own axial drag (hull, mast and appendages). The wake
-  # fraction acts the same way (fitted together, their correlation was 0.99): it stays at its estimate.
-  - {key: vehicle.hull.axial_drag_coeff, initial: 0.35, lower: 0.05, upper: 0.6}
-  # Where the engine runs out of power (case 10): shaft and gearbox efficiency on the engine's curve.
-  # (It acts only once the engine is power limited: start inside that regime, or the fit sees no slope.)
-  - {key: vehicle.propulsion.engine.efficiency, initial: 0.85, lower: 0.7, upper: 1.0}
+  # Speed at a given rpm and tow load: the RMV's own axial drag (hull, mast and appendages) sets how the
+  # speed goes with rpm at a light tow (case 1) ...
+  - {key: vehicle.hull.axial_drag_coeff, initial: 0.35, lower: 0.05, upper: 0.8}
+  # ... and the propeller's thrust curve how it goes with the tow load: the pitch ratio of the B-series
+  # screw that stands for the contra-rotating pair (estimate 1.0). The wake fraction acts like the drag
+  # (their correlation was 0.99 in an earlier fit) and stays at its estimate, and so does the shaft and
+  # gearbox efficiency (0.95): fitted beside the pitch ratio it ran to its bound of 1 at a correlation of
+  # 0.94, and fixed it leaves the power limit of case 10 to the pitch ratio's torque. Start at 1.1: the
+  # trials' rpm, speed and tension, put through the open-water curves, give the most consistent RMV
+  # resistance there (docs/calibration.md); started at 1.0, BOBYQA stops in a worse local minimum.
+  - {key: vehicle.propulsion.propeller.wageningen_b.pitch_ratio, initial: 1.1, lower: 0.8, upper: 1.4}
 # Level flight only: the steady tow is what these parameters set. The turn extremes (minimum tension and
 # towfish speed, RMV roll) are left out of the fit and checked as predictions (docs/calibration.md).
 # sigma: the trials scatter of a level value (about 3 % in tension, speed and RMV depth, 1 % in rpm).

@@ -50,7 +50,8 @@ Model alone(const std::vector<std::string>& sets = {}) {
 }  // namespace
 
 TEST_CASE("propulsion: thrust and torque equal the Wageningen B4-70 curves at bollard and at speed", "[vehicle][propulsion]") {
-  const Model m = load("default.yaml");
+  // P/D 1.0, the published curve below (the calibration fits the pitch ratio: docs/calibration.md).
+  const Model m = load("default.yaml", {"vehicle.propulsion.propeller.wageningen_b.pitch_ratio=1.0"});
   const Propulsion& p = m.top.vehicle.propulsion;
   const double rho = m.env.rho, n = 15.0, D = p.diameter;
   for (double u : {0.0, 3.0, 5.5}) {
