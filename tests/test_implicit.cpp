@@ -223,20 +223,19 @@ TEST_CASE("esdirk3 convergence: the issue-9 turn, 20 links, first 800 s", "[impl
   check_ladder(f);
 }
 
-// The coupled default: peak depth within 0.1 % (measured 3.7e-6) and the depth history converging (the
-// RMS depth error falls by more than 4 from 1e-4 to 1e-6, measured 21). The peak top tension is not
-// asked to 0.1 %: the converged peak is a 1 s, 8 N oscillation at the end of the run (t = 299.6 s: RK4
-// at h = 0.01 s 7925.0 N, esdirk3 at 1e-9 7924.9 N) that steps of seconds damp (L-stable), so every
-// tolerance from 1e-4 to 1e-6 reports the steady 7916.9 N (-0.10 %); the 1e-8 reference of this test
-// resolves it only in part (7922.2 N, so 6.6e-4 is measured). That was the uncalibrated default. The
-// calibrated one (more cable drag, 12.2 kN of tow) peaks in the turn at t = 224 s: RK4 at h = 0.01 s
-// 12 488 N, esdirk3 at the default tolerance 12 581 N (+0.75 %; 7.5e-3 against this test's reference).
-// 1 % is asked here, which misses issue 9's 0.1 % target; the miss is in the issue's note.
+// The coupled default: peak top tension and peak depth within 0.1 % (issue 9's target; measured 2.5e-4
+// and 1.8e-5 on 2026-12-17), and the depth history converging (the RMS depth error falls by more than 4
+// from 1e-4 to 1e-6). Until that day the peak tension was 0.75 % off: the calibrated depth loop and a
+// power-limited governor sit at their limits, where conditional-integration anti-windup made f jump
+// (physics/pid.hpp). The step count is the cost: 251 steps in 300 s at the default tolerances, where
+// 1 213 were needed before back-calculation and 623 while a Newton failure's step bound still grew by
+// 2 % a step after the steps had passed the failure (integrate/esdirk.cpp); asked: fewer than 400.
 TEST_CASE("esdirk3 convergence: the coupled default", "[implicit]") {
   const std::vector<Errors> e = tolerance_ladder("default.yaml", {});
-  CHECK(e[0].peak_tension < 1e-2);
+  CHECK(e[0].peak_tension < 1e-3);
   CHECK(e[0].peak_depth < 1e-3);
   CHECK(e[3].rms_depth < 0.25 * e[1].rms_depth);
+  CHECK(e[0].steps < 400);
 }
 
 // The full turn of the benchmark (about a minute): measured 1e-4 and 6e-7 at the default tolerance.

@@ -128,6 +128,7 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
       } else {  // then half the step, and the steps stay below this one for a while (kinks in f)
         h_next = 0.5 * h;
         h_cap_ = 0.75 * h;
+        t_cap_ = t + h;
       }
       return false;
     }
@@ -146,7 +147,9 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
     h_next = fac < 1.2 ? h : h * fac;
     if (h_cap_ > 0.0) {
       h_next = std::min(h_next, h_cap_);
-      h_cap_ *= 1.02;
+      // 2 % a step while the steps have not yet passed the end of the failed one (the kink lies there);
+      // past it, the bound is released at 50 % a step.
+      h_cap_ *= t + h > t_cap_ ? 1.5 : 1.02;
       if (h_next > h && h_next < 1.2 * h) h_next = h;  // grow in steps of 20 %, not 2 % (a refactoring each)
     }
     x_prev_ = x;

@@ -120,6 +120,7 @@ class Esdirk32 {
   int fresh_steps_ = 0;  ///< steps still to start with a new Jacobian
   StepStats stats_;
   double h_prev_ = 0.0, h_cap_ = 0.0;  ///< h_cap_: steps held below a size Newton failed at (grows 2 % a step)
+  double t_cap_ = 0.0;                 ///< end of the failed step: past it, h_cap_ grows 50 % a step
   Eigen::VectorXd k_[4], base_, z_, fz_, del_, w_, err_, x_prev_, f_prev_;
   bool newton(OdeSystem& sys, double t, double gh);
   double wnorm(const Eigen::VectorXd& v) const;
