@@ -275,3 +275,33 @@ TEST_CASE("towsim run writes the integrator's step statistics", "[cli][h5][impli
   CHECK(f.attr_double("/", "step_max_s") == Approx(5.0));
   CHECK(f.attr_double("/", "step_min_s") < f.attr_double("/", "step_max_s"));
 }
+
+// Waypoint guidance switches its line between steps (nav/guidance_law.hpp), so error-controlled steps end
+// before the vehicle passes its active waypoint (waypoint_step_bound). Trials case 1 (20 m on 50 m, a
+// 250 m figure 8 of waypoints 10 m apart): before the bound, esdirk3 steps of up to 5 s flew up to two
+// waypoints on a stale line, and even at rtol 1e-7 the turn's minimum tension came out 3.7 % low and the
+// RMV's roll extreme +6.9 deg where RK4 (converged: h = 0.05 s and 0.01 s agree within 1e-5) gives
+// -4.52 deg. Bounds: the tension history within 0.5 % and the RMV roll within 0.3 deg of RK4's at every
+// output time (measured 2026-12-17: 1.3e-4 on the turn minimum, 0.06 deg on the roll extreme).
+TEST_CASE("esdirk3 flies a waypoint figure 8 as RK4 does", "[implicit][navigation]") {
+  const std::vector<std::string> sets{"simulation.duration_s=620", "vehicle.guidance.figure8.leg_length_m=400",
+                                      "towfish.control.depth_setpoint_m=20", "cable.length_m=50", "cable.links=10",
+                                      "vehicle.propulsion.governor.rpm_setpoint=1895"};
+  std::vector<std::string> implicit = sets;
+  implicit.push_back("simulation.integrator=esdirk3");
+  const Model ref_m = load("figure8.yaml", sets), m = load("figure8.yaml", implicit);
+  const RunResult ref = run_simulation(ref_m, initial_state(ref_m)), r = run_simulation(m, initial_state(m));
+  REQUIRE(ref.status.code == RunStatus::Code::ok);
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  const auto &T = channel(r, "tension_top"), &Tr = channel(ref, "tension_top");
+  const auto &roll = channel(r, "rmv_roll"), &roll_r = channel(ref, "rmv_roll");
+  REQUIRE(T.size() == Tr.size());
+  double dT = 0.0, droll = 0.0;
+  for (std::size_t i = 0; i < T.size(); ++i) {
+    dT = std::max(dT, std::abs(T[i] / Tr[i] - 1.0));
+    droll = std::max(droll, std::abs(roll[i] - roll_r[i]));
+  }
+  INFO("tension " << dT << ", roll " << droll * 180.0 / 3.14159265358979323846 << " deg; " << r.stats.accepted << " steps");
+  CHECK(dT < 5e-3);
+  CHECK(droll < 0.3 * 3.14159265358979323846 / 180.0);
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace towsim {
 
@@ -104,6 +105,18 @@ GuidanceOutput guidance_law(const Guidance& g, const GuidanceInput& in, const do
     }
   }
   return out;
+}
+
+double waypoint_step_bound(const Guidance& g, const Eigen::Vector2d& p, int k, double speed) {
+  const int n = static_cast<int>(g.waypoints.size());
+  if (k < 1 || k >= n) return std::numeric_limits<double>::infinity();
+  const Waypoint& a = g.waypoints[k - 1];
+  const Waypoint& b = g.waypoints[k];
+  const double L = std::hypot(b.x - a.x, b.y - a.y);
+  const double to_plane = L - line_coordinates(a, b, p).y();
+  const double to_circle = (p - Eigen::Vector2d(b.x, b.y)).norm() - g.acceptance_radius;
+  const double v = std::max(std::abs(speed), 0.1);
+  return std::max(std::min(to_plane, to_circle), 0.05 * L) / v;
 }
 
 int next_waypoint(const Guidance& g, const Eigen::Vector2d& p, int k) {

@@ -35,6 +35,13 @@ GuidanceOutput guidance_law(const Guidance& g, const GuidanceInput& in, const do
 /// to the waypoint count means the list is done (the last line's heading is held).
 int next_waypoint(const Guidance& g, const Eigen::Vector2d& position, int k);
 
+/// Waypoint mode: the longest step [s] after which a vehicle at `position` moving at `speed` [m/s] has not
+/// yet passed the active waypoint k by more than 5 % of its line: the time to its switching point (the
+/// normal plane, or the acceptance circle), at least the time for 5 % of the line. The run loop advances k
+/// between steps, so an error-controlled step longer than this would fly a stale line. Infinite when no
+/// line is active.
+double waypoint_step_bound(const Guidance& g, const Eigen::Vector2d& position, int k, double speed);
+
 /// Signed cross-track distance of p to starboard of the line a -> b, and the along-track distance from a.
 Eigen::Vector2d line_coordinates(const Waypoint& a, const Waypoint& b, const Eigen::Vector2d& p);
 

@@ -314,13 +314,21 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
   Dopri5 dp(n, m.sim.rel_tol, m.sim.abs_tol);
   Esdirk32 esdirk(n, m.sim.rel_tol, m.sim.abs_tol);
   const bool implicit = m.sim.method == Simulation::Method::esdirk3;
+  // Error-controlled steps end before the vehicle flies past its active waypoint (nav/guidance_law.hpp).
+  const bool waypoints = m.top.type == CableEnd::Type::vehicle && m.top.vehicle.guidance.mode == Guidance::Mode::waypoints;
+  auto waypoint_bound = [&](const Eigen::VectorXd& s) {
+    if (!waypoints) return std::numeric_limits<double>::infinity();
+    const BodySlots& L = m.layout.top;
+    return waypoint_step_bound(m.top.vehicle.guidance, s.segment<2>(L.pose),
+                               static_cast<int>(std::lround(s[L.guidance + 2])), s[L.pose + 7]);
+  };
   if (implicit) h = esdirk.initial_step(sys, t, x, f0, std::min(m.sim.max_step, T));
   while (res.status.code == RunStatus::Code::ok && t < T - eps) {
     double h_step;
     x_new = x;
     if (implicit) {
       // The last step is stretched to end on T rather than leave a sliver (within 10 %).
-      double h_try = std::min(h, m.sim.max_step), h_next = h_try;
+      double h_try = std::min({h, m.sim.max_step, waypoint_bound(x)}), h_next = h_try;
       if (h_try >= (T - t) / 1.1) h_try = T - t;
       bool accepted = false;
       while (!(accepted = esdirk.try_step(sys, t, x_new, h_try, f0, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
@@ -336,7 +344,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
       ++sys.evaluations;
       if (h_try < T - t - eps || h_next < h) h = h_next;
     } else if (adaptive) {
-      double h_try = std::min({h, m.sim.max_step, T - t}), h_next = h_try;
+      double h_try = std::min({h, m.sim.max_step, T - t, waypoint_bound(x)}), h_next = h_try;
       bool accepted = false;
       while (!(accepted = dp.try_step(sys, t, x_new, h_try, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
         ++res.rejected;
