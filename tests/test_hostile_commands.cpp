@@ -119,6 +119,9 @@ TEST_CASE("hostile command lines: every subcommand refuses what it cannot do, wi
       // A flag takes no value (CLI11 read --allow-large=3 as true).
       {"study " + f.list_yaml + " --allow-large=3", 2, "--allow-large is a flag and takes no value (give it alone)"},
       {"study " + f.list_yaml + " --resume=false", 2, "--resume is a flag and takes no value"},
+      // CLI11 read -q=1 as -q and then '-=1' ("The following argument was not expected: -=1").
+      {"study " + f.list_yaml + " -q=1", 2, "'-q=1': a short option takes no '=' (a flag alone, as '-q'; a value after a space, as '-q 1')"},
+      {"study " + f.list_yaml + " -j=2", 2, "'-j=2': a short option takes no '='"},
       {"sobol " + f.run + " --z " + tension, 1, "is a run file (towsim run), not a study file"},
       // case
       {"case " + f.list + " -1", 2, "wants a whole number from 0 to 9999999, got '-1'"},

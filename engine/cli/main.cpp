@@ -182,6 +182,15 @@ int main(int argc, char** argv) {
     const std::string override_text = " was given a disallowed flag override";
     if (const auto at = what.find(override_text); at != std::string::npos)
       what = "--" + what.substr(0, at) + " is a flag and takes no value (give it alone)";
+    // CLI11 reads '-q=1' as the flag -q and then '-=1' as more short flags: name the argument as given.
+    for (int i = 1; i < argc; ++i) {
+      const std::string a = argv[i];
+      if (a.size() > 2 && a[0] == '-' && a[1] != '-' && a[2] == '=') {
+        what = "'" + a + "': a short option takes no '=' (a flag alone, as '" + a.substr(0, 2) +
+               "'; a value after a space, as '" + a.substr(0, 2) + " " + a.substr(3) + "')";
+        break;
+      }
+    }
     std::cerr << "error: " << what << "\nrun 'towsim --help' or 'towsim COMMAND --help' for the options\n";
     return kInput;
   }
