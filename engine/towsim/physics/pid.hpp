@@ -14,10 +14,19 @@ namespace towsim {
 
 constexpr double kAntiWindupTracking = 1.0;  ///< T_t [s]
 
+/// dI/dt of an integral of gain ki whose term `demand` is clamped to `held`: the error, less the
+/// back-calculation of what the clamp cuts off (the rpm governor's rack uses it too).
+inline double back_calculated_rate(double error, double demand, double held, double ki) {
+  return ki == 0.0 ? error : error - (demand - held) / (ki * kAntiWindupTracking);
+}
+
+/// The integral term within the loop's limit.
+inline double held_term(const Pid& k, double term) { return std::clamp(term, -k.integrator_limit, k.integrator_limit); }
+
 inline double pid_loop(const Pid& k, double error, double rate, double integral, double& d_integral) {
   const double i_term = k.ki * integral;
-  const double held = std::clamp(i_term, -k.integrator_limit, k.integrator_limit);
-  d_integral = k.ki == 0.0 ? error : error - (i_term - held) / (k.ki * kAntiWindupTracking);
+  const double held = held_term(k, i_term);
+  d_integral = back_calculated_rate(error, i_term, held, k.ki);
   return k.feed_forward + k.kp * error + held - k.kd * rate;
 }
 
@@ -25,7 +34,7 @@ inline double pid_loop(const Pid& k, double error, double rate, double integral,
 /// (command - feed-forward) as far as its limit allows, and the steady error `error` making up the rest.
 inline double steady_integral(const Pid& k, double need, double error) {
   if (k.ki == 0.0) return 0.0;
-  return std::clamp(need, -k.integrator_limit, k.integrator_limit) / k.ki + error * kAntiWindupTracking;
+  return held_term(k, need) / k.ki + error * kAntiWindupTracking;
 }
 
 }  // namespace towsim

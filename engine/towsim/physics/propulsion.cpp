@@ -55,7 +55,7 @@ PropulsionOutput propulsion(const Propulsion& p, double rho, double n, double I,
   o.rack_demand = p.governor_kp * err + p.governor_ki * I;
   o.rack = std::clamp(o.rack_demand, 0.0, 1.0);
   // Back-calculation anti-windup (physics/pid.hpp): continuous where the rack sits at full power.
-  o.d_governor = p.governor_ki > 0.0 ? err - (o.rack_demand - o.rack) / (p.governor_ki * kAntiWindupTracking) : err;
+  o.d_governor = back_calculated_rate(err, o.rack_demand, o.rack, p.governor_ki);
   const double rpm_q = std::max(o.engine_rpm, p.power_rpm.front());
   const double q_max = engine_max_power(p, rpm_q) / (2.0 * kPi * rpm_q / 60.0);
   o.engine_torque = o.rack * q_max;

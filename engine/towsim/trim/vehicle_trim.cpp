@@ -99,11 +99,8 @@ class VehicleTrimmer {
   double rack_ = 0.5;
   std::map<std::array<double, 3>, SteadyState> cache_;  ///< by speed and tow point (x, z)
 
-  static double held(const Pid& k, double need) {
-    return k.ki == 0.0 ? 0.0 : std::clamp(need, -k.integrator_limit, k.integrator_limit);
-  }
   static double steady_error(const Pid& k, double command) {
-    const double need = command - k.feed_forward, rest = need - held(k, need);
+    const double need = command - k.feed_forward, rest = need - (k.ki == 0.0 ? 0.0 : held_term(k, need));
     return k.kp > 0.0 ? rest / k.kp : 0.0;
   }
   double integral(const Pid& k, double command) {
