@@ -39,6 +39,7 @@ TEST_CASE("trials tables: published cases matched by inputs, ratios and differen
   r.q["tension_top_level"] = {1000.0, 597.0 * 4.4482216152605 * 1.1};  // case 1 at 1.1 times the trials
   r.q["rmv_pitch_level"] = {0.0, (-0.62 + 2.0) * 3.14159265358979323846 / 180.0};  // 2 deg above the trials
   r.q["power_limited_fraction"] = {0.0, 0.25};
+  r.q["rmv_roll_level"] = {0.0, -1e-9};  // rounds to zero: printed 0.000, not -0.000
   std::ostringstream os;
   print_trials_tables(r, trials, os);
   const std::string out = os.str();
@@ -47,6 +48,8 @@ TEST_CASE("trials tables: published cases matched by inputs, ratios and differen
   CHECK_THAT(out, Catch::Contains("RMV tow tension, level [lb]       1     597.000     656.700       1.100     521.181       0.873"));
   // Pitch by difference: towsim - trials = 2.000; SIMRMS published as a value, 1.43 deg.
   CHECK_THAT(out, Catch::Contains("RMV pitch, level [deg]            1      -0.620       1.380       2.000       1.430       2.050"));
+  CHECK_THAT(out, Catch::Contains("RMV roll, level [deg]             1      -0.450       0.000       0.450       0.000       0.450"));
+  CHECK_THAT(out, !Catch::Contains("-0.000"));
   // Case 2 has no published data: towsim alone.
   CHECK_THAT(out, Catch::Contains("RMV tow tension, level [lb]       2           -     224.809           -           -           -"));
   CHECK_THAT(out, Catch::Contains("mean absolute error over 1 published cases: towsim 59.700, SIMRMS 75.819 lb"));

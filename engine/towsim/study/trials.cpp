@@ -175,12 +175,14 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
     int n = 0;
     for (std::size_t k = 0; k < trials.size(); ++k) {
       const long i = row_of[k];
+      // A value that rounds to zero at the printed 3 decimals prints as 0.000, not -0.000.
+      const auto shown = [](double v) { return std::abs(v) < 5e-4 ? 0.0 : v; };
       const double towsim = towsim_value(r, q, i) * q.scale;
       const auto tv = trials[k].published.find(q.trials);
       const std::string label = std::string(q.label).substr(3) + " [" + q.unit + "]";
       if (tv == trials[k].published.end()) {
         std::snprintf(buf, sizeof buf, "%-30s %4d %11s %11.3f %11s %11s %11s%s\n", label.c_str(), trials[k].number, "-",
-                      towsim, "-", "-", "-", i < 0 ? "  (not in the study)" : "");
+                      shown(towsim), "-", "-", "-", i < 0 ? "  (not in the study)" : "");
         os << buf;
         continue;
       }
@@ -189,7 +191,7 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
       const double cmp = q.difference ? towsim - trial : towsim / trial;
       const double cmp_s = q.difference ? simrms - trial : simrms / trial;
       std::snprintf(buf, sizeof buf, "%-30s %4d %11.3f %11.3f %11.3f %11.3f %11.3f%s\n", label.c_str(), trials[k].number,
-                    trial, towsim, cmp, simrms, cmp_s, i >= 0 && r.status[i] != "ok" ? ("  (" + r.status[i] + ")").c_str() : "");
+                    trial, shown(towsim), shown(cmp), shown(simrms), shown(cmp_s), i >= 0 && r.status[i] != "ok" ? ("  (" + r.status[i] + ")").c_str() : "");
       os << buf;
       if (!std::isnan(towsim)) {
         err_t += std::abs(towsim - trial);
