@@ -4,7 +4,8 @@
 //   (b) the coupled default (configs/default.yaml: tow vehicle, 250 m / 50 links, towfish, 300 s);
 // each at the default tolerance and at tighter ones: real-time factor (one core), step statistics, peak
 // top tension, peak depth and the RMS of the depth history against the reference (esdirk3 at
-// rtol = atol = 1e-8), with RK4 at a step it is clean at for comparison; (s) a sweep of (a) over tow speed
+// rtol = atol = 1e-8), with RK4 at a step it is clean at for comparison, and the default tolerance on two
+// OpenMP threads (the Jacobian's colours; the speed-up and whether the results are identical); (s) a sweep of (a) over tow speed
 // and turn diameter. `bench_implicit [aAbs]` runs some of them. Prints figures; asserts nothing.
 #include <algorithm>
 #include <cmath>
@@ -61,8 +62,16 @@ void case_study(const char* title, const std::string& cfg, std::vector<std::stri
       s.push_back(std::string("simulation.absolute_tolerance=") + tol);
     }
     const Model m = with(s);
+    const RunResult one = best_of(m, 3);
     report((std::string("esdirk3 tol ") + (std::string(tol) == "default" ? "default 1e-4/1e-6" : tol)).c_str(), m,
-           best_of(m, 3), ref);
+           one, ref);
+    if (std::string(tol) != "default") continue;
+    // The same run with the Jacobian's colour evaluations on two OpenMP threads: the same answers, bit for bit.
+    const RunResult two = best_of(m, 3, 2);
+    report("esdirk3 default, 2 threads", m, two, ref);
+    bool same = one.history.columns == two.history.columns && one.final_state == two.final_state;
+    std::printf("  2 threads / 1 thread: %.2fx faster, results %s\n", one.wall_seconds / two.wall_seconds,
+                same ? "identical bit for bit" : "DIFFERENT");
   }
 }
 
@@ -92,7 +101,7 @@ void sweep() {
 int main(int argc, char** argv) {
   // An optional argument picks the cases to run: any of the letters a (100 links), A (200 links), b, s.
   const std::string pick = argc > 1 ? argv[1] : "aAbs";
-  std::printf("towsim %s (%s) implicit-integrator benchmark, one core\n", TOWSIM_VERSION, TOWSIM_GIT_COMMIT);
+  std::printf("towsim %s (%s) implicit-integrator benchmark, one core unless a line says 2 threads\n", TOWSIM_VERSION, TOWSIM_GIT_COMMIT);
   if (pick.find('a') != std::string::npos) case_study("(a) 1000 m bare cable, 100 links, 6 kn, 589 m circle, 2400 s", "bench/turn-1000m.yaml", {}, "0.05");
   if (pick.find('A') != std::string::npos) case_study("(a) the same, 200 links", "bench/turn-1000m.yaml", {"cable.links=200"}, "0.025");
   if (pick.find('b') != std::string::npos) case_study("(b) coupled default: tow vehicle + 250 m / 50 links + towfish, 300 s", "default.yaml", {}, "0.05");

@@ -18,10 +18,12 @@ inline const std::vector<double>& col(const RunResult& r, const char* n) {
   return r.history.columns[r.history.column(n)];
 }
 
-inline RunResult best_of(const Model& m, int repeats) {
+inline RunResult best_of(const Model& m, int repeats, int threads = 1) {
   RunResult best;
+  RunOptions options;
+  options.threads = threads;
   for (int i = 0; i < repeats; ++i) {
-    RunResult r = run_simulation(m, initial_state(m));
+    RunResult r = run_simulation(m, initial_state(m), options);
     if (i == 0 || r.wall_seconds < best.wall_seconds) best = std::move(r);
   }
   return best;

@@ -28,13 +28,16 @@ py::array_t<double> array(const std::vector<double>& v, std::vector<py::ssize_t>
 }
 
 // One run of a configuration: status, channels (names, units, long names, values) and cable shapes.
-py::dict run(const std::string& config, const std::vector<std::string>& sets, bool allow_large) {
+py::dict run(const std::string& config, const std::vector<std::string>& sets, bool allow_large, int threads) {
+  if (threads < 1 || threads > 1024) throw py::value_error("threads must be 1 to 1024, not " + std::to_string(threads));
   const towsim::Model model = towsim::config::load_model_file(config, sets);
   if (!allow_large) towsim::config::check_run_limits(towsim::config::estimate_run(model), {}, config);
   towsim::RunResult r;
   {
     py::gil_scoped_release release;
-    r = towsim::run_simulation(model, towsim::initial_state(model));
+    towsim::RunOptions options;
+    options.threads = threads;
+    r = towsim::run_simulation(model, towsim::initial_state(model), options);
   }
   const towsim::TimeHistory& h = r.history;
   py::dict channels;
@@ -148,7 +151,7 @@ PYBIND11_MODULE(_towsim, m) {
   });
   m.def("version", &towsim::io::program_version, "towsim version and git commit");
   m.def("long_name", &towsim::io::long_name, "description of a channel or summary quantity");
-  m.def("run", &run, py::arg("config"), py::arg("sets"), py::arg("allow_large") = false);
+  m.def("run", &run, py::arg("config"), py::arg("sets"), py::arg("allow_large") = false, py::arg("threads") = 1);
   m.def("trim", &trim, py::arg("config"), py::arg("sets"));
   m.def("study", &study, py::arg("file"), py::arg("output"), py::arg("jobs"), py::arg("sets"), py::arg("resume"),
         py::arg("progress"), py::arg("allow_large"));

@@ -305,3 +305,49 @@ TEST_CASE("esdirk3 flies a waypoint figure 8 as RK4 does", "[implicit][navigatio
   CHECK(dT < 5e-3);
   CHECK(droll < 0.3 * 3.14159265358979323846 / 180.0);
 }
+
+// One run on several cores (issue 9): the Jacobian's colour evaluations on OpenMP threads, each with its
+// own scratch. Every column is computed from the same inputs on any thread, so the Newton matrix and the
+// whole run must be identical bit for bit on 1, 2 and 3 threads (3 does not divide the colour count, so the
+// threads get unequal shares); a thread sharing another's work arrays would show as a difference.
+TEST_CASE("esdirk3's Jacobian on several threads gives the same run bit for bit", "[implicit]") {
+  const Model m = load("default.yaml", {"simulation.integrator=esdirk3", "simulation.duration_s=100"});
+  const Eigen::VectorXd x = initial_state(m);
+  Scratch s(m);
+  NewtonMatrix one(m), three(m, 3);
+  CHECK(three.threads() == 3);
+  one.evaluate(0.0, x, s);
+  three.evaluate(0.0, x, s);
+  REQUIRE(one.factor(0.2));
+  REQUIRE(three.factor(0.2));
+  Eigen::VectorXd b1 = Eigen::VectorXd::LinSpaced(m.layout.size, -1.0, 1.0), b3 = b1;
+  one.solve(b1);
+  three.solve(b3);
+  CHECK(b1 == b3);
+
+  const RunResult r1 = run_simulation(m, x);
+  RunOptions two;
+  two.threads = 2;
+  const RunResult r2 = run_simulation(m, x, two);
+  REQUIRE(r1.status.code == RunStatus::Code::ok);
+  CHECK(r1.stats.jacobians > 10);  // 21 in the first 100 s of the turn
+  CHECK(r1.stats.accepted == r2.stats.accepted);
+  CHECK(r1.history.columns == r2.history.columns);
+  CHECK(r1.final_state == r2.final_state);
+}
+
+// towsim run -j: the threads are the run's own; the file's histories do not depend on them.
+TEST_CASE("towsim run -j 2 writes the same histories as -j 1", "[cli][implicit]") {
+  const towsim::test::TempDir d("run-threads");
+  const std::string cfg = std::string(TOWSIM_CONFIG_DIR) + "/default.yaml";
+  const std::string sets = " --set simulation.integrator=esdirk3 --set simulation.duration_s=40";
+  const auto a = towsim::test::towsim_cli("run " + cfg + sets + " -j 1 -o " + (d.path / "1.h5").string());
+  const auto b = towsim::test::towsim_cli("run " + cfg + sets + " -j 2 -o " + (d.path / "2.h5").string());
+  REQUIRE(a.code == 0);
+  REQUIRE(b.code == 0);
+  const auto f1 = towsim::io::H5File::open_read((d.path / "1.h5").string());
+  const auto f2 = towsim::io::H5File::open_read((d.path / "2.h5").string());
+  for (const char* c : {"tension_top", "depth", "rmv_roll", "rmv_engine_rpm"})
+    CHECK(f1.read_doubles(std::string("/history/") + c) == f2.read_doubles(std::string("/history/") + c));
+  CHECK(towsim::test::towsim_cli("run " + cfg + sets + " -j x -o " + (d.path / "3.h5").string()).code != 0);
+}

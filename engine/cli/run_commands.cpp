@@ -1,6 +1,8 @@
 // towsim run, trim and check.
+#include <omp.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <iostream>
 
@@ -114,7 +116,9 @@ int run_command(const RunArgs& a) {
   const std::string out = a.out_given ? a.out : "results/" + std::filesystem::path(a.config).stem().string() + ".h5";
   make_parent(out);
   const Eigen::VectorXd x0 = initial_state(model);
-  const RunResult r = run_simulation(model, x0);
+  RunOptions options;
+  options.threads = a.jobs > 0 ? a.jobs : std::max(1, omp_get_num_procs());
+  const RunResult r = run_simulation(model, x0, options);
   std::string command = "towsim run " + a.config;
   for (const auto& s : a.sets) command += " --set " + s;
   write_run_checked(out, model, r, command);

@@ -41,16 +41,17 @@ def _overrides(set):
     return [str(s) for s in set]
 
 
-def run(config, set=None, allow_large=False):
+def run(config, set=None, allow_large=False, threads=1):
     """Simulate `config` (a YAML file) with overrides `set`; an xarray.Dataset of the time histories.
 
     Coordinates: `time` [s]; variables: every channel of `towsim run` with units and long_name; the cable
     shapes as `north`, `east`, `down` on (`shape_time`, `joint`); the run's events (waypoints, turns, power
     limit, failure) as `event_time`, `event_kind`, `event_detail` on `event`. Attributes: model, status (ok,
     diverged, lost_control), status_reason, status_component, status_time_s, steps, wall_s, config (the
-    resolved YAML), source (version). A run that fails keeps what it computed (see `status`).
+    resolved YAML), source (version). A run that fails keeps what it computed (see `status`). `threads`:
+    OpenMP threads for esdirk3's Jacobian inside this run (the results do not depend on it).
     """
-    r = _towsim.run(str(config), _overrides(set), allow_large)
+    r = _towsim.run(str(config), _overrides(set), allow_large, int(threads))
     data = {name: ("time", values, {"units": units, "long_name": long})
             for name, (values, units, long) in r["channels"].items()}
     shapes = r["shapes"]

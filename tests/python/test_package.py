@@ -45,6 +45,16 @@ if "events" in f:
     assert list(ds["event_kind"].values) == list(f["events"]["kind"].values)
     assert np.array_equal(ds["event_time"].values, f["events"]["time"].values)
 assert ds.attrs["config"] == xr.open_dataset(run_h5, engine="h5netcdf")["config"].item()
+# esdirk3's Jacobian on two threads: the same histories to the bit; a thread count below 1 is a ValueError.
+implicit = {"simulation.duration_s": 30.0, "simulation.integrator": "esdirk3"}
+one, two = towsim.run(DEFAULT, set=implicit), towsim.run(DEFAULT, set=implicit, threads=2)
+for name in ("tension_top", "depth", "rmv_roll"):
+    assert np.array_equal(one[name].values, two[name].values), name
+try:
+    towsim.run(DEFAULT, set=implicit, threads=0)
+    raise AssertionError("no error for threads=0")
+except ValueError as e:
+    assert "threads" in str(e), e
 # Overrides in Python types; a bad key is a ValueError naming it.
 assert towsim.run(DEFAULT, set={"simulation.duration_s": 1, "vehicle.guidance.turn": None}).sizes["time"] == 11
 try:

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <omp.h>
+
 #include "towsim/coupling/derivative.hpp"
 
 namespace towsim {
@@ -18,7 +20,7 @@ struct Group {
 
 }  // namespace
 
-NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
+NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
   const StateLayout& L = m.layout;
   const int N = L.links, nf = L.free_joints;
   n_ = L.size;
@@ -124,44 +126,48 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
   lu_.resize(na_, kl_, ku_);
   u0_.resize(na_);
   r0_.resize(na_);
-  u_.resize(na_);
-  r_.resize(na_);
-  x_.resize(n_);
-  T_.resize(nt_);
-  xdot_.resize(n_);
-  res_.resize(nt_);
   b_.resize(na_);
+  const int nw = std::clamp(threads, 1, std::max(static_cast<int>(colours_.size()), 1));
+  work_.reserve(nw);
+  for (int i = 0; i < nw; ++i) work_.emplace_back(m, n_, nt_);
 }
 
-void NewtonMatrix::residual(double t, Scratch& s) {
-  for (int i = 0; i < n_; ++i) x_[i] = u_[pos_state_[i]];
-  for (int k = 0; k < nt_; ++k) T_[k] = u_[pos_tension_[k]];
-  constrained_derivative(m_, t, x_, T_, s, xdot_, res_);
-  for (int i = 0; i < n_; ++i) r_[pos_state_[i]] = xdot_[i];
-  for (int k = 0; k < nt_; ++k) r_[pos_tension_[k]] = res_[k];
+void NewtonMatrix::residual(double t, Work& w, Scratch& s) const {
+  for (int i = 0; i < n_; ++i) w.x[i] = w.u[pos_state_[i]];
+  for (int k = 0; k < nt_; ++k) w.T[k] = w.u[pos_tension_[k]];
+  constrained_derivative(m_, t, w.x, w.T, s, w.xdot, w.res);
+  for (int i = 0; i < n_; ++i) w.r[pos_state_[i]] = w.xdot[i];
+  for (int k = 0; k < nt_; ++k) w.r[pos_tension_[k]] = w.res[k];
+}
+
+void NewtonMatrix::colour_columns(double t, const std::vector<int>& colour, Work& w) {
+  const double sq = std::sqrt(std::numeric_limits<double>::epsilon());
+  w.u = u0_;
+  for (int j : colour) w.u[j] += sq * std::max(std::abs(u0_[j]), 1.0);
+  residual(t, w, w.s);
+  for (int j : colour) {
+    const double inv = 1.0 / (w.u[j] - u0_[j]);
+    for (const auto& [a, b] : rows_[j])
+      for (int i = a; i < b; ++i) jac(i, j) = (w.r[i] - r0_[i]) * inv;
+  }
 }
 
 int NewtonMatrix::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s) {
-  calc_derivative(m_, t, x, s, xdot_);
+  Work& w0 = work_[0];
+  calc_derivative(m_, t, x, s, w0.xdot);
   for (int i = 0; i < n_; ++i) u0_[pos_state_[i]] = x[i];
   for (int k = 0; k < nt_; ++k) u0_[pos_tension_[k]] = s.tension[k];
-  u_ = u0_;
-  residual(t, s);
-  r0_ = r_;
-  int evals = 2;
-  const double sq = std::sqrt(std::numeric_limits<double>::epsilon());
-  for (const std::vector<int>& colour : colours_) {
-    u_ = u0_;
-    for (int j : colour) u_[j] += sq * std::max(std::abs(u0_[j]), 1.0);
-    residual(t, s);
-    ++evals;
-    for (int j : colour) {
-      const double inv = 1.0 / (u_[j] - u0_[j]);
-      for (const auto& [a, b] : rows_[j])
-        for (int i = a; i < b; ++i) jac(i, j) = (r_[i] - r0_[i]) * inv;
-    }
+  w0.u = u0_;
+  residual(t, w0, s);
+  r0_ = w0.r;
+  const int nc = static_cast<int>(colours_.size());
+  if (work_.size() == 1) {
+    for (int c = 0; c < nc; ++c) colour_columns(t, colours_[c], w0);
+  } else {
+#pragma omp parallel for num_threads(static_cast<int>(work_.size())) schedule(static)
+    for (int c = 0; c < nc; ++c) colour_columns(t, colours_[c], work_[omp_get_thread_num()]);
   }
-  return evals;
+  return 2 + nc;
 }
 
 bool NewtonMatrix::factor(double gh) {

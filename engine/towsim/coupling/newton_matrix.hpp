@@ -19,6 +19,12 @@
 // whatever N), and
 // factored by banded LU with partial pivoting. The constraint rows are scaled by gh so that both row
 // kinds have the same magnitude; that does not change the solution.
+//
+// The colours' evaluations are independent (each a pure function of t and its perturbed u), so with
+// threads > 1 they are shared out over OpenMP threads, each with its own Scratch and vectors. Every column
+// is computed from the same inputs on any thread, so the Jacobian, and the run, are the same bit for bit
+// whatever the thread count. Only for a run that is the whole job (towsim run -j): a study's cases are
+// already one per oneTBB worker, and a study never asks for threads here.
 #pragma once
 #include <Eigen/Core>
 #include <utility>
@@ -32,7 +38,8 @@ namespace towsim {
 
 class NewtonMatrix {
  public:
-  explicit NewtonMatrix(const Model& model);
+  /// threads: OpenMP threads for the Jacobian's colour evaluations (1: none started).
+  explicit NewtonMatrix(const Model& model, int threads = 1);
   /// Jacobian of R at (t, x) and the tensions that calc_derivative solves for there. Returns the number of
   /// evaluations of the equations it used.
   int evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s);
@@ -44,6 +51,7 @@ class NewtonMatrix {
   int upper() const { return ku_; }
   int size() const { return na_; }
   int colours() const { return static_cast<int>(colours_.size()); }
+  int threads() const { return static_cast<int>(work_.size()); }
 
  private:
   const Model& m_;
@@ -54,9 +62,17 @@ class NewtonMatrix {
   std::vector<std::vector<int>> colours_;     ///< columns perturbed together in one evaluation
   std::vector<double> jac_;                   ///< band of dR/du, (kl + ku + 1) x na, column-major
   BandLu lu_;
-  Eigen::VectorXd u0_, r0_, u_, r_, x_, T_, xdot_, res_, b_;
+  Eigen::VectorXd u0_, r0_, b_;
+  // What one evaluation of R works on: the augmented point u, its residual r and the pieces in between.
+  struct Work {
+    Work(const Model& m, int n, int nt) : s(m), u(n + nt), r(n + nt), x(n), T(nt), xdot(n), res(nt) {}
+    Scratch s;
+    Eigen::VectorXd u, r, x, T, xdot, res;
+  };
+  std::vector<Work> work_;  ///< one per thread
   double& jac(int i, int j) { return jac_[static_cast<std::size_t>(j) * (kl_ + ku_ + 1) + ku_ + i - j]; }
-  void residual(double t, Scratch& s);  ///< r_ = R(u_)
+  void residual(double t, Work& w, Scratch& s) const;  ///< w.r = R(w.u), evaluated in s
+  void colour_columns(double t, const std::vector<int>& colour, Work& w);
 };
 
 }  // namespace towsim

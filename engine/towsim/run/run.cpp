@@ -22,8 +22,8 @@ namespace {
 
 class CoupledSystem : public OdeSystem {
  public:
-  explicit CoupledSystem(const Model& m) : m_(m), s_(m) {
-    if (m.sim.method == Simulation::Method::esdirk3) newton_.emplace(m);
+  CoupledSystem(const Model& m, int threads) : m_(m), s_(m) {
+    if (m.sim.method == Simulation::Method::esdirk3) newton_.emplace(m, threads);
   }
   int size() const override { return m_.layout.size; }
   void derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) override {
@@ -268,10 +268,10 @@ std::string state_component(const Model& m, int i) {
   return "state " + std::to_string(i);
 }
 
-RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0) {
+RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOptions& options) {
   const auto wall0 = std::chrono::steady_clock::now();
   RunResult res;
-  CoupledSystem sys(m);
+  CoupledSystem sys(m, options.threads);
   Recorder rec(m, res.history);
   Scratch rec_scratch(m);  // the recorder's own, so the stepper's scratch keeps the last step's state
   const int n = m.layout.size;

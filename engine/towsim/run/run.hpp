@@ -40,7 +40,13 @@ struct RunResult {
   double wall_seconds = 0.0, max_drift = 0.0;
 };
 
-RunResult run_simulation(const Model& model, const Eigen::VectorXd& x0);
+struct RunOptions {
+  /// OpenMP threads inside this run (esdirk3's Jacobian; coupling/newton_matrix.hpp). Only for a run that is
+  /// the whole job: a study runs each case on one thread. The results do not depend on it, bit for bit.
+  int threads = 1;
+};
+
+RunResult run_simulation(const Model& model, const Eigen::VectorXd& x0, const RunOptions& options = {});
 
 /// Names the part of the model that state index i belongs to ("cable joint 12", "towfish", ...).
 std::string state_component(const Model& model, int i);
