@@ -17,6 +17,7 @@
 #include "towsim/physics/propulsion.hpp"
 #include "towsim/physics/towfish_loads.hpp"
 #include "towsim/physics/rigid_body.hpp"
+#include "towsim/run/breakpoints.hpp"
 
 using namespace towsim;
 using towsim::test::channel;
@@ -510,6 +511,35 @@ TEST_CASE("ballast: flooding the bow tank pitches the nose down to the hydrostat
   // (measured 2 mm).
   CHECK(std::abs(pitch - after.pitch) < 0.01 * std::abs(after.pitch - before.pitch));
   CHECK(std::abs(depth - after.depth) < 0.01);
+}
+
+// A tank's schedule makes f jump at its start and end. Error-controlled steps end on both, and the stages
+// of a step that ends on one see the schedule as it was before it (run/breakpoints.hpp). Before, esdirk3
+// stepped across the end of the 20 s flood of the ballast test above and the tank ended 1.4e-4 m^3 over
+// its 0.2 m^3 (its error estimate, filtered by the Newton matrix, does not see a jump in f). Here the bow
+// tank floods 0.08 m^3 (to 0.18 of 0.2, so that its capacity's own limit, a kink in the state, stays out
+// of it) and the stern tank vents 0.02 m^3. Asked: both end where the schedule puts them within 1e-9, under
+// esdirk3 and dopri5 as under RK4, and the schedule's four times are the breakpoints.
+TEST_CASE("error-controlled steps end on the schedule's breakpoints: ballast tanks end where the schedule puts them", "[vehicle][implicit]") {
+  const std::vector<std::string> sets = {"vehicle.tanks.0.schedule=[{start_s: 20, duration_s: 20, rate_m3_s: 0.004}]",
+                                         "vehicle.tanks.1.schedule=[{start_s: 70, duration_s: 10, rate_m3_s: -0.002}]",
+                                         "simulation.duration_s=150"};
+  for (const char* method : {"esdirk3", "dopri5"}) {
+    std::vector<std::string> s = sets;
+    s.push_back(std::string("simulation.integrator=") + method);
+    const Model m = alone(at_rest(s));
+    CHECK(schedule_breakpoints(m) == std::vector<double>{20.0, 40.0, 70.0, 80.0});
+    const Hydrostatic eq = hydrostatic_equilibrium(m, mass_at(m, {m.top.vehicle.tanks[0].initial, m.top.vehicle.tanks[1].initial},
+                                                              m.top.vehicle.fuel.initial_fill));
+    Eigen::VectorXd x;
+    start_at(m, x, eq.depth, eq.pitch, 0.0);
+    const RunResult r = run_simulation(m, x);
+    INFO(method << ": " << r.status.str());
+    REQUIRE(r.status.code == RunStatus::Code::ok);
+    const Vehicle& v = m.top.vehicle;
+    CHECK(channel(r, "rmv_tank_bow").back() == Approx(v.tanks[0].initial + 0.08).epsilon(1e-9));
+    CHECK(channel(r, "rmv_tank_stern").back() == Approx(v.tanks[1].initial - 0.02).epsilon(1e-9));
+  }
 }
 
 TEST_CASE("fuel: BG and the roll period change with the fuel state as the mass properties predict", "[vehicle][mass]") {

@@ -14,6 +14,7 @@
 #include "towsim/model/number_text.hpp"
 #include "towsim/physics/rigid_body.hpp"
 #include "towsim/physics/tow_point.hpp"
+#include "towsim/run/breakpoints.hpp"
 #include "towsim/run/events.hpp"
 
 namespace towsim {
@@ -27,7 +28,13 @@ class CoupledSystem : public OdeSystem {
   }
   int size() const override { return m_.layout.size; }
   void derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) override {
-    calc_derivative(m_, t, x, s_, xdot);
+    calc_derivative(m_, std::min(t, t_left_), x, s_, xdot);
+  }
+  /// A step that ends on a schedule breakpoint sees the schedule as it was before it (its left limit):
+  /// evaluations at or past t_break are made just before it. Infinity: no limit.
+  void end_on_breakpoint(double t_break) {
+    t_left_ = std::isfinite(t_break) ? std::nextafter(t_break, -std::numeric_limits<double>::infinity())
+                                     : std::numeric_limits<double>::infinity();
   }
   void project(double t, Eigen::Ref<Eigen::VectorXd> x) override { project_state(m_, t, x); }
   void prepare_solve(double t, const Eigen::Ref<const Eigen::VectorXd>& x, double gh) override {
@@ -45,7 +52,7 @@ class CoupledSystem : public OdeSystem {
  private:
   const Model& m_;
   Scratch s_;
-  double gh_ = 0.0;
+  double gh_ = 0.0, t_left_ = std::numeric_limits<double>::infinity();
   std::optional<NewtonMatrix> newton_;
 };
 
@@ -322,14 +329,24 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     return waypoint_step_bound(m.top.vehicle.guidance, s.segment<2>(L.pose),
                                static_cast<int>(std::lround(s[L.guidance + 2])), s[L.pose + 7]);
   };
+  // Error-controlled steps also end on the schedule's breakpoints (run/breakpoints.hpp).
+  const std::vector<double> breaks = schedule_breakpoints(m);
+  std::size_t k_break = 0;
+  auto break_bound = [&](double now) {
+    while (k_break < breaks.size() && breaks[k_break] <= now + eps) ++k_break;
+    return k_break < breaks.size() ? breaks[k_break] - now : std::numeric_limits<double>::infinity();
+  };
   if (implicit) h = esdirk.initial_step(sys, t, x, f0, std::min(m.sim.max_step, T));
   while (res.status.code == RunStatus::Code::ok && t < T - eps) {
     double h_step;
     x_new = x;
+    const double t_break = implicit || adaptive ? t + break_bound(t) : std::numeric_limits<double>::infinity();
+    sys.end_on_breakpoint(t_break);
     if (implicit) {
-      // The last step is stretched to end on T rather than leave a sliver (within 10 %).
-      double h_try = std::min({h, m.sim.max_step, waypoint_bound(x)}), h_next = h_try;
-      if (h_try >= (T - t) / 1.1) h_try = T - t;
+      // The last step is stretched to end on T rather than leave a sliver (within 10 %), unless it ends on
+      // a breakpoint.
+      double h_try = std::min({h, m.sim.max_step, waypoint_bound(x), t_break - t}), h_next = h_try;
+      if (h_try >= (T - t) / 1.1 && t_break >= T) h_try = T - t;
       bool accepted = false;
       while (!(accepted = esdirk.try_step(sys, t, x_new, h_try, f0, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
         x_new = x;
@@ -344,7 +361,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
       ++sys.evaluations;
       if (h_try < T - t - eps || h_next < h) h = h_next;
     } else if (adaptive) {
-      double h_try = std::min({h, m.sim.max_step, T - t, waypoint_bound(x)}), h_next = h_try;
+      double h_try = std::min({h, m.sim.max_step, T - t, waypoint_bound(x), t_break - t}), h_next = h_try;
       bool accepted = false;
       while (!(accepted = dp.try_step(sys, t, x_new, h_try, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
         ++res.rejected;
@@ -373,7 +390,9 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     res.max_drift = std::max(res.max_drift, drift);
     if (!healthy(m, t_new, x_new, drift, res.status)) break;
     emit(t, t_new - t);
-    if (observer.after_step(t_new, x_new)) {  // a discrete guidance change: f at the step's end anew
+    sys.end_on_breakpoint(std::numeric_limits<double>::infinity());
+    const bool on_break = t_new >= t_break - eps;  // f1 was its left limit, for the output above
+    if (observer.after_step(t_new, x_new) || on_break) {  // a discrete change: f at the step's end anew
       sys.derivative(t_new, x_new, f1);
       ++sys.evaluations;
       dp.reset();
