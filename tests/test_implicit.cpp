@@ -301,9 +301,14 @@ TEST_CASE("esdirk3 flies a waypoint figure 8 as RK4 does", "[implicit][navigatio
     dT = std::max(dT, std::abs(T[i] / Tr[i] - 1.0));
     droll = std::max(droll, std::abs(roll[i] - roll_r[i]));
   }
-  INFO("tension " << dT << ", roll " << droll * 180.0 / 3.14159265358979323846 << " deg; " << r.stats.accepted << " steps");
+  INFO("tension " << dT << ", roll " << droll * 180.0 / 3.14159265358979323846 << " deg; " << r.stats.accepted
+                    << " steps, " << r.evaluations << " evaluations, " << r.stats.jacobians << " Jacobians");
   CHECK(dT < 5e-3);
   CHECK(droll < 0.3 * 3.14159265358979323846 / 180.0);
+  // The cost. Each waypoint switch makes f jump at a step's end; the Newton predictor extrapolated the
+  // last step's cubic across it until 2026-12-17 (Esdirk32::restart): 62 335 evaluations, 822 Jacobians
+  // and 342 Newton failures here, now 15 503, 28 and 2. Asked: fewer than 25 000 evaluations.
+  CHECK(r.evaluations < 25000);
 }
 
 // One run on several cores (issue 9): the Jacobian's colour evaluations on OpenMP threads, each with its

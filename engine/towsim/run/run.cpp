@@ -396,6 +396,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
       sys.derivative(t_new, x_new, f1);
       ++sys.evaluations;
       dp.reset();
+      esdirk.restart();
     }
     x = x_new;
     f0 = f1;
