@@ -113,8 +113,8 @@ class Esdirk32 {
   /// II.4), at most h_max.
   double initial_step(OdeSystem& sys, double t, const Eigen::VectorXd& x, const Eigen::VectorXd& f0, double h_max);
   const StepStats& stats() const { return stats_; }
-  /// f jumped at the step's end (a discrete change of the system): the last step's cubic no longer
-  /// predicts the next stages.
+  /// f jumped at the step's end (a discrete change of the system, a waypoint switch): the last step's
+  /// cubic no longer predicts the next stages.
   void restart() { prev_valid_ = false; }
 
  private:

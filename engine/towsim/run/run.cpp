@@ -392,11 +392,14 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     emit(t, t_new - t);
     sys.end_on_breakpoint(std::numeric_limits<double>::infinity());
     const bool on_break = t_new >= t_break - eps;  // f1 was its left limit, for the output above
-    if (observer.after_step(t_new, x_new) || on_break) {  // a discrete change: f at the step's end anew
+    const bool switched = observer.after_step(t_new, x_new);  // a discrete guidance change (a waypoint)
+    if (switched || on_break) {  // f at the step's end anew
       sys.derivative(t_new, x_new, f1);
       ++sys.evaluations;
       dp.reset();
-      esdirk.restart();
+      // The predictor restarts after a switch, not at a breakpoint: at the 1000 m turn's end (200 links)
+      // the restarted predictor left the peak tension 0.56 % high, against 0.05 % with the cubic.
+      if (switched) esdirk.restart();
     }
     x = x_new;
     f0 = f1;
