@@ -332,15 +332,15 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   // Error-controlled steps also end on the schedule's breakpoints (run/breakpoints.hpp).
   const std::vector<double> breaks = schedule_breakpoints(m);
   std::size_t k_break = 0;
-  auto break_bound = [&](double now) {
+  auto next_break = [&](double now) {
     while (k_break < breaks.size() && breaks[k_break] <= now + eps) ++k_break;
-    return k_break < breaks.size() ? breaks[k_break] - now : std::numeric_limits<double>::infinity();
+    return k_break < breaks.size() ? breaks[k_break] : std::numeric_limits<double>::infinity();
   };
   if (implicit) h = esdirk.initial_step(sys, t, x, f0, std::min(m.sim.max_step, T));
   while (res.status.code == RunStatus::Code::ok && t < T - eps) {
     double h_step;
     x_new = x;
-    const double t_break = implicit || adaptive ? t + break_bound(t) : std::numeric_limits<double>::infinity();
+    const double t_break = implicit || adaptive ? next_break(t) : std::numeric_limits<double>::infinity();
     sys.end_on_breakpoint(t_break);
     if (implicit) {
       // The last step is stretched to end on T rather than leave a sliver (within 10 %), unless it ends on

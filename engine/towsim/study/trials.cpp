@@ -173,10 +173,10 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
     current = q.label;
     double err_t = 0, err_s = 0;
     int n = 0;
+    // A value that rounds to zero at the printed 3 decimals prints as 0.000, not -0.000.
+    const auto shown = [](double v) { return std::abs(v) < 5e-4 ? 0.0 : v; };
     for (std::size_t k = 0; k < trials.size(); ++k) {
       const long i = row_of[k];
-      // A value that rounds to zero at the printed 3 decimals prints as 0.000, not -0.000.
-      const auto shown = [](double v) { return std::abs(v) < 5e-4 ? 0.0 : v; };
       const double towsim = towsim_value(r, q, i) * q.scale;
       const auto tv = trials[k].published.find(q.trials);
       const std::string label = std::string(q.label).substr(3) + " [" + q.unit + "]";
