@@ -379,3 +379,33 @@ TEST_CASE("the prescribed tow point's turn has phases and events too", "[navigat
   CHECK(r.events[1].kind == "turn_end");
   CHECK(r.events[1].time == Approx(end).margin(0.05));
 }
+
+TEST_CASE("heading mode: the one turn ends between steps, where esdirk3 and RK4 both put it", "[navigation][implicit]") {
+  // default.yaml: a 360 deg turn of 250 m diameter from 60 s, ending near t = 184 s. The end is a jump of
+  // dpsi_c/dt (and of the turned angle's own rate, U / R to 0): no implicit stage can straddle it. The turn
+  // ends between steps (the guidance state's flag), and error-controlled steps end on it (guidance_step_bound).
+  // Before, esdirk3 crossed it inside steps: 15 Newton failures with a fresh Jacobian there, steps down to
+  // 45 us. The bound's floor is 1 ms, so no step may be shorter.
+  const RunResult rk = fly(load("default.yaml", {"simulation.duration_s=200"}));
+  const RunResult ed = fly(load("default.yaml", {"simulation.duration_s=200", "simulation.integrator=esdirk3"}));
+  auto turn_end = [](const RunResult& r) {
+    for (const Event& e : r.events)
+      if (e.kind == "turn_end") return e.time;
+    return -1.0;
+  };
+  INFO("turn end: rk4 " << turn_end(rk) << " s, esdirk3 " << turn_end(ed) << " s; esdirk3 steps " << ed.stats.min_step
+                        << " .. " << ed.stats.max_step << " s, " << ed.stats.newton_failures << " Newton failures");
+  REQUIRE(turn_end(rk) > 150.0);
+  // RK4 ends it after the step (0.05 s) in which the turned angle passes 2 pi; esdirk3 within 1 ms of it.
+  CHECK(turn_end(ed) == Approx(turn_end(rk)).margin(0.051));
+  CHECK(ed.stats.min_step >= 0.999e-3);
+  // The heading turned: 2 pi, overshot by at most the last step's 1 ms (or RK4's 0.05 s) of turning at U / R.
+  const Model m = load("default.yaml", {});
+  const double rate = 6.0 / 125.0;  // above U / R (U about 5.1 m/s)
+  for (const RunResult* r : {&ed, &rk}) {
+    const double turned = r->final_state[m.layout.top.guidance + 1];
+    CHECK(turned >= 2.0 * kPi);
+    CHECK(turned - 2.0 * kPi <= rate * (r == &ed ? 1e-3 : 0.05));
+    CHECK(r->final_state[m.layout.top.guidance + 3] == 1.0);
+  }
+}

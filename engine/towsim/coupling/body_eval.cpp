@@ -73,7 +73,8 @@ void vehicle_eval(const Model& m, const Vehicle& v, const BodySlots& slots, doub
   for (int k = 0; k < kChannels; ++k) xdot[slots.control + k] = out.control.d_integral[k];
   xdot[slots.guidance] = out.control.d_guidance[0];
   xdot[slots.guidance + 1] = out.control.d_guidance[1];
-  xdot[slots.guidance + 2] = 0.0;  // the active waypoint: advanced between steps (run loop)
+  xdot[slots.guidance + 2] = 0.0;  // the active waypoint and the turn's end: advanced between steps (run loop)
+  xdot[slots.guidance + 3] = 0.0;
   if (out.control.guidance.rudder_override) out.control.channel[kChYaw] = 0.0;
   for (int i = 0; i < slots.surfaces; ++i) {
     double c = 0.0;

@@ -15,8 +15,9 @@
 //   engine     2: propeller shaft speed [rev/s], governor integral of the rpm error [rpm s]
 //   tanks      1 per ballast tank: water volume [m^3]
 //   fuel       1: fuel-bag fill fraction [-]
-//   guidance   3: heading command [rad], heading turned so far in the turn [rad], active waypoint k (the line
-//              from waypoint k - 1 to k; piecewise constant, advanced by the run loop between steps)
+//   guidance   4: heading command [rad], heading turned so far in the turn [rad], active waypoint k (the line
+//              from waypoint k - 1 to k), heading mode's one turn ended (0 or 1); the last two piecewise
+//              constant, advanced by the run loop between steps
 #pragma once
 
 namespace towsim {
@@ -36,7 +37,7 @@ struct StateLayout {
   int free_joints = 0;       ///< joints held in x (N-1, or N with a point bottom end)
   BodySlots top, bottom;
   int size = 0;
-  static constexpr int kTowfishControls = 4, kVehicleControls = 4, kEngineSize = 2, kGuidanceSize = 3;
+  static constexpr int kTowfishControls = 4, kVehicleControls = 4, kEngineSize = 2, kGuidanceSize = 4;
 
   int joint(int j) const { return joint_offset + 6 * (j - 1); }  ///< offset of joint j (1-based)
 };

@@ -59,7 +59,7 @@ GuidanceOutput guidance_law(const Guidance& g, const GuidanceInput& in, const do
       out.turn_id = out.turning ? 1 : 0;
       break;
     case Guidance::Mode::heading:
-      if (g.turn && in.t >= g.turn_start && (g.turn_angle <= 0.0 || state[1] < g.turn_angle)) {
+      if (g.turn && in.t >= g.turn_start && state[3] < 0.5) {
         out.psi_rate = g.turn_sign * in.speed / g.turn_radius;
         out.turned_rate = std::abs(out.psi_rate);
         out.turning = true;
@@ -117,6 +117,18 @@ double waypoint_step_bound(const Guidance& g, const Eigen::Vector2d& p, int k, d
   const double to_circle = (p - Eigen::Vector2d(b.x, b.y)).norm() - g.acceptance_radius;
   const double v = std::max(std::abs(speed), 0.1);
   return std::max(std::min(to_plane, to_circle), 0.05 * L) / v;
+}
+
+double turn_end_step_bound(const Guidance& g, double t, double turned, double speed) {
+  if (g.mode != Guidance::Mode::heading || !g.turn || g.turn_angle <= 0.0 || t < g.turn_start ||
+      turned >= g.turn_angle || !(speed > 0.0))
+    return std::numeric_limits<double>::infinity();
+  return std::max((g.turn_angle - turned) * g.turn_radius / speed * (1.0 + 1e-6), 1e-3);
+}
+
+bool turn_ended(const Guidance& g, double t, double turned) {
+  return g.mode == Guidance::Mode::heading && g.turn && g.turn_angle > 0.0 && t >= g.turn_start &&
+         turned >= g.turn_angle;
 }
 
 int next_waypoint(const Guidance& g, const Eigen::Vector2d& p, int k) {

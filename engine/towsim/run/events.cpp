@@ -58,6 +58,18 @@ bool power_limited(const Model& m, const Eigen::Ref<const Eigen::VectorXd>& x) {
   return propulsion(m.top.vehicle.propulsion, m.env.rho, x[B.engine], x[B.engine + 1], nu_r).limited;
 }
 
+double guidance_step_bound(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  if (m.top.type != CableEnd::Type::vehicle) return INFINITY;
+  const Guidance& g = m.top.vehicle.guidance;
+  const BodySlots& B = m.layout.top;
+  if (g.mode == Guidance::Mode::waypoints)
+    return waypoint_step_bound(g, x.segment<2>(B.pose), static_cast<int>(std::lround(x[B.guidance + 2])),
+                               x[B.pose + 7]);
+  if (g.mode != Guidance::Mode::heading || !g.turn || x[B.guidance + 3] >= 0.5) return INFINITY;
+  const BodyPose p = body_pose(x, B.pose);
+  return turn_end_step_bound(g, t, x[B.guidance + 1], relative_velocity(m.env, p.R, p.nu).head<3>().norm());
+}
+
 StepObserver::StepObserver(const Model& m, double t0, const Eigen::Ref<const Eigen::VectorXd>& x0) : m_(m) {
   observe(t0, x0);
 }
@@ -83,6 +95,13 @@ bool StepObserver::after_step(double t, Eigen::Ref<Eigen::VectorXd> x) {
     for (int w = k; w < next; ++w) events.push_back({t, "waypoint", "waypoint " + std::to_string(w)});
     if (next != k) {
       x[slot] = next;
+      changed = true;
+    }
+  }
+  if (m_.top.type == CableEnd::Type::vehicle) {
+    const int slot = m_.layout.top.guidance;
+    if (x[slot + 3] < 0.5 && turn_ended(m_.top.vehicle.guidance, t, x[slot + 1])) {
+      x[slot + 3] = 1.0;
       changed = true;
     }
   }

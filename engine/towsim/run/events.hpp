@@ -27,12 +27,19 @@ TurnState turn_state(const Model& m, double t, const Eigen::Ref<const Eigen::Vec
 /// Whether the tow vehicle's engine is power limited at x (false without a tow vehicle).
 bool power_limited(const Model& m, const Eigen::Ref<const Eigen::VectorXd>& x);
 
+/// The longest error-controlled step from (t, x) that does not fly past a discrete change of the tow
+/// vehicle's guidance: its active waypoint (waypoint_step_bound) or the end of heading mode's one turn
+/// (turn_end_step_bound). Infinite without either.
+double guidance_step_bound(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x);
+
 /// Follows a run step by step: applies the waypoint switching rule to x after each accepted step and
 /// records the events.
 class StepObserver {
  public:
   StepObserver(const Model& m, double t0, const Eigen::Ref<const Eigen::VectorXd>& x0);
-  /// After an accepted step to (t, x). Returns true when it changed x (the active waypoint advanced).
+  /// After an accepted step to (t, x). Returns true when the guidance changed discretely in or at the end
+  /// of the step, so that f jumped there: the active waypoint advanced (in x), or the one-turn maneuver
+  /// of heading mode ended.
   bool after_step(double t, Eigen::Ref<Eigen::VectorXd> x);
   void finish(double t, const std::string& status, const std::string& reason);
   std::vector<Event> events;

@@ -321,14 +321,8 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   Dopri5 dp(n, m.sim.rel_tol, m.sim.abs_tol);
   Esdirk32 esdirk(n, m.sim.rel_tol, m.sim.abs_tol);
   const bool implicit = m.sim.method == Simulation::Method::esdirk3;
-  // Error-controlled steps end before the vehicle flies past its active waypoint (nav/guidance_law.hpp).
-  const bool waypoints = m.top.type == CableEnd::Type::vehicle && m.top.vehicle.guidance.mode == Guidance::Mode::waypoints;
-  auto waypoint_bound = [&](const Eigen::VectorXd& s) {
-    if (!waypoints) return std::numeric_limits<double>::infinity();
-    const BodySlots& L = m.layout.top;
-    return waypoint_step_bound(m.top.vehicle.guidance, s.segment<2>(L.pose),
-                               static_cast<int>(std::lround(s[L.guidance + 2])), s[L.pose + 7]);
-  };
+  // Error-controlled steps end before the vehicle flies past its active waypoint or the end of its turn
+  // (run/events.hpp).
   // Error-controlled steps also end on the schedule's breakpoints (run/breakpoints.hpp).
   const std::vector<double> breaks = schedule_breakpoints(m);
   std::size_t k_break = 0;
@@ -345,7 +339,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     if (implicit) {
       // The last step is stretched to end on T rather than leave a sliver (within 10 %), unless it ends on
       // a breakpoint.
-      double h_try = std::min({h, m.sim.max_step, waypoint_bound(x), t_break - t}), h_next = h_try;
+      double h_try = std::min({h, m.sim.max_step, guidance_step_bound(m, t, x), t_break - t}), h_next = h_try;
       if (h_try >= (T - t) / 1.1 && t_break >= T) h_try = T - t;
       bool accepted = false;
       while (!(accepted = esdirk.try_step(sys, t, x_new, h_try, f0, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
@@ -361,7 +355,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
       ++sys.evaluations;
       if (h_try < T - t - eps || h_next < h) h = h_next;
     } else if (adaptive) {
-      double h_try = std::min({h, m.sim.max_step, T - t, waypoint_bound(x), t_break - t}), h_next = h_try;
+      double h_try = std::min({h, m.sim.max_step, T - t, guidance_step_bound(m, t, x), t_break - t}), h_next = h_try;
       bool accepted = false;
       while (!(accepted = dp.try_step(sys, t, x_new, h_try, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
         ++res.rejected;
@@ -392,7 +386,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     emit(t, t_new - t);
     sys.end_on_breakpoint(std::numeric_limits<double>::infinity());
     const bool on_break = t_new >= t_break - eps;  // f1 was its left limit, for the output above
-    const bool switched = observer.after_step(t_new, x_new);  // a discrete guidance change (a waypoint)
+    const bool switched = observer.after_step(t_new, x_new);  // a discrete guidance change (a waypoint, a turn's end)
     if (switched || on_break) {  // f at the step's end anew
       sys.derivative(t_new, x_new, f1);
       ++sys.evaluations;
