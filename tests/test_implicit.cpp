@@ -2,6 +2,7 @@
 // dense Jacobian of the ODE, the ESDIRK's order on closed-form ODEs, and the coupled runs' error against
 // tight-tolerance references as the tolerance shrinks.
 #include <catch2/catch.hpp>
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
@@ -355,4 +356,72 @@ TEST_CASE("towsim run -j 2 writes the same histories as -j 1", "[cli][implicit]"
   for (const char* c : {"tension_top", "depth", "rmv_roll", "rmv_engine_rpm"})
     CHECK(f1.read_doubles(std::string("/history/") + c) == f2.read_doubles(std::string("/history/") + c));
   CHECK(towsim::test::towsim_cli("run " + cfg + sets + " -j x -o " + (d.path / "3.h5").string()).code != 0);
+}
+
+TEST_CASE("esdirk3's kept Jacobian, turned about the vertical, is the Jacobian of the turned state", "[implicit]") {
+  // Mid-turn state of the coupled default (8 links), and the same state turned by 0.4 rad about the vertical:
+  // NED positions and velocities rotated, attitudes premultiplied by the yaw rotation, the heading command
+  // shifted; body-axis velocities, controls and tensions unchanged. The equations are symmetric under this
+  // (no current): f(turned x) is f(x) turned. So the solves with the Jacobian evaluated at x and turned
+  // (NewtonMatrix::turn_to) must equal the solves with the Jacobian evaluated at the turned state, within
+  // the forward differences' noise; unturned they differ by the rotation itself.
+  const Model m = load("default.yaml", {"cable.links=8", "simulation.integrator=esdirk3", "simulation.duration_s=100"});
+  const RunResult r = run_simulation(m, initial_state(m));
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  const Eigen::VectorXd& x = r.final_state;
+  const double t = m.sim.duration, delta = 0.4;
+  const Eigen::Matrix3d Rz = Eigen::AngleAxisd(delta, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  const Eigen::Quaterniond qz(Eigen::AngleAxisd(delta, Eigen::Vector3d::UnitZ()));
+  const StateLayout& L = m.layout;
+  auto turn = [&](Eigen::VectorXd v, bool tangent) {
+    for (const BodySlots* B : {&L.top, &L.bottom}) {
+      v.segment<3>(B->pose) = Rz * v.segment<3>(B->pose);
+      const Eigen::Quaterniond q(v[B->pose + 3], v[B->pose + 4], v[B->pose + 5], v[B->pose + 6]);
+      const Eigen::Quaterniond p = qz * q;  // linear in q: the same map for states and tangents
+      v.segment<4>(B->pose + 3) << p.w(), p.x(), p.y(), p.z();
+    }
+    for (int j = 1; j <= L.free_joints; ++j) {
+      v.segment<3>(L.joint(j)) = Rz * v.segment<3>(L.joint(j));
+      v.segment<3>(L.joint(j) + 3) = Rz * v.segment<3>(L.joint(j) + 3);
+    }
+    if (!tangent) v[L.top.guidance] += delta;  // the heading command shifts; its perturbations do not
+    return v;
+  };
+  const Eigen::VectorXd xr = turn(x, false);
+  Scratch s(m);
+  Eigen::VectorXd f(L.size), fr(L.size);
+  calc_derivative(m, t, x, s, f);
+  calc_derivative(m, t, xr, s, fr);
+  INFO("symmetry of f: |f(Qx) - Q f(x)| / |f| = " << (fr - turn(f, true)).norm() / f.norm());
+  REQUIRE((fr - turn(f, true)).norm() <= 1e-9 * f.norm());
+  const double gh = 0.5;
+  NewtonMatrix kept(m), fresh(m);
+  kept.evaluate(t, x, s);
+  REQUIRE(kept.factor(gh));
+  fresh.evaluate(t, xr, s);
+  REQUIRE(fresh.factor(gh));
+  double turned = 0.0, unturned = 0.0;
+  for (int trial = 0; trial < 3; ++trial) {
+    const Eigen::VectorXd b = Eigen::VectorXd::NullaryExpr(L.size, [&](Eigen::Index i) { return std::sin(1.0 + i * (trial + 1.3)); });
+    Eigen::VectorXd y = b, yk = b, yu = b;
+    fresh.solve(y);
+    kept.turn_to(t, x);
+    kept.solve(yu);
+    kept.turn_to(t, xr);
+    kept.solve(yk);
+    turned = std::max(turned, (yk - y).norm() / y.norm());
+    unturned = std::max(unturned, (yu - y).norm() / y.norm());
+  }
+  INFO("turned " << turned << ", unturned " << unturned);
+  CHECK(turned < 1e-5);
+  CHECK(unturned > 0.01);
+}
+
+TEST_CASE("esdirk3 keeps its Jacobian through the coupled default's steady turn", "[implicit]") {
+  // Measured: 65 Jacobians and 11 Newton failures with the yaw-turned Jacobian; 92 and 19 without it.
+  const Model m = load("default.yaml", {"simulation.integrator=esdirk3"});
+  const RunResult r = run_simulation(m, initial_state(m));
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  INFO(r.stats.jacobians << " Jacobians, " << r.stats.newton_failures << " Newton failures");
+  CHECK(r.stats.jacobians < 80);
 }

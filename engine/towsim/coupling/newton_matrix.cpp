@@ -7,6 +7,7 @@
 #include <omp.h>
 
 #include "towsim/coupling/derivative.hpp"
+#include "towsim/physics/tow_point.hpp"
 
 namespace towsim {
 
@@ -17,6 +18,20 @@ struct Group {
   int begin = 0, end = 0;
   std::vector<int> deps;
 };
+
+// The heading that the yaw rotation follows: the top body's yaw, else the prescribed tow point's course.
+double system_heading(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  if (m.layout.top.present()) {
+    const int q = m.layout.top.pose + 3;
+    const double w = x[q], a = x[q + 1], b = x[q + 2], c = x[q + 3];
+    return std::atan2(2.0 * (w * c + a * b), 1.0 - 2.0 * (b * b + c * c));
+  }
+  if (m.top.type == CableEnd::Type::prescribed) {
+    const Eigen::Vector3d v = tow_point(m.tow, t).v;
+    if (v.head<2>().norm() > 1e-9) return std::atan2(v.y(), v.x());
+  }
+  return 0.0;
+}
 
 }  // namespace
 
@@ -122,6 +137,19 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
     colours_[c].push_back(j);
   }
 
+  auto turn_body = [&](const BodySlots& B) {
+    if (!B.present()) return;
+    turned_.push_back({B.pose, B.pose + 1, false});
+    turned_.push_back({B.pose + 3, B.pose + 6, true});  // (w, z) and (x, y) of q_z(angle) q
+    turned_.push_back({B.pose + 4, B.pose + 5, true});
+  };
+  turn_body(L.top);
+  for (int j = 1; j <= nf; ++j) {
+    turned_.push_back({L.joint(j), L.joint(j) + 1, false});
+    turned_.push_back({L.joint(j) + 3, L.joint(j) + 4, false});
+  }
+  turn_body(L.bottom);
+
   jac_.assign(static_cast<std::size_t>(kl_ + ku_ + 1) * na_, 0.0);
   lu_.resize(na_, kl_, ku_);
   u0_.resize(na_);
@@ -153,6 +181,8 @@ void NewtonMatrix::colour_columns(double t, const std::vector<int>& colour, Work
 }
 
 int NewtonMatrix::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s) {
+  heading_ = system_heading(m_, t, x);
+  delta_ = 0.0;
   Work& w0 = work_[0];
   calc_derivative(m_, t, x, s, w0.xdot);
   for (int i = 0; i < n_; ++i) u0_[pos_state_[i]] = x[i];
@@ -178,11 +208,26 @@ bool NewtonMatrix::factor(double gh) {
   return lu_.factor();
 }
 
+void NewtonMatrix::turn_to(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
+  delta_ = std::remainder(system_heading(m_, t, x) - heading_, 6.28318530717958647692);
+}
+
+void NewtonMatrix::rotate(Eigen::Ref<Eigen::VectorXd> v, double angle) const {
+  const double c = std::cos(angle), s = std::sin(angle), ch = std::cos(0.5 * angle), sh = std::sin(0.5 * angle);
+  for (const Pair& p : turned_) {
+    const double cc = p.half ? ch : c, ss = p.half ? sh : s, a = v[p.i], b = v[p.j];
+    v[p.i] = cc * a - ss * b;
+    v[p.j] = ss * a + cc * b;
+  }
+}
+
 void NewtonMatrix::solve(Eigen::Ref<Eigen::VectorXd> rhs) {
+  if (delta_ != 0.0) rotate(rhs, -delta_);
   b_.setZero();
   for (int i = 0; i < n_; ++i) b_[pos_state_[i]] = rhs[i];
   lu_.solve(b_);
   for (int i = 0; i < n_; ++i) rhs[i] = b_[pos_state_[i]];
+  if (delta_ != 0.0) rotate(rhs, delta_);
 }
 
 }  // namespace towsim

@@ -20,6 +20,16 @@
 // factored by banded LU with partial pivoting. The constraint rows are scaled by gh so that both row
 // kinds have the same magnitude; that does not change the solution.
 //
+// Yaw symmetry. The equations are unchanged by a rotation about the vertical: NED positions and velocities
+// (joints, body origins) rotate, body attitudes are premultiplied by the yaw rotation, and everything in
+// body axes, the tensions and the control and guidance states stay (a heading command shifts, so its
+// perturbations stay). With Q that linear map, f(Q x) = Q f(x), so J(Q x) = Q J(x) Q^T and
+// (I - gh J(Q x))^-1 = Q (I - gh J(x))^-1 Q^T. A Jacobian kept from an earlier step is therefore turned by
+// the system's heading change since it was evaluated (the top body's yaw, or the prescribed tow point's
+// course) before it is used: in a steady turn it stays exact, where unturned it went stale within a few
+// steps. A current, waypoint lines and fixed heading targets break the symmetry; that only makes a kept
+// Jacobian less exact, which costs Newton iterations, never accuracy.
+//
 // The colours' evaluations are independent (each a pure function of t and its perturbed u), so with
 // threads > 1 they are shared out over OpenMP threads, each with its own Scratch and vectors. Every column
 // is computed from the same inputs on any thread, so the Jacobian, and the run, are the same bit for bit
@@ -45,7 +55,9 @@ class NewtonMatrix {
   int evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s);
   /// Factors the augmented matrix for this gh with the last evaluated Jacobian; false if singular.
   bool factor(double gh);
-  /// rhs <- (I - gh J)^-1 rhs.
+  /// Turns the kept Jacobian to the heading of (t, x) for the solves that follow (yaw symmetry, above).
+  void turn_to(double t, const Eigen::Ref<const Eigen::VectorXd>& x);
+  /// rhs <- (I - gh J)^-1 rhs, with J turned to the heading of the last turn_to.
   void solve(Eigen::Ref<Eigen::VectorXd> rhs);
   int lower() const { return kl_; }
   int upper() const { return ku_; }
@@ -58,6 +70,14 @@ class NewtonMatrix {
   int n_ = 0, nt_ = 0, na_ = 0, kl_ = 0, ku_ = 0;
   std::vector<int> pos_state_, pos_tension_;  ///< augmented index of state i, of the tension of link k
   std::vector<char> is_constraint_;           ///< per augmented index
+  struct Pair {
+    int i, j;
+    bool half;  ///< a quaternion's pair, turned by half the angle
+  };
+  std::vector<Pair> turned_;  ///< state pairs that the yaw rotation turns
+  double heading_ = 0.0;      ///< the system's heading where the Jacobian was evaluated [rad]
+  double delta_ = 0.0;        ///< the heading change since, which the solves turn by [rad]
+  void rotate(Eigen::Ref<Eigen::VectorXd> v, double angle) const;
   std::vector<std::vector<std::pair<int, int>>> rows_;  ///< per column: the row ranges it can touch
   std::vector<std::vector<int>> colours_;     ///< columns perturbed together in one evaluation
   std::vector<double> jac_;                   ///< band of dR/du, (kl + ku + 1) x na, column-major

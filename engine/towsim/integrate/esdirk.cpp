@@ -22,7 +22,6 @@ constexpr double kB[4] = {kA[3][0], kA[3][1], kA[3][2], kGamma};
 constexpr double kBh[4] = {2756255671327.0 / 12835298489170.0, -10771552573575.0 / 22201958757719.0,
                            9247589265047.0 / 10645013368117.0, 2193209047091.0 / 5459859503100.0};
 constexpr int kMaxIterations = 10;
-constexpr double kNewtonTol = 0.1;  // of the error tolerance, in the same weighted norm
 constexpr int kFreshSteps = 4;      // steps that get a new Jacobian each after one failed with an old one
 
 }  // namespace
@@ -34,7 +33,10 @@ void StepStats::accept(double h) {
 }
 
 Esdirk32::Esdirk32(int n, double rtol, double atol)
-    : rtol_(rtol), atol_(atol), base_(n), z_(n), fz_(n), del_(n), w_(n), err_(n) {
+    : rtol_(rtol),
+      atol_(atol),
+      newton_tol_(std::max(10.0 * std::numeric_limits<double>::epsilon() / rtol, std::min(0.03, std::sqrt(rtol)))),
+      base_(n), z_(n), fz_(n), del_(n), w_(n), err_(n) {
   for (auto& k : k_) k.resize(n);
 }
 
@@ -78,7 +80,7 @@ bool Esdirk32::newton(OdeSystem& sys, double t, double gh) {
       if (!jac_fresh_ && (theta > 0.6 || it >= 4)) jac_stale_ = true;
     }
     prev = nd;
-    if (eta * nd <= kNewtonTol || nd == 0.0) {
+    if (eta * nd <= newton_tol_ || nd == 0.0) {
       eta_ = eta;
       return true;
     }
@@ -97,6 +99,7 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
     jac_stale_ = false;
     gh_factored_ = -1.0;
   }
+  sys.newton_at(t, x);
   const double gh = kGamma * h;
   if (gh != gh_factored_) {
     ++stats_.factorizations;

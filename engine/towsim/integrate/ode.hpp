@@ -23,6 +23,9 @@ class OdeSystem {
   virtual void newton_jacobian(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& /*x*/) {}
   virtual bool newton_factor(double /*gh*/) { return false; }
   virtual void newton_solve(Eigen::Ref<Eigen::VectorXd> /*rhs*/) {}
+  /// The start (t, x) of the step whose stages the coming solves serve: a system may adapt its kept J to
+  /// it (an exact symmetry of its equations), without a new factorization.
+  virtual void newton_at(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& /*x*/) {}
   long evaluations = 0;
 };
 
@@ -95,7 +98,10 @@ struct StepStats {
 /// embedded second-order solution for error control. Each implicit stage is solved by a simplified Newton
 /// iteration with (I - gamma h J) from the system, started from the cubic through the last step's ends;
 /// J is re-evaluated only when the iterations slow down or fail (then also at the next 4 steps' starts),
-/// up to 10 iterations a stage, and the matrix refactored only when
+/// and the system is told each step's start so that it can carry a kept J along an exact symmetry,
+/// up to 10 iterations a stage, each stage's iterations stopped when their estimated error is below
+/// min(0.03, sqrt(rtol)) of the error tolerance (Hairer & Wanner's choice in RADAU5; 0.01 at the default
+/// rtol 1e-4), and the matrix refactored only when
 /// gamma h changes (the step is kept when the controller would change it by less than 20 %). A Newton
 /// failure with a fresh J halves the step and holds later steps below 3/4 of the failed one, a bound that
 /// grows 2 % per accepted step (a kink in f, such as an actuator's rate limit, makes a large step fail
@@ -118,7 +124,7 @@ class Esdirk32 {
   void restart() { prev_valid_ = false; }
 
  private:
-  double rtol_, atol_, eta_ = 1.0, gh_factored_ = -1.0;
+  double rtol_, atol_, newton_tol_, eta_ = 1.0, gh_factored_ = -1.0;
   bool jac_valid_ = false, jac_fresh_ = false, jac_stale_ = false, prev_valid_ = false;
   int fresh_steps_ = 0;  ///< steps still to start with a new Jacobian
   StepStats stats_;

@@ -48,6 +48,7 @@ class CoupledSystem : public OdeSystem {
   }
   bool newton_factor(double gh) override { return newton_->factor(gh); }
   void newton_solve(Eigen::Ref<Eigen::VectorXd> rhs) override { newton_->solve(rhs); }
+  void newton_at(double t, const Eigen::Ref<const Eigen::VectorXd>& x) override { newton_->turn_to(t, x); }
 
  private:
   const Model& m_;
