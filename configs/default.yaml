@@ -20,8 +20,7 @@ towfish:
   control: {depth_setpoint_m: 100}
 simulation:
   duration_s: 300
-  integrator: rk4
-  step_s: 0.05
+  integrator: esdirk3  # implicit, error-controlled: tolerances, never a step (docs/implicit.md)
 output:
   rate_hz: 10
   shape_interval_s: 10

@@ -19,8 +19,7 @@ tow_point:
   turn: {diameter_m: 250, direction: starboard, start_s: 60, angle_deg: 360}
 simulation:
   duration_s: 300
-  integrator: rk4
-  step_s: 0.05
+  integrator: esdirk3  # implicit, error-controlled: tolerances, never a step (docs/implicit.md)
 output:
   rate_hz: 10
   shape_interval_s: 10

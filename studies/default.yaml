@@ -5,7 +5,7 @@
 # fraction of each case in the study file's results.
 name: default
 base: ../configs/default.yaml
-set: {simulation.duration_s: 200, simulation.step_s: 0.05, vehicle.guidance.turn.start_s: 30}
+set: {simulation.duration_s: 200, vehicle.guidance.turn.start_s: 30}
 design: grid
 factors:
   - {key: cable.length_m, values: [160, 250]}

@@ -5,7 +5,7 @@
 #     --z tension_top_turn_max --reduce max --png results/envelope-tension.png
 name: envelope
 base: ../configs/prescribed.yaml
-set: {simulation.duration_s: 220, simulation.step_s: 0.05, tow_point.turn.start_s: 30}
+set: {simulation.duration_s: 220, tow_point.turn.start_s: 30}
 design: grid
 factors:
   - {key: towfish.control.depth_setpoint_m, range: {from: 20, to: 120, step: 10}}

@@ -3,7 +3,7 @@
 #   towsim table results/monte-carlo.h5 --stats --exceed tension_top_turn_max=7500
 name: monte-carlo
 base: ../configs/prescribed.yaml
-set: {simulation.duration_s: 220, simulation.step_s: 0.05, tow_point.turn.start_s: 30}
+set: {simulation.duration_s: 220, tow_point.turn.start_s: 30}
 design: monte_carlo
 samples: 200
 seed: 20261213

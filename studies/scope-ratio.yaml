@@ -1,7 +1,7 @@
 # Tied factors: the scope follows the depth set point (scope = 2.5 x depth), over depth and speed.
 name: scope-ratio
 base: ../configs/prescribed.yaml
-set: {simulation.duration_s: 200, simulation.step_s: 0.05, tow_point.turn.start_s: 30}
+set: {simulation.duration_s: 200, tow_point.turn.start_s: 30}
 design: grid
 factors:
   - {key: towfish.control.depth_setpoint_m, values: [40, 60, 80, 100, 120]}

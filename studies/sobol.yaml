@@ -2,7 +2,7 @@
 # N = 128 base samples, N (d + 2) = 640 runs. Then: towsim sobol results/sobol.h5 --z tension_top_turn_max
 name: sobol
 base: ../configs/prescribed.yaml
-set: {simulation.duration_s: 220, simulation.step_s: 0.05, tow_point.turn.start_s: 30}
+set: {simulation.duration_s: 220, tow_point.turn.start_s: 30}
 design: saltelli
 samples: 128
 seed: 7

@@ -128,7 +128,7 @@ end_body:
     drag_coeff: 0.77
     diameter_m: 0.736
 tow_point: {motion: straight, speed_m_s: 1.0}
-simulation: {duration_s: 10, step_s: 0.01}
+simulation: {duration_s: 10, integrator: rk4, step_s: 0.01}
 )";
 
 // Replaces the only occurrence of `from` in `text` by `to`.
@@ -238,7 +238,7 @@ TEST_CASE("config: missing required keys", "[config]") {
   }
   SECTION("end_body.sphere.mass_kg absent and the simulation section absent") {
     std::string text = edit(kSphereCase, "    mass_kg: 1135\n", "");
-    text = edit(text, "simulation: {duration_s: 10, step_s: 0.01}\n", "");
+    text = edit(text, "simulation: {duration_s: 10, integrator: rk4, step_s: 0.01}\n", "");
     const auto ps = problems_of_text(text);
     INFO(dump(ps));
     // A missing section also reports each of its required keys.
@@ -320,7 +320,7 @@ simulation: {duration_s: 10}
 
 TEST_CASE("config: invalid choices", "[config]") {
   std::string text = edit(kSphereCase, "law: bare", "law: rope");
-  text = edit(text, "duration_s: 10,", "duration_s: 10, integrator: euler,");
+  text = edit(text, "integrator: rk4,", "integrator: euler,");
   const auto ps = problems_of_text(text);
   INFO(dump(ps));
   CHECK(ps.size() == 2);
@@ -391,7 +391,7 @@ TEST_CASE("config: several errors in one document are all reported at once", "[c
   std::string text = edit(kSphereCase, "links: 10", "links: many");
   text = edit(text, "law: bare", "law: rope");
   text = edit(text, "drag_coeff: 0.77", "drag_coeff: -0.77\n    colour: yellow");
-  text = edit(text, "simulation: {duration_s: 10, step_s: 0.01}", "simulation: {step_s: 0}");
+  text = edit(text, "simulation: {duration_s: 10, integrator: rk4, step_s: 0.01}", "simulation: {integrator: rk4, step_s: 0}");
   const auto ps = problems_of_text(text);
   INFO(dump(ps));
   CHECK(ps.size() >= 3);
@@ -631,4 +631,30 @@ simulation: {duration_s: 10}
   CHECK(m.bottom.towfish.control.depth.kp == Approx(0.5));
   CHECK(m.bottom.towfish.control.depth.ki == Approx(0.002));
   CHECK(m.bottom.towfish.control.depth.kd == Approx(0.05));
+}
+
+TEST_CASE("config: esdirk3 is the default integrator, and keys it would not use are refused", "[config]") {
+  // The sphere case without an integrator line: esdirk3, with its default tolerances and largest step.
+  const std::string text = edit(kSphereCase, "simulation: {duration_s: 10, integrator: rk4, step_s: 0.01}",
+                                "simulation: {duration_s: 10}");
+  const towsim::Model m = load_model_string(text, kInline);
+  CHECK(m.sim.method == towsim::Simulation::Method::esdirk3);
+  CHECK(m.sim.rel_tol == 1e-4);
+  CHECK(m.sim.abs_tol == 1e-6);
+  CHECK(m.sim.max_step == 5.0);
+  // A step for it would be ignored: an error, at the key, saying what to give instead.
+  const std::string stepped = edit(kSphereCase, "integrator: rk4, ", "");
+  auto ps = problems_of_text(stepped);
+  REQUIRE(ps.size() == 1);
+  check(ps, "simulation.step_s", kInline, line_of(stepped, "step_s: 0.01"), "0.01", "esdirk3 (the default integrator) chooses its own steps");
+  CHECK_THAT(ps[0].message, Contains("integrator: rk4"));
+  // jacobian_refresh_steps belongs to ros2 alone.
+  ps = problems_of_text(kSphereCase, {"simulation.jacobian_refresh_steps=4"});
+  REQUIRE(ps.size() == 1);
+  CHECK(ps[0].key == "simulation.jacobian_refresh_steps");
+  CHECK_THAT(ps[0].message, Contains("ros2 only"));
+  CHECK_NOTHROW(load_model_string(kSphereCase, kInline, {"simulation.integrator=ros2", "simulation.jacobian_refresh_steps=4"}));
+  // Removing the key switches a fixed-step configuration to the default.
+  CHECK(load_model_string(kSphereCase, kInline, {"simulation.integrator=null", "simulation.step_s=null"}).sim.method ==
+        towsim::Simulation::Method::esdirk3);
 }

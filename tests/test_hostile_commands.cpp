@@ -18,7 +18,7 @@ const std::string kConfigs = TOWSIM_CONFIG_DIR;
 const std::string kStudies = kConfigs + "/../studies";
 const std::string kPrescribed = kConfigs + "/prescribed.yaml";
 const std::string kFigure8 = kConfigs + "/figure8.yaml";
-const std::string kShort = " --set simulation.duration_s=10 --set simulation.step_s=0.05";
+const std::string kShort = " --set simulation.duration_s=10";
 
 std::string study_text(const std::string& name, const std::string& body) {
   return "name: " + name + "\nbase: " + kPrescribed + "\nset: {simulation.duration_s: 2}\n" + body;

@@ -24,7 +24,11 @@ const auto sh = [](const std::string& args, int seconds = 30) { return towsim::t
 const std::string kCfg = std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml";
 
 std::string study_text(const std::string& body, const std::string& head = "name: t\n") {
-  return head + "base: " + kCfg + "\nset: {simulation.duration_s: 10}\n" + body;  // (the base's step is 0.05 s)
+  return head + "base: " + kCfg + "\nset: {simulation.duration_s: 10}\n" + body;
+}
+// The same with the fixed-step RK4, for studies whose factor is its step.
+std::string rk4_study_text(const std::string& body) {
+  return "name: t\nbase: " + kCfg + "\nset: {simulation.duration_s: 10, simulation.integrator: rk4}\n" + body;
 }
 const std::string kList = "design: list\nfactors:\n  - {key: tow_point.speed_kn, values: [9, 10]}\n";
 
@@ -84,13 +88,13 @@ TEST_CASE("hostile inputs end in a clear message and a documented exit code", "[
       {"check " + kCfg + " --set 'towfish.fins=[]' --set towfish.fins.0.name=x", 2, "'towfish.fins' is an empty list"},
       {"check " + kCfg + " --set cable.links=1e99", 2, "must be an integer"},
       // Numbers and sizes
-      {"check " + kCfg + " --set simulation.step_s=1e-310", 7, "integration steps"},
-      {"check " + kCfg + " --set simulation.step_s=1e400", 2, "too large for a number"},
-      {"check " + kCfg + " --set simulation.step_s=nan", 2, "simulation.step_s"},
-      {"check " + kCfg + " --set simulation.step_s=inf", 2, "simulation.step_s"},
-      {"check " + kCfg + " --set simulation.step_s=0x10", 0, "ok"},
-      {"check " + kCfg + " --set simulation.duration_s=1e9 --set simulation.step_s=1e-6", 7, "integration steps"},
-      {"run " + kCfg + " --set simulation.duration_s=1e9 --set simulation.step_s=1e-6 -o " + (d / "r.h5"), 7,
+      {"check " + kCfg + " --set simulation.integrator=rk4 --set simulation.step_s=1e-310", 7, "integration steps"},
+      {"check " + kCfg + " --set simulation.integrator=rk4 --set simulation.step_s=1e400", 2, "too large for a number"},
+      {"check " + kCfg + " --set simulation.integrator=rk4 --set simulation.step_s=nan", 2, "simulation.step_s"},
+      {"check " + kCfg + " --set simulation.integrator=rk4 --set simulation.step_s=inf", 2, "simulation.step_s"},
+      {"check " + kCfg + " --set simulation.integrator=rk4 --set simulation.step_s=0x10", 0, "ok"},
+      {"check " + kCfg + " --set simulation.duration_s=1e9 --set simulation.integrator=rk4 --set simulation.step_s=1e-6", 7, "integration steps"},
+      {"run " + kCfg + " --set simulation.duration_s=1e9 --set simulation.integrator=rk4 --set simulation.step_s=1e-6 -o " + (d / "r.h5"), 7,
        "--allow-large"},
       {"check " + kCfg + " --set output.rate_hz=1e9", 7, "output.rate_hz"},
       {"check " + kCfg + " --set output.shape_interval_s=1e-7", 7, "shape snapshots"},
@@ -259,7 +263,7 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
        "key 'factors.0.base' = '1e400': is too large for a number"},
       {"s48.yaml", study_text("design: list\nfactors:\n  - key: tow_point.speed_kn\n    values: [9, 10]\n    key: towfish.mass_kg\n"), 2,
        "key 'factors.0.key': duplicate key (first given at line 6)"},
-      {"s49.yaml", study_text("design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 1e-9]}\n"), 7,
+      {"s49.yaml", rk4_study_text("design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 1e-9]}\n"), 7,
        "case 1 of the study is too large: 1e+10 integration steps"},
       // Found by the fuzzer: a factor that is a plain value before a mapping escaped as a yaml-cpp
       // "operator[] call on a scalar" (exit 1).
@@ -287,9 +291,9 @@ TEST_CASE("every documented exit code is reached", "[cli][exit]") {
   seen[0] = sh("check " + kCfg);
   seen[1] = sh("table " + d.file("not.h5", "this is not HDF5\n"));
   seen[2] = sh("check " + kCfg + " --set cable.diameter_m=-1");
-  seen[3] = sh("run " + kCfg + " --set simulation.duration_s=10 --set simulation.step_s=5 -o " + (d / "div.h5"));
+  seen[3] = sh("run " + kCfg + " --set simulation.duration_s=10 --set simulation.integrator=rk4 --set simulation.step_s=5 -o " + (d / "div.h5"));
   seen[4] = sh("trim " + kCfg + " --set towfish.control.depth_setpoint_m=240");
-  const std::string ff = d.file("ff.yaml", study_text("design: list\nfactors:\n  - {key: simulation.step_s, values: [5.0, 0.05]}\n"));
+  const std::string ff = d.file("ff.yaml", rk4_study_text("design: list\nfactors:\n  - {key: simulation.step_s, values: [5.0, 0.05]}\n"));
   seen[5] = sh("study " + ff + " -q -j 1 --fail-fast -o " + (d / "ff.h5"));
   // 6 (a failed write) is reached for real in test_reliability.cpp (RLIMIT_FSIZE); here: an unwritable folder.
   fs::create_directories(d.path / "ro");

@@ -254,7 +254,7 @@ TEST_CASE("towsim run writes the integrator's step statistics", "[cli][h5][impli
   const auto out = d.path / "run.h5";
   const std::string cfg = std::string(TOWSIM_CONFIG_DIR) + "/oracles/steady_tow_1000m.yaml";
   const auto rk4 = towsim::test::towsim_cli("run " + cfg + " --set simulation.duration_s=5 --set simulation.integrator=rk4 "
-                                            "--set simulation.step_s=0.05 -o " + out.string());
+                                            "--set simulation.step_s=0.05 --set simulation.jacobian_refresh_steps=null -o " + out.string());
   REQUIRE(rk4.code == 0);
   {
     const auto f = towsim::io::H5File::open_read(out.string());
@@ -263,7 +263,8 @@ TEST_CASE("towsim run writes the integrator's step statistics", "[cli][h5][impli
     CHECK(f.attr_double("/", "step_max_s") == Approx(0.05));
   }
   const auto es = towsim::test::towsim_cli("run " + cfg + " --set simulation.duration_s=60 "
-                                           "--set simulation.integrator=esdirk3 -o " + out.string());
+                                           "--set simulation.integrator=esdirk3 --set simulation.step_s=null --set simulation.jacobian_refresh_steps=null -o " +
+                                               out.string());
   REQUIRE(es.code == 0);
   CHECK_THAT(es.out, Catch::Contains("Newton failures"));
   const auto f = towsim::io::H5File::open_read(out.string());

@@ -35,9 +35,12 @@ struct TempDir {
   std::string operator/(const std::string& name) const { return (path / name).string(); }
 };
 
-std::string write_study(const TempDir& d, const std::string& body, const std::string& name = "study.yaml") {
+// rk4: the fixed-step integrator, for studies whose factor is its step.
+std::string write_study(const TempDir& d, const std::string& body, const std::string& name = "study.yaml",
+                        bool rk4 = false) {
   const std::string text = "name: t\nbase: " + std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml\n" +
-                           "set: {simulation.duration_s: 20, tow_point.turn.start_s: 5}\n" + body;
+                           "set: {simulation.duration_s: 20, tow_point.turn.start_s: 5" +
+                           (rk4 ? ", simulation.integrator: rk4" : "") + "}\n" + body;
   std::ofstream(d / name) << text;
   return d / name;
 }
@@ -145,7 +148,7 @@ TEST_CASE("a changed base configuration is found by the fingerprint", "[study][r
   fs::copy_file(std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml", base);
   // The copied base includes files relative to configs/: point the study at a wrapper including it.
   std::ofstream(d / "wrap.yaml") << "include: " << TOWSIM_CONFIG_DIR << "/prescribed.yaml\n";
-  const std::string study_text = "name: t\nbase: wrap.yaml\nset: {simulation.duration_s: 10, simulation.step_s: 0.05}\n"
+  const std::string study_text = "name: t\nbase: wrap.yaml\nset: {simulation.duration_s: 10}\n"
                                  "design: list\nfactors:\n  - {key: tow_point.speed_kn, values: [9, 10]}\n";
   std::ofstream(d / "s.yaml") << study_text;
   const std::string out = d / "out.h5";
@@ -258,7 +261,7 @@ TEST_CASE("towsim run on a full disk: exit 6, one message, no file at the final 
 
 TEST_CASE("a case beyond the run limits is recorded as an error, not run", "[study][limits][reliability]") {
   TempDir d("limits");
-  const StudyDef s = load_study(write_study(d, "design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 1e-9]}\n"));
+  const StudyDef s = load_study(write_study(d, "design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 1e-9]}\n", "study.yaml", true));
   const ExecReport r = run_study(s, options(d / "out.h5"));
   REQUIRE(r.complete);
   CHECK(r.failed == 1);

@@ -29,7 +29,7 @@ const std::string kCfg = std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml";
 // the 120 m scope, so cases 4 to 7 are infeasible (a cross-check: the study runs them and records why).
 std::string grid_study(const std::string& extra = "") {
   return "name: g\nbase: " + kCfg +
-         "\nset: {simulation.duration_s: 6, simulation.step_s: 0.05, tow_point.turn.start_s: 2, cable.length_m: 120}\n"
+         "\nset: {simulation.duration_s: 6, tow_point.turn.start_s: 2, cable.length_m: 120}\n"
          "design: grid\nfactors:\n"
          "  - {key: towfish.control.depth_setpoint_m, values: [60, 150]}\n"
          "  - {key: tow_point.speed_kn, values: [8, 10]}\n"
@@ -303,7 +303,7 @@ TEST_CASE("table and envelope say what a run file or a Monte Carlo file is inste
   CHECK_THAT(t.out, Catch::Contains("is a run file (towsim run), not a study file"));
   CHECK_THAT(t.out, !Catch::Contains("attribute 'study' not found"));
   const std::string mc = d.file("mc.yaml", "name: mc\nbase: " + kCfg +
-                                                "\nset: {simulation.duration_s: 2, simulation.step_s: 0.05}\n"
+                                                "\nset: {simulation.duration_s: 2}\n"
                                                 "design: monte_carlo\nsamples: 3\nfactors:\n"
                                                 "  - {key: tow_point.speed_kn, distribution: {type: uniform, low: 8, high: 10}}\n"
                                                 "  - {key: towfish.mass_kg, distribution: {type: normal, mean: 530, sd: 5}}\n");
@@ -318,7 +318,7 @@ TEST_CASE("towsim sobol flags an index whose interval is wider than --max-width 
           "[study][cli][sobol]") {
   TempDir d("sobol");
   const std::string study = d.file("s.yaml", "name: s\nbase: " + kCfg +
-                                                 "\nset: {simulation.duration_s: 2, simulation.step_s: 0.05}\n"
+                                                 "\nset: {simulation.duration_s: 2}\n"
                                                  "design: saltelli\nsamples: 8\nfactors:\n"
                                                  "  - {key: tow_point.speed_kn, distribution: {type: uniform, low: 8, high: 10}}\n"
                                                  "  - {key: towfish.mass_kg, distribution: {type: uniform, low: 500, high: 560}}\n");

@@ -274,8 +274,10 @@ TEST_CASE("MPI master/worker with 2 ranks gives the same results", "[study][engi
 TEST_CASE("a failing case is recorded with its reason and the study goes on", "[study][engine][failure]") {
   const fs::path d = temp_dir("fail");
   const StudyDef s = load_study(write_study(
-      d, "design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 5.0, 0.05, 0.05]}\n"
-         "  - {key: towfish.control.depth_setpoint_m, values: [80, 80, 240, 400]}\n"));
+      d,
+      "design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 5.0, 0.05, 0.05]}\n"
+      "  - {key: towfish.control.depth_setpoint_m, values: [80, 80, 240, 400]}\n",
+      "20", ", simulation.integrator: rk4"));
   const auto r = run_study(s, options((d / "f.h5").string(), 2));
   REQUIRE(r.complete);
   CHECK(r.failed == 3);

@@ -46,7 +46,7 @@ TEST_CASE("towsim --version prints the version and git commit, which every outpu
   REQUIRE(sh("run " + kCfg + " --set simulation.duration_s=1 -o " + (d / "r.h5")).code == 0);
   CHECK(H5File::open_read(d / "r.h5").attr_string("/", "source") == kVersion);
   const std::string study = d.file("s.yaml", "name: s\nbase: " + kCfg +
-                                                 "\nset: {simulation.duration_s: 1, simulation.step_s: 0.05}\n"
+                                                 "\nset: {simulation.duration_s: 1}\n"
                                                  "design: list\nfactors:\n  - {key: tow_point.speed_kn, values: [9]}\n");
   REQUIRE(sh("study " + study + " -q -o " + (d / "s.h5")).code == 0);
   const H5File s = H5File::open_read(d / "s.h5");
@@ -82,7 +82,7 @@ TEST_CASE("a study off a terminal prints a progress line every 3 s while it runs
   TempDir d("progress");
   // About 8 s of work on one thread: 16 cases of 240 s at a 0.01 s step (0.5 s each).
   const std::string study = d.file("p.yaml", "name: p\nbase: " + kCfg +
-                                                 "\nset: {simulation.duration_s: 240, simulation.step_s: 0.01}\n"
+                                                 "\nset: {simulation.duration_s: 240, simulation.integrator: rk4, simulation.step_s: 0.01}\n"
                                                  "design: grid\nfactors:\n"
                                                  "  - {key: tow_point.speed_kn, range: {from: 8, to: 10, count: 16}}\n");
   const auto r = sh("study " + study + " -j 1 -o " + (d / "p.h5"), 1800);  // (minutes under ASan: its lines count the same)
@@ -110,7 +110,7 @@ TEST_CASE("towsim plot draws a run, a study case, every case and an envelope map
   check_png(d / "r-shape.png");
   const std::string study =
       d.file("g.yaml", "name: g\nbase: " + kCfg +
-                           "\nset: {simulation.duration_s: 6, simulation.step_s: 0.05, tow_point.turn.start_s: 2, "
+                           "\nset: {simulation.duration_s: 6, tow_point.turn.start_s: 2, "
                            "cable.length_m: 120}\ndesign: grid\nfactors:\n"
                            "  - {key: towfish.control.depth_setpoint_m, values: [60, 150]}\n"
                            "  - {key: tow_point.speed_kn, values: [8, 10]}\n");

@@ -177,8 +177,11 @@ TEST_CASE("RMV alone: depth and pitch return to their set points after a disturb
 TEST_CASE("limit: an infinitely heavy tow vehicle reproduces the prescribed tow point", "[vehicle][limit]") {
   // The vehicle's whole mass matrix x 1e6 (loads unchanged, so it stays in trim) moves at its
   // trim velocity; the towfish is disturbed by a depth step of its autopilot; the prescribed run tows the
-  // same cable and towfish from the same point at the same velocity.
-  Model heavy = load("default.yaml", {"vehicle.guidance.turn=null", "simulation.duration_s=60"});
+  // same cable and towfish from the same point at the same velocity. Both at RK4's fixed step, so that the
+  // two runs' integration errors are alike and far below the bounds (under esdirk3 at its default
+  // tolerances, two different step sequences differ by 5.9e-4 of tension and 1.3 mm of depth).
+  Model heavy = load("default.yaml", {"vehicle.guidance.turn=null", "simulation.duration_s=60",
+                                      "simulation.integrator=rk4", "simulation.step_s=0.05"});
   SteadyState ss = trim(heavy);
   const Eigen::Vector3d tow0 = joint_position(heavy, 0.0, ss.x, 0);
   heavy.top.vehicle.inertia_scale = 1e6;
@@ -190,7 +193,7 @@ TEST_CASE("limit: an infinitely heavy tow vehicle reproduces the prescribed tow 
   speed << "tow_point.speed_m_s=" << ss.vehicle.speed;
   depth << "tow_point.depth_m=" << tow0.z();
   Model pres = load("prescribed.yaml", {"tow_point.motion=straight", "tow_point.speed_kn=null", speed.str(), depth.str(),
-                                        "simulation.duration_s=60"});
+                                        "simulation.duration_s=60", "simulation.integrator=rk4", "simulation.step_s=0.05"});
   const Eigen::VectorXd xp = trim(pres).x;
   pres.bottom.towfish.control.depth_setpoint = 90.0;
   const RunResult b = run_simulation(pres, xp);
@@ -234,7 +237,7 @@ TEST_CASE("Newton's third law at both tow points, and each body obeys M nudot = 
 TEST_CASE("momentum: fluid loads and thrust off, the horizontal momentum of RMV + cable + towfish is conserved",
           "[vehicle][conservation]") {
   // Only gravity, buoyancy and the mast's hydrostatics act (all vertical): horizontal momentum stays.
-  const std::vector<std::string> sets = {"vehicle.guidance.turn=null", "simulation.duration_s=3", "simulation.step_s=0.005",
+  const std::vector<std::string> sets = {"vehicle.guidance.turn=null", "simulation.duration_s=3", "simulation.integrator=rk4", "simulation.step_s=0.005",
                                          "vehicle.control.enabled=false", "towfish.control.enabled=false"};
   const Eigen::VectorXd x0 = trim(load("default.yaml", sets)).x;  // a state away from equilibrium once fluid is off
   std::vector<std::string> off = sets;
@@ -269,7 +272,7 @@ TEST_CASE("mast: released at rest, the vehicle heaves to the depth where the mas
   Model m = alone({"vehicle.mast.x_m=0", "vehicle.mass.fixed_cg_m=[0, 0, 0.257]", "vehicle.tanks.0.position_m=[0, 0, 0.1]",
                    "vehicle.tanks.1.position_m=[0, 0, 0.1]", "vehicle.tanks.0.fill=1", "vehicle.tanks.1.fill=1", "vehicle.fuel.position_m=[0, 0, 0.25]",
                    "vehicle.control.enabled=false", "vehicle.guidance.turn=null", "simulation.duration_s=1500",
-                   "simulation.step_s=0.1", "vehicle.propulsion.governor.kp_per_rpm=0",
+                   "simulation.integrator=rk4", "simulation.step_s=0.1", "vehicle.propulsion.governor.kp_per_rpm=0",
                    "vehicle.propulsion.governor.ki_per_rpm_s=0"});
   const Vehicle& v = m.top.vehicle;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(m.layout.size);
@@ -489,7 +492,7 @@ MassProperties mass_at(const Model& m, const std::vector<double>& tanks, double 
 TEST_CASE("ballast: flooding the bow tank pitches the nose down to the hydrostatic equilibrium", "[vehicle][hydrostatics]") {
   // The bow tank (0.2 m^3 at x = 2.8 m) floods from half to full at 5 l/s from t = 20 s.
   const Model m = alone(at_rest({"vehicle.tanks.0.schedule=[{start_s: 20, duration_s: 20, rate_m3_s: 0.005}]",
-                                 "simulation.duration_s=3000", "simulation.step_s=0.1"}));
+                                 "simulation.duration_s=3000", "simulation.integrator=rk4", "simulation.step_s=0.1"}));
   const Vehicle& v = m.top.vehicle;
   const Hydrostatic before = hydrostatic_equilibrium(m, mass_at(m, {0.5 * v.tanks[0].capacity, v.tanks[1].initial}, v.fuel.initial_fill));
   const Hydrostatic after = hydrostatic_equilibrium(m, mass_at(m, {v.tanks[0].capacity, v.tanks[1].initial}, v.fuel.initial_fill));
@@ -552,7 +555,7 @@ TEST_CASE("fuel: BG and the roll period change with the fuel state as the mass p
                                    "vehicle.fuel.position_m=[0, 0, 0.40]", "vehicle.mass.fixed_cg_m=[0, 0, 0.257]",
                                    "vehicle.mast.x_m=0", "vehicle.tanks.0.position_m=[0, 0, 0.1]",
                                    "vehicle.tanks.1.position_m=[0, 0, 0.1]", "vehicle.tanks.0.fill=1", "simulation.duration_s=30",
-                                   "simulation.step_s=0.005", "output.rate_hz=200"}));
+                                   "simulation.integrator=rk4", "simulation.step_s=0.005", "output.rate_hz=200"}));
     const Vehicle& v = m.top.vehicle;
     std::vector<double> tanks;
     for (const auto& t : v.tanks) tanks.push_back(t.initial);

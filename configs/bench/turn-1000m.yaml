@@ -6,5 +6,5 @@ tow_point:
   motion: turn
   speed_m_s: 3.084
   turn: {diameter_m: 589, direction: starboard, start_s: 100, angle_deg: 360}
-simulation: {duration_s: 2400, integrator: esdirk3}
+simulation: {duration_s: 2400, integrator: esdirk3, step_s: null, jacobian_refresh_steps: null}
 output: {rate_hz: 1, shape_interval_s: 100}

@@ -75,7 +75,7 @@ study = os.path.join(WORK, "pkg.yaml")
 DEPTH, SPEED = "towfish.control.depth_setpoint_m", "tow_point.speed_kn"
 with open(study, "w") as fh:
     fh.write(f"name: pkg\nbase: {CONFIGS}/prescribed.yaml\n"
-             "set: {simulation.duration_s: 6, simulation.step_s: 0.05, tow_point.turn.start_s: 2}\n"
+             "set: {simulation.duration_s: 6, tow_point.turn.start_s: 2}\n"
              f"design: grid\nfactors:\n  - {{key: {DEPTH}, values: [60, 80]}}\n  - {{key: {SPEED}, values: [8, 10]}}\n")
 table = towsim.study(study, output=os.path.join(WORK, "pkg-py.h5"), jobs=2)
 cli("study", study, "-q", "-o", os.path.join(WORK, "pkg-cli.h5"))

@@ -187,12 +187,22 @@ constexpr double kImplicitRelTol = 1e-4, kImplicitAbsTol = 1e-6, kImplicitMaxSte
 
 void read_simulation(Section s, Simulation& sim) {
   sim.duration = s.number("duration_s", Limits::positive());
-  const std::string method = s.choice("integrator", {"rk4", "dopri5", "ros2", "esdirk3"}, "rk4");
+  const std::size_t problems_before = s.problem_count();
+  const std::string method = s.choice("integrator", {"rk4", "dopri5", "ros2", "esdirk3"}, "esdirk3");
+  const bool chosen = s.problem_count() == problems_before;  // else no spurious errors about its keys
   sim.method = method == "rk4"       ? Simulation::Method::rk4
                : method == "ros2"    ? Simulation::Method::ros2
                : method == "esdirk3" ? Simulation::Method::esdirk3
                                      : Simulation::Method::dopri5;
   const bool implicit = sim.method == Simulation::Method::esdirk3;
+  // Keys that the chosen integrator would not use are refused, not ignored.
+  if (chosen && implicit && s.has("step_s"))
+    s.problem("step_s", "esdirk3 (the default integrator) chooses its own steps: give relative_tolerance, "
+                        "absolute_tolerance or max_step_s, or a fixed-step integrator (integrator: rk4) with step_s; "
+                        "remove the key (--set simulation.step_s=null) to keep esdirk3");
+  if (chosen && sim.method != Simulation::Method::ros2 && s.has("jacobian_refresh_steps"))
+    s.problem("jacobian_refresh_steps", "used by integrator: ros2 only; remove the key "
+                                        "(--set simulation.jacobian_refresh_steps=null)");
   sim.step = s.number("step_s", 0.01, Limits::positive());
   sim.rel_tol = s.number("relative_tolerance", implicit ? kImplicitRelTol : 1e-6, Limits::open_above(0.0, 1.0));
   sim.abs_tol = s.number("absolute_tolerance", implicit ? kImplicitAbsTol : 1e-6, Limits::positive());
