@@ -73,12 +73,9 @@ if(NOT TOWSIM_FUZZ)
   endif()
 endif()
 
-# Program version and git commit, recorded in every output file.
-execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE TOWSIM_GIT_COMMIT OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT TOWSIM_GIT_COMMIT)
-  set(TOWSIM_GIT_COMMIT "unknown")
-endif()
+# Program version and git commit, recorded in every output file: the commit is taken at every build
+# (towsim/git_commit.hpp, cmake/git_commit.cmake), not at configure time.
+include(${CMAKE_SOURCE_DIR}/cmake/git_commit.cmake)
 
 option(TOWSIM_PYTHON_PACKAGE "Build the towsim Python package (pybind11, for Debian's python3)" ON)
 

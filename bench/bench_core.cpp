@@ -12,6 +12,7 @@
 #include <string>
 
 #include "bench_support.hpp"
+#include "towsim/git_commit.hpp"
 
 using namespace towsim;
 using towsim::bench::best_of;

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "bench_support.hpp"
+#include "towsim/git_commit.hpp"
 
 using namespace towsim;
 using towsim::bench::best_of;

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <string>
 
+#include "towsim/git_commit.hpp"
 #include "towsim/study/executor.hpp"
 
 using namespace towsim::study;

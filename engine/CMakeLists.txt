@@ -5,10 +5,12 @@ add_library(towsim_core STATIC ${TOWSIM_CORE_SOURCES})
 # The Wageningen B-series coefficients, compiled in from the data file (one source of truth).
 include(${CMAKE_SOURCE_DIR}/cmake/wageningen.cmake)
 towsim_wageningen_header(${CMAKE_CURRENT_BINARY_DIR}/generated)
+towsim_git_commit_header(${CMAKE_CURRENT_BINARY_DIR}/generated)
+add_dependencies(towsim_core towsim_git_commit)
 target_include_directories(towsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR}/generated
                                               ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(towsim_core PUBLIC
-  TOWSIM_VERSION="${PROJECT_VERSION}" TOWSIM_GIT_COMMIT="${TOWSIM_GIT_COMMIT}"
+  TOWSIM_VERSION="${PROJECT_VERSION}"
   TOWSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${HDF5_DEFINITIONS})
 target_link_libraries(towsim_core PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb OpenMP::OpenMP_CXX NLopt::nlopt
   ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})

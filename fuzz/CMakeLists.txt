@@ -17,10 +17,12 @@ foreach(src model/model.cpp nav/patterns.cpp physics/tow_point.cpp physics/hull_
 endforeach()
 include(${CMAKE_SOURCE_DIR}/cmake/wageningen.cmake)
 towsim_wageningen_header(${CMAKE_CURRENT_BINARY_DIR}/generated)
+towsim_git_commit_header(${CMAKE_CURRENT_BINARY_DIR}/generated)
 add_executable(towsim_fuzz fuzz_loaders.cpp ${FUZZ_SOURCES})
+add_dependencies(towsim_fuzz towsim_git_commit)
 target_include_directories(towsim_fuzz PRIVATE ${CMAKE_SOURCE_DIR}/engine ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(towsim_fuzz PRIVATE TOWSIM_CONFIG_DIR="${CMAKE_SOURCE_DIR}/configs"
-  TOWSIM_VERSION="${PROJECT_VERSION}" TOWSIM_GIT_COMMIT="${TOWSIM_GIT_COMMIT}")
+  TOWSIM_VERSION="${PROJECT_VERSION}")
 target_compile_options(towsim_fuzz PRIVATE -fsanitize=fuzzer,address,undefined -fno-sanitize-recover=undefined
   -fno-omit-frame-pointer -g)
 target_link_options(towsim_fuzz PRIVATE -fsanitize=fuzzer,address,undefined)

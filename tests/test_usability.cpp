@@ -3,12 +3,14 @@
 // terminal, and `towsim plot` for runs, study cases and envelope maps.
 #include <catch2/catch.hpp>
 
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <regex>
 
 #include "support.hpp"
+#include "towsim/git_commit.hpp"
 #include "towsim/io/h5_file.hpp"
 
 namespace fs = std::filesystem;
@@ -53,6 +55,24 @@ TEST_CASE("towsim --version prints the version and git commit, which every outpu
   CHECK(s.attr_string("/", "source") == kVersion);
   CHECK(s.attr_string("/", "git_commit") == TOWSIM_GIT_COMMIT);
   CHECK(H5File::open_read(d / "s.h5.d/case_00000000.h5").attr_string("/", "source") == kVersion);
+}
+
+TEST_CASE("the commit a build records is the source tree's HEAD at build time, not at configure time", "[cli][version]") {
+  // Resume fingerprints carry the program id (commit included): a stale commit would let a rebuilt
+  // program trust the old program's case files. The development build tree recorded the commit of its
+  // configure run (4f31cd549653, 11 commits behind HEAD) until the commit became a build-time header.
+  FILE* p = popen(("git -C '" + std::string(TOWSIM_SOURCE_DIR) + "' rev-parse --short=12 HEAD 2>/dev/null").c_str(), "r");
+  REQUIRE(p);
+  char buf[64] = {0};
+  const bool got = std::fgets(buf, sizeof buf, p) != nullptr;
+  pclose(p);
+  std::string head = got ? buf : "";
+  while (!head.empty() && (head.back() == '\n' || head.back() == '\r')) head.pop_back();
+  if (head.empty()) {
+    CHECK(std::string(TOWSIM_GIT_COMMIT) == "unknown");  // a source tree without git
+    return;
+  }
+  CHECK(std::string(TOWSIM_GIT_COMMIT) == head);
 }
 
 TEST_CASE("towsim --help prints to standard output and exits 0 for every command and towsim-mpi", "[cli][help]") {

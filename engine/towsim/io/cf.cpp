@@ -3,6 +3,7 @@
 #include <map>
 #include <utility>
 
+#include "towsim/git_commit.hpp"
 #include "towsim/io/run_output.hpp"
 
 namespace towsim::io {

@@ -20,6 +20,7 @@
 #include <thread>
 
 #include "towsim/config/error.hpp"
+#include "towsim/git_commit.hpp"
 #include "towsim/config/estimate.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/io/h5_file.hpp"
