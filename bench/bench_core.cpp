@@ -29,10 +29,11 @@ int main() {
     const char* refresh;
   };
   for (const Method& me : {Method{"rk4", "0.05", "1"}, Method{"ros2", "0.1", "1"}, Method{"ros2", "0.1", "8"}}) {
+    const bool ros2 = std::string(me.integrator) == "ros2";  // the only one with a Jacobian refresh
     const Model m = load("oracles/steady_tow_1000m.yaml",
                          {"initial.shape=straight", "initial.angle_deg=30", std::string("simulation.integrator=") + me.integrator,
                           std::string("simulation.step_s=") + me.step,
-                          std::string("simulation.jacobian_refresh_steps=") + me.refresh, "output.rate_hz=1"});
+                          std::string("simulation.jacobian_refresh_steps=") + (ros2 ? me.refresh : "null"), "output.rate_hz=1"});
     const RunResult r = best_of(m, 5);
     const double top = col(r, "tension_top").back();
     std::printf("(a) 1000 m / 100 links / 6 kn / 1200 s, %s h = %s s (refresh %s): %s, %.0fx real time (%.3f s wall, "
@@ -46,10 +47,10 @@ int main() {
   // times is the cost of the free vehicle.
   for (const char* cfg : {"prescribed.yaml", "default.yaml"}) {
     const char* tag = std::string(cfg) == "prescribed.yaml" ? "(b) prescribed" : "(c) coupled RMV";
-    const Model ref_m = load(cfg, {"simulation.step_s=0.005"});
+    const Model ref_m = load(cfg, {"simulation.integrator=rk4", "simulation.step_s=0.005"});
     const RunResult ref = run_simulation(ref_m, initial_state(ref_m));
     for (const char* step : {"0.05", "0.1"}) {
-      const Model m = load(cfg, {std::string("simulation.step_s=") + step});
+      const Model m = load(cfg, {"simulation.integrator=rk4", std::string("simulation.step_s=") + step});
       const RunResult r = best_of(m, 5);
       double dT = 0.0, dz = 0.0, dphi = 0.0;
       for (std::size_t i = 0; i < std::min(r.history.samples(), ref.history.samples()); ++i) {
