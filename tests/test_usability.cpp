@@ -72,6 +72,8 @@ TEST_CASE("the commit a build records is the source tree's HEAD at build time, n
     CHECK(std::string(TOWSIM_GIT_COMMIT) == "unknown");  // a source tree without git
     return;
   }
+  INFO("the build records " << TOWSIM_GIT_COMMIT << ", the source tree is at " << head
+                             << ": build again after a commit (cmake --build) before testing");
   CHECK(std::string(TOWSIM_GIT_COMMIT) == head);
 }
 
