@@ -7,6 +7,8 @@
 #include <omp.h>
 
 #include "towsim/coupling/derivative.hpp"
+#include "towsim/coupling/end.hpp"
+#include "towsim/physics/rigid_body.hpp"
 #include "towsim/physics/tow_point.hpp"
 
 namespace towsim {
@@ -21,11 +23,7 @@ struct Group {
 
 // The heading that the yaw rotation follows: the top body's yaw, else the prescribed tow point's course.
 double system_heading(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
-  if (m.layout.top.present()) {
-    const int q = m.layout.top.pose + 3;
-    const double w = x[q], a = x[q + 1], b = x[q + 2], c = x[q + 3];
-    return std::atan2(2.0 * (w * c + a * b), 1.0 - 2.0 * (b * b + c * c));
-  }
+  if (m.layout.top.present()) return euler_zyx(body_pose(x, m.layout.top.pose).R).z();
   if (m.top.type == CableEnd::Type::prescribed) {
     const Eigen::Vector3d v = tow_point(m.tow, t).v;
     if (v.head<2>().norm() > 1e-9) return std::atan2(v.y(), v.x());

@@ -119,17 +119,21 @@ double waypoint_step_bound(const Guidance& g, const Eigen::Vector2d& p, int k, d
   return std::max(std::min(to_plane, to_circle), 0.05 * L) / v;
 }
 
+namespace {
+
+// Heading mode's one turn with an end, started by t.
+bool in_timed_turn(const Guidance& g, double t) {
+  return g.mode == Guidance::Mode::heading && g.turn && g.turn_angle > 0.0 && t >= g.turn_start;
+}
+
+}  // namespace
+
 double turn_end_step_bound(const Guidance& g, double t, double turned, double speed) {
-  if (g.mode != Guidance::Mode::heading || !g.turn || g.turn_angle <= 0.0 || t < g.turn_start ||
-      turned >= g.turn_angle || !(speed > 0.0))
-    return std::numeric_limits<double>::infinity();
+  if (!in_timed_turn(g, t) || turned >= g.turn_angle || !(speed > 0.0)) return std::numeric_limits<double>::infinity();
   return std::max((g.turn_angle - turned) * g.turn_radius / speed * (1.0 + 1e-6), 1e-3);
 }
 
-bool turn_ended(const Guidance& g, double t, double turned) {
-  return g.mode == Guidance::Mode::heading && g.turn && g.turn_angle > 0.0 && t >= g.turn_start &&
-         turned >= g.turn_angle;
-}
+bool turn_ended(const Guidance& g, double t, double turned) { return in_timed_turn(g, t) && turned >= g.turn_angle; }
 
 int next_waypoint(const Guidance& g, const Eigen::Vector2d& p, int k) {
   const int n = static_cast<int>(g.waypoints.size());
