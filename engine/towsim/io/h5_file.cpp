@@ -235,6 +235,17 @@ PropList link_props(const Where& w) {
   return lcpl;
 }
 
+// Transfer properties for `n` elements of a string type: a conversion buffer sized to them. HDF5's
+// default buffer is 1 MiB, zeroed at every string read or write, which cost a study about 15 % of its
+// time in its case files' few event strings.
+PropList string_transfer_props(const Where& w, std::size_t n) {
+  constexpr std::size_t kBytesPerString = 32;  // more than a variable-length element's 16 bytes
+  PropList dxpl(w.id(H5Pcreate(H5P_DATASET_XFER), "cannot create transfer properties"));
+  const std::size_t bytes = std::min<std::size_t>(std::max<std::size_t>(n, 1) * kBytesPerString, 1 << 20);
+  w.ok(H5Pset_buffer(dxpl.get(), bytes, nullptr, nullptr), "cannot create transfer properties");
+  return dxpl;
+}
+
 std::vector<hsize_t> extent(const Where& w, hid_t space) {
   const int rank = H5Sget_simple_extent_ndims(space);
   if (rank < 0) w.fail_h5("cannot read dataspace");
@@ -445,7 +456,8 @@ void write_dataset(hid_t file, const Where& w, hid_t file_type, hid_t mem_type,
     Dataset dset = create_dataset(file, w, file_type, dims, {}, chunk, units);
     created = true;
     if (n > 0) {
-      w.ok(H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf),
+      const PropList dxpl = H5Tget_class(file_type) == H5T_STRING ? string_transfer_props(w, n) : PropList();
+      w.ok(H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, dxpl.get() >= 0 ? dxpl.get() : H5P_DEFAULT, buf),
            "cannot write dataset");
     }
     // Closing writes the dataset's buffered data: a failure there (a full disk) is an error too.
@@ -888,8 +900,9 @@ std::vector<std::string> H5File::read_strings(const std::string& path) const {
   Type type(w.id(H5Dget_type(dset.get()), "cannot read dataset type"));
   Space space(w.id(H5Dget_space(dset.get()), "cannot read dataspace"));
   const std::size_t n = element_count(w, space.get());
+  const PropList dxpl = string_transfer_props(w, n);
   return read_string_values(w, type.get(), space.get(), n, [&](hid_t mem, void* buf) {
-    return H5Dread(dset.get(), mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf);
+    return H5Dread(dset.get(), mem, H5S_ALL, H5S_ALL, dxpl.get(), buf);
   });
 }
 
