@@ -14,6 +14,7 @@
 #include "towsim/integrate/band_lu.hpp"
 #include "towsim/io/h5_file.hpp"
 #include "towsim/integrate/ode.hpp"
+#include "towsim/config/estimate.hpp"
 
 using namespace towsim;
 using towsim::test::channel;
@@ -425,4 +426,25 @@ TEST_CASE("esdirk3 keeps its Jacobian through the coupled default's steady turn"
   REQUIRE(r.status.code == RunStatus::Code::ok);
   INFO(r.stats.jacobians << " Jacobians, " << r.stats.newton_failures << " Newton failures");
   CHECK(r.stats.jacobians < 80);
+}
+
+// The size estimate that `towsim check` prints and the limits use: for error-controlled steps it used to
+// count duration_s / max_step_s (60 steps for the coupled default, which takes over 200). A typical step
+// with a body and a cost per step now put the count within a factor of 2 of the steps taken here (the
+// shipped configs' range, docs/exit-codes.md); the wall-time figure is checked by no test (timing).
+TEST_CASE("the size estimate counts the steps an error-controlled run takes, within a factor of 2",
+          "[implicit][limits]") {
+  for (const char* name : {"default.yaml", "prescribed.yaml"}) {
+    Model m = load(name, {});
+    REQUIRE(m.sim.method == Simulation::Method::esdirk3);
+    const config::RunEstimate e = config::estimate_run(m);
+    const RunResult r = run_simulation(m, initial_state(m));
+    REQUIRE(r.status.code == RunStatus::Code::ok);
+    const double taken = static_cast<double>(r.stats.accepted + r.stats.rejected);
+    INFO(name << ": estimate " << e.steps << " steps, taken " << taken);
+    CHECK(e.adaptive);
+    CHECK(e.steps > 0.5 * taken);
+    CHECK(e.steps < 2.0 * taken);
+    CHECK(e.seconds > 0.0);
+  }
 }

@@ -6,9 +6,26 @@
 namespace towsim::config {
 
 namespace {
-// Wall time per integration step and cable link, measured on the default case (RK4/ROS2, 2-core
-// development machine, release build): a rough guide for messages, not a promise.
-constexpr double kSecondsPerStepLink = 1.5e-7;
+// Wall time of one step, per cable link and per 6-DOF body (tow vehicle, towfish), and the typical step
+// of the error-controlled methods, by method: a rough guide for messages, not a promise. Fitted
+// 2026-12-19 on `towsim run` of configs/default.yaml, prescribed.yaml, bench/turn-1000m.yaml,
+// figure8.yaml and survey.yaml (release build, 2-core development machine); the estimates came within
+// 0.4x to 2.5x of the measured times (docs/exit-codes.md, "Size estimates"). ROS2 has RK4's costs: its
+// two evaluations and drag solve cost about RK4's four.
+struct StepCost {
+  double per_link, per_body;  ///< [s] per step
+  double typical_step;        ///< [s] error-controlled steps with a body (0: fixed step)
+  double typical_step_free;   ///< [s] without one (0: max_step_s)
+};
+StepCost step_cost(Simulation::Method method) {
+  switch (method) {
+    case Simulation::Method::esdirk3: return {2.4e-6, 2.0e-4, 1.4, 0.0};
+    case Simulation::Method::dopri5: return {4.2e-7, 1.0e-5, 0.06, 0.08};
+    case Simulation::Method::rk4:
+    case Simulation::Method::ros2: break;
+  }
+  return {2.4e-7, 6.0e-6, 0.0, 0.0};
+}
 // Recorded channels per output time: 15 fixed, 2 per control surface, link drift; the tow vehicle's 17
 // and one per tank.
 double channels(const Model& m) {
@@ -20,13 +37,20 @@ double channels(const Model& m) {
 RunEstimate estimate_run(const Model& m) {
   RunEstimate e;
   const double T = m.sim.duration;
-  const double h = m.sim.adaptive() ? m.sim.max_step : std::min(m.sim.step, m.sim.max_step);
+  const StepCost c = step_cost(m.sim.method);
+  const int bodies = (m.layout.top.present() ? 1 : 0) + (m.layout.bottom.present() ? 1 : 0);
+  double h = std::min(m.sim.step, m.sim.max_step);
+  if (m.sim.adaptive()) {
+    const double typical = bodies > 0 ? c.typical_step : c.typical_step_free;
+    h = typical > 0.0 ? std::min(typical, m.sim.max_step) : m.sim.max_step;
+  }
+  e.adaptive = m.sim.adaptive();
   e.steps = std::ceil(T / h);
   e.samples = std::floor(T * m.sim.output_rate) + 2.0;
   e.shape_samples = std::floor(T / m.sim.shape_interval) + 1.0;
   const double joints = m.layout.links + 1.0;
   e.bytes = 8.0 * (e.samples * channels(m) + e.shape_samples * joints * 3.0);
-  e.seconds = e.steps * std::max(1, m.layout.links) * kSecondsPerStepLink;
+  e.seconds = e.steps * (std::max(1, m.layout.links) * c.per_link + bodies * c.per_body);
   return e;
 }
 
@@ -63,8 +87,8 @@ void check_run_limits(const RunEstimate& e, const RunLimits& l, const std::strin
   std::string why;
   char buf[160];
   if (!(e.steps <= l.max_steps)) {
-    std::snprintf(buf, sizeof buf, "%.3g integration steps (limit %.3g; simulation.duration_s / simulation.step_s)",
-                  e.steps, l.max_steps);
+    std::snprintf(buf, sizeof buf, "%.3g integration steps (limit %.3g; simulation.duration_s / simulation.%s)",
+                  e.steps, l.max_steps, e.adaptive ? "max_step_s" : "step_s");
     why = buf;
   } else if (!(e.bytes <= l.max_bytes)) {
     why = human_bytes(e.bytes) + " of histories and shapes (limit " + human_bytes(l.max_bytes) +

@@ -18,11 +18,12 @@ struct RunLimits {
 };
 
 struct RunEstimate {
-  double steps = 0;           ///< integration steps (adaptive: at the largest step allowed)
+  double steps = 0;           ///< integration steps (error-controlled: at a typical step, at most max_step_s)
   double samples = 0;         ///< output times
   double shape_samples = 0;   ///< cable shape snapshots
   double bytes = 0;           ///< histories + shapes in memory, about the output file size too
-  double seconds = 0;         ///< rough single-core wall time (calibrated on the default case)
+  double seconds = 0;         ///< rough single-core wall time (calibrated on five shipped configurations)
+  bool adaptive = false;      ///< error-controlled steps: `steps` is a typical count, not a known one
   std::string str() const;
 };
 
