@@ -340,3 +340,41 @@ TEST_CASE("towsim sobol flags an index whose interval is wider than --max-width 
   CHECK_THAT(none.out, Catch::Contains("towfish.mass_kg"));
   CHECK_THAT(none.out, !Catch::Contains("nan"));
 }
+
+// `towsim check` on a study or a calibration used to read it as a run configuration and list 22 missing
+// keys; the study command itself checks each factor's levels with the other factors at the base, so a bad
+// combination of levels surfaced only as a failed case after the run.
+TEST_CASE("towsim check validates a study case by case, and a calibration at its parameters' bounds",
+          "[study][cli][check]") {
+  TempDir d("check-study");
+  const auto ok = sh("check " + d.file("g.yaml", grid_study()));
+  INFO(ok.out);
+  CHECK(ok.code == 0);
+  CHECK_THAT(ok.out, Catch::Contains("ok (study g, design grid: 4 of 8 cases valid, 4 infeasible; estimate 8 cases"));
+  CHECK_THAT(ok.out, Catch::Contains("case 4: ") && Catch::Contains("no cable shape can reach it"));
+
+  // Each level is valid alone; one combination puts the anchor beyond the cable's reach.
+  const std::string combo = "name: m\nbase: " + std::string(TOWSIM_CONFIG_DIR) + "/oracles/catenary.yaml\n" +
+                            "design: grid\nfactors:\n  - {key: cable.length_m, values: [200, 150]}\n" +
+                            "  - {key: end_body.fixed.position_m.0, values: [100, 160]}\n";
+  const auto bad = sh("check " + d.file("m.yaml", combo));
+  INFO(bad.out);
+  CHECK(bad.code == 2);
+  CHECK_THAT(bad.out, Catch::Contains("1 of 4 cases have configuration errors") &&
+                          Catch::Contains("case 3: ") && Catch::Contains("farther from the tow point than the cable scope"));
+
+  const std::string data = std::string(TOWSIM_SOURCE_DIR) + "/data/";
+  const std::string cal = "name: c\nstudy: " + std::string(TOWSIM_SOURCE_DIR) + "/studies/table1.yaml\n" +
+                          "trials: {inputs: " + data + "trials-table1-inputs.csv, measurements: " + data +
+                          "trials-table1-calibration.csv}\ntargets:\n  - {quantity: tension_top_level, sigma: 0.03}\n";
+  const auto cal_ok = sh("check " + d.file("c.yaml", cal + "parameters:\n"
+                                                           "  - {key: cable.loading.normal_drag_coeff, initial: 0.5, lower: 0.2, upper: 1}\n"), 120);
+  INFO(cal_ok.out);
+  CHECK(cal_ok.code == 0);
+  CHECK_THAT(cal_ok.out, Catch::Contains("ok (calibration c: 1 parameters, valid at their initial values and bounds"));
+  const auto cal_bad = sh("check " + d.file("c.yaml", cal + "parameters:\n"
+                                                            "  - {key: cable.diameter_m, initial: 0.02, lower: -0.01, upper: 0.03}\n"), 120);
+  INFO(cal_bad.out);
+  CHECK(cal_bad.code == 2);
+  CHECK_THAT(cal_bad.out, Catch::Contains("parameter cable.diameter_m at its bound -0.01 gives an invalid configuration"));
+}

@@ -23,6 +23,14 @@ struct StudyArgs {
   bool out_given = false, list = false, resume = false, fail_fast = false, quiet = false, allow_large = false;
 };
 int study_command(const StudyArgs& a);
+/// What a YAML file given to `towsim check` defines, from its top-level keys: a calibration (`parameters`,
+/// `targets`), a study (`factors`, `design`) or else a run configuration.
+enum class DefinitionKind { configuration, study, calibration };
+DefinitionKind definition_kind(const std::string& path);
+/// Validates a study file and every case's configuration, and prints its estimated size.
+int check_study_command(const std::string& file, const std::vector<std::string>& sets, bool allow_large);
+/// Validates a calibration definition and its study with the parameters at their initial values and bounds.
+int check_calibration_command(const std::string& file, const std::vector<std::string>& sets, bool allow_large);
 int merge_command(const std::string& out, const std::vector<std::string>& shards);
 /// Prints case `id`'s resolved configuration (YAML) of the study file.
 int case_command(const std::string& study_h5, long long id);

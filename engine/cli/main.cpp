@@ -45,8 +45,8 @@ int main(int argc, char** argv) {
   trim->add_option("--set", ra.sets, set_help);
   trim->add_flag("--json", ra.json, "Print the steady state as JSON");
 
-  auto* check = app.add_subcommand("check", "Validate a configuration and its estimated size, and exit");
-  check->add_option("config", ra.config, "Run configuration (YAML)")->required()->check(CLI::ExistingFile);
+  auto* check = app.add_subcommand("check", "Validate a configuration, a study (every case) or a calibration, with the estimated size, and exit");
+  check->add_option("config", ra.config, "Run configuration, study or calibration definition (YAML)")->required()->check(CLI::ExistingFile);
   check->add_option("--set", ra.sets, set_help);
   check->add_flag("--allow-large", ra.allow_large, large_help);
 

@@ -93,6 +93,11 @@ void print_trim(const Model& model, const SteadyState& s) {
 }  // namespace
 
 int check_command(const RunArgs& a) {
+  switch (definition_kind(a.config)) {
+    case DefinitionKind::study: return check_study_command(a.config, a.sets, a.allow_large);
+    case DefinitionKind::calibration: return check_calibration_command(a.config, a.sets, a.allow_large);
+    case DefinitionKind::configuration: break;
+  }
   const Model model = config::load_model_file(a.config, a.sets);
   const config::RunEstimate est = config::estimate_run(model);
   if (!a.allow_large) config::check_run_limits(est, {}, a.config);

@@ -6,7 +6,9 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "towsim/calibrate/calibration_def.hpp"
 #include "towsim/config/error.hpp"
+#include "towsim/config/load_model.hpp"
 #include "towsim/config/source.hpp"
 #include "towsim/io/h5_file.hpp"
 #include "towsim/study/executor.hpp"
@@ -33,6 +35,92 @@ std::string list_ids(const std::vector<std::uint64_t>& ids) {
 }
 
 }  // namespace
+
+DefinitionKind definition_kind(const std::string& path) {
+  const config::Source source = config::Source::from_file(path);
+  const YAML::Node& root = source.root();
+  if (!root.IsMap()) return DefinitionKind::configuration;
+  if (root["parameters"] || root["targets"]) return DefinitionKind::calibration;
+  if (root["factors"] || root["design"]) return DefinitionKind::study;
+  return DefinitionKind::configuration;
+}
+
+int check_calibration_command(const std::string& file, const std::vector<std::string>& sets, bool allow_large) {
+  const calibrate::CalibrationDef c = calibrate::load_calibration(file);
+  // Its study's cases with every parameter at its initial value, then each parameter at its bounds.
+  std::vector<std::string> at_initial = sets;
+  for (const calibrate::Parameter& p : c.parameters) at_initial.push_back(p.key + "=" + json_number(p.initial));
+  const int code = check_study_command(c.study_path, at_initial, allow_large);
+  if (code != kOk) return code;
+  const study::StudyDef def = study::load_study(c.study_path);
+  const study::CaseTable t = study::expand(def);
+  const config::Source base = config::Source::from_file(def.base_path);
+  for (std::size_t i = 0; i < c.parameters.size(); ++i)
+    for (const double bound : {c.parameters[i].lower, c.parameters[i].upper}) {
+      std::vector<std::string> o = t.rows.empty() ? std::vector<std::string>{} : study::case_overrides(def, t, 0);
+      o.insert(o.end(), at_initial.begin(), at_initial.end());
+      o.push_back(c.parameters[i].key + "=" + json_number(bound));
+      try {
+        config::load_model(base.with_overrides(o), false);
+      } catch (const config::ConfigError& e) {
+        if (e.infeasible()) continue;
+        std::cerr << file << ": parameter " << c.parameters[i].key << " at its bound " << json_number(bound)
+                  << " gives an invalid configuration:\n" << e.what() << "\n";
+        return kInput;
+      }
+    }
+  std::cout << file << ": ok (calibration " << c.name << ": " << c.parameters.size() << " parameters, valid at "
+            << "their initial values and bounds; " << c.targets.size() << " targets; study " << c.study_path << ")\n";
+  return kOk;
+}
+
+int check_study_command(const std::string& file, const std::vector<std::string>& sets, bool allow_large) {
+  study::StudyDef def = study::load_study(file);
+  study::add_command_line_set(def, sets);
+  study::CaseTable t;
+  try {
+    t = study::expand(def);
+  } catch (const std::invalid_argument& e) {
+    throw config::ConfigError({{file, 0, "factors", "", e.what()}});
+  }
+  study::validate_study(def, t);
+  const study::StudyEstimate est = study::estimate_study(def, t, 1, 1);
+  if (!allow_large) study::check_study_limits(est, {}, 0);
+  // Every case's configuration, as the study would build it.
+  const config::Source base = config::Source::from_file(def.base_path);
+  std::vector<std::string> errors, infeasible;
+  for (std::size_t r = 0; r < t.rows.size(); ++r) {
+    try {
+      config::load_model(base.with_overrides(study::case_overrides(def, t, r)), false);
+    } catch (const config::ConfigError& e) {
+      std::string what;
+      for (const config::Problem& p : e.problems()) what += (what.empty() ? "" : "; ") + p.str();
+      (e.infeasible() ? infeasible : errors).push_back("case " + std::to_string(t.case_id[r]) + ": " + what);
+    } catch (const std::exception& e) {
+      errors.push_back("case " + std::to_string(t.case_id[r]) + ": " + e.what());
+    }
+  }
+  const auto print_some = [](const std::vector<std::string>& v) {
+    for (std::size_t i = 0; i < v.size() && i < 10; ++i) std::cerr << "  " << v[i] << "\n";
+    if (v.size() > 10) std::cerr << "  ... and " << v.size() - 10 << " more\n";
+  };
+  if (!infeasible.empty()) {
+    std::cerr << file << ": " << infeasible.size() << " of " << t.rows.size()
+              << " cases ask for a state that no cable shape can reach; the study records them as infeasible"
+              << " (and more if their trim finds no steady state):\n";
+    print_some(infeasible);
+  }
+  if (!errors.empty()) {
+    std::cerr << file << ": " << errors.size() << " of " << t.rows.size()
+              << " cases have configuration errors; the study would record them as error:\n";
+    print_some(errors);
+    return kInput;
+  }
+  std::cout << file << ": ok (study " << def.name << ", design " << def.design << ": "
+            << t.rows.size() - infeasible.size() << " of " << t.rows.size() << " cases valid, "
+            << infeasible.size() << " infeasible; estimate " << est.str(0) << ")\n";
+  return kOk;
+}
 
 int study_command(const StudyArgs& a) {
   study::StudyDef def = study::load_study(a.file);
