@@ -108,6 +108,24 @@ TEST_CASE("inextensible catenary between two fixed points", "[oracle][cable]") {
   CHECK(r.max_drift < 1e-4);
 }
 
+// The arc the fixed-end cable starts from: exact link lengths and both ends in place, also for a span
+// short against the scope, where the arc is more than a half circle (200 m of cable over a chord of
+// 108 m, shorter than the half circle's 127 m). Until 2026-12-19 only arcs under a half circle were
+// built, and such a cable started 7.8 m off its anchor ("diverged at t = 0 s").
+TEST_CASE("the initial arc of a cable fixed at both ends keeps its links and ends, past a half circle",
+          "[oracle][cable]") {
+  for (const double x_anchor : {160.0, 100.0, 20.0, 0.0}) {
+    const Model m = load("oracles/catenary.yaml", {"end_body.fixed.position_m.0=" + std::to_string(x_anchor),
+                                                   "simulation.duration_s=2"});
+    const Eigen::VectorXd x = initial_state(m);
+    INFO("anchor x " << x_anchor << " m");
+    CHECK(link_drift(m, 0.0, x) < 1e-9);
+    const RunResult r = run_simulation(m, x);
+    CHECK(r.status.code == RunStatus::Code::ok);
+    CHECK(r.max_drift < 1e-4);
+  }
+}
+
 TEST_CASE("top tension converges as the links are refined", "[oracle][cable][convergence]") {
   std::vector<double> err;
   for (int n : {10, 20, 40, 80}) {

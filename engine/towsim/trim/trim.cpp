@@ -325,12 +325,13 @@ Eigen::VectorXd initial_state(const Model& m) {
     };
     double lmax = 0.0;
     for (double L : m.cable.link_length) lmax = std::max(lmax, L);
-    // The chord 2 R sin(alpha(R)) grows with R toward the scope; find the R that gives D (alpha < pi/2 branch).
+    // The chord 2 R sin(alpha(R)) grows with R toward the scope, on the minor arcs (alpha < pi/2) and on
+    // the major ones (alpha up to pi: a span short against the scope); find the R that gives D.
     double lo = 0.5 * lmax, hi = 1e9;
     for (int it = 0; it < 200; ++it) {
       const double R = std::sqrt(lo * hi);
       const double a = half_angle(R);
-      ((a > 0.5 * kPi) || (2.0 * R * std::sin(a) < D) ? lo : hi) = R;
+      ((a >= kPi) || (2.0 * R * std::sin(a) < D) ? lo : hi) = R;
     }
     const double R = hi, alpha = half_angle(R);
     const Vector3d centre = r0 + 0.5 * D * u - R * std::cos(alpha) * n;
