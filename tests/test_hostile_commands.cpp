@@ -161,8 +161,17 @@ TEST_CASE("hostile command lines: every subcommand refuses what it cannot do, wi
        "--max-evaluations: wants a whole number from 1 to 100000, got '0'"},
       {"calibrate " + kStudies + "/calibration.yaml -o ''", 2, "-o: the output file name is empty"},
       {"calibrate " + kStudies + "/calibration.yaml --evaluate-only -o " + f.fifo, 2, "-o: '" + f.fifo + not_regular},
-      {"calibrate " + kStudies + "/table1.yaml --evaluate-only", 2, "key 'study': required key is missing"},
+      {"calibrate " + kStudies + "/table1.yaml --evaluate-only", 2,
+       "table1.yaml is a study definition (it has 'base', 'factors' or 'design'), not a calibration definition: run it with 'towsim study "},
       {"calibrate " + kStudies + "/calibration.yaml --bogus", 2, extra},
+      // A definition of one kind given to another kind's command: which command runs it.
+      {"run " + kStudies + "/default.yaml", 2, "default.yaml is a study definition (it has 'base', 'factors' or "
+                                               "'design'), not a run configuration: run it with 'towsim study "},
+      {"trim " + kStudies + "/calibration.yaml", 2, "is a calibration definition (it has 'parameters' or 'targets'), "
+                                                    "not a run configuration: run it with 'towsim calibrate "},
+      {"study " + kPrescribed, 2, "prescribed.yaml is a run configuration (it has 'simulation', 'cable' or 'vehicle', "
+                                  "and no 'base', 'factors' or 'design'), not a study definition: run it with 'towsim run "},
+      {"preview " + kStudies + "/table1.yaml", 2, "not a run configuration: run it with 'towsim study "},
       {"uncertainty " + kStudies + "/table1-uncertainty.yaml --cases " + kStudies + "/table1.yaml -j two", 2,
        "--jobs: wants a whole number from 0 to 1024, got 'two'"},
       // (std::filesystem's own text, "cannot create directories: Invalid argument []", exit 1)

@@ -15,6 +15,7 @@
 namespace towsim::cli {
 
 int calibrate_command(const CalibrateArgs& a) {
+  require_kind(a.file, DefinitionKind::calibration);
   const calibrate::CalibrationDef def = calibrate::load_calibration(a.file);
   if (a.out_given) check_output(a.out, "-o");
   const std::string out = a.out_given ? a.out : "results/calibration/" + def.name + ".yaml";

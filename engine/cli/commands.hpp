@@ -23,10 +23,13 @@ struct StudyArgs {
   bool out_given = false, list = false, resume = false, fail_fast = false, quiet = false, allow_large = false;
 };
 int study_command(const StudyArgs& a);
-/// What a YAML file given to `towsim check` defines, from its top-level keys: a calibration (`parameters`,
-/// `targets`), a study (`factors`, `design`) or else a run configuration.
-enum class DefinitionKind { configuration, study, calibration };
+/// What a YAML file defines, from its top-level keys: a calibration (`parameters`, `targets`), a study
+/// (`factors`, `design`; or `base` without a configuration's keys), a run configuration (`simulation`,
+/// `cable`, `vehicle`, `include`, ...), or unknown (the loader then lists what is missing).
+enum class DefinitionKind { configuration, study, calibration, unknown };
 DefinitionKind definition_kind(const std::string& path);
+/// A UsageError, saying which command runs and checks it, when `path` defines something else than `want`.
+void require_kind(const std::string& path, DefinitionKind want);
 /// Validates a study file and every case's configuration, and prints its estimated size.
 int check_study_command(const std::string& file, const std::vector<std::string>& sets, bool allow_large);
 /// Validates a calibration definition and its study with the parameters at their initial values and bounds.

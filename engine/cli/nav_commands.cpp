@@ -6,6 +6,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "commands.hpp"
 #include "common.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/io/h5_file.hpp"
@@ -16,6 +17,7 @@ namespace towsim::cli {
 
 int preview_command(const std::string& config, const std::vector<std::string>& sets, const std::string& csv,
                     const std::string& png) {
+  require_kind(config, DefinitionKind::configuration);
   const Model m = config::load_model_file(config, sets);
   if (m.top.type != CableEnd::Type::vehicle || m.top.vehicle.guidance.mode != Guidance::Mode::waypoints)
     throw std::runtime_error(config + ": no waypoints to preview (vehicle.guidance.mode is not waypoints, figure8 or preview)");

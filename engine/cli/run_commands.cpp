@@ -96,7 +96,8 @@ int check_command(const RunArgs& a) {
   switch (definition_kind(a.config)) {
     case DefinitionKind::study: return check_study_command(a.config, a.sets, a.allow_large);
     case DefinitionKind::calibration: return check_calibration_command(a.config, a.sets, a.allow_large);
-    case DefinitionKind::configuration: break;
+    case DefinitionKind::configuration:
+    case DefinitionKind::unknown: break;
   }
   const Model model = config::load_model_file(a.config, a.sets);
   const config::RunEstimate est = config::estimate_run(model);
@@ -107,6 +108,7 @@ int check_command(const RunArgs& a) {
 }
 
 int trim_command(const RunArgs& a) {
+  require_kind(a.config, DefinitionKind::configuration);
   const Model model = config::load_model_file(a.config, a.sets);
   const SteadyState s = trim(model);
   if (a.json) print_trim_json(model, s);
@@ -115,6 +117,7 @@ int trim_command(const RunArgs& a) {
 }
 
 int run_command(const RunArgs& a) {
+  require_kind(a.config, DefinitionKind::configuration);
   if (a.out_given) check_output(a.out, "-o");
   const Model model = config::load_model_file(a.config, a.sets);
   if (!a.allow_large) config::check_run_limits(config::estimate_run(model), {}, a.config);

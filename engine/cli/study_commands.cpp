@@ -39,10 +39,25 @@ std::string list_ids(const std::vector<std::uint64_t>& ids) {
 DefinitionKind definition_kind(const std::string& path) {
   const config::Source source = config::Source::from_file(path);
   const YAML::Node& root = source.root();
-  if (!root.IsMap()) return DefinitionKind::configuration;
+  if (!root.IsMap()) return DefinitionKind::unknown;
   if (root["parameters"] || root["targets"]) return DefinitionKind::calibration;
   if (root["factors"] || root["design"]) return DefinitionKind::study;
-  return DefinitionKind::configuration;
+  for (const char* key : {"simulation", "cable", "vehicle", "end_body", "top_end", "tow_point", "include"})
+    if (root[key]) return DefinitionKind::configuration;
+  return root["base"] ? DefinitionKind::study : DefinitionKind::unknown;
+}
+
+void require_kind(const std::string& path, DefinitionKind want) {
+  const DefinitionKind kind = definition_kind(path);
+  if (kind == want || kind == DefinitionKind::unknown) return;  // the loader lists what is missing
+  const char* what[] = {"a run configuration (it has 'simulation', 'cable' or 'vehicle', and no 'base', 'factors' or 'design')",
+                        "a study definition (it has 'base', 'factors' or 'design')",
+                        "a calibration definition (it has 'parameters' or 'targets')"};
+  const char* command[] = {"run", "study", "calibrate"};
+  const char* wanted[] = {"a run configuration", "a study definition", "a calibration definition"};
+  const int k = static_cast<int>(kind);
+  throw UsageError(path + " is " + what[k] + ", not " + wanted[static_cast<int>(want)] + ": run it with 'towsim " +
+                   command[k] + " " + path + "', check it with 'towsim check " + path + "'");
 }
 
 int check_calibration_command(const std::string& file, const std::vector<std::string>& sets, bool allow_large) {
@@ -123,6 +138,7 @@ int check_study_command(const std::string& file, const std::vector<std::string>&
 }
 
 int study_command(const StudyArgs& a) {
+  require_kind(a.file, DefinitionKind::study);
   study::StudyDef def = study::load_study(a.file);
   study::add_command_line_set(def, a.sets);
   const auto [k, n] = parse_shard(a.shard);

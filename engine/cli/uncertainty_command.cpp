@@ -10,6 +10,8 @@ namespace towsim::cli {
 
 int uncertainty_command(const UncertaintyArgs& a) {
   if (a.out.empty()) throw UsageError("-o: the output folder name is empty");
+  require_kind(a.file, DefinitionKind::study);
+  require_kind(a.cases, DefinitionKind::study);
   calibrate::UncertaintyOptions o;
   o.sampled_study = a.file;
   o.cases_study = a.cases;
