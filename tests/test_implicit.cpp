@@ -428,6 +428,20 @@ TEST_CASE("esdirk3 keeps its Jacobian through the coupled default's steady turn"
   CHECK(r.stats.jacobians < 80);
 }
 
+// With 200 links of 1.25 m the stages of a 1 s step in the turn are stiff enough (c h / l about 60) that
+// the heading change across the step (0.04 rad) spoils a Jacobian turned to the step's start only: Newton
+// failed 135 times, 91 of them with a fresh Jacobian, in 336 steps. Turned to each stage's predictor: 47
+// failures in 225 steps, and 0.39 s of wall time against 0.66 s (one run each, same binary).
+TEST_CASE("esdirk3's kept Jacobian follows each stage's heading on a long coupled cable in the turn",
+          "[implicit]") {
+  const Model m = load("default.yaml", {"cable.links=200"});
+  const RunResult r = run_simulation(m, initial_state(m));
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  INFO(r.stats.accepted << " steps, " << r.stats.newton_failures << " Newton failures");
+  CHECK(r.stats.newton_failures < 80);
+  CHECK(r.stats.accepted < 280);
+}
+
 // The size estimate that `towsim check` prints and the limits use: for error-controlled steps it used to
 // count duration_s / max_step_s (60 steps for the coupled default, which takes over 200). A typical step
 // with a body and a cost per step now put the count within a factor of 2 of the steps taken here (the

@@ -99,7 +99,6 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
     jac_stale_ = false;
     gh_factored_ = -1.0;
   }
-  sys.newton_at(t, x);
   const double gh = kGamma * h;
   if (gh != gh_factored_) {
     ++stats_.factorizations;
@@ -121,6 +120,7 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
       hermite(x_prev_, f_prev_, x, f0, h_prev_, 1.0 + kC[i] * h / h_prev_, z_);
     else
       z_ = base_ + gh * k_[i - 1];
+    sys.newton_at(t + kC[i] * h, z_);  // the kept J follows the stage, not only the step's start
     if (!newton(sys, t + kC[i] * h, gh)) {
       ++stats_.newton_failures;
       ++stats_.rejected;

@@ -23,8 +23,8 @@ class OdeSystem {
   virtual void newton_jacobian(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& /*x*/) {}
   virtual bool newton_factor(double /*gh*/) { return false; }
   virtual void newton_solve(Eigen::Ref<Eigen::VectorXd> /*rhs*/) {}
-  /// The start (t, x) of the step whose stages the coming solves serve: a system may adapt its kept J to
-  /// it (an exact symmetry of its equations), without a new factorization.
+  /// The predictor (t, x) of the stage that the coming solves serve: a system may adapt its kept J to it
+  /// (an exact symmetry of its equations), without a new factorization.
   virtual void newton_at(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& /*x*/) {}
   long evaluations = 0;
 };
@@ -98,7 +98,7 @@ struct StepStats {
 /// embedded second-order solution for error control. Each implicit stage is solved by a simplified Newton
 /// iteration with (I - gamma h J) from the system, started from the cubic through the last step's ends;
 /// J is re-evaluated only when the iterations slow down or fail (then also at the next 4 steps' starts),
-/// and the system is told each step's start so that it can carry a kept J along an exact symmetry,
+/// and the system is told each stage's predictor so that it can carry a kept J along an exact symmetry,
 /// up to 10 iterations a stage, each stage's iterations stopped when their estimated error is below
 /// min(0.03, sqrt(rtol)) of the error tolerance (Hairer & Wanner's choice in RADAU5; 0.01 at the default
 /// rtol 1e-4), and the matrix refactored only when
