@@ -648,6 +648,10 @@ TEST_CASE("config: esdirk3 is the default integrator, and keys it would not use 
   REQUIRE(ps.size() == 1);
   check(ps, "simulation.step_s", kInline, line_of(stepped, "step_s: 0.01"), "0.01", "esdirk3 (the default integrator) chooses its own steps");
   CHECK_THAT(ps[0].message, Contains("integrator: rk4"));
+  // Named by the user, esdirk3 is not called the default.
+  ps = problems_of_text(kSphereCase, {"simulation.integrator=esdirk3"});
+  REQUIRE(ps.size() == 1);
+  CHECK_THAT(ps[0].message, Contains("esdirk3 chooses its own steps") && !Contains("default integrator"));
   // jacobian_refresh_steps belongs to ros2 alone.
   ps = problems_of_text(kSphereCase, {"simulation.jacobian_refresh_steps=4"});
   REQUIRE(ps.size() == 1);

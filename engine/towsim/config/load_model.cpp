@@ -197,9 +197,10 @@ void read_simulation(Section s, Simulation& sim) {
   const bool implicit = sim.method == Simulation::Method::esdirk3;
   // Keys that the chosen integrator would not use are refused, not ignored.
   if (chosen && implicit && s.has("step_s"))
-    s.problem("step_s", "esdirk3 (the default integrator) chooses its own steps: give relative_tolerance, "
-                        "absolute_tolerance or max_step_s, or a fixed-step integrator (integrator: rk4) with step_s; "
-                        "remove the key (--set simulation.step_s=null) to keep esdirk3");
+    s.problem("step_s", std::string(s.has("integrator") ? "esdirk3" : "esdirk3 (the default integrator)") +
+                            " chooses its own steps: give relative_tolerance, absolute_tolerance or max_step_s, or a "
+                            "fixed-step integrator (integrator: rk4) with step_s; remove the key "
+                            "(--set simulation.step_s=null) to keep esdirk3");
   if (chosen && sim.method != Simulation::Method::ros2 && s.has("jacobian_refresh_steps"))
     s.problem("jacobian_refresh_steps", "used by integrator: ros2 only; remove the key "
                                         "(--set simulation.jacobian_refresh_steps=null)");
