@@ -1,7 +1,9 @@
 # The sea-trials cases of the paper's Table 1 (data/trials-table1-inputs.csv): DOLPHIN Mk 2 towing Aurora
 # through a figure 8 (a straight leg, a full circle to starboard, one to port) at each case's towfish
-# depth, cable scope, turn diameter and rpm set point; RMV depth set point 3.0 m, pitch 0 deg. Not yet
-# calibrated (issue 8): `towsim table results/table1.h5` prints towsim's predictions alone.
+# depth, cable scope, turn diameter and rpm set point; RMV depth set point 3.0 m, pitch 0 deg. The base
+# carries the calibration fitted to the published cases (configs/calibration/trials-1998.yaml,
+# docs/calibration.md); `towsim table results/table1.h5` prints Tables 1a-1c against the trials and SIMRMS.
+# Study case ids count from 0: case id k is trials case k + 1.
 name: table1
 base: ../configs/figure8.yaml
 set: {simulation.duration_s: 620, vehicle.guidance.figure8.leg_length_m: 400}
