@@ -597,3 +597,28 @@ TEST_CASE("fuel: BG and the roll period change with the fuel state as the mass p
   CHECK(t_full == Approx(pred_full).epsilon(0.002));
   CHECK(t_full / t_empty == Approx(pred_full / pred_empty).epsilon(5e-4));
 }
+
+// The coupled trim starts its Newton iterations at 5 m/s, and the cable behind the vehicle used to be
+// trimmed there as a prescribed tow: a depth the wing could not reach at 5 m/s ended the trim as
+// infeasible, whatever speed the rpm set point gives. At 1600 rpm (3.0 m/s) 108 m on 150 m of cable is
+// within the wing's reach (to 110.5 m; 103.8 m at 5 m/s); 140 m is out of reach at any speed here, and
+// the message names the speed the vehicle settled to.
+TEST_CASE("the coupled trim judges the towfish depth's reach at the speed the tow vehicle settles to",
+          "[vehicle][trim]") {
+  const Model slow = load("default.yaml", {"cable.length_m=150", "towfish.control.depth_setpoint_m=108",
+                                           "vehicle.propulsion.governor.rpm_setpoint=1600"});
+  const SteadyState s = trim(slow);
+  CHECK(s.depth == Approx(108.0).margin(1e-6));
+  CHECK(s.vehicle.speed == Approx(3.02).margin(0.05));
+  CHECK(s.unreachable.empty());
+  const Model deep = load("default.yaml", {"cable.length_m=150", "towfish.control.depth_setpoint_m=140",
+                                           "vehicle.propulsion.governor.rpm_setpoint=1600"});
+  try {
+    (void)trim(deep);
+    FAIL("trim found an equilibrium for 140 m on 150 m of cable");
+  } catch (const TrimError& e) {
+    const std::string msg = e.what();
+    INFO(msg);
+    CHECK(msg.find("140.00 m cannot be reached at 2.97 m/s") != std::string::npos);
+  }
+}

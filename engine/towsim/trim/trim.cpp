@@ -204,7 +204,7 @@ double integral_for(const Pid& k, double command, std::string& warning, const ch
 
 }  // namespace
 
-SteadyState trim(const Model& m) {
+SteadyState trim(const Model& m, const TrimOptions& options) {
   if (m.top.type == CableEnd::Type::vehicle) return trim_with_vehicle(m);
   if (m.bottom.type == CableEnd::Type::anchor) throw TrimError("a cable fixed at both ends has no steady tow");
   if (m.tow.kind == TowPointMotion::Kind::table)
@@ -257,12 +257,18 @@ SteadyState trim(const Model& m) {
       throw TrimError("no pitch equilibrium: the tail fins cannot balance the towfish at its pitch set point of " +
                       fmt(f.control.pitch_setpoint * 180.0 / kPi) + " deg within +-" +
                       fmt(pitch_lim * 180.0 / kPi) + " deg");
-    if ((za - z_ref) * (zb - z_ref) > 0.0)
-      throw TrimError("no equilibrium: depth set point " + fmt(z_ref) + " m cannot be reached at " +
-                      fmt(m.tow.speed) + " m/s with " + fmt(m.cable.scope(), 1) + " m of cable; the wing reaches " +
-                      fmt(std::min(za, zb)) + " to " + fmt(std::max(za, zb)) + " m with the fins balancing pitch (wing " +
-                      fmt(lo * 180.0 / kPi, 1) + " to " + fmt(hi * 180.0 / kPi, 1) + " deg)");
-    const double wing = find_root([&](double w) { return depth_of(w) - z_ref; }, lo, hi, za - z_ref, zb - z_ref, 1e-12);
+    double wing = 0.0;
+    if ((za - z_ref) * (zb - z_ref) > 0.0) {
+      ss.unreachable = "no equilibrium: depth set point " + fmt(z_ref) + " m cannot be reached at " +
+                       fmt(m.tow.speed) + " m/s with " + fmt(m.cable.scope(), 1) + " m of cable; the wing reaches " +
+                       fmt(std::min(za, zb)) + " to " + fmt(std::max(za, zb)) +
+                       " m with the fins balancing pitch (wing " + fmt(lo * 180.0 / kPi, 1) + " to " +
+                       fmt(hi * 180.0 / kPi, 1) + " deg)";
+      if (!options.nearest_depth) throw TrimError(ss.unreachable);
+      wing = std::abs(za - z_ref) < std::abs(zb - z_ref) ? lo : hi;
+    } else {
+      wing = find_root([&](double w) { return depth_of(w) - z_ref; }, lo, hi, za - z_ref, zb - z_ref, 1e-12);
+    }
     pitch_cmd = solve_pitch(wing);
     const FishTrim ft = fish_loads(m, p, wing, pitch_cmd);
     cab = march(m, p, ft.F_n);

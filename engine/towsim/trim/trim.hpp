@@ -46,9 +46,18 @@ struct SteadyState {
   Eigen::Vector3d top_force_n = Eigen::Vector3d::Zero();  ///< the cable's force on the top end [N]
   VehicleTrim vehicle;                             ///< the tow vehicle's trim (vehicle top end only)
   std::string warning;                             ///< e.g. an autopilot that cannot hold the trim
+  /// With TrimOptions::nearest_depth: why the towfish's depth set point is out of reach (empty if not).
+  std::string unreachable;
 };
 
-SteadyState trim(const Model& model);
+struct TrimOptions {
+  /// A depth set point out of the wing's reach gives the trim at the nearest reachable depth (wing at its
+  /// limit) with SteadyState::unreachable set, not a TrimError: the tow vehicle's trim needs the cable's
+  /// load at speeds its iterations pass through, and judges reach at the speed it converges to.
+  bool nearest_depth = false;
+};
+
+SteadyState trim(const Model& model, const TrimOptions& options = {});
 
 /// The coupled trim with the tow vehicle at the top end (vehicle_trim.cpp): the cable and towfish trimmed
 /// as behind a prescribed point moving at the vehicle's speed, then the vehicle's speed, plane commands

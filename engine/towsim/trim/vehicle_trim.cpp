@@ -124,7 +124,9 @@ class VehicleTrimmer {
       p.tow.heading = std::atan2(V.y(), V.x());
       p.tow.start_n = tow;
       p.layout = make_layout(p);
-      it = cache_.emplace(key, trim(p)).first;
+      TrimOptions o;
+      o.nearest_depth = true;
+      it = cache_.emplace(key, trim(p, o)).first;
       if (cache_.size() > 64) cache_.erase(cache_.begin() == it ? std::next(cache_.begin()) : cache_.begin());
     }
     cable_trim = it->second;
@@ -188,6 +190,8 @@ SteadyState trim_with_vehicle(const Model& m) {
     throw TrimError("no steady flight of the tow vehicle found at " + fmt(p.rpm_setpoint, 0) +
                     " rpm (speed, plane commands and shaft speed did not converge)");
   t.set_rack(rack);
+  // The towfish's depth is judged at the speed the vehicle settles to, not at the speeds tried on the way.
+  if (!t.cable_trim.unreachable.empty()) throw TrimError(t.cable_trim.unreachable);
   SteadyState ss = t.cable_trim;
   ss.x = t.state(c, limited);
   Scratch& s = t.scratch();
