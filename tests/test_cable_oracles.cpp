@@ -110,7 +110,7 @@ TEST_CASE("inextensible catenary between two fixed points", "[oracle][cable]") {
 
 // The arc the fixed-end cable starts from: exact link lengths and both ends in place, also for a span
 // short against the scope, where the arc is more than a half circle (200 m of cable over a chord of
-// 108 m, shorter than the half circle's 127 m). Until 2026-12-19 only arcs under a half circle were
+// 108 m, shorter than the half circle's 127 m). Until 2026-12-18 only arcs under a half circle were
 // built, and such a cable started 7.8 m off its anchor ("diverged at t = 0 s").
 TEST_CASE("the initial arc of a cable fixed at both ends keeps its links and ends, past a half circle",
           "[oracle][cable]") {

@@ -8,7 +8,7 @@ namespace towsim::config {
 namespace {
 // Wall time of one step, per cable link and per 6-DOF body (tow vehicle, towfish), and the typical step
 // of the error-controlled methods, by method: a rough guide for messages, not a promise. Fitted
-// 2026-12-19 on `towsim run` of configs/default.yaml, prescribed.yaml, bench/turn-1000m.yaml,
+// 2026-12-18 on `towsim run` of configs/default.yaml, prescribed.yaml, bench/turn-1000m.yaml,
 // figure8.yaml and survey.yaml (release build, 2-core development machine); the estimates came within
 // 0.3x to 1.4x of the measured times (docs/exit-codes.md, "Size estimates"). ROS2 has RK4's costs: its
 // two evaluations and drag solve cost about RK4's four.
