@@ -20,7 +20,7 @@ if(TOWSIM_PYTHON_PACKAGE)
   set_target_properties(towsim_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 endif()
 
-add_executable(towsim cli/main.cpp cli/common.cpp cli/run_commands.cpp cli/study_commands.cpp cli/result_commands.cpp
+add_executable(towsim cli/main.cpp cli/common.cpp cli/run_commands.cpp cli/study_commands.cpp cli/definitions.cpp cli/result_commands.cpp
   cli/nav_commands.cpp cli/calibrate_command.cpp cli/uncertainty_command.cpp)
 target_compile_definitions(towsim PRIVATE TOWSIM_PYTHON="${TOWSIM_PYTHON}")
 target_link_libraries(towsim PRIVATE towsim_core CLI11::CLI11)

@@ -4,6 +4,8 @@
 #include <string>
 #include <vector>
 
+#include "towsim/config/source.hpp"
+
 namespace towsim::cli {
 
 struct RunArgs {
@@ -27,9 +29,14 @@ int study_command(const StudyArgs& a);
 /// (`factors`, `design`; or `base` without a configuration's keys), a run configuration (`simulation`,
 /// `cable`, `vehicle`, `include`, ...), or unknown (the loader then lists what is missing).
 enum class DefinitionKind { configuration, study, calibration, unknown };
-DefinitionKind definition_kind(const std::string& path);
-/// A UsageError, saying which command runs and checks it, when `path` defines something else than `want`.
+DefinitionKind definition_kind(const YAML::Node& root);
+/// A UsageError, saying which command runs and checks it, when `path` (whose top level is `root`)
+/// defines something else than `want`.
+void require_kind(const std::string& path, const YAML::Node& root, DefinitionKind want);
 void require_kind(const std::string& path, DefinitionKind want);
+/// The run configuration at `path` with `sets` applied, read once; a UsageError if it is a study or a
+/// calibration.
+config::Source configuration_source(const std::string& path, const std::vector<std::string>& sets);
 /// Validates a study file and every case's configuration, and prints its estimated size.
 int check_study_command(const std::string& file, const std::vector<std::string>& sets, bool allow_large);
 /// Validates a calibration definition and its study with the parameters at their initial values and bounds.

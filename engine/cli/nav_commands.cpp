@@ -17,8 +17,7 @@ namespace towsim::cli {
 
 int preview_command(const std::string& config, const std::vector<std::string>& sets, const std::string& csv,
                     const std::string& png) {
-  require_kind(config, DefinitionKind::configuration);
-  const Model m = config::load_model_file(config, sets);
+  const Model m = config::load_model(configuration_source(config, sets));
   if (m.top.type != CableEnd::Type::vehicle || m.top.vehicle.guidance.mode != Guidance::Mode::waypoints)
     throw std::runtime_error(config + ": no waypoints to preview (vehicle.guidance.mode is not waypoints, figure8 or preview)");
   const Guidance& g = m.top.vehicle.guidance;

@@ -93,13 +93,14 @@ void print_trim(const Model& model, const SteadyState& s) {
 }  // namespace
 
 int check_command(const RunArgs& a) {
-  switch (definition_kind(a.config)) {
+  const config::Source source = config::Source::from_file(a.config);
+  switch (definition_kind(source.root())) {
     case DefinitionKind::study: return check_study_command(a.config, a.sets, a.allow_large);
     case DefinitionKind::calibration: return check_calibration_command(a.config, a.sets, a.allow_large);
     case DefinitionKind::configuration:
     case DefinitionKind::unknown: break;
   }
-  const Model model = config::load_model_file(a.config, a.sets);
+  const Model model = config::load_model(a.sets.empty() ? source : config::Source::from_file(a.config, a.sets));
   const config::RunEstimate est = config::estimate_run(model);
   if (!a.allow_large) config::check_run_limits(est, {}, a.config);
   std::cout << a.config << ": ok (" << model.cable.links() << " links, state size " << model.layout.size
@@ -108,8 +109,7 @@ int check_command(const RunArgs& a) {
 }
 
 int trim_command(const RunArgs& a) {
-  require_kind(a.config, DefinitionKind::configuration);
-  const Model model = config::load_model_file(a.config, a.sets);
+  const Model model = config::load_model(configuration_source(a.config, a.sets));
   const SteadyState s = trim(model);
   if (a.json) print_trim_json(model, s);
   else print_trim(model, s);
@@ -117,9 +117,8 @@ int trim_command(const RunArgs& a) {
 }
 
 int run_command(const RunArgs& a) {
-  require_kind(a.config, DefinitionKind::configuration);
   if (a.out_given) check_output(a.out, "-o");
-  const Model model = config::load_model_file(a.config, a.sets);
+  const Model model = config::load_model(configuration_source(a.config, a.sets));
   if (!a.allow_large) config::check_run_limits(config::estimate_run(model), {}, a.config);
   const std::string out = a.out_given ? a.out : "results/" + std::filesystem::path(a.config).stem().string() + ".h5";
   make_parent(out);

@@ -36,77 +36,36 @@ std::string list_ids(const std::vector<std::uint64_t>& ids) {
 
 }  // namespace
 
-DefinitionKind definition_kind(const std::string& path) {
-  const config::Source source = config::Source::from_file(path);
-  const YAML::Node& root = source.root();
-  if (!root.IsMap()) return DefinitionKind::unknown;
-  if (root["parameters"] || root["targets"]) return DefinitionKind::calibration;
-  if (root["factors"] || root["design"]) return DefinitionKind::study;
-  for (const char* key : {"simulation", "cable", "vehicle", "end_body", "top_end", "tow_point", "include"})
-    if (root[key]) return DefinitionKind::configuration;
-  return root["base"] ? DefinitionKind::study : DefinitionKind::unknown;
-}
+namespace {
 
-void require_kind(const std::string& path, DefinitionKind want) {
-  const DefinitionKind kind = definition_kind(path);
-  if (kind == want || kind == DefinitionKind::unknown) return;  // the loader lists what is missing
-  const char* what[] = {"a run configuration (it has 'simulation', 'cable' or 'vehicle', and no 'base', 'factors' or 'design')",
-                        "a study definition (it has 'base', 'factors' or 'design')",
-                        "a calibration definition (it has 'parameters' or 'targets')"};
-  const char* command[] = {"run", "study", "calibrate"};
-  const char* wanted[] = {"a run configuration", "a study definition", "a calibration definition"};
-  const int k = static_cast<int>(kind);
-  throw UsageError(path + " is " + what[k] + ", not " + wanted[static_cast<int>(want)] + ": run it with 'towsim " +
-                   command[k] + " " + path + "', check it with 'towsim check " + path + "'");
-}
+struct ExpandedStudy {
+  study::StudyDef def;
+  study::CaseTable table;
+};
 
-int check_calibration_command(const std::string& file, const std::vector<std::string>& sets, bool allow_large) {
-  const calibrate::CalibrationDef c = calibrate::load_calibration(file);
-  // Its study's cases with every parameter at its initial value, then each parameter at its bounds.
-  std::vector<std::string> at_initial = sets;
-  for (const calibrate::Parameter& p : c.parameters) at_initial.push_back(p.key + "=" + json_number(p.initial));
-  const int code = check_study_command(c.study_path, at_initial, allow_large);
-  if (code != kOk) return code;
-  const study::StudyDef def = study::load_study(c.study_path);
-  const study::CaseTable t = study::expand(def);
-  const config::Source base = config::Source::from_file(def.base_path);
-  for (std::size_t i = 0; i < c.parameters.size(); ++i)
-    for (const double bound : {c.parameters[i].lower, c.parameters[i].upper}) {
-      std::vector<std::string> o = t.rows.empty() ? std::vector<std::string>{} : study::case_overrides(def, t, 0);
-      o.insert(o.end(), at_initial.begin(), at_initial.end());
-      o.push_back(c.parameters[i].key + "=" + json_number(bound));
-      try {
-        config::load_model(base.with_overrides(o), false);
-      } catch (const config::ConfigError& e) {
-        if (e.infeasible()) continue;
-        std::cerr << file << ": parameter " << c.parameters[i].key << " at its bound " << json_number(bound)
-                  << " gives an invalid configuration:\n" << e.what() << "\n";
-        return kInput;
-      }
-    }
-  std::cout << file << ": ok (calibration " << c.name << ": " << c.parameters.size() << " parameters, valid at "
-            << "their initial values and bounds; " << c.targets.size() << " targets; study " << c.study_path << ")\n";
-  return kOk;
-}
-
-int check_study_command(const std::string& file, const std::vector<std::string>& sets, bool allow_large) {
-  study::StudyDef def = study::load_study(file);
-  study::add_command_line_set(def, sets);
-  study::CaseTable t;
+// A study with the command line's --set, its cases expanded, and its keys and each factor's levels checked
+// against the base before any case runs.
+ExpandedStudy expanded_study(const std::string& file, const std::vector<std::string>& sets) {
+  ExpandedStudy s{study::load_study(file), {}};
+  study::add_command_line_set(s.def, sets);
   try {
-    t = study::expand(def);
-  } catch (const std::invalid_argument& e) {
+    s.table = study::expand(s.def);
+  } catch (const std::invalid_argument& e) {  // a design that cannot be built (e.g. unequal list levels)
     throw config::ConfigError({{file, 0, "factors", "", e.what()}});
   }
-  study::validate_study(def, t);
-  const study::StudyEstimate est = study::estimate_study(def, t, 1, 1);
+  study::validate_study(s.def, s.table);
+  return s;
+}
+
+// Every case's configuration built as the study would build it on `base`; the bad ones listed.
+int check_cases(const std::string& file, const ExpandedStudy& s, const config::Source& base, bool allow_large) {
+  const study::CaseTable& t = s.table;
+  const study::StudyEstimate est = study::estimate_study(s.def, t, 1, 1);
   if (!allow_large) study::check_study_limits(est, {}, 0);
-  // Every case's configuration, as the study would build it.
-  const config::Source base = config::Source::from_file(def.base_path);
   std::vector<std::string> errors, infeasible;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     try {
-      config::load_model(base.with_overrides(study::case_overrides(def, t, r)), false);
+      config::load_model(base.with_overrides(study::case_overrides(s.def, t, r)), false);
     } catch (const config::ConfigError& e) {
       std::string what;
       for (const config::Problem& p : e.problems()) what += (what.empty() ? "" : "; ") + p.str();
@@ -131,27 +90,56 @@ int check_study_command(const std::string& file, const std::vector<std::string>&
     print_some(errors);
     return kInput;
   }
-  std::cout << file << ": ok (study " << def.name << ", design " << def.design << ": "
+  std::cout << file << ": ok (study " << s.def.name << ", design " << s.def.design << ": "
             << t.rows.size() - infeasible.size() << " of " << t.rows.size() << " cases valid, "
             << infeasible.size() << " infeasible; estimate " << est.str(0) << ")\n";
   return kOk;
 }
 
+}  // namespace
+
+int check_study_command(const std::string& file, const std::vector<std::string>& sets, bool allow_large) {
+  const ExpandedStudy s = expanded_study(file, sets);
+  return check_cases(file, s, config::Source::from_file(s.def.base_path), allow_large);
+}
+
+int check_calibration_command(const std::string& file, const std::vector<std::string>& sets, bool allow_large) {
+  const calibrate::CalibrationDef c = calibrate::load_calibration(file);
+  // Its study's cases with every parameter at its initial value, then each parameter at its bounds.
+  std::vector<std::string> at_initial = sets;
+  for (const calibrate::Parameter& p : c.parameters) at_initial.push_back(p.key + "=" + json_number(p.initial));
+  const ExpandedStudy s = expanded_study(c.study_path, at_initial);
+  const config::Source base = config::Source::from_file(s.def.base_path);
+  const int code = check_cases(c.study_path, s, base, allow_large);
+  if (code != kOk) return code;
+  for (const calibrate::Parameter& p : c.parameters)
+    for (const double bound : {p.lower, p.upper}) {
+      // The first case, whose overrides end with the parameters at their initial values; then this one's bound.
+      std::vector<std::string> o = s.table.rows.empty() ? at_initial : study::case_overrides(s.def, s.table, 0);
+      o.push_back(p.key + "=" + json_number(bound));
+      try {
+        config::load_model(base.with_overrides(o), false);
+      } catch (const config::ConfigError& e) {
+        if (e.infeasible()) continue;
+        std::cerr << file << ": parameter " << p.key << " at its bound " << json_number(bound)
+                  << " gives an invalid configuration:\n" << e.what() << "\n";
+        return kInput;
+      }
+    }
+  std::cout << file << ": ok (calibration " << c.name << ": " << c.parameters.size() << " parameters, valid at "
+            << "their initial values and bounds; " << c.targets.size() << " targets; study " << c.study_path << ")\n";
+  return kOk;
+}
+
 int study_command(const StudyArgs& a) {
   require_kind(a.file, DefinitionKind::study);
-  study::StudyDef def = study::load_study(a.file);
-  study::add_command_line_set(def, a.sets);
   const auto [k, n] = parse_shard(a.shard);
   const std::set<std::string> fail_on = fail_on_statuses(a.fail_on);
   if (a.out_given) check_output(a.out, "-o");
-  study::CaseTable t;
-  try {
-    t = study::expand(def);
-  } catch (const std::invalid_argument& e) {  // a design that cannot be built (e.g. unequal list levels)
-    throw config::ConfigError({{a.file, 0, "factors", "", e.what()}});
-  }
-  // Before any case runs (or the table is listed): the keys and the base at each factor's first and last level.
-  study::validate_study(def, t);
+  // Before any case runs (or the table is listed).
+  const ExpandedStudy s = expanded_study(a.file, a.sets);
+  const study::StudyDef& def = s.def;
+  const study::CaseTable& t = s.table;
   if (a.list) {
     std::cout << "case";
     for (const auto& key : t.keys) std::cout << "," << key;
