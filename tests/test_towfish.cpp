@@ -120,16 +120,43 @@ TEST_CASE("actuator respects its rate and deflection limits", "[towfish][actuato
   Actuator a{8.0, 0.8, 20 * kDeg, 25 * kDeg};
   std::vector<double> rates;
   const auto d = actuator_response(a, 40 * kDeg, 3.0, &rates);  // command beyond the stop
-  double rmax = 0.0, dmax = 0.0;
+  double rmax = 0.0, dmax = 0.0, smax = 0.0;
   for (double r : rates) rmax = std::max(rmax, std::abs(r));
-  for (double v : d) dmax = std::max(dmax, v);
+  for (double v : d) {
+    dmax = std::max(dmax, v);
+    smax = std::max(smax, surface_deflection(a, v));
+  }
   CHECK(rmax <= 20 * kDeg * (1 + 1e-12));
-  // The stop acts in the derivative, so a step may cross it by at most rate * h = 3.5e-4 rad; RK4's
-  // stages keep it far smaller: allow 1e-5 rad (0.0006 deg).
-  CHECK(dmax <= 25 * kDeg + 1e-5);
+  // The surface never passes its stop; the servo behind it overshoots the clamped command as a second-order
+  // servo arriving at its rate limit does, by 0.0912 deg here (measured; 4.6 ms of travel at the rate
+  // limit, so the surface leaves its stop that much later when the command turns). Allowed: 0.15 deg.
+  CHECK(smax == 25 * kDeg);
+  CHECK(dmax > 25 * kDeg);
+  CHECK(dmax <= 25.15 * kDeg);
   // Rate-limited ramp: 0.5 s after the start the deflection is the ramp's 10 deg (less the short spin-up).
   CHECK(d[499] / kDeg == Approx(10.0).margin(0.6));
   CHECK(d.back() / kDeg == Approx(25.0).margin(1e-3));
+}
+
+TEST_CASE("the actuator's derivative is continuous in its state, at its stops and its rate limit too", "[towfish][actuator]") {
+  // An implicit stage cannot straddle a jump of f: a rate held at zero at a stop or at the rate limit made
+  // esdirk3's steps collapse wherever the surfaces saturated. Lipschitz bound of f over the state:
+  // wn^2 + (2 zeta + 4) wn + 1 = 64 + 44.8 + 1 (the 1 of d(delta)/d(rate)); asked below 120 across every
+  // kink, with differences of 1e-9 (a jump of f would give a quotient of order 1e8).
+  const Actuator a{8.0, 0.8, 20 * kDeg, 25 * kDeg};
+  const double h = 1e-9, L = 120.0;
+  for (double cmd : {-40 * kDeg, 0.0, 10 * kDeg, 40 * kDeg})
+    for (double delta : {-25 * kDeg, -25 * kDeg + 1e-10, 0.0, 25 * kDeg - 1e-10, 25 * kDeg, 25.05 * kDeg})
+      for (double rate : {-20 * kDeg, -20 * kDeg - 1e-10, 0.0, 20 * kDeg - 1e-10, 20 * kDeg, 21 * kDeg})
+        for (int dir = 0; dir < 2; ++dir)
+          for (double sgn : {-1.0, 1.0}) {
+            double d0, r0, d1, r1;
+            actuator_derivative(a, cmd, delta, rate, d0, r0);
+            actuator_derivative(a, cmd, delta + (dir == 0 ? sgn * h : 0.0), rate + (dir == 1 ? sgn * h : 0.0), d1, r1);
+            INFO("cmd " << cmd << " delta " << delta << " rate " << rate << " dir " << dir << " sign " << sgn);
+            CHECK(std::abs(d1 - d0) <= L * h);
+            CHECK(std::abs(r1 - r0) <= L * h);
+          }
 }
 
 TEST_CASE("towfish holds depth, pitch and roll set points in steady tow", "[towfish]") {

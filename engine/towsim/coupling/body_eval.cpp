@@ -14,7 +14,7 @@ void surfaces_derivative(const std::vector<LiftingSurface>& surfaces, const Body
                          Eigen::Ref<Eigen::VectorXd> xdot) {
   for (int i = 0; i < slots.surfaces; ++i) {
     const int o = slots.actuator(i);
-    out.deflection[i] = x[o];
+    out.deflection[i] = surface_deflection(surfaces[i].actuator, x[o]);
     actuator_derivative(surfaces[i].actuator, out.command[i], x[o], x[o + 1], xdot[o], xdot[o + 1]);
   }
 }
