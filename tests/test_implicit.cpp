@@ -445,16 +445,18 @@ TEST_CASE("esdirk3's kept Jacobian follows each stage's heading on a long couple
 // A prescribed tow at 16 kn around a 50 m circle whips the towfish between 0.5 and 11 m/s; its tail fins
 // are commanded to -73 to +82 deg against 25 deg of travel and sit at their stops and rate limits, leaving
 // them again, all through the turn. With the rate held at zero at a stop and at the rate limit (jumps of f
-// in the state), esdirk3 took 3 637 steps and 1 613 Newton failures in the first 120 s (smallest step
-// 5e-6 s); with the continuous actuator law 1 225 and 57. Asked: fewer than 2 000 steps and 200 failures.
+// in the state), esdirk3 took 3 637 steps and 1 613 Newton failures in the first 120 s, with steps down to
+// 5e-6 s; with the continuous actuator law 1 225 steps and 57 failures, the smallest 8e-4 s. (The steps
+// are now also held below 0.075 s by the straight tow's unstable fin mode, test_stability.cpp: 2 474
+// steps, 73 failures, the smallest 2.3e-3 s.) Asked: fewer than 200 failures, no step below 5e-4 s.
 TEST_CASE("esdirk3 keeps its steps where the towfish's fins sit at their stops and rate limits", "[implicit][actuator]") {
   const Model m = load("prescribed.yaml", {"tow_point.speed_kn=16", "tow_point.turn.diameter_m=50",
                                            "simulation.duration_s=120"});
   const RunResult r = run_simulation(m, initial_state(m));
   REQUIRE(r.status.code == RunStatus::Code::ok);
-  INFO(r.stats.accepted << " steps, " << r.stats.newton_failures << " Newton failures");
-  CHECK(r.stats.accepted < 2000);
+  INFO(r.stats.accepted << " steps, " << r.stats.newton_failures << " Newton failures, smallest " << r.stats.min_step);
   CHECK(r.stats.newton_failures < 200);
+  CHECK(r.stats.min_step > 5e-4);
 }
 
 // The size estimate that `towsim check` prints and the limits use: for error-controlled steps it used to

@@ -133,8 +133,13 @@ int run_command(const RunArgs& a) {
   std::cout << model.name << ": " << r.status.str() << "; " << simulated << " s simulated in " << r.wall_seconds
             << " s wall (" << simulated / r.wall_seconds << "x real time), " << r.steps << " steps ("
             << r.stats.rejected << " rejected, " << r.stats.newton_failures << " Newton failures, h " << r.stats.min_step
-            << " .. " << r.stats.max_step << " s); max link drift " << r.max_drift << "\n"
-            << "wrote " << out << "\n";
+            << " .. " << r.stats.max_step << " s); max link drift " << r.max_drift << "\n";
+  if (!r.stability.unstable.empty()) {
+    std::cout << "initial state: " << r.stability.text();
+    if (model.sim.method == Simulation::Method::esdirk3) std::cout << "; steps held at or below " << r.stability_step_bound << " s to resolve it";
+    std::cout << "\n";
+  }
+  std::cout << "wrote " << out << "\n";
   return r.status.code == RunStatus::Code::ok ? kOk : kDiverged;
 }
 

@@ -1,4 +1,5 @@
 #include <algorithm>
+#include <complex>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -30,6 +31,28 @@ void StepStats::accept(double h) {
   min_step = accepted == 0 ? h : std::min(min_step, h);
   max_step = std::max(max_step, h);
   ++accepted;
+}
+
+std::complex<double> Esdirk32::amplification(std::complex<double> z) {
+  std::complex<double> y[4];
+  y[0] = 1.0;
+  for (int i = 1; i < 4; ++i) {
+    std::complex<double> sum = 1.0;
+    for (int j = 0; j < i; ++j) sum += z * kA[i][j] * y[j];
+    y[i] = sum / (1.0 - z * kGamma);
+  }
+  return y[3];  // stiffly accurate: the last stage is the solution
+}
+
+double Esdirk32::resolving_step(std::complex<double> lambda, double h_max) {
+  const double sigma = lambda.real();
+  if (!(sigma > 0.0) || !(h_max > 0.0)) return h_max;
+  auto resolved = [&](double h) {
+    return std::abs(std::log(std::abs(amplification(h * lambda))) - h * sigma) <= 0.1 * h * sigma;
+  };
+  double h = h_max;
+  while (!resolved(h) && h > 1e-9 * h_max) h *= 0.95;
+  return h;
 }
 
 Esdirk32::Esdirk32(int n, double rtol, double atol)

@@ -3,6 +3,7 @@
 // Integrators know nothing else of the physics.
 #pragma once
 #include <Eigen/Core>
+#include <complex>
 
 namespace towsim {
 
@@ -122,6 +123,12 @@ class Esdirk32 {
   /// f jumped at the step's end (a discrete change of the system, a waypoint switch): the last step's
   /// cubic no longer predicts the next stages.
   void restart() { prev_valid_ = false; }
+  /// The method's stability function: a step's amplification of y' = lambda y, z = h lambda.
+  static std::complex<double> amplification(std::complex<double> z);
+  /// The largest step up to h_max whose amplification of an unstable mode exp(lambda t) (Re lambda > 0)
+  /// is its growth over the step within 10 %: |ln|R(h lambda)| - h Re lambda| <= 0.1 h Re lambda. An
+  /// L-stable method damps unstable modes too once |h lambda| is large.
+  static double resolving_step(std::complex<double> lambda, double h_max);
 
  private:
   double rtol_, atol_, newton_tol_, eta_ = 1.0, gh_factored_ = -1.0;

@@ -12,7 +12,7 @@ namespace towsim {
 
 struct Event {
   double time = 0.0;   ///< [s]
-  std::string kind;    ///< waypoint, turn_start, turn_end, power_limited, power_restored, lost_control, diverged
+  std::string kind;    ///< unstable_mode (at t = 0), waypoint, turn_start, turn_end, power_limited, power_restored, lost_control, diverged
   std::string detail;  ///< e.g. "waypoint 3", "turn 2"
 };
 

@@ -16,6 +16,7 @@
 #include "towsim/physics/tow_point.hpp"
 #include "towsim/run/breakpoints.hpp"
 #include "towsim/run/events.hpp"
+#include "towsim/run/stability.hpp"
 
 namespace towsim {
 
@@ -322,6 +323,12 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   Dopri5 dp(n, m.sim.rel_tol, m.sim.abs_tol);
   Esdirk32 esdirk(n, m.sim.rel_tol, m.sim.abs_tol);
   const bool implicit = m.sim.method == Simulation::Method::esdirk3;
+  // The initial state's unstable modes (run/stability.hpp): reported, and resolved by esdirk3's steps,
+  // which would damp them at steps of seconds.
+  res.stability = linear_stability(m, t, x);
+  double h_max = m.sim.max_step;
+  for (const Mode& md : res.stability.unstable) h_max = std::min(h_max, Esdirk32::resolving_step(md.lambda, m.sim.max_step));
+  res.stability_step_bound = h_max;
   // Error-controlled steps end before the vehicle flies past its active waypoint or the end of its turn
   // (run/events.hpp).
   // Error-controlled steps also end on the schedule's breakpoints (run/breakpoints.hpp).
@@ -331,7 +338,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     while (k_break < breaks.size() && breaks[k_break] <= now + eps) ++k_break;
     return k_break < breaks.size() ? breaks[k_break] : std::numeric_limits<double>::infinity();
   };
-  if (implicit) h = esdirk.initial_step(sys, t, x, f0, std::min(m.sim.max_step, T));
+  if (implicit) h = esdirk.initial_step(sys, t, x, f0, std::min(h_max, T));
   while (res.status.code == RunStatus::Code::ok && t < T - eps) {
     double h_step;
     x_new = x;
@@ -340,7 +347,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     if (implicit) {
       // The last step is stretched to end on T rather than leave a sliver (within 10 %), unless it ends on
       // a breakpoint.
-      double h_try = std::min({h, m.sim.max_step, guidance_step_bound(m, t, x), t_break - t}), h_next = h_try;
+      double h_try = std::min({h, h_max, guidance_step_bound(m, t, x), t_break - t}), h_next = h_try;
       if (h_try >= (T - t) / 1.1 && t_break >= T) h_try = T - t;
       bool accepted = false;
       while (!(accepted = esdirk.try_step(sys, t, x_new, h_try, f0, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
@@ -402,7 +409,9 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   }
   observer.finish(res.status.code == RunStatus::Code::ok ? t : res.status.time, res.status.name(),
                   res.status.component + ": " + res.status.reason);
-  res.events = std::move(observer.events);
+  res.events.clear();
+  for (const Mode& md : res.stability.unstable) res.events.push_back({0.0, "unstable_mode", md.text()});
+  res.events.insert(res.events.end(), observer.events.begin(), observer.events.end());
   res.final_state = x;
   res.evaluations = sys.evaluations;
   if (implicit) {

@@ -9,6 +9,7 @@
 #include "towsim/integrate/ode.hpp"
 #include "towsim/model/model.hpp"
 #include "towsim/run/events.hpp"
+#include "towsim/run/stability.hpp"
 
 namespace towsim {
 
@@ -38,6 +39,8 @@ struct RunResult {
   long steps = 0, rejected = 0, evaluations = 0;
   StepStats stats;  ///< accepted and rejected steps, Newton failures, smallest and largest step
   double wall_seconds = 0.0, max_drift = 0.0;
+  StabilityReport stability;  ///< the initial state's unstable modes (run/stability.hpp)
+  double stability_step_bound = 0.0;  ///< esdirk3's largest step, held down to resolve them [s]
 };
 
 struct RunOptions {

@@ -17,7 +17,9 @@ const std::vector<Quantity>& summary_quantities() {
       {"rmv_speed_level", "m/s"},
       // The integrator's step statistics (StepStats, integrate/ode.hpp).
       {"steps_accepted", "1"},      {"steps_rejected", "1"},       {"newton_failures", "1"},
-      {"step_min", "s"},            {"step_max", "s"}};
+      {"step_min", "s"},            {"step_max", "s"},
+      // The initial state's largest growth rate, 0 when no unstable mode was found (run/stability.hpp).
+      {"unstable_growth_rate", "1/s"}};
   return q;
 }
 
@@ -96,7 +98,8 @@ CaseSummary summarize(const Model& m, const RunResult& r) {
   const StepStats& st = r.stats;
   s.values.insert(s.values.end(), {static_cast<double>(st.accepted), static_cast<double>(st.rejected),
                                    static_cast<double>(st.newton_failures), st.accepted ? st.min_step : nan,
-                                   st.accepted ? st.max_step : nan});
+                                   st.accepted ? st.max_step : nan,
+                                   r.stability.computed ? (r.stability.unstable.empty() ? 0.0 : r.stability.unstable[0].lambda.real()) : nan});
   for (const Quantity& c : summary_channels()) {
     const std::vector<double>& v = col(c.name.c_str());
     double lo = nan, hi = nan, tlo = nan, thi = nan;

@@ -109,6 +109,10 @@ std::vector<std::string> table1_quantities(const StudyResults& r) {
   const auto rpm = r.q.find("rpm_level");
   if (rpm != r.q.end() && any_finite(rpm->second))
     q.insert(q.end(), {"rpm_level", "rmv_depth_level", "rmv_roll_turn_extreme", "power_limited_fraction"});
+  // A study whose cases start from unstable trims says so (run/stability.hpp).
+  const auto growth = r.q.find("unstable_growth_rate");
+  if (growth != r.q.end() && std::any_of(growth->second.begin(), growth->second.end(), [](double g) { return g > 0.0; }))
+    q.push_back("unstable_growth_rate");
   q.erase(std::remove_if(q.begin(), q.end(), [&](const std::string& n) { return r.q.count(n) == 0; }), q.end());
   return q;
 }

@@ -1,0 +1,51 @@
+// Linear stability of a state of the coupled equations (the trimmed initial state of a run): the
+// eigenvalues of J = df/dx with the largest real parts, from the Newton matrix that esdirk3 uses.
+//
+// Cayley transform. With M = I - c J (c > 0), C = M^-1 (I + c J) = 2 M^-1 - I has the eigenvalues
+// mu = (1 + c lambda) / (1 - c lambda) for the eigenvalues lambda of J, and |mu| > 1 exactly when
+// Re lambda > 0: the unstable modes are C's dominant ones, whatever the fast stable modes (cable waves at
+// hundreds of rad/s map next to mu = -1, inside the unit circle). Arnoldi's method on C (only band solves
+// with the factored Newton matrix; no product with J) finds them; each Ritz value is mapped back by
+// lambda = (mu - 1) / (c (mu + 1)) and kept when its residual says it has converged.
+//
+// Why it matters: an L-stable method damps an unstable mode too when its growth rate times the step is
+// large, so esdirk3 at steps of seconds flew a towfish whose straight tow is unstable in roll as a calm one
+// (docs/implicit.md, "Saturated actuators"). A run therefore checks its initial state, reports its
+// unstable modes, and bounds error-controlled steps so that the growth is resolved.
+#pragma once
+#include <Eigen/Core>
+#include <complex>
+#include <string>
+#include <vector>
+
+#include "towsim/model/model.hpp"
+
+namespace towsim {
+
+struct Mode {
+  std::complex<double> lambda;  ///< eigenvalue of J [1/s]
+  std::string component;        ///< the part of the model with the largest share of the mode's shape
+  double period() const;        ///< 2 pi / |Im lambda| [s], infinity for a real eigenvalue
+  std::string text() const;     ///< "towfish actuator fin_top: growth rate 0.76 1/s (doubles in 0.91 s), period 0.68 s"
+};
+
+struct StabilityReport {
+  bool computed = false;      ///< false when there is no Newton matrix to use (no state, a singular one)
+  std::vector<Mode> unstable;  ///< converged modes with Re lambda above the threshold, most unstable first
+  double rightmost = 0.0;     ///< the largest converged Re lambda found [1/s] (0 if none converged)
+  int solves = 0, evaluations = 0;
+  std::string text() const;   ///< one line per unstable mode, or "stable"
+};
+
+struct StabilityOptions {
+  double scale = 0.1;          ///< c of the Cayley transform [s]: modes with |lambda| near 1/c separate best
+  int krylov = 40;             ///< Arnoldi vectors
+  double threshold = 0.01;     ///< Re lambda [1/s] below which a mode is not reported (e-folding in 100 s)
+  double tolerance = 1e-3;     ///< Ritz residual, relative to |mu|, for a Ritz value to count as converged
+};
+
+/// The modes of J at (t, x) with the largest real parts.
+StabilityReport linear_stability(const Model& model, double t, const Eigen::VectorXd& x,
+                                 const StabilityOptions& options = {});
+
+}  // namespace towsim

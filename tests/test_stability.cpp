@@ -1,0 +1,177 @@
+// Linear stability of a run's initial state (run/stability.hpp) and esdirk3's steps that resolve it.
+#include <catch2/catch.hpp>
+#include <Eigen/Eigenvalues>
+#include <cmath>
+#include <complex>
+
+#include "support.hpp"
+#include "towsim/coupling/derivative.hpp"
+#include "towsim/coupling/scratch.hpp"
+#include "towsim/run/run.hpp"
+#include "towsim/run/summary.hpp"
+#include "towsim/run/stability.hpp"
+#include "towsim/trim/trim.hpp"
+
+using namespace towsim;
+using towsim::test::channel;
+using towsim::test::load;
+
+namespace {
+
+// The Aurora behind a prescribed tow point in a straight tow: its fin loops are stable at 10 kn and
+// unstable from 12 kn (the fins' lift grows as U^2 and no gain is scheduled with speed).
+Model straight_tow(double speed_kn, std::vector<std::string> more = {}) {
+  more.push_back("tow_point.motion=straight");
+  more.push_back("tow_point.speed_kn=" + std::to_string(speed_kn));
+  return load("prescribed.yaml", more);
+}
+
+// J = df/dx by central differences of calc_derivative, dense.
+Eigen::MatrixXd dense_jacobian(const Model& m, const Eigen::VectorXd& x) {
+  const int n = m.layout.size;
+  Scratch s(m);
+  Eigen::MatrixXd J(n, n);
+  Eigen::VectorXd xp = x, fp(n), fm(n);
+  for (int j = 0; j < n; ++j) {
+    const double h = 1e-6 * std::max(1.0, std::abs(x[j]));
+    xp[j] = x[j] + h;
+    calc_derivative(m, 0.0, xp, s, fp);
+    xp[j] = x[j] - h;
+    calc_derivative(m, 0.0, xp, s, fm);
+    xp[j] = x[j];
+    J.col(j) = (fp - fm) / (2.0 * h);
+  }
+  return J;
+}
+
+// The trim with the top fin's servo rate disturbed by 1e-7 rad/s.
+Eigen::VectorXd disturbed_trim(const Model& m) {
+  Eigen::VectorXd x0 = initial_state(m);
+  for (int i = 0; i < m.layout.bottom.surfaces; ++i)
+    if (m.bottom.towfish.surfaces[i].name == "fin_top") x0[m.layout.bottom.actuator(i) + 1] += 1e-7;
+  return x0;
+}
+
+// The top fin's largest swings in [4, 6] s and [10, 12] s, and over the whole run.
+struct Swings {
+  double early = 0.0, late = 0.0, biggest = 0.0;
+  double growth_rate() const { return std::log(late / early) / 6.0; }
+};
+Swings fin_swings(const RunResult& r) {
+  const auto& t = channel(r, "time");
+  const auto& d = channel(r, "deflection_fin_top");
+  Swings s;
+  for (std::size_t i = 0; i < t.size(); ++i) {
+    if (t[i] >= 4.0 && t[i] <= 6.0) s.early = std::max(s.early, std::abs(d[i]));
+    if (t[i] >= 10.0 && t[i] <= 12.0) s.late = std::max(s.late, std::abs(d[i]));
+    s.biggest = std::max(s.biggest, std::abs(d[i]));
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST_CASE("esdirk3's stability function is exp(z) to third order and vanishes at infinity", "[stability][implicit]") {
+  // Third order: R(z) - e^z = O(z^4). At z = 0.01 e^{i phi} the difference is below 1e-8 (|z|^4 = 1e-8 with
+  // an error constant below 1); L-stable: R(-1e8) within 1e-6 of 0.
+  for (double phi = 0.0; phi < 6.3; phi += 0.5) {
+    const std::complex<double> z = 0.01 * std::polar(1.0, phi);
+    CHECK(std::abs(Esdirk32::amplification(z) - std::exp(z)) < 1e-8);
+  }
+  CHECK(std::abs(Esdirk32::amplification({-1e8, 0.0})) < 1e-6);
+  // It damps an unstable mode at large h lambda (|R| < 1 with Re z = 5); the resolving step restores the
+  // growth per step within 10 %.
+  const std::complex<double> lambda(0.76, 9.23);
+  CHECK(std::abs(Esdirk32::amplification(5.0 * lambda)) < 1.0);
+  const double h = Esdirk32::resolving_step(lambda, 5.0);
+  CHECK(h < 0.2);
+  CHECK(h > 0.01);
+  CHECK(std::abs(std::log(std::abs(Esdirk32::amplification(h * lambda))) - h * lambda.real()) <= 0.1 * h * lambda.real());
+}
+
+TEST_CASE("the initial state's unstable modes are the dense Jacobian's eigenvalues with positive real part",
+          "[stability]") {
+  // Oracle: the eigenvalues of the dense finite-difference Jacobian (Eigen's QR algorithm) of a short cable
+  // (8 links) behind the tow point at 16 kn and at 10 kn. The Cayley-Arnoldi growth rate and frequency
+  // within 1e-3 of the dense solver's rightmost eigenvalue (the Ritz residual tolerance); at 10 kn none.
+  for (double kn : {16.0, 10.0}) {
+    const Model m = straight_tow(kn, {"cable.links=8"});
+    const Eigen::VectorXd x0 = initial_state(m);
+    Eigen::EigenSolver<Eigen::MatrixXd> es(dense_jacobian(m, x0), false);
+    REQUIRE(es.info() == Eigen::Success);
+    std::complex<double> right(-1e9, 0.0);
+    for (int i = 0; i < es.eigenvalues().size(); ++i) {
+      const std::complex<double> l = es.eigenvalues()[i];
+      if (l.real() > right.real() && l.imag() >= 0.0 && std::abs(l) > 1e-3) right = l;  // the symmetries' zeros aside
+    }
+    const StabilityReport r = linear_stability(m, 0.0, x0);
+    REQUIRE(r.computed);
+    INFO(kn << " kn: dense rightmost " << right << ", " << r.text());
+    if (kn == 10.0) {
+      CHECK(right.real() < 0.0);
+      CHECK(r.unstable.empty());
+    } else {
+      REQUIRE(right.real() > 0.1);
+      REQUIRE(r.unstable.size() == 1);
+      CHECK(r.unstable[0].lambda.real() == Approx(right.real()).epsilon(1e-3));
+      CHECK(r.unstable[0].lambda.imag() == Approx(right.imag()).epsilon(1e-3));
+      CHECK(r.unstable[0].component.rfind("towfish", 0) == 0);
+    }
+  }
+}
+
+TEST_CASE("a run grows a small disturbance of its unstable trim at the predicted rate", "[stability]") {
+  // The nonlinear run against the linear analysis: RK4 at 5 ms (resolves the 0.68 s period with 136 steps a
+  // cycle) from the trimmed 16 kn tow with the top fin's servo rate disturbed by 1e-7 rad/s. Between
+  // t = 4 s and 12 s the fin's deflection stays below 1e-3 rad (linear), and the ratio of the largest
+  // swings in the windows [10, 12] and [4, 6] s grows as exp(6 s * growth rate): within 5 %, for the
+  // other modes' share of the disturbance, which decays over the first seconds.
+  const Model m = straight_tow(16.0, {"simulation.integrator=rk4", "simulation.step_s=0.005",
+                                      "simulation.duration_s=12", "output.rate_hz=200"});
+  const StabilityReport rep = linear_stability(m, 0.0, initial_state(m));
+  REQUIRE(rep.unstable.size() == 1);
+  const double sigma = rep.unstable[0].lambda.real();
+  const RunResult r = run_simulation(m, disturbed_trim(m));
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  const Swings sw = fin_swings(r);
+  INFO("growth rate " << sigma << " 1/s; swings " << sw.early << " and " << sw.late << " rad");
+  CHECK(sw.biggest < 1e-3);
+  CHECK(sw.growth_rate() == Approx(sigma).epsilon(0.05));
+}
+
+TEST_CASE("esdirk3 resolves the unstable mode of its initial state rather than damping it", "[stability][implicit]") {
+  // At its default steps (up to max_step_s, 5 s) esdirk3 damped the 16 kn tow's growing fin mode (an
+  // L-stable method does, once h times the growth rate is large) and flew a calm straight tow where RK4 saw
+  // the oscillation grow. The run now bounds its steps by the mode (Esdirk32::resolving_step: 0.075 s
+  // here), records the mode as an event at t = 0 and in the summary, and the disturbance of the test above
+  // grows at the predicted rate within 15 % (the 10 % per step that the bound allows, and the output's
+  // cubic interpolation between steps).
+  const Model m = straight_tow(16.0, {"simulation.duration_s=12", "output.rate_hz=200"});
+  const RunResult r = run_simulation(m, disturbed_trim(m));
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  REQUIRE(r.stability.unstable.size() == 1);
+  const double sigma = r.stability.unstable[0].lambda.real();
+  CHECK(r.stats.max_step <= Esdirk32::resolving_step(r.stability.unstable[0].lambda, m.sim.max_step) * (1 + 1e-12));
+  REQUIRE(!r.events.empty());
+  CHECK(r.events[0].kind == "unstable_mode");
+  CHECK(r.events[0].time == 0.0);
+  const CaseSummary cs = summarize(m, r);
+  const auto& q = summary_quantities();
+  for (std::size_t i = 0; i < q.size(); ++i)
+    if (q[i].name == "unstable_growth_rate") CHECK(cs.values[i] == sigma);
+  const Swings sw = fin_swings(r);
+  INFO("growth rate " << sigma << " 1/s; swings " << sw.early << " and " << sw.late << " rad, " << r.stats.accepted << " steps");
+  CHECK(sw.growth_rate() == Approx(sigma).epsilon(0.15));
+}
+
+TEST_CASE("the shipped default runs start from stable trims", "[stability]") {
+  // The coupled default (tow vehicle, 50 links, towfish) and the prescribed tow at 10 kn: no mode grows
+  // faster than the report's threshold (0.01 1/s), so their steps are not held down.
+  for (const char* cfg : {"default.yaml", "prescribed.yaml"}) {
+    const Model m = load(cfg);
+    const StabilityReport r = linear_stability(m, 0.0, initial_state(m));
+    INFO(cfg << ": " << r.text());
+    CHECK(r.computed);
+    CHECK(r.unstable.empty());
+  }
+}
