@@ -148,6 +148,17 @@ TEST_CASE("esdirk3 Newton matrix: banded augmented solve equals the dense ODE Ja
   }
 }
 
+// A body's internal states (actuators, controllers, engine, tanks, fuel, guidance) reach only its own rows
+// and its end link's constraint, so their columns share evaluations with the cable columns beside the body;
+// only the pose reaches the neighbouring joints. With one group per body the coupled default's Jacobian
+// took 53 colours (55 evaluations of R) and the prescribed towfish's 46; now 50 and 41. The solve above
+// checks that no dependency was lost.
+TEST_CASE("esdirk3 Newton matrix: a body's internal states share the Jacobian's evaluations with the cable",
+          "[implicit]") {
+  CHECK(NewtonMatrix(load("default.yaml")).colours() <= 50);
+  CHECK(NewtonMatrix(load("prescribed.yaml")).colours() <= 41);
+}
+
 namespace {
 
 struct Errors {

@@ -53,7 +53,22 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
     groups.push_back(g);
     return static_cast<int>(groups.size()) - 1;
   };
-  const int top = L.top.present() ? add_states(L.top.begin, L.top.end) : -1;
+  // A body's block is two groups: its pose (the tow point's kinematics, which the neighbouring joints and
+  // links see) and the rest (actuators, controllers, engine, tanks, fuel, guidance), which only the body's
+  // own rows and its end link's constraint (through the tow point's acceleration) see. Columns of the rest
+  // then share evaluations with cable columns next to the body: 48 evaluations per Jacobian for the
+  // coupled default, where one group per body took 55.
+  const bool split = N > 0;
+  auto add_body = [&](const BodySlots& B, int& rest) {
+    rest = -1;
+    if (!B.present()) return -1;
+    if (!split || B.pose != B.begin || B.end - B.begin <= BodySlots::kPoseSize) return add_states(B.begin, B.end);
+    const int pose = add_states(B.begin, B.begin + BodySlots::kPoseSize);
+    rest = add_states(B.begin + BodySlots::kPoseSize, B.end);
+    return pose;
+  };
+  int top_rest = -1, bottom_rest = -1;
+  const int top = add_body(L.top, top_rest);
   std::vector<int> joint(N + 1, -1), tension(N + 2, -1);
   for (int k = 1; k <= N; ++k) {
     groups.push_back(Group{next, next + 1, {}});
@@ -62,7 +77,7 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
     tension[k] = static_cast<int>(groups.size()) - 1;
     if (k <= nf) joint[k] = add_states(L.joint(k), L.joint(k) + 6);
   }
-  const int bottom = L.bottom.present() ? add_states(L.bottom.begin, L.bottom.end) : -1;
+  const int bottom = add_body(L.bottom, bottom_rest);
   if (top >= 0) joint[0] = top;
   if (bottom >= 0 && N > 0) joint[N] = bottom;
   // Any state not yet placed (none with the present layouts) goes last, in its own group.
@@ -84,16 +99,18 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
     dep_joints(groups[tension[k]], k - 2, k + 1);
     dep_tensions(groups[tension[k]], k - 1, k + 1);
   }
-  if (top >= 0) {
-    groups[top].deps.push_back(top);
-    dep_joints(groups[top], 1, 1);
-    dep_tensions(groups[top], 1, 1);
-  }
-  if (bottom >= 0) {
-    groups[bottom].deps.push_back(bottom);
-    dep_joints(groups[bottom], N - 1, N - 1);
-    dep_tensions(groups[bottom], N, N);
-  }
+  auto body_deps = [&](int pose, int rest, int joint_next, int link) {
+    for (int g : {pose, rest}) {
+      if (g < 0) continue;
+      groups[g].deps.push_back(pose);
+      if (rest >= 0) groups[g].deps.push_back(rest);
+      dep_joints(groups[g], joint_next, joint_next);
+      dep_tensions(groups[g], link, link);
+    }
+    if (rest >= 0) groups[tension[link]].deps.push_back(rest);  // the tow point's acceleration
+  };
+  if (top >= 0) body_deps(top, top_rest, 1, 1);
+  if (bottom >= 0) body_deps(bottom, bottom_rest, N - 1, N);
   for (Group& g : groups)
     if (g.deps.empty()) g.deps.push_back(static_cast<int>(&g - groups.data()));
   for (const Group& g : groups)
