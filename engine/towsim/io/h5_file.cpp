@@ -944,8 +944,13 @@ void H5File::attach_scale(const std::string& dataset_path, unsigned dim,
     w.fail("dataset is itself a dimension scale");
   }
 
-  ws.ok(H5DSset_scale(scale.get(), name.c_str()), "cannot make dataset a dimension scale");
-  if (!w.yes(H5DSis_attached(dset.get(), scale.get(), dim), "cannot query dimension scale")) {
+  // Both queries below are skipped where their answer is known: H5DSis_attached dereferences every entry
+  // of the scale's reference list (the run file's 70 history channels on one time axis made the attaches
+  // quadratic, 10 % of `towsim run`), and a dataset with no DIMENSION_LIST has no scale attached.
+  if (!w.yes(H5DSis_scale(scale.get()), "cannot query dimension scale"))
+    ws.ok(H5DSset_scale(scale.get(), name.c_str()), "cannot make dataset a dimension scale");
+  const bool listed = w.yes(H5Aexists(dset.get(), "DIMENSION_LIST"), "cannot query dimension list");
+  if (!listed || !w.yes(H5DSis_attached(dset.get(), scale.get(), dim), "cannot query dimension scale")) {
     w.ok(H5DSattach_scale(dset.get(), scale.get(), dim),
          "cannot attach dimension scale '" + ws.obj + "'");
   }
