@@ -344,6 +344,27 @@ TEST_CASE("towsim sobol flags an index whose interval is wider than --max-width 
 // `towsim check` on a study or a calibration used to read it as a run configuration and list 22 missing
 // keys; the study command itself checks each factor's levels with the other factors at the base, so a bad
 // combination of levels surfaced only as a failed case after the run.
+// A study case's configuration is a copy of its base with the case's values set; yaml-cpp's copy keeps no
+// line numbers, so a problem in it named line 1 of the base ("catenary.yaml:1: key 'end_body.fixed...'",
+// where the key is on line 7). The source keeps every key's line from the parse for its copies.
+TEST_CASE("a study case's configuration error names the line of the key in its base file", "[study][cli][check]") {
+  TempDir d("check-lines");
+  const std::string base = std::string(TOWSIM_CONFIG_DIR) + "/oracles/catenary.yaml";
+  std::ifstream in(base);
+  std::string text;
+  int line = 0, key_line = 0;
+  while (std::getline(in, text) && !key_line) {
+    ++line;
+    if (text.find("position_m") != std::string::npos) key_line = line;
+  }
+  REQUIRE(key_line > 1);
+  const std::string study = "name: l\nbase: " + base + "\ndesign: grid\nfactors:\n  - {key: cable.length_m, values: [200, 150]}\n";
+  const auto r = sh("check " + d.file("l.yaml", study));
+  INFO(r.out);
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("catenary.yaml:" + std::to_string(key_line) + ": key 'end_body.fixed.position_m'"));
+}
+
 TEST_CASE("towsim check validates a study case by case, and a calibration at its parameters' bounds",
           "[study][cli][check]") {
   TempDir d("check-study");

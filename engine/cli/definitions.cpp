@@ -34,8 +34,7 @@ void require_kind(const std::string& path, DefinitionKind want) {
 config::Source configuration_source(const std::string& path, const std::vector<std::string>& sets) {
   config::Source source = config::Source::from_file(path);
   require_kind(path, source.root(), DefinitionKind::configuration);
-  // Read again with the overrides, not Source::with_overrides: its copy of the tree keeps no line numbers.
-  return sets.empty() ? source : config::Source::from_file(path, sets);
+  return sets.empty() ? source : source.with_overrides(sets);
 }
 
 }  // namespace towsim::cli

@@ -55,7 +55,8 @@ Section Reader::root() { return Section(*this, source_.root(), ""); }
 void Reader::add(const std::string& key_path, const YAML::Node& at, const std::string& value,
                  const std::string& message, bool infeasible) {
   const std::string file = source_.file_of(key_path);
-  const int line = (file == "--set" || !at || at.Mark().is_null()) ? 0 : at.Mark().line + 1;
+  int line = (file == "--set" || !at || at.Mark().is_null()) ? 0 : at.Mark().line + 1;
+  if (source_.marks_lost()) line = file == "--set" ? 0 : source_.line_of(key_path);
   problems_.push_back({file, line, key_path, value, message, infeasible});
 }
 
@@ -74,6 +75,7 @@ bool Section::has(const std::string& key) const {
 std::size_t Section::problem_count() const { return reader_->problem_count(); }
 
 int Section::line_of(const std::string& key) const {
+  if (reader_->source().marks_lost()) return has(key) ? reader_->source().line_of(key_path(key)) : 0;
   const YAML::Node& map = node_;
   if (!map.IsMap() || !map[key] || map[key].Mark().is_null()) return 0;
   return map[key].Mark().line + 1;

@@ -233,8 +233,35 @@ Source Source::from_string(const std::string& text, const std::string& name,
   const fs::path dir = fs::path(name).parent_path();
   s.root_ = resolve(parse(text, name), "", dir, name, s.file_of_path_, 0);
   if (!s.root_.IsMap()) throw ConfigError({{name, 1, "(document)", "", "a configuration must be a mapping"}});
+  s.record_lines(s.root_, "");
   for (const auto& o : overrides) s.apply_override(o);
   return s;
+}
+
+void Source::record_lines(const YAML::Node& node, const std::string& path) {
+  if (node.IsMap()) {
+    for (const auto& kv : node) {
+      const std::string sub = join_path(path, kv.first.as<std::string>());
+      if (!kv.first.Mark().is_null()) line_of_path_[sub] = kv.first.Mark().line + 1;
+      record_lines(kv.second, sub);
+    }
+  } else if (node.IsSequence()) {
+    for (std::size_t i = 0; i < node.size(); ++i) {
+      const std::string sub = join_path(path, std::to_string(i));
+      if (!node[i].Mark().is_null()) line_of_path_[sub] = node[i].Mark().line + 1;
+      record_lines(node[i], sub);
+    }
+  }
+}
+
+int Source::line_of(const std::string& key_path) const {
+  std::string p = key_path;
+  while (!p.empty()) {
+    if (auto it = line_of_path_.find(p); it != line_of_path_.end()) return it->second;
+    const auto dot = p.rfind('.');
+    p = dot == std::string::npos ? "" : p.substr(0, dot);
+  }
+  return 0;
 }
 
 Source Source::from_file(const std::string& path, const std::vector<std::string>& overrides) {
@@ -312,6 +339,8 @@ Source Source::with_overrides(const std::vector<std::string>& overrides) const {
   Source s;
   s.name_ = name_;
   s.file_of_path_ = file_of_path_;
+  s.line_of_path_ = line_of_path_;
+  s.marks_lost_ = true;
   s.root_ = YAML::Clone(root_);
   for (const auto& o : overrides) s.apply_override(o);
   return s;

@@ -33,12 +33,20 @@ class Source {
   std::string file_of(const std::string& key_path) const;
   // The resolved configuration (includes merged, overrides applied) as YAML text.
   std::string resolved_text() const;
+  // The line (1-based) of a key path in its file as parsed: the longest recorded prefix's, 0 for none.
+  // Nodes of a copy made by with_overrides carry no marks of their own (YAML::Clone drops them), so its
+  // readers take the lines from here.
+  int line_of(const std::string& key_path) const;
+  bool marks_lost() const { return marks_lost_; }
 
  private:
   YAML::Node root_;
   std::string name_;
   std::map<std::string, std::string> file_of_path_;
+  std::map<std::string, int> line_of_path_;
+  bool marks_lost_ = false;
   void apply_override(const std::string& assignment);
+  void record_lines(const YAML::Node& node, const std::string& path);
 };
 
 }  // namespace towsim::config
