@@ -56,7 +56,7 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
   // A body's block is two groups: its pose (the tow point's kinematics, which the neighbouring joints and
   // links see) and the rest (actuators, controllers, engine, tanks, fuel, guidance), which only the body's
   // own rows and its end link's constraint (through the tow point's acceleration) see. Columns of the rest
-  // then share evaluations with cable columns next to the body: 48 evaluations per Jacobian for the
+  // then share evaluations with cable columns next to the body: 52 evaluations per Jacobian for the
   // coupled default, where one group per body took 55.
   const bool split = N > 0;
   auto add_body = [&](const BodySlots& B, int& rest) {

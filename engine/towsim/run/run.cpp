@@ -324,8 +324,13 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   Esdirk32 esdirk(n, m.sim.rel_tol, m.sim.abs_tol);
   const bool implicit = m.sim.method == Simulation::Method::esdirk3;
   // The initial state's unstable modes (run/stability.hpp): reported, and resolved by esdirk3's steps,
-  // which would damp them at steps of seconds.
-  res.stability = linear_stability(m, t, x);
+  // which would damp them at steps of seconds. Only with a body, whose control loops are what has been
+  // found to grow: a cable between point ends is not analysed (a long bare cable under RK4 would build a
+  // Newton matrix just for this).
+  if (m.layout.top.present() || m.layout.bottom.present())
+    res.stability = linear_stability(m, t, x);
+  else
+    res.stability.note = "no tow vehicle or towfish";
   double h_max = m.sim.max_step;
   for (const Mode& md : res.stability.unstable) h_max = std::min(h_max, Esdirk32::resolving_step(md.lambda, m.sim.max_step));
   res.stability_step_bound = h_max;

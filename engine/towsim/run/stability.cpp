@@ -27,7 +27,7 @@ std::string Mode::text() const {
 }
 
 std::string StabilityReport::text() const {
-  if (!computed) return "not computed";
+  if (!computed) return "not computed" + (note.empty() ? std::string() : ": " + note);
   if (unstable.empty()) return "stable";
   std::string out;
   for (const Mode& md : unstable) out += (out.empty() ? "" : "; ") + std::string("unstable mode in ") + md.text();
@@ -38,12 +38,18 @@ StabilityReport linear_stability(const Model& m, double t, const Eigen::VectorXd
   StabilityReport rep;
   const int n = m.layout.size;
   const int k = std::min(o.krylov, n);
-  if (n == 0 || k < 2) return rep;
+  if (n == 0 || k < 2) {
+    rep.note = "no state to analyse";
+    return rep;
+  }
   NewtonMatrix nm(m, 1);
   Scratch s(m);
   rep.evaluations = nm.evaluate(t, x, s);
   nm.turn_to(t, x);
-  if (!nm.factor(o.scale)) return rep;
+  if (!nm.factor(o.scale)) {
+    rep.note = "the Newton matrix is singular";
+    return rep;
+  }
 
   // Arnoldi on C = 2 M^-1 - I, modified Gram-Schmidt done twice; a fixed start vector (a run is the same
   // bit for bit every time).
@@ -76,7 +82,10 @@ StabilityReport linear_stability(const Model& m, double t, const Eigen::VectorXd
   }
 
   Eigen::EigenSolver<Eigen::MatrixXd> es(H.topLeftCorner(steps, steps));
-  if (es.info() != Eigen::Success) return rep;
+  if (es.info() != Eigen::Success) {
+    rep.note = "the Hessenberg eigenvalue solve failed";
+    return rep;
+  }
   rep.computed = true;
   const double beta = steps < k || steps == n ? 0.0 : H(steps, steps - 1);
   bool any = false;

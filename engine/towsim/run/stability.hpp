@@ -30,7 +30,8 @@ struct Mode {
 };
 
 struct StabilityReport {
-  bool computed = false;      ///< false when there is no Newton matrix to use (no state, a singular one)
+  bool computed = false;      ///< false when not asked for (no body), or without a Newton matrix to use
+  std::string note;           ///< why it was not computed
   std::vector<Mode> unstable;  ///< converged modes with Re lambda above the threshold, most unstable first
   double rightmost = 0.0;     ///< the largest converged Re lambda found [1/s] (0 if none converged)
   int solves = 0, evaluations = 0;
