@@ -175,3 +175,17 @@ TEST_CASE("the shipped default runs start from stable trims", "[stability]") {
     CHECK(r.unstable.empty());
   }
 }
+
+TEST_CASE("simulation.resolve_unstable_modes: false keeps esdirk3's steps free and the report", "[stability][implicit]") {
+  // For a study whose unstable modes are known not to matter (the default study's 16 weakly unstable trims
+  // cost it 1.8 times its time): the mode is still reported, the steps are not held.
+  const Model m = straight_tow(16.0, {"simulation.duration_s=60", "simulation.resolve_unstable_modes=false"});
+  const RunResult r = run_simulation(m, initial_state(m));
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  REQUIRE(r.stability.unstable.size() == 1);
+  CHECK(r.stats.max_step > 1.0);
+  CHECK(r.stability_step_bound == m.sim.max_step);
+  // The key is esdirk3's alone.
+  CHECK_THROWS_WITH(straight_tow(16.0, {"simulation.integrator=rk4", "simulation.resolve_unstable_modes=false"}),
+                    Catch::Contains("used by integrator: esdirk3 only"));
+}

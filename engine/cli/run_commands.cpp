@@ -11,6 +11,7 @@
 #include "towsim/config/estimate.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/io/h5_file.hpp"
+#include "towsim/model/number_text.hpp"
 #include "towsim/io/run_output.hpp"
 #include "towsim/run/run.hpp"
 #include "towsim/trim/trim.hpp"
@@ -136,7 +137,9 @@ int run_command(const RunArgs& a) {
             << " .. " << r.stats.max_step << " s); max link drift " << r.max_drift << "\n";
   if (!r.stability.unstable.empty()) {
     std::cout << "initial state: " << r.stability.text();
-    if (model.sim.method == Simulation::Method::esdirk3) std::cout << "; steps held at or below " << r.stability_step_bound << " s to resolve it";
+    if (model.sim.method == Simulation::Method::esdirk3)
+      std::cout << (model.sim.resolve_unstable_modes ? "; steps held at or below " + number_text(r.stability_step_bound) + " s to resolve it"
+                                                     : std::string("; not resolved (simulation.resolve_unstable_modes: false)"));
     std::cout << "\n";
   }
   std::cout << "wrote " << out << "\n";

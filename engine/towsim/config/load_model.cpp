@@ -208,6 +208,10 @@ void read_simulation(Section s, Simulation& sim) {
   sim.rel_tol = s.number("relative_tolerance", implicit ? kImplicitRelTol : 1e-6, Limits::open_above(0.0, 1.0));
   sim.abs_tol = s.number("absolute_tolerance", implicit ? kImplicitAbsTol : 1e-6, Limits::positive());
   sim.max_step = s.number("max_step_s", implicit ? kImplicitMaxStep : 1.0, Limits::positive());
+  if (chosen && !implicit && s.has("resolve_unstable_modes"))
+    s.problem("resolve_unstable_modes", "used by integrator: esdirk3 only (the explicit integrators resolve every "
+                                        "mode their step keeps stable); remove the key");
+  sim.resolve_unstable_modes = s.boolean("resolve_unstable_modes", true);
   sim.jacobian_refresh = static_cast<int>(s.integer("jacobian_refresh_steps", 1, 1, 1000));
   sim.constraint_rate = s.number("constraint_rate_per_s", 5.0, Limits::non_negative());
   sim.drift_limit = s.number("drift_limit", 1e-3, Limits::positive());

@@ -120,6 +120,7 @@ struct Simulation {
   double step = 0.01;           ///< fixed step, or initial step for adaptive [s]
   double rel_tol = 1e-6, abs_tol = 1e-6;  ///< dopri5 and esdirk3 (whose defaults differ, load_model.cpp)
   double max_step = 1.0;        ///< [s]
+  bool resolve_unstable_modes = true;  ///< esdirk3: hold the steps to resolve the initial state's unstable modes
   bool adaptive() const { return method == Method::dopri5 || method == Method::esdirk3; }
   int jacobian_refresh = 1;     ///< ros2: rebuild the implicit-drag solve every this many steps
   double constraint_rate = 5.0;  ///< Baumgarte rate for link-length drift [1/s]

@@ -332,7 +332,8 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   else
     res.stability.note = "no tow vehicle or towfish";
   double h_max = m.sim.max_step;
-  for (const Mode& md : res.stability.unstable) h_max = std::min(h_max, Esdirk32::resolving_step(md.lambda, m.sim.max_step));
+  if (m.sim.resolve_unstable_modes)
+    for (const Mode& md : res.stability.unstable) h_max = std::min(h_max, Esdirk32::resolving_step(md.lambda, m.sim.max_step));
   res.stability_step_bound = h_max;
   // Error-controlled steps end before the vehicle flies past its active waypoint or the end of its turn
   // (run/events.hpp).
