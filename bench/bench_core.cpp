@@ -18,6 +18,7 @@ using namespace towsim;
 using towsim::bench::best_of;
 using towsim::bench::col;
 using towsim::bench::load;
+using towsim::bench::speed_figure;
 
 int main() {
   std::printf("towsim %s (%s) engine-core benchmark, one core\n", TOWSIM_VERSION, TOWSIM_GIT_COMMIT);
@@ -36,9 +37,9 @@ int main() {
                           std::string("simulation.jacobian_refresh_steps=") + (ros2 ? me.refresh : "null"), "output.rate_hz=1"});
     const RunResult r = best_of(m, 5);
     const double top = col(r, "tension_top").back();
-    std::printf("(a) 1000 m / 100 links / 6 kn / 1200 s, %s h = %s s (refresh %s): %s, %.0fx real time (%.3f s wall, "
+    std::printf("(a) 1000 m / 100 links / 6 kn / 1200 s, %s h = %s s (refresh %s): %s, %s (%.3f s wall, "
                 "%ld evals), top tension %.2f N vs oracle 12113.22 N (%+.4f %%), depth %.2f m vs 329.44 m\n",
-                me.integrator, me.step, me.refresh, r.status.str().c_str(), m.sim.duration / r.wall_seconds,
+                me.integrator, me.step, me.refresh, r.status.str().c_str(), speed_figure(r, m).c_str(),
                 r.wall_seconds, r.evaluations, top, 100.0 * (top - 12113.22) / 12113.22, col(r, "depth").back());
   }
 
@@ -58,9 +59,9 @@ int main() {
         dz = std::max(dz, std::abs(col(r, "depth")[i] - col(ref, "depth")[i]));
         dphi = std::max(dphi, std::abs(col(r, "roll")[i] - col(ref, "roll")[i]));
       }
-      std::printf("%s Aurora 250 m / 50 links / 250 m turn / 300 s, RK4 h = %s s: %s, %.0fx real time (%.3f s wall), "
+      std::printf("%s Aurora 250 m / 50 links / 250 m turn / 300 s, RK4 h = %s s: %s, %s (%.3f s wall), "
                   "max deviation from h = 0.005 s: tension %.3f N, depth %.2e m, roll %.2e rad\n",
-                  tag, step, r.status.str().c_str(), m.sim.duration / r.wall_seconds, r.wall_seconds, dT, dz, dphi);
+                  tag, step, r.status.str().c_str(), speed_figure(r, m).c_str(), r.wall_seconds, dT, dz, dphi);
     }
   }
 

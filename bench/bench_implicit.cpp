@@ -20,6 +20,7 @@ using namespace towsim;
 using towsim::bench::best_of;
 using towsim::bench::col;
 using towsim::bench::load;
+using towsim::bench::speed_figure;
 
 namespace {
 
@@ -36,9 +37,9 @@ void report(const char* what, const Model& m, const RunResult& r, const RunResul
   const std::size_t n = std::min(d.size(), dr.size());
   for (std::size_t i = 0; i < n; ++i) ss += (d[i] - dr[i]) * (d[i] - dr[i]);
   const StepStats& s = r.stats;
-  std::printf("  %-26s %-8s %8.0fx (%.3f s) evals %6ld steps %5ld rej %3ld newton-fail %3ld jac %4ld lu %5ld h %.3g..%.3g | "
+  std::printf("  %-26s %-8s %20s (%.3f s) evals %6ld steps %5ld rej %3ld newton-fail %3ld jac %4ld lu %5ld h %.3g..%.3g | "
               "peak T %.2f N (%+.4f %%) peak depth %.3f m (%+.4f %%) rms depth %.2e m\n",
-              what, r.status.name(), m.sim.duration / r.wall_seconds, r.wall_seconds, r.evaluations, s.accepted, s.rejected,
+              what, r.status.name(), speed_figure(r, m).c_str(), r.wall_seconds, r.evaluations, s.accepted, s.rejected,
               s.newton_failures, s.jacobians, s.factorizations, s.min_step, s.max_step, T, 100.0 * (T - Tr) / Tr, z,
               100.0 * (z - zr) / zr, std::sqrt(ss / std::max<std::size_t>(n, 1)));
 }
@@ -87,10 +88,9 @@ void sweep() {
                                                      "tow_point.turn.diameter_m=" + std::to_string(dia)});
       const RunResult r = run_simulation(m, initial_state(m));
       failed += r.status.code != RunStatus::Code::ok;
-      const double simulated = r.status.code == RunStatus::Code::ok ? m.sim.duration : r.status.time;
-      std::printf("  %4.0f kn %5.0f m: %-8s %7.0fx steps %4ld rej %3ld newton-fail %3ld h %.3g..%.3g peak T %8.1f N "
+      std::printf("  %4.0f kn %5.0f m: %-8s %20s steps %4ld rej %3ld newton-fail %3ld h %.3g..%.3g peak T %8.1f N "
                   "peak depth %6.1f m %s\n",
-                  kn, dia, r.status.name(), simulated / r.wall_seconds, r.stats.accepted, r.stats.rejected,
+                  kn, dia, r.status.name(), speed_figure(r, m).c_str(), r.stats.accepted, r.stats.rejected,
                   r.stats.newton_failures, r.stats.min_step, r.stats.max_step, peak(r, "tension_top"), peak(r, "depth"),
                   r.status.code == RunStatus::Code::ok ? "" : r.status.str().c_str());
     }
