@@ -189,3 +189,17 @@ TEST_CASE("simulation.resolve_unstable_modes: false keeps esdirk3's steps free a
   CHECK_THROWS_WITH(straight_tow(16.0, {"simulation.integrator=rk4", "simulation.resolve_unstable_modes=false"}),
                     Catch::Contains("used by integrator: esdirk3 only"));
 }
+
+TEST_CASE("towsim check names an unstable trim and counts the steps that resolve it", "[stability][cli]") {
+  // The size estimate took esdirk3's typical step (215 steps, 0.07 s for the 16 kn circle, which takes
+  // 8 773 steps): it now trims, finds the mode and counts duration_s / the resolving step (0.075 s).
+  const auto r = towsim::test::towsim_cli(std::string("check ") + TOWSIM_CONFIG_DIR +
+                                          "/prescribed.yaml --set tow_point.speed_kn=16 --set tow_point.turn.diameter_m=50");
+  INFO(r.out);
+  CHECK(r.code == 0);
+  CHECK_THAT(r.out, Catch::Contains("initial state: unstable mode in towfish") &&
+                        Catch::Contains("esdirk3's steps held at or below 0.0745") && Catch::Contains("estimate 4.03e+03 steps"));
+  const auto calm = towsim::test::towsim_cli(std::string("check ") + TOWSIM_CONFIG_DIR + "/default.yaml");
+  CHECK(calm.code == 0);
+  CHECK_THAT(calm.out, !Catch::Contains("initial state"));
+}

@@ -14,6 +14,7 @@
 #include "towsim/model/number_text.hpp"
 #include "towsim/io/run_output.hpp"
 #include "towsim/run/run.hpp"
+#include "towsim/run/stability.hpp"
 #include "towsim/trim/trim.hpp"
 
 namespace towsim::cli {
@@ -101,9 +102,34 @@ int check_command(const RunArgs& a) {
     case DefinitionKind::configuration:
     case DefinitionKind::unknown: break;
   }
-  const Model model = config::load_model(a.sets.empty() ? source : config::Source::from_file(a.config, a.sets));
-  const config::RunEstimate est = config::estimate_run(model);
+  const Model model = config::load_model(a.sets.empty() ? source : source.with_overrides(a.sets));
+  config::RunEstimate est = config::estimate_run(model);
   if (!a.allow_large) config::check_run_limits(est, {}, a.config);
+  // An unstable trim holds esdirk3's steps (run/stability.hpp): the estimate counts them, and the user
+  // hears of the mode before a long run rather than after it.
+  std::string stability;
+  if (model.layout.top.present() || model.layout.bottom.present()) {
+    try {
+      const StabilityReport rep = linear_stability(model, 0.0, initial_state(model));
+      if (!rep.unstable.empty()) {
+        stability = "initial state: " + rep.text();
+        double h = model.sim.max_step;
+        for (const Mode& md : rep.unstable) h = std::min(h, Esdirk32::resolving_step(md.lambda, model.sim.max_step));
+        if (model.sim.method == Simulation::Method::esdirk3 && model.sim.resolve_unstable_modes) {
+          const double held = model.sim.duration / h;
+          if (held > est.steps) {
+            est.seconds *= held / est.steps;
+            est.steps = held;
+          }
+          stability += "; esdirk3's steps held at or below " + number_text(h) + " s to resolve it";
+        }
+      }
+    } catch (const TrimError& e) {
+      stability = std::string("initial state: not analysed (the trim failed: ") + e.what() + ")";
+    }
+  }
+  if (!a.allow_large) config::check_run_limits(est, {}, a.config);
+  if (!stability.empty()) std::cout << stability << "\n";
   std::cout << a.config << ": ok (" << model.cable.links() << " links, state size " << model.layout.size
             << "; estimate " << est.str() << ")\n";
   return kOk;
