@@ -47,8 +47,9 @@ def run(config, set=None, allow_large=False, threads=1):
     Coordinates: `time` [s]; variables: every channel of `towsim run` with units and long_name; the cable
     shapes as `north`, `east`, `down` on (`shape_time`, `joint`); the run's events (waypoints, turns, power
     limit, failure) as `event_time`, `event_kind`, `event_detail` on `event`. Attributes: model, status (ok,
-    diverged, lost_control), status_reason, status_component, status_time_s, steps, wall_s, config (the
-    resolved YAML), source (version). A run that fails keeps what it computed (see `status`). `threads`:
+    diverged, lost_control), status_reason, status_component, status_time_s, steps, wall_s,
+    initial_stability and unstable_growth_rate_per_s (the trim's unstable modes, as in a run file), config
+    (the resolved YAML), source (version). A run that fails keeps what it computed (see `status`). `threads`:
     OpenMP threads for esdirk3's Jacobian inside this run (the results do not depend on it).
     """
     r = _towsim.run(str(config), _overrides(set), allow_large, int(threads))
@@ -66,11 +67,11 @@ def run(config, set=None, allow_large=False, threads=1):
     events = r["events"]
     data["event_time"] = ("event", np.array([e[0] for e in events], dtype=float), {"units": "s", "long_name": "time of the event"})
     data["event_kind"] = ("event", np.array([e[1] for e in events], dtype=object),
-                          {"long_name": "waypoint, turn_start, turn_end, power_limited, power_restored, lost_control, diverged"})
+                          {"long_name": "unstable_mode, waypoint, turn_start, turn_end, power_limited, power_restored, lost_control, diverged"})
     data["event_detail"] = ("event", np.array([e[2] for e in events], dtype=object),
                             {"long_name": "which waypoint or turn, or the reason"})
     attrs = {k: r[k] for k in ("model", "status", "status_reason", "status_component", "status_time_s", "steps",
-                               "wall_s", "config")}
+                               "wall_s", "initial_stability", "unstable_growth_rate_per_s", "config")}
     attrs["source"] = __version__
     return xr.Dataset(data, coords=coords, attrs=attrs)
 

@@ -45,6 +45,10 @@ if "events" in f:
     assert list(ds["event_kind"].values) == list(f["events"]["kind"].values)
     assert np.array_equal(ds["event_time"].values, f["events"]["time"].values)
 assert ds.attrs["config"] == xr.open_dataset(run_h5, engine="h5netcdf")["config"].item()
+# The trim's stability, as the run file has it.
+rf = xr.open_dataset(run_h5, engine="h5netcdf")
+assert ds.attrs["initial_stability"] == rf.attrs["initial_stability"], (ds.attrs["initial_stability"], rf.attrs["initial_stability"])
+assert ds.attrs["unstable_growth_rate_per_s"] == rf.attrs["unstable_growth_rate_per_s"]
 # esdirk3's Jacobian on two threads: the same histories to the bit; a thread count below 1 is a ValueError.
 implicit = {"simulation.duration_s": 30.0, "simulation.integrator": "esdirk3"}
 one, two = towsim.run(DEFAULT, set=implicit), towsim.run(DEFAULT, set=implicit, threads=2)
