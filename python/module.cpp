@@ -5,8 +5,6 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
-#include <limits>
-
 #include "towsim/config/error.hpp"
 #include "towsim/config/estimate.hpp"
 #include "towsim/config/load_model.hpp"
@@ -64,9 +62,7 @@ py::dict run(const std::string& config, const std::vector<std::string>& sets, bo
   out["steps"] = r.steps;
   out["wall_s"] = r.wall_seconds;
   out["initial_stability"] = r.stability.text();
-  out["unstable_growth_rate_per_s"] = !r.stability.computed          ? std::numeric_limits<double>::quiet_NaN()
-                                      : r.stability.unstable.empty() ? 0.0
-                                                                     : r.stability.unstable[0].lambda.real();
+  out["unstable_growth_rate_per_s"] = r.stability.growth_rate();
   return out;
 }
 

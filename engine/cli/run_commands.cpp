@@ -11,8 +11,8 @@
 #include "towsim/config/estimate.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/io/h5_file.hpp"
-#include "towsim/model/number_text.hpp"
 #include "towsim/io/run_output.hpp"
+#include "towsim/model/number_text.hpp"
 #include "towsim/run/run.hpp"
 #include "towsim/run/stability.hpp"
 #include "towsim/trim/trim.hpp"
@@ -113,9 +113,8 @@ int check_command(const RunArgs& a) {
       const StabilityReport rep = linear_stability(model, 0.0, initial_state(model));
       if (!rep.unstable.empty()) {
         stability = "initial state: " + rep.text();
-        double h = model.sim.max_step;
-        for (const Mode& md : rep.unstable) h = std::min(h, Esdirk32::resolving_step(md.lambda, model.sim.max_step));
         if (model.sim.method == Simulation::Method::esdirk3 && model.sim.resolve_unstable_modes) {
+          const double h = rep.step_bound(model.sim.max_step);
           const double held = model.sim.duration / h;
           if (held > est.steps) {
             est.seconds *= held / est.steps;

@@ -1,7 +1,6 @@
 #include "towsim/io/run_output.hpp"
 
 #include <ctime>
-#include <limits>
 
 #include "towsim/io/cf.hpp"
 #include "towsim/io/h5_file.hpp"
@@ -104,10 +103,7 @@ void write_run(const std::string& path, const Model& m, const RunResult& r, cons
   f.set_attr("/", "step_min_s", st.min_step);
   f.set_attr("/", "step_max_s", st.max_step);
   f.set_attr("/", "initial_stability", r.stability.text());
-  f.set_attr("/", "unstable_growth_rate_per_s",
-             !r.stability.computed          ? std::numeric_limits<double>::quiet_NaN()
-             : r.stability.unstable.empty() ? 0.0
-                                            : r.stability.unstable[0].lambda.real());
+  f.set_attr("/", "unstable_growth_rate_per_s", r.stability.growth_rate());
   f.write_string("/config", m.config_text);
   set_long_name(f, "/config", "resolved run configuration (YAML)");
 

@@ -331,9 +331,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     res.stability = linear_stability(m, t, x);
   else
     res.stability.note = "no tow vehicle or towfish";
-  double h_max = m.sim.max_step;
-  if (m.sim.resolve_unstable_modes)
-    for (const Mode& md : res.stability.unstable) h_max = std::min(h_max, Esdirk32::resolving_step(md.lambda, m.sim.max_step));
+  const double h_max = m.sim.resolve_unstable_modes ? res.stability.step_bound(m.sim.max_step) : m.sim.max_step;
   res.stability_step_bound = h_max;
   // Error-controlled steps end before the vehicle flies past its active waypoint or the end of its turn
   // (run/events.hpp).
@@ -415,7 +413,6 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   }
   observer.finish(res.status.code == RunStatus::Code::ok ? t : res.status.time, res.status.name(),
                   res.status.component + ": " + res.status.reason);
-  res.events.clear();
   for (const Mode& md : res.stability.unstable) res.events.push_back({0.0, "unstable_mode", md.text()});
   res.events.insert(res.events.end(), observer.events.begin(), observer.events.end());
   res.final_state = x;

@@ -34,6 +34,17 @@ std::string StabilityReport::text() const {
   return out;
 }
 
+double StabilityReport::growth_rate() const {
+  if (!computed) return std::numeric_limits<double>::quiet_NaN();
+  return unstable.empty() ? 0.0 : unstable.front().lambda.real();
+}
+
+double StabilityReport::step_bound(double h_max) const {
+  double h = h_max;
+  for (const Mode& md : unstable) h = std::min(h, Esdirk32::resolving_step(md.lambda, h_max));
+  return h;
+}
+
 StabilityReport linear_stability(const Model& m, double t, const Eigen::VectorXd& x, const StabilityOptions& o) {
   StabilityReport rep;
   const int n = m.layout.size;
@@ -44,7 +55,7 @@ StabilityReport linear_stability(const Model& m, double t, const Eigen::VectorXd
   }
   NewtonMatrix nm(m, 1);
   Scratch s(m);
-  rep.evaluations = nm.evaluate(t, x, s);
+  nm.evaluate(t, x, s);
   nm.turn_to(t, x);
   if (!nm.factor(o.scale)) {
     rep.note = "the Newton matrix is singular";
@@ -65,7 +76,6 @@ StabilityReport linear_stability(const Model& m, double t, const Eigen::VectorXd
   for (int j = 0; j < k; ++j) {
     w = V.col(j);
     nm.solve(w);
-    ++rep.solves;
     w = 2.0 * w - V.col(j);
     for (int pass = 0; pass < 2; ++pass)
       for (int i = 0; i <= j; ++i) {
@@ -88,7 +98,6 @@ StabilityReport linear_stability(const Model& m, double t, const Eigen::VectorXd
   }
   rep.computed = true;
   const double beta = steps < k || steps == n ? 0.0 : H(steps, steps - 1);
-  bool any = false;
   for (int i = 0; i < steps; ++i) {
     const std::complex<double> mu = es.eigenvalues()[i];
     if (std::abs(mu + 1.0) < 1e-12) continue;  // lambda at infinity
@@ -96,8 +105,6 @@ StabilityReport linear_stability(const Model& m, double t, const Eigen::VectorXd
     const double residual = beta * std::abs(y[steps - 1]) / y.norm();
     const std::complex<double> lambda = (mu - 1.0) / (o.scale * (mu + 1.0));
     if (residual > o.tolerance * std::abs(mu)) continue;
-    rep.rightmost = any ? std::max(rep.rightmost, lambda.real()) : lambda.real();
-    any = true;
     if (lambda.real() <= o.threshold || lambda.imag() < 0.0) continue;  // one of each conjugate pair
     const Eigen::VectorXcd shape = V.leftCols(steps).cast<std::complex<double>>() * y;
     Eigen::Index big = 0;

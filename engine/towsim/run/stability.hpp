@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "towsim/integrate/ode.hpp"
 #include "towsim/model/model.hpp"
 
 namespace towsim {
@@ -33,9 +34,12 @@ struct StabilityReport {
   bool computed = false;      ///< false when not asked for (no body), or without a Newton matrix to use
   std::string note;           ///< why it was not computed
   std::vector<Mode> unstable;  ///< converged modes with Re lambda above the threshold, most unstable first
-  double rightmost = 0.0;     ///< the largest converged Re lambda found [1/s] (0 if none converged)
-  int solves = 0, evaluations = 0;
   std::string text() const;   ///< one line per unstable mode, or "stable"
+  /// The largest growth rate [1/s]: 0 when no mode grows, NaN when not computed.
+  double growth_rate() const;
+  /// esdirk3's largest step, at most h_max, that resolves the growth of every unstable mode
+  /// (Esdirk32::resolving_step); h_max when none grows.
+  double step_bound(double h_max) const;
 };
 
 struct StabilityOptions {

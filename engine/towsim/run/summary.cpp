@@ -99,7 +99,7 @@ CaseSummary summarize(const Model& m, const RunResult& r) {
   s.values.insert(s.values.end(), {static_cast<double>(st.accepted), static_cast<double>(st.rejected),
                                    static_cast<double>(st.newton_failures), st.accepted ? st.min_step : nan,
                                    st.accepted ? st.max_step : nan,
-                                   r.stability.computed ? (r.stability.unstable.empty() ? 0.0 : r.stability.unstable[0].lambda.real()) : nan});
+                                   r.stability.growth_rate()});
   for (const Quantity& c : summary_channels()) {
     const std::vector<double>& v = col(c.name.c_str());
     double lo = nan, hi = nan, tlo = nan, thi = nan;
