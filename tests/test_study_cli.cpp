@@ -341,9 +341,6 @@ TEST_CASE("towsim sobol flags an index whose interval is wider than --max-width 
   CHECK_THAT(none.out, !Catch::Contains("nan"));
 }
 
-// `towsim check` on a study or a calibration used to read it as a run configuration and list 22 missing
-// keys; the study command itself checks each factor's levels with the other factors at the base, so a bad
-// combination of levels surfaced only as a failed case after the run.
 // A study case's configuration is a copy of its base with the case's values set; yaml-cpp's copy keeps no
 // line numbers, so a problem in it named line 1 of the base ("catenary.yaml:1: key 'end_body.fixed...'",
 // where the key is on line 7). The source keeps every key's line from the parse for its copies.
@@ -365,6 +362,9 @@ TEST_CASE("a study case's configuration error names the line of the key in its b
   CHECK_THAT(r.out, Catch::Contains("catenary.yaml:" + std::to_string(key_line) + ": key 'end_body.fixed.position_m'"));
 }
 
+// `towsim check` on a study or a calibration used to read it as a run configuration and list 22 missing
+// keys; the study command itself checks each factor's levels with the other factors at the base, so a bad
+// combination of levels surfaced only as a failed case after the run.
 TEST_CASE("towsim check validates a study case by case, and a calibration at its parameters' bounds",
           "[study][cli][check]") {
   TempDir d("check-study");
