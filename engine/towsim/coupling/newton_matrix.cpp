@@ -165,11 +165,41 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
   }
   turn_body(L.bottom);
 
+  // The factored system leaves out the joints' positions (see the header): reduced index per augmented
+  // one, each joint velocity paired with its position.
+  red_.assign(na_, -1);
+  for (int j = 1; j <= nf; ++j)
+    for (int c = 0; c < 3; ++c) {
+      const int p = pos_state_[L.joint(j) + c], v = pos_state_[L.joint(j) + 3 + c];
+      eliminated_.push_back({p, v});
+      eliminated_state_.push_back({L.joint(j) + c, L.joint(j) + 3 + c});
+      red_[p] = -2;
+    }
+  for (int a = 0; a < na_; ++a)
+    if (red_[a] == -1) {
+      red_[a] = static_cast<int>(aug_of_red_.size());
+      aug_of_red_.push_back(a);
+    } else {
+      red_[a] = -1;
+    }
+  nr_ = static_cast<int>(aug_of_red_.size());
+  red_state_.resize(n_);
+  for (int i = 0; i < n_; ++i) red_state_[i] = red_[pos_state_[i]];
+  partner_.assign(nr_, -1);
+  for (const auto& [p, v] : eliminated_) partner_[red_[v]] = p;
+  for (int c = 0; c < nr_; ++c)
+    for (const auto& [a, b] : rows_[aug_of_red_[c]])
+      for (int i = a; i < b; ++i)
+        if (red_[i] >= 0) {
+          rkl_ = std::max(rkl_, red_[i] - c);
+          rku_ = std::max(rku_, c - red_[i]);
+        }
+
   jac_.assign(static_cast<std::size_t>(kl_ + ku_ + 1) * na_, 0.0);
-  lu_.resize(na_, kl_, ku_);
+  lu_.resize(nr_, rkl_, rku_);
   u0_.resize(na_);
   r0_.resize(na_);
-  b_.resize(na_);
+  br_.resize(nr_);
   const int nw = std::clamp(threads, 1, std::max(static_cast<int>(colours_.size()), 1));
   work_.reserve(nw);
   for (int i = 0; i < nw; ++i) work_.emplace_back(m, n_, nt_);
@@ -216,10 +246,21 @@ int NewtonMatrix::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
 }
 
 bool NewtonMatrix::factor(double gh) {
+  gh_ = gh;
   lu_.clear();
-  for (int j = 0; j < na_; ++j)
-    for (int i = std::max(0, j - ku_); i <= std::min(na_ - 1, j + kl_); ++i)
-      lu_.at(i, j) = is_constraint_[i] ? gh * jac(i, j) : (i == j ? 1.0 : 0.0) - gh * jac(i, j);
+  for (int c = 0; c < nr_; ++c) {
+    const int a = aug_of_red_[c], p = partner_[c];
+    for (const auto& [lo, hi] : rows_[a])
+      for (int i = lo; i < hi; ++i)
+        if (red_[i] >= 0) lu_.at(red_[i], c) = entry(i, a) + (p >= 0 ? gh * entry(i, p) : 0.0);
+  }
+  moved_.clear();
+  for (std::size_t k = 0; k < eliminated_.size(); ++k) {
+    const int p = eliminated_[k].first;
+    for (const auto& [lo, hi] : rows_[p])
+      for (int i = lo; i < hi; ++i)
+        if (red_[i] >= 0 && entry(i, p) != 0.0) moved_.push_back({static_cast<int>(k), red_[i], entry(i, p)});
+  }
   return lu_.factor();
 }
 
@@ -238,10 +279,15 @@ void NewtonMatrix::rotate(Eigen::Ref<Eigen::VectorXd> v, double angle) const {
 
 void NewtonMatrix::solve(Eigen::Ref<Eigen::VectorXd> rhs) {
   if (delta_ != 0.0) rotate(rhs, -delta_);
-  b_.setZero();
-  for (int i = 0; i < n_; ++i) b_[pos_state_[i]] = rhs[i];
-  lu_.solve(b_);
-  for (int i = 0; i < n_; ++i) rhs[i] = b_[pos_state_[i]];
+  br_.setZero();  // the constraint rows' right-hand side is zero
+  for (int i = 0; i < n_; ++i)
+    if (red_state_[i] >= 0) br_[red_state_[i]] = rhs[i];
+  // dp = b_p + gh dv: the position columns move to the right-hand side with b_p.
+  for (const Moved& e : moved_) br_[e.row] -= e.value * rhs[eliminated_state_[e.k].first];
+  lu_.solve(br_);
+  for (int i = 0; i < n_; ++i)
+    if (red_state_[i] >= 0) rhs[i] = br_[red_state_[i]];
+  for (const auto& [p, v] : eliminated_state_) rhs[p] += gh_ * rhs[v];
   if (delta_ != 0.0) rotate(rhs, delta_);
 }
 

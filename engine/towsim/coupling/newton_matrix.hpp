@@ -20,6 +20,15 @@
 // factored by banded LU with partial pivoting. The constraint rows are scaled by gh so that both row
 // kinds have the same magnitude; that does not change the solution.
 //
+// The joints' positions are eliminated before the factorization. A joint's position rows are exactly
+// d(r_j)/dt = v_j, so their rows of the Newton matrix are dr_j - gh dv_j = b_r, i.e. dr_j = b_r + gh dv_j.
+// Put into every other row, the column of r_j moves onto the right-hand side with b_r and into the column
+// of v_j with gh: K(i, v_j) = M(i, v_j) + gh M(i, r_j), b'_i = b_i - M(i, r_j) b_r. The system that is
+// factored has the velocities, tensions and bodies only: 4 unknowns per link where there were 7, and the
+// cable's half-bandwidths fall from 13 to 7 (the bodies' blocks keep theirs). For the coupled default a
+// factorization now takes 45 % of the instructions it took and a solve 52 % (callgrind). The result is the augmented system's solution with its position rows exact rather
+// than differenced (the dense-Jacobian test checks it); the steps of a run are the same, step for step.
+//
 // Yaw symmetry. The equations are unchanged by a rotation about the vertical: NED positions and velocities
 // (joints, body origins) rotate, body attitudes are premultiplied by the yaw rotation, and everything in
 // body axes, the tensions and the control and guidance states stay (a heading command shifts, so its
@@ -59,9 +68,10 @@ class NewtonMatrix {
   void turn_to(double t, const Eigen::Ref<const Eigen::VectorXd>& x);
   /// rhs <- (I - gh J)^-1 rhs, with J turned to the heading of the last turn_to.
   void solve(Eigen::Ref<Eigen::VectorXd> rhs);
-  int lower() const { return kl_; }
-  int upper() const { return ku_; }
-  int size() const { return na_; }
+  /// The factored (reduced) system: its half-bandwidths and size.
+  int lower() const { return rkl_; }
+  int upper() const { return rku_; }
+  int size() const { return nr_; }
   int colours() const { return static_cast<int>(colours_.size()); }
   int threads() const { return static_cast<int>(work_.size()); }
 
@@ -81,8 +91,22 @@ class NewtonMatrix {
   std::vector<std::vector<std::pair<int, int>>> rows_;  ///< per column: the row ranges it can touch
   std::vector<std::vector<int>> colours_;     ///< columns perturbed together in one evaluation
   std::vector<double> jac_;                   ///< band of dR/du, (kl + ku + 1) x na, column-major
+  // The reduced system that is factored: the augmented unknowns but the joints' positions.
+  int nr_ = 0, rkl_ = 0, rku_ = 0;
+  double gh_ = 0.0;                               ///< of the last factor()
+  std::vector<int> red_;                          ///< per augmented index: its reduced index, -1 if eliminated
+  std::vector<int> aug_of_red_;                   ///< per reduced index: its augmented one
+  std::vector<int> partner_;                      ///< per reduced index: the position its column takes in, or -1
+  std::vector<std::pair<int, int>> eliminated_;   ///< augmented (position, velocity) of each joint component
+  std::vector<std::pair<int, int>> eliminated_state_;  ///< the same as state indices
+  std::vector<int> red_state_;                    ///< per state index: its reduced index, -1 if eliminated
+  struct Moved {
+    int k, row;    ///< eliminated_[k]'s column, reduced row
+    double value;  ///< its entry of the Newton matrix
+  };
+  std::vector<Moved> moved_;  ///< the eliminated columns, for the right-hand side (set by factor())
   BandLu lu_;
-  Eigen::VectorXd u0_, r0_, b_;
+  Eigen::VectorXd u0_, r0_, br_;
   // What one evaluation of R works on: the augmented point u, its residual r and the pieces in between.
   struct Work {
     Work(const Model& m, int n, int nt) : s(m), u(n + nt), r(n + nt), x(n), T(nt), xdot(n), res(nt) {}
@@ -91,6 +115,12 @@ class NewtonMatrix {
   };
   std::vector<Work> work_;  ///< one per thread
   double& jac(int i, int j) { return jac_[static_cast<std::size_t>(j) * (kl_ + ku_ + 1) + ku_ + i - j]; }
+  /// Entry (i, j) of the augmented Newton matrix for gh_: I - gh J in the state rows, gh J in the
+  /// constraint rows; (i, j) within the band.
+  double entry(int i, int j) const {
+    const double g = gh_ * jac_[static_cast<std::size_t>(j) * (kl_ + ku_ + 1) + ku_ + i - j];
+    return is_constraint_[i] ? g : (i == j ? 1.0 : 0.0) - g;
+  }
   void residual(double t, Work& w, Scratch& s) const;  ///< w.r = R(w.u), evaluated in s
   void colour_columns(double t, const std::vector<int>& colour, Work& w);
 };
