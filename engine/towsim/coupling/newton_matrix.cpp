@@ -183,8 +183,12 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
       red_[a] = -1;
     }
   nr_ = static_cast<int>(aug_of_red_.size());
-  red_state_.resize(n_);
-  for (int i = 0; i < n_; ++i) red_state_[i] = red_[pos_state_[i]];
+  for (int i = 0; i < n_; ++i)
+    if (red_[pos_state_[i]] >= 0) {
+      kept_state_.push_back(i);
+      kept_red_.push_back(red_[pos_state_[i]]);
+    }
+  moved_end_.assign(eliminated_.size(), 0);
   partner_.assign(nr_, -1);
   for (const auto& [p, v] : eliminated_) partner_[red_[v]] = p;
   for (int c = 0; c < nr_; ++c)
@@ -228,6 +232,8 @@ void NewtonMatrix::colour_columns(double t, const std::vector<int>& colour, Work
 int NewtonMatrix::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s) {
   heading_ = system_heading(m_, t, x);
   delta_ = 0.0;
+  cos_ = cos_half_ = 1.0;
+  sin_ = sin_half_ = 0.0;
   Work& w0 = work_[0];
   calc_derivative(m_, t, x, s, w0.xdot);
   for (int i = 0; i < n_; ++i) u0_[pos_state_[i]] = x[i];
@@ -254,41 +260,53 @@ bool NewtonMatrix::factor(double gh) {
       for (int i = lo; i < hi; ++i)
         if (red_[i] >= 0) lu_.at(red_[i], c) = entry(i, a) + (p >= 0 ? gh * entry(i, p) : 0.0);
   }
-  moved_.clear();
+  // The eliminated columns' entries in the kept rows, column by column, for the right-hand side.
+  moved_row_.clear();
+  moved_value_.clear();
   for (std::size_t k = 0; k < eliminated_.size(); ++k) {
     const int p = eliminated_[k].first;
     for (const auto& [lo, hi] : rows_[p])
       for (int i = lo; i < hi; ++i)
-        if (red_[i] >= 0 && entry(i, p) != 0.0) moved_.push_back({static_cast<int>(k), red_[i], entry(i, p)});
+        if (red_[i] >= 0 && entry(i, p) != 0.0) {
+          moved_row_.push_back(red_[i]);
+          moved_value_.push_back(entry(i, p));
+        }
+    moved_end_[k] = static_cast<int>(moved_row_.size());
   }
   return lu_.factor();
 }
 
 void NewtonMatrix::turn_to(double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
   delta_ = std::remainder(system_heading(m_, t, x) - heading_, 6.28318530717958647692);
+  cos_ = std::cos(delta_);
+  sin_ = std::sin(delta_);
+  cos_half_ = std::cos(0.5 * delta_);
+  sin_half_ = std::sin(0.5 * delta_);
 }
 
-void NewtonMatrix::rotate(Eigen::Ref<Eigen::VectorXd> v, double angle) const {
-  const double c = std::cos(angle), s = std::sin(angle), ch = std::cos(0.5 * angle), sh = std::sin(0.5 * angle);
+void NewtonMatrix::rotate(Eigen::Ref<Eigen::VectorXd> v, double sign) const {
   for (const Pair& p : turned_) {
-    const double cc = p.half ? ch : c, ss = p.half ? sh : s, a = v[p.i], b = v[p.j];
+    const double cc = p.half ? cos_half_ : cos_, ss = sign * (p.half ? sin_half_ : sin_), a = v[p.i], b = v[p.j];
     v[p.i] = cc * a - ss * b;
     v[p.j] = ss * a + cc * b;
   }
 }
 
 void NewtonMatrix::solve(Eigen::Ref<Eigen::VectorXd> rhs) {
-  if (delta_ != 0.0) rotate(rhs, -delta_);
+  if (delta_ != 0.0) rotate(rhs, -1.0);
   br_.setZero();  // the constraint rows' right-hand side is zero
-  for (int i = 0; i < n_; ++i)
-    if (red_state_[i] >= 0) br_[red_state_[i]] = rhs[i];
-  // dp = b_p + gh dv: the position columns move to the right-hand side with b_p.
-  for (const Moved& e : moved_) br_[e.row] -= e.value * rhs[eliminated_state_[e.k].first];
+  const int nk = static_cast<int>(kept_state_.size());
+  for (int q = 0; q < nk; ++q) br_[kept_red_[q]] = rhs[kept_state_[q]];
+  // dr = b_r + gh dv: the position columns move to the right-hand side with b_r.
+  int e = 0;
+  for (std::size_t k = 0; k < eliminated_state_.size(); ++k) {
+    const double bp = rhs[eliminated_state_[k].first];
+    for (; e < moved_end_[k]; ++e) br_[moved_row_[e]] -= moved_value_[e] * bp;
+  }
   lu_.solve(br_);
-  for (int i = 0; i < n_; ++i)
-    if (red_state_[i] >= 0) rhs[i] = br_[red_state_[i]];
+  for (int q = 0; q < nk; ++q) rhs[kept_state_[q]] = br_[kept_red_[q]];
   for (const auto& [p, v] : eliminated_state_) rhs[p] += gh_ * rhs[v];
-  if (delta_ != 0.0) rotate(rhs, delta_);
+  if (delta_ != 0.0) rotate(rhs, 1.0);
 }
 
 }  // namespace towsim

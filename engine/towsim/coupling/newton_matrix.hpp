@@ -87,7 +87,8 @@ class NewtonMatrix {
   std::vector<Pair> turned_;  ///< state pairs that the yaw rotation turns
   double heading_ = 0.0;      ///< the system's heading where the Jacobian was evaluated [rad]
   double delta_ = 0.0;        ///< the heading change since, which the solves turn by [rad]
-  void rotate(Eigen::Ref<Eigen::VectorXd> v, double angle) const;
+  double cos_ = 1.0, sin_ = 0.0, cos_half_ = 1.0, sin_half_ = 0.0;  ///< of delta_ and delta_ / 2
+  void rotate(Eigen::Ref<Eigen::VectorXd> v, double sign) const;   ///< by sign * delta_
   std::vector<std::vector<std::pair<int, int>>> rows_;  ///< per column: the row ranges it can touch
   std::vector<std::vector<int>> colours_;     ///< columns perturbed together in one evaluation
   std::vector<double> jac_;                   ///< band of dR/du, (kl + ku + 1) x na, column-major
@@ -99,12 +100,11 @@ class NewtonMatrix {
   std::vector<int> partner_;                      ///< per reduced index: the position its column takes in, or -1
   std::vector<std::pair<int, int>> eliminated_;   ///< augmented (position, velocity) of each joint component
   std::vector<std::pair<int, int>> eliminated_state_;  ///< the same as state indices
-  std::vector<int> red_state_;                    ///< per state index: its reduced index, -1 if eliminated
-  struct Moved {
-    int k, row;    ///< eliminated_[k]'s column, reduced row
-    double value;  ///< its entry of the Newton matrix
-  };
-  std::vector<Moved> moved_;  ///< the eliminated columns, for the right-hand side (set by factor())
+  std::vector<int> kept_state_, kept_red_;        ///< the states that are factored, and their reduced indices
+  // The eliminated columns' entries in the kept rows, for the right-hand side (set by factor()): column k's
+  // are [moved_end_[k - 1], moved_end_[k]).
+  std::vector<int> moved_end_, moved_row_;
+  std::vector<double> moved_value_;
   BandLu lu_;
   Eigen::VectorXd u0_, r0_, br_;
   // What one evaluation of R works on: the augmented point u, its residual r and the pieces in between.
