@@ -325,11 +325,12 @@ TEST_CASE("esdirk3 flies a waypoint figure 8 as RK4 does", "[implicit][navigatio
   CHECK(r.evaluations < 25000);
 }
 
-// One run on several cores (issue 9): the Jacobian's colour evaluations on OpenMP threads, each with its
-// own scratch. Every column is computed from the same inputs on any thread, so the Newton matrix and the
-// whole run must be identical bit for bit on 1, 2 and 3 threads (3 does not divide the colour count, so the
-// threads get unequal shares); a thread sharing another's work arrays would show as a difference.
-TEST_CASE("esdirk3's Jacobian on several threads gives the same run bit for bit", "[implicit]") {
+// One run on several cores (issue 9): the Jacobian's colour evaluations and the recorder's output samples
+// on OpenMP threads, each with its own scratch. Every column and every sample is computed from the same
+// inputs on any thread, so the Newton matrix and the whole run must be identical bit for bit on 1, 2 and 3
+// threads (3 divides neither the colour count nor most steps' output counts, so the threads get unequal
+// shares); a thread sharing another's work arrays would show as a difference.
+TEST_CASE("esdirk3's Jacobian and the recorder on several threads give the same run bit for bit", "[implicit]") {
   const Model m = load("default.yaml", {"simulation.integrator=esdirk3", "simulation.duration_s=100"});
   const Eigen::VectorXd x = initial_state(m);
   Scratch s(m);
@@ -353,6 +354,11 @@ TEST_CASE("esdirk3's Jacobian on several threads gives the same run bit for bit"
   CHECK(r1.stats.accepted == r2.stats.accepted);
   CHECK(r1.history.columns == r2.history.columns);
   CHECK(r1.final_state == r2.final_state);
+  RunOptions three_threads;
+  three_threads.threads = 3;
+  const RunResult r3 = run_simulation(m, x, three_threads);
+  CHECK(r1.history.columns == r3.history.columns);
+  CHECK(r1.history.shapes == r3.history.shapes);
 }
 
 // towsim run -j: the threads are the run's own; the file's histories do not depend on them.

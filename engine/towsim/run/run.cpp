@@ -1,7 +1,6 @@
 #include "towsim/run/run.hpp"
 
 #include <chrono>
-#include <functional>
 #include <limits>
 #include <cmath>
 #include <optional>
@@ -16,6 +15,7 @@
 #include "towsim/physics/tow_point.hpp"
 #include "towsim/run/breakpoints.hpp"
 #include "towsim/run/events.hpp"
+#include "towsim/run/recorder.hpp"
 #include "towsim/run/stability.hpp"
 
 namespace towsim {
@@ -56,120 +56,6 @@ class CoupledSystem : public OdeSystem {
   Scratch s_;
   double gh_ = 0.0, t_left_ = std::numeric_limits<double>::infinity();
   std::optional<NewtonMatrix> newton_;
-};
-
-// Channels recorded at every output time, computed from a derivative evaluation at that state: one list of
-// {name, unit, value}, so names and values cannot drift apart. The tow vehicle's channels exist only
-// with a vehicle.
-struct Sample {
-  const Model& m;
-  double t;
-  const Eigen::VectorXd& x;
-  const Scratch& s;
-  double drift;
-  Phase phase;
-  int turn;  ///< the turn a turn or transition sample belongs to (1, 2, ...), 0 in level flight
-};
-
-class Recorder {
- public:
-  Recorder(const Model& m, TimeHistory& h) : m_(m), h_(h), xdot_(m.layout.size), phases_(m.phases) {
-    const int N = m.layout.links;
-    const bool fish = m.layout.bottom.present();
-    const bool veh = m.top.type == CableEnd::Type::vehicle;
-    add("time", "s", [](const Sample& q) { return q.t; });
-    add("phase", "1", [](const Sample& q) { return static_cast<double>(q.phase); });
-    add("turn", "1", [](const Sample& q) { return static_cast<double>(q.turn); });
-    add("tension_top", "N", [](const Sample& q) { return q.s.tow_force_n.norm(); });
-    add("tension_bottom", "N", [](const Sample& q) { return q.s.end_force_n.norm(); });
-    for (int i = 0; i < 3; ++i)
-      add(std::string("tow_") + "xyz"[i], "m", [i](const Sample& q) { return q.s.top.r[i]; });
-    for (int i = 0; i < 3; ++i)
-      add(std::string("end_") + "xyz"[i], "m", [i, fish](const Sample& q) { return fish ? q.s.bottom.pose.r_o[i] : q.s.bottom.r[i]; });
-    add("depth", "m", [fish](const Sample& q) { return fish ? q.s.bottom.pose.r_o.z() : q.s.bottom.r.z(); });
-    add("layback", "m", [fish](const Sample& q) {
-      Eigen::Vector3d d = (fish ? q.s.bottom.pose.r_o : q.s.bottom.r) - q.s.top.r;
-      d.z() = 0.0;
-      return d.norm();
-    });
-    for (int i = 0; i < 3; ++i)
-      add(std::string(i == 0 ? "roll" : i == 1 ? "pitch" : "yaw"), "rad",
-          [i, fish](const Sample& q) { return fish ? euler_zyx(q.s.bottom.pose.R)[i] : 0.0; });
-    add("speed_through_water", "m/s", [fish](const Sample& q) {
-      const Eigen::Vector3d v = fish ? Eigen::Vector3d(q.s.bottom.pose.R * q.s.bottom.pose.nu.head<3>()) : q.s.bottom.v;
-      return (v - q.m.env.current_n).norm();
-    });
-    if (fish)
-      for (int i = 0; i < m.layout.bottom.surfaces; ++i) {
-        const std::string& n = m.bottom.towfish.surfaces[i].name;
-        add("deflection_" + n, "rad", [i](const Sample& q) { return q.s.bottom_out.deflection[i]; });
-        add("command_" + n, "rad", [i](const Sample& q) { return q.s.bottom_out.command[i]; });
-      }
-    add("link_drift", "1", [](const Sample& q) { return q.drift; });
-    (void)N;
-    // The tow vehicle.
-    auto veh_add = [&](const std::string& n, const std::string& u, std::function<double(const Sample&)> f) {
-      if (veh) add(n, u, std::move(f));
-    };
-    veh_add("rmv_x", "m", [](const Sample& q) { return q.s.top.pose.r_o.x(); });
-    veh_add("rmv_y", "m", [](const Sample& q) { return q.s.top.pose.r_o.y(); });
-    veh_add("rmv_depth", "m", [](const Sample& q) { return q.s.top.pose.r_o.z(); });
-    for (int i = 0; i < 3; ++i)
-      veh_add(std::string("rmv_") + (i == 0 ? "roll" : i == 1 ? "pitch" : "yaw"), "rad",
-              [i](const Sample& q) { return euler_zyx(q.s.top.pose.R)[i]; });
-    veh_add("rmv_speed", "m/s", [](const Sample& q) {
-      return (q.s.top.pose.nu.head<3>() - q.s.top.pose.R.transpose() * q.m.env.current_n).norm();
-    });
-    veh_add("rmv_engine_rpm", "rpm", [](const Sample& q) { return q.s.top_out.propulsion.engine_rpm; });
-    veh_add("rmv_rack", "1", [](const Sample& q) { return q.s.top_out.propulsion.rack; });
-    veh_add("rmv_power", "W", [](const Sample& q) { return q.s.top_out.propulsion.engine_power; });
-    veh_add("rmv_power_limited", "1", [](const Sample& q) { return q.s.top_out.propulsion.limited ? 1.0 : 0.0; });
-    veh_add("rmv_thrust", "N", [](const Sample& q) { return q.s.top_out.propulsion.effective_thrust; });
-    veh_add("rmv_mast_immersion", "m", [](const Sample& q) { return q.s.top_out.mast.immersion; });
-    veh_add("rmv_heading_command", "rad", [](const Sample& q) { return q.x[q.m.layout.top.guidance]; });
-    veh_add("rmv_waypoint", "1", [](const Sample& q) { return q.x[q.m.layout.top.guidance + 2]; });
-    veh_add("rmv_cross_track", "m", [](const Sample& q) { return q.s.top_out.control.guidance.cross_track; });
-    veh_add("rmv_mass", "kg", [](const Sample& q) { return q.s.top_out.mass.mass; });
-    veh_add("rmv_bg", "m", [](const Sample& q) { return q.s.top_out.mass.cg_b.z(); });
-    veh_add("rmv_fuel_fill", "1", [](const Sample& q) { return q.x[q.m.layout.top.fuel]; });
-    if (veh) {
-      const Vehicle& v = m.top.vehicle;
-      for (int i = 0; i < v.surface_count(); ++i) {
-        add("rmv_deflection_" + v.surfaces[i].name, "rad", [i](const Sample& q) { return q.s.top_out.deflection[i]; });
-        add("rmv_command_" + v.surfaces[i].name, "rad", [i](const Sample& q) { return q.s.top_out.command[i]; });
-      }
-      for (int i = 0; i < m.layout.top.tank_count; ++i)
-        add("rmv_tank_" + v.tanks[i].name, "m^3", [i](const Sample& q) { return q.x[q.m.layout.top.tanks + i]; });
-    }
-  }
-
-  void record(double t, const Eigen::VectorXd& x, Scratch& s, double drift) {
-    calc_derivative(m_, t, x, s, xdot_);
-    const Phase ph = phases_.phase(t, turn_state(m_, t, x));
-    const Sample q{m_, t, x, s, drift, ph, ph == Phase::level ? 0 : phases_.turn_number()};
-    for (std::size_t c = 0; c < fn_.size(); ++c) h_.columns[c].push_back(fn_[c](q));
-  }
-
-  void shape(double t, const Eigen::VectorXd& x) {
-    h_.shape_time.push_back(t);
-    for (int j = 0; j <= m_.layout.links; ++j) {
-      const Eigen::Vector3d r = joint_position(m_, t, x, j);
-      h_.shapes.insert(h_.shapes.end(), {r.x(), r.y(), r.z()});
-    }
-  }
-
- private:
-  const Model& m_;
-  TimeHistory& h_;
-  Eigen::VectorXd xdot_;
-  PhaseTracker phases_;
-  std::vector<std::function<double(const Sample&)>> fn_;
-  void add(const std::string& n, const std::string& u, std::function<double(const Sample&)> f) {
-    h_.names.push_back(n);
-    h_.units.push_back(u);
-    h_.columns.emplace_back();
-    fn_.push_back(std::move(f));
-  }
 };
 
 // Checks an accepted step; fills status and returns false when the run must stop.
@@ -281,8 +167,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   const auto wall0 = std::chrono::steady_clock::now();
   RunResult res;
   CoupledSystem sys(m, options.threads);
-  Recorder rec(m, res.history);
-  Scratch rec_scratch(m);  // the recorder's own, so the stepper's scratch keeps the last step's state
+  Recorder rec(m, res.history, options.threads);
   const int n = m.layout.size;
   Eigen::VectorXd x = x0, x_new(n), f0(n), f1(n), x_out(n);
   const double T = m.sim.duration, dt_out = 1.0 / m.sim.output_rate;
@@ -293,14 +178,25 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   auto t_out = [&] { return k_out < n_regular ? static_cast<double>(k_out) * dt_out : T; };
   auto t_shape = [&] { return static_cast<double>(k_shape) * m.sim.shape_interval; };
 
-  // Output at the times in [t, t + h], by Hermite interpolation between the step's ends.
+  // Output at the times in [t, t + h], by Hermite interpolation between the step's ends, recorded together.
+  std::vector<double> out_t, out_drift;
+  std::vector<Eigen::VectorXd> out_x;
   auto emit = [&](double t, double h) {
+    std::size_t count = 0;
     while (k_out < n_out && t_out() <= t + h + eps) {
       const double th = h > 0 ? std::clamp((t_out() - t) / h, 0.0, 1.0) : 1.0;
-      hermite(x, f0, x_new, f1, h, th, x_out);
-      rec.record(t_out(), x_out, rec_scratch, link_drift(m, t_out(), x_out));
+      if (count == out_x.size()) {
+        out_x.emplace_back(n);
+        out_t.push_back(0.0);
+        out_drift.push_back(0.0);
+      }
+      hermite(x, f0, x_new, f1, h, th, out_x[count]);
+      out_t[count] = t_out();
+      out_drift[count] = link_drift(m, t_out(), out_x[count]);
+      ++count;
       ++k_out;
     }
+    rec.record(out_t, out_x, out_drift, count);
     while (t_shape() <= std::min(T, t + h) + eps) {
       const double th = h > 0 ? std::clamp((t_shape() - t) / h, 0.0, 1.0) : 1.0;
       hermite(x, f0, x_new, f1, h, th, x_out);

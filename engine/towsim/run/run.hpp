@@ -44,8 +44,9 @@ struct RunResult {
 };
 
 struct RunOptions {
-  /// OpenMP threads inside this run (esdirk3's Jacobian; coupling/newton_matrix.hpp). Only for a run that is
-  /// the whole job: a study runs each case on one thread. The results do not depend on it, bit for bit.
+  /// OpenMP threads inside this run (esdirk3's Jacobian, coupling/newton_matrix.hpp; the output samples,
+  /// run/recorder.hpp). Only for a run that is the whole job: a study runs each case on one thread. The
+  /// results do not depend on it, bit for bit.
   int threads = 1;
 };
 

@@ -1,0 +1,135 @@
+#include "towsim/run/recorder.hpp"
+
+#include <algorithm>
+
+#include <omp.h>
+
+#include "towsim/coupling/derivative.hpp"
+#include "towsim/coupling/end.hpp"
+#include "towsim/physics/rigid_body.hpp"
+
+namespace towsim {
+
+// What a channel reads at one output time.
+struct Sample {
+  const Model& m;
+  double t;
+  const Eigen::VectorXd& x;
+  const Scratch& s;
+  double drift;
+  Phase phase;
+  int turn;  ///< the turn a turn or transition sample belongs to (1, 2, ...), 0 in level flight
+};
+
+Recorder::Recorder(const Model& m, TimeHistory& h, int threads) : m_(m), h_(h), phases_(m.phases) {
+  work_.reserve(static_cast<std::size_t>(std::max(threads, 1)));
+  for (int i = 0; i < std::max(threads, 1); ++i) work_.emplace_back(m);
+  const bool fish = m.layout.bottom.present();
+  const bool veh = m.top.type == CableEnd::Type::vehicle;
+  add("time", "s", [](const Sample& q) { return q.t; });
+  add("phase", "1", [](const Sample& q) { return static_cast<double>(q.phase); });
+  add("turn", "1", [](const Sample& q) { return static_cast<double>(q.turn); });
+  add("tension_top", "N", [](const Sample& q) { return q.s.tow_force_n.norm(); });
+  add("tension_bottom", "N", [](const Sample& q) { return q.s.end_force_n.norm(); });
+  for (int i = 0; i < 3; ++i)
+    add(std::string("tow_") + "xyz"[i], "m", [i](const Sample& q) { return q.s.top.r[i]; });
+  for (int i = 0; i < 3; ++i)
+    add(std::string("end_") + "xyz"[i], "m", [i, fish](const Sample& q) { return fish ? q.s.bottom.pose.r_o[i] : q.s.bottom.r[i]; });
+  add("depth", "m", [fish](const Sample& q) { return fish ? q.s.bottom.pose.r_o.z() : q.s.bottom.r.z(); });
+  add("layback", "m", [fish](const Sample& q) {
+    Eigen::Vector3d d = (fish ? q.s.bottom.pose.r_o : q.s.bottom.r) - q.s.top.r;
+    d.z() = 0.0;
+    return d.norm();
+  });
+  for (int i = 0; i < 3; ++i)
+    add(std::string(i == 0 ? "roll" : i == 1 ? "pitch" : "yaw"), "rad",
+        [i, fish](const Sample& q) { return fish ? euler_zyx(q.s.bottom.pose.R)[i] : 0.0; });
+  add("speed_through_water", "m/s", [fish](const Sample& q) {
+    const Eigen::Vector3d v = fish ? Eigen::Vector3d(q.s.bottom.pose.R * q.s.bottom.pose.nu.head<3>()) : q.s.bottom.v;
+    return (v - q.m.env.current_n).norm();
+  });
+  if (fish)
+    for (int i = 0; i < m.layout.bottom.surfaces; ++i) {
+      const std::string& n = m.bottom.towfish.surfaces[i].name;
+      add("deflection_" + n, "rad", [i](const Sample& q) { return q.s.bottom_out.deflection[i]; });
+      add("command_" + n, "rad", [i](const Sample& q) { return q.s.bottom_out.command[i]; });
+    }
+  add("link_drift", "1", [](const Sample& q) { return q.drift; });
+  // The tow vehicle.
+  auto veh_add = [&](const std::string& n, const std::string& u, std::function<double(const Sample&)> f) {
+    if (veh) add(n, u, std::move(f));
+  };
+  veh_add("rmv_x", "m", [](const Sample& q) { return q.s.top.pose.r_o.x(); });
+  veh_add("rmv_y", "m", [](const Sample& q) { return q.s.top.pose.r_o.y(); });
+  veh_add("rmv_depth", "m", [](const Sample& q) { return q.s.top.pose.r_o.z(); });
+  for (int i = 0; i < 3; ++i)
+    veh_add(std::string("rmv_") + (i == 0 ? "roll" : i == 1 ? "pitch" : "yaw"), "rad",
+            [i](const Sample& q) { return euler_zyx(q.s.top.pose.R)[i]; });
+  veh_add("rmv_speed", "m/s", [](const Sample& q) {
+    return (q.s.top.pose.nu.head<3>() - q.s.top.pose.R.transpose() * q.m.env.current_n).norm();
+  });
+  veh_add("rmv_engine_rpm", "rpm", [](const Sample& q) { return q.s.top_out.propulsion.engine_rpm; });
+  veh_add("rmv_rack", "1", [](const Sample& q) { return q.s.top_out.propulsion.rack; });
+  veh_add("rmv_power", "W", [](const Sample& q) { return q.s.top_out.propulsion.engine_power; });
+  veh_add("rmv_power_limited", "1", [](const Sample& q) { return q.s.top_out.propulsion.limited ? 1.0 : 0.0; });
+  veh_add("rmv_thrust", "N", [](const Sample& q) { return q.s.top_out.propulsion.effective_thrust; });
+  veh_add("rmv_mast_immersion", "m", [](const Sample& q) { return q.s.top_out.mast.immersion; });
+  veh_add("rmv_heading_command", "rad", [](const Sample& q) { return q.x[q.m.layout.top.guidance]; });
+  veh_add("rmv_waypoint", "1", [](const Sample& q) { return q.x[q.m.layout.top.guidance + 2]; });
+  veh_add("rmv_cross_track", "m", [](const Sample& q) { return q.s.top_out.control.guidance.cross_track; });
+  veh_add("rmv_mass", "kg", [](const Sample& q) { return q.s.top_out.mass.mass; });
+  veh_add("rmv_bg", "m", [](const Sample& q) { return q.s.top_out.mass.cg_b.z(); });
+  veh_add("rmv_fuel_fill", "1", [](const Sample& q) { return q.x[q.m.layout.top.fuel]; });
+  if (veh) {
+    const Vehicle& v = m.top.vehicle;
+    for (int i = 0; i < v.surface_count(); ++i) {
+      add("rmv_deflection_" + v.surfaces[i].name, "rad", [i](const Sample& q) { return q.s.top_out.deflection[i]; });
+      add("rmv_command_" + v.surfaces[i].name, "rad", [i](const Sample& q) { return q.s.top_out.command[i]; });
+    }
+    for (int i = 0; i < m.layout.top.tank_count; ++i)
+      add("rmv_tank_" + v.tanks[i].name, "m^3", [i](const Sample& q) { return q.x[q.m.layout.top.tanks + i]; });
+  }
+}
+
+void Recorder::add(const std::string& n, const std::string& u, std::function<double(const Sample&)> f) {
+  h_.names.push_back(n);
+  h_.units.push_back(u);
+  h_.columns.emplace_back();
+  fn_.push_back(std::move(f));
+}
+
+void Recorder::record(const std::vector<double>& t, const std::vector<Eigen::VectorXd>& x,
+                      const std::vector<double>& drift, std::size_t count) {
+  if (count == 0) return;
+  const std::size_t base = h_.samples();
+  for (auto& c : h_.columns) c.resize(base + count);
+  // The phases in time order (the tracker has a memory), the evaluations in any order.
+  phase_.resize(count);
+  turn_.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    phase_[i] = phases_.phase(t[i], turn_state(m_, t[i], x[i]));
+    turn_[i] = phase_[i] == Phase::level ? 0 : phases_.turn_number();
+  }
+  auto sample = [&](std::size_t i, Work& w) {
+    calc_derivative(m_, t[i], x[i], w.s, w.xdot);
+    const Sample q{m_, t[i], x[i], w.s, drift[i], phase_[i], turn_[i]};
+    for (std::size_t c = 0; c < fn_.size(); ++c) h_.columns[c][base + i] = fn_[c](q);
+  };
+  const int n = static_cast<int>(count);
+  if (work_.size() == 1 || n == 1) {
+    for (int i = 0; i < n; ++i) sample(i, work_[0]);
+  } else {
+#pragma omp parallel for num_threads(static_cast<int>(work_.size())) schedule(static)
+    for (int i = 0; i < n; ++i) sample(i, work_[omp_get_thread_num()]);
+  }
+}
+
+void Recorder::shape(double t, const Eigen::VectorXd& x) {
+  h_.shape_time.push_back(t);
+  for (int j = 0; j <= m_.layout.links; ++j) {
+    const Eigen::Vector3d r = joint_position(m_, t, x, j);
+    h_.shapes.insert(h_.shapes.end(), {r.x(), r.y(), r.z()});
+  }
+}
+
+}  // namespace towsim
