@@ -437,12 +437,27 @@ TEST_CASE("esdirk3's kept Jacobian, turned about the vertical, is the Jacobian o
 }
 
 TEST_CASE("esdirk3 keeps its Jacobian through the coupled default's steady turn", "[implicit]") {
-  // Measured: 65 Jacobians and 11 Newton failures with the yaw-turned Jacobian; 92 and 19 without it.
+  // Measured: 65 Jacobians and 11 Newton failures with the yaw-turned Jacobian; 92 and 19 without it (53 and
+  // 6 since the step after the turn's start begins from the first-step estimate).
   const Model m = load("default.yaml", {"simulation.integrator=esdirk3"});
   const RunResult r = run_simulation(m, initial_state(m));
   REQUIRE(r.status.code == RunStatus::Code::ok);
   INFO(r.stats.jacobians << " Jacobians, " << r.stats.newton_failures << " Newton failures");
   CHECK(r.stats.jacobians < 80);
+}
+
+// The default's turn starts at a schedule breakpoint (t = 60 s), where the rudder is thrown over and f's
+// slope jumps. The step after it used to start at the last step's size (5 s) and took 9 failed attempts
+// (5 Newton failures, 4 error rejections) to come down to 0.045 s; in the whole run 11 Newton failures and
+// 19 rejections. Started from the first-step estimate at the new f: 6 and 11, and 5 021 evaluations
+// where there were 5 642 (820 M instructions against 873 M, callgrind).
+TEST_CASE("esdirk3 starts the step after a schedule breakpoint from the first-step estimate", "[implicit]") {
+  const Model m = load("default.yaml", {});
+  const RunResult r = run_simulation(m, initial_state(m));
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  INFO(r.stats.newton_failures << " Newton failures, " << r.stats.rejected << " rejected steps");
+  CHECK(r.stats.newton_failures <= 8);
+  CHECK(r.stats.rejected <= 14);
 }
 
 // With 200 links of 1.25 m the stages of a 1 s step in the turn are stiff enough (c h / l about 60) that

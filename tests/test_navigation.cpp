@@ -399,13 +399,17 @@ TEST_CASE("heading mode: the one turn ends between steps, where esdirk3 and RK4 
   // RK4 ends it after the step (0.05 s) in which the turned angle passes 2 pi; esdirk3 within 1 ms of it.
   CHECK(turn_end(ed) == Approx(turn_end(rk)).margin(0.051));
   CHECK(ed.stats.min_step >= 0.999e-3);
-  // The heading turned: 2 pi, overshot by at most the last step's 1 ms (or RK4's 0.05 s) of turning at U / R.
+  // The heading turned: 2 pi, overshot by at most 2 ms (or RK4's 0.05 s) of turning at U / R. The bound
+  // ends the step on the turn's end at the speed of the step's start (or 1 ms, its floor, when less is
+  // left), so a last step of seconds overshoots by what the speed changes within it: measured 4.98e-5 rad
+  // (1.2 ms at U / R) since the step after the turn's start begins from the first-step estimate (run.cpp),
+  // below 4.8e-5 rad before.
   const Model m = load("default.yaml", {});
   const double rate = 6.0 / 125.0;  // above U / R (U about 5.1 m/s)
   for (const RunResult* r : {&ed, &rk}) {
     const double turned = r->final_state[m.layout.top.guidance + 1];
     CHECK(turned >= 2.0 * kPi);
-    CHECK(turned - 2.0 * kPi <= rate * (r == &ed ? 1e-3 : 0.05));
+    CHECK(turned - 2.0 * kPi <= rate * (r == &ed ? 2e-3 : 0.05));
     CHECK(r->final_state[m.layout.top.guidance + 3] == 1.0);
   }
 }

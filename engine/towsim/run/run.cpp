@@ -302,6 +302,13 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
       // The predictor restarts after a switch, not at a breakpoint: at the 1000 m turn's end (200 links)
       // the restarted predictor left the peak tension 0.56 % high, against 0.05 % with the cubic.
       if (switched) esdirk.restart();
+      // At a schedule breakpoint f's slope jumps (the default's turn starts and the rudder is thrown
+      // over): the next step starts from the first-step estimate at the new f rather than from the last
+      // step's size, which Newton failures and rejections would otherwise halve down to the transient's
+      // scale (the coupled default: 9 failed attempts at t = 60 s). Not after a guidance switch: a survey's
+      // waypoints are mild kinks, and restarting at each made the 12 trials cases take 31 % more steps.
+      if (implicit && on_break && t_new < T - eps)
+        h = std::min(h, esdirk.initial_step(sys, t_new, x_new, f1, std::min(h_max, T - t_new)));
     }
     x = x_new;
     f0 = f1;
