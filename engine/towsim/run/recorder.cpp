@@ -19,6 +19,7 @@ struct Sample {
   double drift;
   Phase phase;
   int turn;  ///< the turn a turn or transition sample belongs to (1, 2, ...), 0 in level flight
+  Eigen::Vector3d fish_euler, rmv_euler;  ///< roll, pitch, yaw of the towfish and the tow vehicle [rad], 0 if absent
 };
 
 Recorder::Recorder(const Model& m, TimeHistory& h, int threads) : m_(m), h_(h), phases_(m.phases) {
@@ -43,7 +44,7 @@ Recorder::Recorder(const Model& m, TimeHistory& h, int threads) : m_(m), h_(h), 
   });
   for (int i = 0; i < 3; ++i)
     add(std::string(i == 0 ? "roll" : i == 1 ? "pitch" : "yaw"), "rad",
-        [i, fish](const Sample& q) { return fish ? euler_zyx(q.s.bottom.pose.R)[i] : 0.0; });
+        [i](const Sample& q) { return q.fish_euler[i]; });
   add("speed_through_water", "m/s", [fish](const Sample& q) {
     const Eigen::Vector3d v = fish ? Eigen::Vector3d(q.s.bottom.pose.R * q.s.bottom.pose.nu.head<3>()) : q.s.bottom.v;
     return (v - q.m.env.current_n).norm();
@@ -64,7 +65,7 @@ Recorder::Recorder(const Model& m, TimeHistory& h, int threads) : m_(m), h_(h), 
   veh_add("rmv_depth", "m", [](const Sample& q) { return q.s.top.pose.r_o.z(); });
   for (int i = 0; i < 3; ++i)
     veh_add(std::string("rmv_") + (i == 0 ? "roll" : i == 1 ? "pitch" : "yaw"), "rad",
-            [i](const Sample& q) { return euler_zyx(q.s.top.pose.R)[i]; });
+            [i](const Sample& q) { return q.rmv_euler[i]; });
   veh_add("rmv_speed", "m/s", [](const Sample& q) {
     return (q.s.top.pose.nu.head<3>() - q.s.top.pose.R.transpose() * q.m.env.current_n).norm();
   });
@@ -112,7 +113,10 @@ void Recorder::record(const std::vector<double>& t, const std::vector<Eigen::Vec
   }
   auto sample = [&](std::size_t i, Work& w) {
     calc_derivative(m_, t[i], x[i], w.s, w.xdot);
-    const Sample q{m_, t[i], x[i], w.s, drift[i], phase_[i], turn_[i]};
+    const Eigen::Vector3d none = Eigen::Vector3d::Zero();
+    const Sample q{m_, t[i], x[i], w.s, drift[i], phase_[i], turn_[i],
+                   m_.layout.bottom.present() ? euler_zyx(w.s.bottom.pose.R) : none,
+                   m_.top.type == CableEnd::Type::vehicle ? euler_zyx(w.s.top.pose.R) : none};
     for (std::size_t c = 0; c < fn_.size(); ++c) h_.columns[c][base + i] = fn_[c](q);
   };
   const int n = static_cast<int>(count);
