@@ -167,20 +167,19 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
 
   // The factored system leaves out the joints' positions (see the header): reduced index per augmented
   // one, each joint velocity paired with its position.
-  red_.assign(na_, -1);
+  std::vector<char> gone(na_, 0);
   for (int j = 1; j <= nf; ++j)
     for (int c = 0; c < 3; ++c) {
       const int p = pos_state_[L.joint(j) + c], v = pos_state_[L.joint(j) + 3 + c];
       eliminated_.push_back({p, v});
       eliminated_state_.push_back({L.joint(j) + c, L.joint(j) + 3 + c});
-      red_[p] = -2;
+      gone[p] = 1;
     }
+  red_.assign(na_, -1);
   for (int a = 0; a < na_; ++a)
-    if (red_[a] == -1) {
+    if (!gone[a]) {
       red_[a] = static_cast<int>(aug_of_red_.size());
       aug_of_red_.push_back(a);
-    } else {
-      red_[a] = -1;
     }
   nr_ = static_cast<int>(aug_of_red_.size());
   for (int i = 0; i < n_; ++i)
@@ -267,9 +266,9 @@ bool NewtonMatrix::factor(double gh) {
     const int p = eliminated_[k].first;
     for (const auto& [lo, hi] : rows_[p])
       for (int i = lo; i < hi; ++i)
-        if (red_[i] >= 0 && entry(i, p) != 0.0) {
+        if (const double e = red_[i] >= 0 ? entry(i, p) : 0.0; e != 0.0) {
           moved_row_.push_back(red_[i]);
-          moved_value_.push_back(entry(i, p));
+          moved_value_.push_back(e);
         }
     moved_end_[k] = static_cast<int>(moved_row_.size());
   }
