@@ -148,6 +148,23 @@ TEST_CASE("esdirk3 Newton matrix: banded augmented solve equals the dense ODE Ja
   }
 }
 
+// The joints' positions are eliminated before the factorization (dr = b_r + gh dv exactly): the factored
+// system holds 4 unknowns per link (velocity, tension) where the augmented one held 7, and the cable's
+// half-bandwidths are 7 where they were 13 (the 100-link cable: 400 unknowns, not 700). The bodies keep
+// their blocks' width. The solve test above checks that the result is the same.
+TEST_CASE("esdirk3 Newton matrix: the joints' positions are not factored", "[implicit]") {
+  const Model bare = load("bench/turn-1000m.yaml");
+  const NewtonMatrix nb(bare);
+  CHECK(nb.size() == bare.layout.size + bare.layout.links - 3 * bare.layout.free_joints);
+  CHECK(nb.size() == 400);
+  CHECK(nb.lower() <= 7);
+  CHECK(nb.upper() <= 7);
+  const Model coupled = load("default.yaml");
+  const NewtonMatrix nc(coupled);
+  CHECK(nc.size() == coupled.layout.size + coupled.layout.links - 3 * coupled.layout.free_joints);
+  CHECK(nc.lower() <= 40);
+}
+
 // A body's internal states (actuators, controllers, engine, tanks, fuel, guidance) reach only its own rows
 // and its end link's constraint, so their columns share evaluations with the cable columns beside the body;
 // only the pose reaches the neighbouring joints. With one group per body the coupled default's Jacobian
