@@ -176,6 +176,21 @@ TEST_CASE("the shipped default runs start from stable trims", "[stability]") {
   }
 }
 
+// A cable between point ends is not analysed (no control loop to grow; a long bare cable under RK4 would
+// build a Newton matrix only for this): the report says why, its growth rate is NaN, and a run keeps its
+// step bound.
+TEST_CASE("a cable without a body is not analysed, and the report says why", "[stability]") {
+  const Model m = load("oracles/steady_tow_1000m.yaml", {"cable.links=12", "simulation.duration_s=20"});
+  const StabilityReport direct = linear_stability(m, 0.0, initial_state(m));
+  CHECK_FALSE(direct.computed);
+  CHECK(direct.note == "no tow vehicle or towfish");
+  CHECK(std::isnan(direct.growth_rate()));
+  const RunResult r = run_simulation(m, initial_state(m));
+  CHECK_FALSE(r.stability.computed);
+  CHECK(r.stability.note == direct.note);
+  CHECK(r.stability_step_bound == m.sim.max_step);
+}
+
 TEST_CASE("simulation.resolve_unstable_modes: false keeps esdirk3's steps free and the report", "[stability][implicit]") {
   // For a study whose unstable modes are known not to matter (the default study's 16 weakly unstable trims
   // cost it 1.8 times its time): the mode is still reported, the steps are not held.

@@ -108,7 +108,7 @@ int check_command(const RunArgs& a) {
   // An unstable trim holds esdirk3's steps (run/stability.hpp): the estimate counts them, and the user
   // hears of the mode before a long run rather than after it.
   std::string stability;
-  if (model.layout.top.present() || model.layout.bottom.present()) {
+  if (stability_applies(model)) {
     try {
       const StabilityReport rep = linear_stability(model, 0.0, initial_state(model));
       if (!rep.unstable.empty()) {

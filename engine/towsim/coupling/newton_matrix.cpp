@@ -170,10 +170,8 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
   std::vector<char> gone(na_, 0);
   for (int j = 1; j <= nf; ++j)
     for (int c = 0; c < 3; ++c) {
-      const int p = pos_state_[L.joint(j) + c], v = pos_state_[L.joint(j) + 3 + c];
-      eliminated_.push_back({p, v});
-      eliminated_state_.push_back({L.joint(j) + c, L.joint(j) + 3 + c});
-      gone[p] = 1;
+      eliminated_.push_back({L.joint(j) + c, L.joint(j) + 3 + c});
+      gone[pos_state_[L.joint(j) + c]] = 1;
     }
   red_.assign(na_, -1);
   for (int a = 0; a < na_; ++a)
@@ -189,7 +187,7 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
     }
   moved_end_.assign(eliminated_.size(), 0);
   partner_.assign(nr_, -1);
-  for (const auto& [p, v] : eliminated_) partner_[red_[v]] = p;
+  for (const auto& [p, v] : eliminated_) partner_[red_[pos_state_[v]]] = pos_state_[p];
   for (int c = 0; c < nr_; ++c)
     for (const auto& [a, b] : rows_[aug_of_red_[c]])
       for (int i = a; i < b; ++i)
@@ -263,7 +261,7 @@ bool NewtonMatrix::factor(double gh) {
   moved_row_.clear();
   moved_value_.clear();
   for (std::size_t k = 0; k < eliminated_.size(); ++k) {
-    const int p = eliminated_[k].first;
+    const int p = pos_state_[eliminated_[k].first];
     for (const auto& [lo, hi] : rows_[p])
       for (int i = lo; i < hi; ++i)
         if (const double e = red_[i] >= 0 ? entry(i, p) : 0.0; e != 0.0) {
@@ -298,13 +296,13 @@ void NewtonMatrix::solve(Eigen::Ref<Eigen::VectorXd> rhs) {
   for (int q = 0; q < nk; ++q) br_[kept_red_[q]] = rhs[kept_state_[q]];
   // dr = b_r + gh dv: the position columns move to the right-hand side with b_r.
   int e = 0;
-  for (std::size_t k = 0; k < eliminated_state_.size(); ++k) {
-    const double bp = rhs[eliminated_state_[k].first];
+  for (std::size_t k = 0; k < eliminated_.size(); ++k) {
+    const double bp = rhs[eliminated_[k].first];
     for (; e < moved_end_[k]; ++e) br_[moved_row_[e]] -= moved_value_[e] * bp;
   }
   lu_.solve(br_);
   for (int q = 0; q < nk; ++q) rhs[kept_state_[q]] = br_[kept_red_[q]];
-  for (const auto& [p, v] : eliminated_state_) rhs[p] += gh_ * rhs[v];
+  for (const auto& [p, v] : eliminated_) rhs[p] += gh_ * rhs[v];
   if (delta_ != 0.0) rotate(rhs, 1.0);
 }
 

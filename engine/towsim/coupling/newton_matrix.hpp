@@ -26,8 +26,9 @@
 // of v_j with gh: K(i, v_j) = M(i, v_j) + gh M(i, r_j), b'_i = b_i - M(i, r_j) b_r. The system that is
 // factored has the velocities, tensions and bodies only: 4 unknowns per link where there were 7, and the
 // cable's half-bandwidths fall from 13 to 7 (the bodies' blocks keep theirs). For the coupled default a
-// factorization now takes 45 % of the instructions it took and a solve 52 % (callgrind). The result is the augmented system's solution with its position rows exact rather
-// than differenced (the dense-Jacobian test checks it); the steps of a run are the same, step for step.
+// factorization now takes 45 % of the instructions it took and a solve 52 % (callgrind). The result is
+// the augmented system's solution with its position rows exact rather than differenced (the
+// dense-Jacobian test checks it); the steps of a run are the same, step for step.
 //
 // Yaw symmetry. The equations are unchanged by a rotation about the vertical: NED positions and velocities
 // (joints, body origins) rotate, body attitudes are premultiplied by the yaw rotation, and everything in
@@ -98,8 +99,7 @@ class NewtonMatrix {
   std::vector<int> red_;                          ///< per augmented index: its reduced index, -1 if eliminated
   std::vector<int> aug_of_red_;                   ///< per reduced index: its augmented one
   std::vector<int> partner_;                      ///< per reduced index: the position its column takes in, or -1
-  std::vector<std::pair<int, int>> eliminated_;   ///< augmented (position, velocity) of each joint component
-  std::vector<std::pair<int, int>> eliminated_state_;  ///< the same as state indices
+  std::vector<std::pair<int, int>> eliminated_;   ///< state indices (position, velocity) of each joint component
   std::vector<int> kept_state_, kept_red_;        ///< the states that are factored, and their reduced indices
   // The eliminated columns' entries in the kept rows, for the right-hand side (set by factor()): column k's
   // are [moved_end_[k - 1], moved_end_[k]).

@@ -99,8 +99,7 @@ void Recorder::add(const std::string& n, const std::string& u, std::function<dou
   fn_.push_back(std::move(f));
 }
 
-void Recorder::record(const std::vector<double>& t, const std::vector<Eigen::VectorXd>& x,
-                      const std::vector<double>& drift, std::size_t count) {
+void Recorder::record(const std::vector<OutputPoint>& points, std::size_t count) {
   if (count == 0) return;
   const std::size_t base = h_.samples();
   for (auto& c : h_.columns) c.resize(base + count);
@@ -108,13 +107,14 @@ void Recorder::record(const std::vector<double>& t, const std::vector<Eigen::Vec
   phase_.resize(count);
   turn_.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
-    phase_[i] = phases_.phase(t[i], turn_state(m_, t[i], x[i]));
+    phase_[i] = phases_.phase(points[i].t, turn_state(m_, points[i].t, points[i].x));
     turn_[i] = phase_[i] == Phase::level ? 0 : phases_.turn_number();
   }
   auto sample = [&](std::size_t i, Work& w) {
-    calc_derivative(m_, t[i], x[i], w.s, w.xdot);
+    const OutputPoint& p = points[i];
+    calc_derivative(m_, p.t, p.x, w.s, w.xdot);
     const Eigen::Vector3d none = Eigen::Vector3d::Zero();
-    const Sample q{m_, t[i], x[i], w.s, drift[i], phase_[i], turn_[i],
+    const Sample q{m_, p.t, p.x, w.s, p.drift, phase_[i], turn_[i],
                    m_.layout.bottom.present() ? euler_zyx(w.s.bottom.pose.R) : none,
                    m_.top.type == CableEnd::Type::vehicle ? euler_zyx(w.s.top.pose.R) : none};
     for (std::size_t c = 0; c < fn_.size(); ++c) h_.columns[c][base + i] = fn_[c](q);

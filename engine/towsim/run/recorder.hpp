@@ -22,14 +22,18 @@ namespace towsim {
 
 struct Sample;
 
+/// One output time: the state there (by interpolation within the step) and its link drift.
+struct OutputPoint {
+  double t = 0.0, drift = 0.0;
+  Eigen::VectorXd x;
+};
+
 class Recorder {
  public:
   /// Adds the channels of the model to h (empty columns). threads: OpenMP threads for the evaluations.
   Recorder(const Model& m, TimeHistory& h, int threads = 1);
-  /// Records the first `count` output times t[i] (in time order) at the states x[i], with the link drift
-  /// drift[i] there.
-  void record(const std::vector<double>& t, const std::vector<Eigen::VectorXd>& x, const std::vector<double>& drift,
-              std::size_t count);
+  /// Records the first `count` points (in time order).
+  void record(const std::vector<OutputPoint>& points, std::size_t count);
   /// Records the joints' positions at t.
   void shape(double t, const Eigen::VectorXd& x);
 

@@ -179,24 +179,19 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   auto t_shape = [&] { return static_cast<double>(k_shape) * m.sim.shape_interval; };
 
   // Output at the times in [t, t + h], by Hermite interpolation between the step's ends, recorded together.
-  std::vector<double> out_t, out_drift;
-  std::vector<Eigen::VectorXd> out_x;
+  std::vector<OutputPoint> out;
   auto emit = [&](double t, double h) {
     std::size_t count = 0;
     while (k_out < n_out && t_out() <= t + h + eps) {
       const double th = h > 0 ? std::clamp((t_out() - t) / h, 0.0, 1.0) : 1.0;
-      if (count == out_x.size()) {
-        out_x.emplace_back(n);
-        out_t.push_back(0.0);
-        out_drift.push_back(0.0);
-      }
-      hermite(x, f0, x_new, f1, h, th, out_x[count]);
-      out_t[count] = t_out();
-      out_drift[count] = link_drift(m, t_out(), out_x[count]);
-      ++count;
+      if (count == out.size()) out.push_back({0.0, 0.0, Eigen::VectorXd(n)});
+      OutputPoint& p = out[count++];
+      hermite(x, f0, x_new, f1, h, th, p.x);
+      p.t = t_out();
+      p.drift = link_drift(m, p.t, p.x);
       ++k_out;
     }
-    rec.record(out_t, out_x, out_drift, count);
+    rec.record(out, count);
     while (t_shape() <= std::min(T, t + h) + eps) {
       const double th = h > 0 ? std::clamp((t_shape() - t) / h, 0.0, 1.0) : 1.0;
       hermite(x, f0, x_new, f1, h, th, x_out);
@@ -220,13 +215,8 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   Esdirk32 esdirk(n, m.sim.rel_tol, m.sim.abs_tol);
   const bool implicit = m.sim.method == Simulation::Method::esdirk3;
   // The initial state's unstable modes (run/stability.hpp): reported, and resolved by esdirk3's steps,
-  // which would damp them at steps of seconds. Only with a body, whose control loops are what has been
-  // found to grow: a cable between point ends is not analysed (a long bare cable under RK4 would build a
-  // Newton matrix just for this).
-  if (m.layout.top.present() || m.layout.bottom.present())
-    res.stability = linear_stability(m, t, x);
-  else
-    res.stability.note = "no tow vehicle or towfish";
+  // which would damp them at steps of seconds.
+  res.stability = linear_stability(m, t, x);
   const double h_max = m.sim.resolve_unstable_modes ? res.stability.step_bound(m.sim.max_step) : m.sim.max_step;
   res.stability_step_bound = h_max;
   // Error-controlled steps end before the vehicle flies past its active waypoint or the end of its turn

@@ -45,8 +45,14 @@ double StabilityReport::step_bound(double h_max) const {
   return h;
 }
 
+bool stability_applies(const Model& m) { return m.layout.top.present() || m.layout.bottom.present(); }
+
 StabilityReport linear_stability(const Model& m, double t, const Eigen::VectorXd& x, const StabilityOptions& o) {
   StabilityReport rep;
+  if (!stability_applies(m)) {
+    rep.note = "no tow vehicle or towfish";
+    return rep;
+  }
   const int n = m.layout.size;
   const int k = std::min(o.krylov, n);
   if (n == 0 || k < 2) {

@@ -49,7 +49,13 @@ struct StabilityOptions {
   double tolerance = 1e-3;     ///< Ritz residual, relative to |mu|, for a Ritz value to count as converged
 };
 
-/// The modes of J at (t, x) with the largest real parts.
+/// Whether a run analyses its initial state: only with a body (a tow vehicle or a towfish), whose control
+/// loops are what has been found to grow; a cable between point ends is not analysed (a long bare cable
+/// under RK4 would build a Newton matrix just for this).
+bool stability_applies(const Model& model);
+
+/// The modes of J at (t, x) with the largest real parts; not computed (with the reason in the note) where
+/// stability_applies is false.
 StabilityReport linear_stability(const Model& model, double t, const Eigen::VectorXd& x,
                                  const StabilityOptions& options = {});
 
