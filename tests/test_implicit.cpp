@@ -477,6 +477,23 @@ TEST_CASE("esdirk3 starts the step after a schedule breakpoint from the first-st
   CHECK(r.stats.rejected <= 14);
 }
 
+// The RMV's depth and roll loops' integrals pass through their limits in and after the default's turn
+// (the depth loop's ki I from -0.055 to +0.018 and back, its limit 0.043). At a hard clamp the slope of f
+// jumps there: with a Jacobian taken on one side and a stage on the other, Newton converged linearly
+// (contraction 0.35 to 0.6 with a fresh Jacobian) or failed, 6 times in the run, with 11 rejected steps
+// and 53 Jacobians. With the integral limits' corners rounded (physics/pid.hpp): 0 failures, 3 rejections,
+// 45 Jacobians, and 748 M instructions against 814 M (callgrind).
+TEST_CASE("esdirk3 runs the coupled default without a Newton failure where its loops pass their limits", "[implicit][control]") {
+  const Model m = load("default.yaml", {});
+  const RunResult r = run_simulation(m, initial_state(m));
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  INFO(r.stats.newton_failures << " Newton failures, " << r.stats.rejected << " rejected steps, " << r.stats.jacobians
+                               << " Jacobians");
+  CHECK(r.stats.newton_failures <= 2);
+  CHECK(r.stats.rejected <= 6);
+  CHECK(r.stats.jacobians <= 50);
+}
+
 // With 200 links of 1.25 m the stages of a 1 s step in the turn are stiff enough (c h / l about 60) that
 // the heading change across the step (0.04 rad) spoils a Jacobian turned to the step's start only: Newton
 // failed 135 times, 91 of them with a fresh Jacobian, in 336 steps. Turned to each stage's predictor: 47

@@ -95,9 +95,9 @@ TEST_CASE("power limit: an rpm set point inside the power curve is reached, one 
   CHECK(std::abs(rpm[200] - lim.vehicle.engine_rpm) < 0.5);
 }
 
-TEST_CASE("anti-windup: the integral's rate is continuous through its limit and zero at the steady integral", "[vehicle][control]") {
+TEST_CASE("anti-windup: the integral's rate is continuous through its limit and zero at the loop's equilibrium", "[vehicle][control]") {
   // Back-calculation (physics/pid.hpp): with a steady error pushing outward, dI/dt changes by O(eps) across
-  // ki I = limit, where conditional integration jumped from e to 0; at steady_integral it is zero.
+  // ki I = limit, where conditional integration jumped from e to 0; at the loop's equilibrium it is zero.
   Pid k;
   k.kp = 0.15, k.ki = 0.03, k.kd = 0.3, k.integrator_limit = 0.04;
   const double e = 0.4, eps = 1e-9, at_limit = k.integrator_limit / k.ki;
@@ -106,13 +106,54 @@ TEST_CASE("anti-windup: the integral's rate is continuous through its limit and 
   const double u_above = pid_loop(k, e, 0.0, at_limit + eps, above);
   CHECK(std::abs(above - below) < 1e-6 * e);
   CHECK(u_above == Approx(u_below).margin(1e-9));
-  const double u = pid_loop(k, e, 0.0, steady_integral(k, k.integrator_limit + 1.0, e), steady);
+  // A command beyond what the integral can hold: the steady error makes up the rest.
+  const double need = k.kp * e + k.integrator_limit;
+  const LoopEquilibrium eq = loop_equilibrium(k, need);
+  CHECK(eq.error == Approx(e).epsilon(1e-9));
+  const double u = pid_loop(k, eq.error, 0.0, eq.integral, steady);
   CHECK(steady == Approx(0.0).margin(1e-12));
-  CHECK(u == Approx(k.kp * e + k.integrator_limit).epsilon(1e-12));  // the output held at the limit
-  // Inside the limit the loop integrates the error as a plain PI.
+  CHECK(u == Approx(need).epsilon(1e-9));  // the output held at the limit plus kp e
+  // Inside the limit the loop integrates the error as a plain PI, and holds its command with no error.
   double inside = 0.0;
   pid_loop(k, e, 0.0, 0.5 * at_limit, inside);
   CHECK(inside == e);
+  CHECK(loop_equilibrium(k, 0.5 * k.integrator_limit).error == 0.0);
+}
+
+TEST_CASE("a limit's rounded corner: continuous with a continuous slope, within w/4 of the clamp, and invertible", "[vehicle][control]") {
+  // soft_limit (physics/pid.hpp) is the clamp outside the corners |x| in [L - w, L + w], w = 0.05 L, and a
+  // parabola inside them. Checked on a fine grid: the value never leaves the clamp by more than w / 4, the
+  // slope (central differences, h = 1e-6 L) is 1 below the corner, 0 above it, within [0, 1] inside it and
+  // changes by at most h / (2 w) per grid point (a hard clamp's slope jumps by 1); the corner's inverse
+  // gives back x; and in a corner the loop's equilibrium holds its command (dI/dt = 0) with an error of at
+  // most w / kp beyond what the clamp would leave.
+  const double L = 0.04, w = kSoftCorner * L, h = 1e-6 * L;
+  double worst_gap = 0.0, worst_jump = 0.0, prev_slope = 1.0;
+  for (double x = 0.5 * L; x <= 1.5 * L; x += h) {
+    const double y = soft_limit(x, L), slope = (soft_limit(x + 0.5 * h, L) - soft_limit(x - 0.5 * h, L)) / h;
+    worst_gap = std::max(worst_gap, std::abs(y - std::clamp(x, -L, L)));
+    worst_jump = std::max(worst_jump, std::abs(slope - prev_slope));
+    prev_slope = slope;
+    CHECK(soft_limit(-x, L) == -y);
+    if (x < L - w - h) CHECK(y == x);
+    if (x > L + w + h) CHECK(y == L);
+    if (slope < -1e-6 || slope > 1.0 + 1e-6) FAIL("slope " << slope << " at x = " << x);
+    if (x <= L + w) CHECK(soft_limit_inverse(y, L) == Approx(x).margin(1e-6 * L));
+  }
+  CHECK(worst_gap <= 0.25 * w * (1.0 + 1e-9));
+  CHECK(worst_gap > 0.24 * w);
+  CHECK(worst_jump < 2.0 * h / (2.0 * w) + 1e-6);
+  Pid k;
+  k.kp = 0.15, k.ki = 0.03, k.integrator_limit = L;
+  for (double need : {0.96 * L, 0.99 * L, L, 1.02 * L}) {
+    const LoopEquilibrium eq = loop_equilibrium(k, need);
+    double rate = 1.0;
+    const double u = pid_loop(k, eq.error, 0.0, eq.integral, rate);
+    INFO("need " << need / L << " L");
+    CHECK(rate == Approx(0.0).margin(1e-9));
+    CHECK(u == Approx(need).epsilon(1e-9));
+    CHECK(k.kp * std::abs(eq.error) <= w + std::max(0.0, need - L) + 1e-12);
+  }
 }
 
 TEST_CASE("esdirk3 holds a trimmed steady tow whose depth loop and governor sit at their limits", "[vehicle][control][implicit]") {

@@ -1,12 +1,15 @@
 // One PID + feed-forward loop with back-calculation anti-windup, shared by both autopilots:
-//   u = ff + kp e + clamp(ki I, +-limit) - kd rate,   dI/dt = e - (ki I - clamp(ki I, +-limit)) / (ki T_t).
-// Beyond its limit the integral is pulled back with the tracking time T_t (Astrom & Hagglund, PID
-// Controllers, 1995, sec. 3.5), so a steady error holds it at ki I = limit + e ki T_t and the output at the
-// limit. Unlike conditional integration (dI/dt = 0 at the limit while the error pushes outward), dI/dt is
-// continuous in the state: an implicit step's Newton iteration and error estimate see no jump where a
-// loop sits at its limit in steady flight (the RMV's depth loop in the calibrated trials cases).
+//   u = ff + kp e + sat(ki I) - kd rate,   dI/dt = e - (ki I - sat(ki I)) / (ki T_t),
+// sat the limit's clamp with rounded corners (soft_limit below). Beyond its limit the integral is pulled
+// back with the tracking time T_t (Astrom & Hagglund, PID Controllers, 1995, sec. 3.5), so a steady error
+// holds it at ki I = limit + e ki T_t and the output at the limit. Unlike conditional integration (dI/dt = 0
+// at the limit while the error pushes outward), dI/dt is continuous in the state, and with the rounded
+// corners so are its derivatives: an implicit step's Newton iteration sees no jump of f where a loop sits
+// at its limit in steady flight (the RMV's depth loop in the calibrated trials cases), nor of the Jacobian
+// where a loop's integral passes through its limit in a turn.
 #pragma once
 #include <algorithm>
+#include <cmath>
 
 #include "towsim/model/surface.hpp"
 
@@ -20,8 +23,31 @@ inline double back_calculated_rate(double error, double demand, double held, dou
   return ki == 0.0 ? error : error - (demand - held) / (ki * kAntiWindupTracking);
 }
 
+/// Half-width of a saturation's rounded corner, as a fraction of the limit.
+constexpr double kSoftCorner = 0.05;
+
+/// clamp(x, -limit, limit) with its corners rounded: x itself for |x| <= limit - w, the limit for
+/// |x| >= limit + w, and between them the parabola that meets both with the same slope (w = kSoftCorner
+/// limit; it stays within w / 4 of the clamp). Continuous with a continuous slope: a hard clamp's jump of
+/// slope made esdirk3's Newton iteration converge linearly, or fail, at every step whose stages straddled
+/// it (the coupled default: 6 Newton failures and 11 rejected steps in 300 s, 0 and 3 with the corners
+/// rounded).
+inline double soft_limit(double x, double limit) {
+  const double w = kSoftCorner * limit, a = std::abs(x);
+  if (!std::isfinite(limit) || a <= limit - w) return x;
+  const double d = a - limit - w;
+  return std::copysign(a >= limit + w ? limit : limit - d * d / (4.0 * w), x);
+}
+
+/// The x in [0, limit + w] with soft_limit(x, limit) = y, for 0 <= y <= limit (the corner's inverse).
+inline double soft_limit_inverse(double y, double limit) {
+  const double w = kSoftCorner * limit;
+  if (y <= limit - w) return y;
+  return limit + w - 2.0 * std::sqrt(w * std::max(0.0, limit - y));
+}
+
 /// The integral term within the loop's limit.
-inline double held_term(const Pid& k, double term) { return std::clamp(term, -k.integrator_limit, k.integrator_limit); }
+inline double held_term(const Pid& k, double term) { return soft_limit(term, k.integrator_limit); }
 
 inline double pid_loop(const Pid& k, double error, double rate, double integral, double& d_integral) {
   const double i_term = k.ki * integral;
@@ -30,11 +56,29 @@ inline double pid_loop(const Pid& k, double error, double rate, double integral,
   return k.feed_forward + k.kp * error + held - k.kd * rate;
 }
 
-/// The integral at which the loop is in equilibrium (dI/dt = 0) with its integral term giving `need`
-/// (command - feed-forward) as far as its limit allows, and the steady error `error` making up the rest.
-inline double steady_integral(const Pid& k, double need, double error) {
-  if (k.ki == 0.0) return 0.0;
-  return held_term(k, need) / k.ki + error * kAntiWindupTracking;
+/// The loop's equilibrium (dI/dt = 0) with its output `need` above the feed-forward (command - ff):
+/// need = kp e + sat(ki I) and e = (ki I - sat(ki I)) / (ki T_t). Within the limit, e = 0 and the integral
+/// holds need; beyond it, the steady error e makes up what the integral cannot hold; in the rounded corner
+/// between, a small e (kp e at most kSoftCorner limit more than the clamp's). kp = 0 (no error term): the
+/// integral holds need as far as it can, with e = 0.
+struct LoopEquilibrium {
+  double integral = 0.0, error = 0.0;
+};
+
+inline LoopEquilibrium loop_equilibrium(const Pid& k, double need) {
+  if (k.ki == 0.0) return {0.0, k.kp > 0.0 ? need / k.kp : 0.0};
+  const double L = k.integrator_limit, a = std::abs(need);
+  if (a <= (1.0 - kSoftCorner) * L) return {need / k.ki, 0.0};
+  if (!(k.kp > 0.0)) return {std::copysign(soft_limit_inverse(std::min(a, L), L), need) / k.ki, 0.0};
+  // g(s) = sat(s) + c (s - sat(s)), c = kp / (ki T_t), increasing in s, g(L - w) < a <= g(L + w + a / c).
+  const double c = k.kp / (k.ki * kAntiWindupTracking);
+  double lo = (1.0 - kSoftCorner) * L, hi = (1.0 + kSoftCorner) * L + a / c;
+  for (int i = 0; i < 200 && hi - lo > 1e-15 * hi; ++i) {
+    const double mid = 0.5 * (lo + hi), held = soft_limit(mid, L);
+    (held + c * (mid - held) < a ? lo : hi) = mid;
+  }
+  const double s = 0.5 * (lo + hi), e = (s - soft_limit(s, L)) / (k.ki * kAntiWindupTracking);
+  return {std::copysign(s, need) / k.ki, std::copysign(e, need)};
 }
 
 }  // namespace towsim

@@ -199,7 +199,11 @@ double integral_for(const Pid& k, double command, std::string& warning, const ch
     warning += std::string(warning.empty() ? "" : "; ") + "the " + loop + " loop cannot hold its trim command of " +
                fmt(command * 180.0 / kPi) + " deg (feed-forward + integral limit)";
   }
-  return steady_integral(k, need, 0.0);
+  // The trim puts the towfish at its set points, so the integral alone holds the command, as far as its
+  // limit allows (within the limit's rounded corner, physics/pid.hpp, dI/dt is then not quite zero).
+  if (k.ki == 0.0) return 0.0;
+  const double L = k.integrator_limit;
+  return std::copysign(soft_limit_inverse(std::min(std::abs(need), L), L), need) / k.ki;
 }
 
 }  // namespace

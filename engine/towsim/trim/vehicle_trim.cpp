@@ -99,14 +99,14 @@ class VehicleTrimmer {
   double rack_ = 0.5;
   std::map<std::array<double, 3>, SteadyState> cache_;  ///< by speed and tow point (x, z)
 
+  // The steady error and integral with which the loop gives `command` (physics/pid.hpp).
   static double steady_error(const Pid& k, double command) {
-    const double need = command - k.feed_forward, rest = need - (k.ki == 0.0 ? 0.0 : held_term(k, need));
-    return k.kp > 0.0 ? rest / k.kp : 0.0;
+    return loop_equilibrium(k, command - k.feed_forward).error;
   }
-  double integral(const Pid& k, double command) {
+  static double integral(const Pid& k, double command) {
     const double need = command - k.feed_forward;
     if (std::abs(need) < 1e-15) return 0.0;
-    return steady_integral(k, need, steady_error(k, command));
+    return loop_equilibrium(k, need).integral;
   }
 
   // Cable and towfish trimmed behind a prescribed point at the vehicle's tow point and velocity.
