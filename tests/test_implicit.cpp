@@ -378,6 +378,28 @@ TEST_CASE("esdirk3's Jacobian and the recorder on several threads give the same 
   CHECK(r1.history.shapes == r3.history.shapes);
 }
 
+// With threads > 1 the samples are computed on the recorder's own thread while the steps go on
+// (run/recorder.hpp). A run that stops early (here the towfish past a 0.5 deg roll limit in the turn) hands
+// over its last points before it returns: the two-thread history is the one-thread history, to the last
+// sample before the failure, bit for bit.
+TEST_CASE("a run that loses control records on two threads all that it records on one", "[implicit][status]") {
+  const Model m = load("default.yaml", {"limits.towfish_roll_deg=0.5", "output.rate_hz=50"});
+  const Eigen::VectorXd x = initial_state(m);
+  const RunResult r1 = run_simulation(m, x);
+  RunOptions two;
+  two.threads = 2;
+  const RunResult r2 = run_simulation(m, x, two);
+  REQUIRE(r1.status.code == RunStatus::Code::lost_control);
+  REQUIRE(r2.status.code == RunStatus::Code::lost_control);
+  CHECK(r2.status.time == r1.status.time);
+  REQUIRE(r1.history.samples() > 1000);
+  CHECK(r2.history.samples() == r1.history.samples());
+  CHECK(r1.history.columns == r2.history.columns);
+  const auto& t = r1.history.columns[r1.history.column("time")];
+  CHECK(t.back() <= r1.status.time);
+  CHECK(t.back() > r1.status.time - 1.0);  // the last accepted step's end (the failure at 208.8 s, the last sample at 208.3 s)
+}
+
 // towsim run -j: the threads are the run's own; the file's histories do not depend on them.
 TEST_CASE("towsim run -j 2 writes the same histories as -j 1", "[cli][implicit]") {
   const towsim::test::TempDir d("run-threads");

@@ -1,8 +1,7 @@
 #include "towsim/run/recorder.hpp"
 
 #include <algorithm>
-
-#include <omp.h>
+#include <utility>
 
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/coupling/end.hpp"
@@ -22,9 +21,8 @@ struct Sample {
   Eigen::Vector3d fish_euler, rmv_euler;  ///< roll, pitch, yaw of the towfish and the tow vehicle [rad], 0 if absent
 };
 
-Recorder::Recorder(const Model& m, TimeHistory& h, int threads) : m_(m), h_(h), phases_(m.phases) {
-  work_.reserve(static_cast<std::size_t>(std::max(threads, 1)));
-  for (int i = 0; i < std::max(threads, 1); ++i) work_.emplace_back(m);
+Recorder::Recorder(const Model& m, TimeHistory& h, int threads)
+    : m_(m), h_(h), phases_(m.phases), s_(m), xdot_(m.layout.size) {
   const bool fish = m.layout.bottom.present();
   const bool veh = m.top.type == CableEnd::Type::vehicle;
   add("time", "s", [](const Sample& q) { return q.t; });
@@ -90,6 +88,7 @@ Recorder::Recorder(const Model& m, TimeHistory& h, int threads) : m_(m), h_(h), 
     for (int i = 0; i < m.layout.top.tank_count; ++i)
       add("rmv_tank_" + v.tanks[i].name, "m^3", [i](const Sample& q) { return q.x[q.m.layout.top.tanks + i]; });
   }
+  if (threads > 1) worker_ = std::thread([this] { serve(); });
 }
 
 void Recorder::add(const std::string& n, const std::string& u, std::function<double(const Sample&)> f) {
@@ -99,33 +98,98 @@ void Recorder::add(const std::string& n, const std::string& u, std::function<dou
   fn_.push_back(std::move(f));
 }
 
-void Recorder::record(const std::vector<OutputPoint>& points, std::size_t count) {
-  if (count == 0) return;
+void Recorder::compute(const std::vector<OutputPoint>& points, std::size_t count) {
   const std::size_t base = h_.samples();
   for (auto& c : h_.columns) c.resize(base + count);
-  // The phases in time order (the tracker has a memory), the evaluations in any order.
-  phase_.resize(count);
-  turn_.resize(count);
+  const Eigen::Vector3d none = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < count; ++i) {
-    phase_[i] = phases_.phase(points[i].t, turn_state(m_, points[i].t, points[i].x));
-    turn_[i] = phase_[i] == Phase::level ? 0 : phases_.turn_number();
-  }
-  auto sample = [&](std::size_t i, Work& w) {
     const OutputPoint& p = points[i];
-    calc_derivative(m_, p.t, p.x, w.s, w.xdot);
-    const Eigen::Vector3d none = Eigen::Vector3d::Zero();
-    const Sample q{m_, p.t, p.x, w.s, p.drift, phase_[i], turn_[i],
-                   m_.layout.bottom.present() ? euler_zyx(w.s.bottom.pose.R) : none,
-                   m_.top.type == CableEnd::Type::vehicle ? euler_zyx(w.s.top.pose.R) : none};
+    const Phase phase = phases_.phase(p.t, turn_state(m_, p.t, p.x));  // in time order: the tracker has a memory
+    calc_derivative(m_, p.t, p.x, s_, xdot_);
+    const Sample q{m_, p.t, p.x, s_, p.drift, phase, phase == Phase::level ? 0 : phases_.turn_number(),
+                   m_.layout.bottom.present() ? euler_zyx(s_.bottom.pose.R) : none,
+                   m_.top.type == CableEnd::Type::vehicle ? euler_zyx(s_.top.pose.R) : none};
     for (std::size_t c = 0; c < fn_.size(); ++c) h_.columns[c][base + i] = fn_[c](q);
-  };
-  const int n = static_cast<int>(count);
-  if (work_.size() == 1 || n == 1) {
-    for (int i = 0; i < n; ++i) sample(i, work_[0]);
-  } else {
-#pragma omp parallel for num_threads(static_cast<int>(work_.size())) schedule(static)
-    for (int i = 0; i < n; ++i) sample(i, work_[omp_get_thread_num()]);
   }
+}
+
+void Recorder::record(const std::vector<OutputPoint>& points, std::size_t count) {
+  if (count == 0) return;
+  if (!worker_.joinable()) {
+    compute(points, count);
+    return;
+  }
+  std::vector<OutputPoint> batch;
+  {
+    std::unique_lock<std::mutex> lock(mu_);
+    cv_.wait(lock, [&] { return queue_.size() < kMaxQueued || error_; });
+    if (error_) return;  // finish() rethrows it
+    if (!spare_.empty()) {
+      batch = std::move(spare_.back());
+      spare_.pop_back();
+    }
+  }
+  batch.resize(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    batch[i].t = points[i].t;
+    batch[i].drift = points[i].drift;
+    batch[i].x = points[i].x;
+  }
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    queue_.push_back(std::move(batch));
+  }
+  cv_.notify_all();
+}
+
+void Recorder::serve() {
+  for (;;) {
+    std::vector<OutputPoint> batch;
+    {
+      std::unique_lock<std::mutex> lock(mu_);
+      cv_.wait(lock, [&] { return !queue_.empty() || closed_; });
+      if (queue_.empty()) return;
+      batch = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    try {
+      compute(batch, batch.size());
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mu_);
+      error_ = std::current_exception();
+      queue_.clear();
+      cv_.notify_all();
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      spare_.push_back(std::move(batch));
+    }
+    cv_.notify_all();
+  }
+}
+
+void Recorder::finish() {
+  if (worker_.joinable()) {
+    {
+      std::lock_guard<std::mutex> lock(mu_);
+      closed_ = true;
+    }
+    cv_.notify_all();
+    worker_.join();
+  }
+  if (error_) std::rethrow_exception(std::exchange(error_, nullptr));
+}
+
+Recorder::~Recorder() {
+  if (!worker_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mu_);
+    closed_ = true;
+    queue_.clear();  // unwinding: what is left is not wanted
+  }
+  cv_.notify_all();
+  worker_.join();
 }
 
 void Recorder::shape(double t, const Eigen::VectorXd& x) {

@@ -2,15 +2,22 @@
 // evaluation at that time's state (one list of {name, unit, value}, so names and values cannot drift
 // apart; the tow vehicle's channels exist only with a vehicle), and the cable's shape at the shape times.
 //
-// The output times within a step are recorded together. Their evaluations are independent (each a pure
-// function of its time and state, in its own Scratch), so with threads > 1 they are shared out over OpenMP
-// threads; the phase and turn columns follow the samples in time order. Every sample is computed from the
-// same inputs on any thread, so the history is the same bit for bit whatever the thread count. Only for a
-// run that is the whole job (towsim run -j), as the Jacobian's colours (coupling/newton_matrix.hpp).
+// The output times within a step are recorded together. With threads > 1 they are computed on a thread of
+// the recorder's own while the run goes on with its next steps: the run hands over each step's points
+// (the interpolated states), and the recorder's thread evaluates them in time order, so the phase and turn
+// columns follow as before. Every sample is the same pure function of its time and state, in the
+// recorder's own Scratch, so the history is the same bit for bit whatever the thread count. Only for a run
+// that is the whole job (towsim run -j), as the Jacobian's colours (coupling/newton_matrix.hpp). finish()
+// waits for the last points; the history is complete only after it.
 #pragma once
 #include <Eigen/Core>
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <functional>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "towsim/coupling/scratch.hpp"
@@ -30,27 +37,40 @@ struct OutputPoint {
 
 class Recorder {
  public:
-  /// Adds the channels of the model to h (empty columns). threads: OpenMP threads for the evaluations.
+  /// Adds the channels of the model to h (empty columns). threads > 1: the samples are computed on a thread
+  /// of their own, beside the run.
   Recorder(const Model& m, TimeHistory& h, int threads = 1);
-  /// Records the first `count` points (in time order).
+  ~Recorder();
+  Recorder(const Recorder&) = delete;
+  Recorder& operator=(const Recorder&) = delete;
+  /// Records the first `count` points (in time order, after those recorded before).
   void record(const std::vector<OutputPoint>& points, std::size_t count);
   /// Records the joints' positions at t.
   void shape(double t, const Eigen::VectorXd& x);
+  /// Waits until every point handed over is recorded; rethrows what an evaluation on the recorder's thread
+  /// threw. The history is complete after it.
+  void finish();
 
  private:
   const Model& m_;
   TimeHistory& h_;
   PhaseTracker phases_;
   std::vector<std::function<double(const Sample&)>> fn_;
-  struct Work {
-    explicit Work(const Model& m) : s(m), xdot(m.layout.size) {}
-    Scratch s;
-    Eigen::VectorXd xdot;
-  };
-  std::vector<Work> work_;  ///< one per thread
-  std::vector<Phase> phase_;
-  std::vector<int> turn_;
+  Scratch s_;
+  Eigen::VectorXd xdot_;
   void add(const std::string& n, const std::string& u, std::function<double(const Sample&)> f);
+  void compute(const std::vector<OutputPoint>& points, std::size_t count);
+
+  // The recorder's thread (threads > 1): batches of points in time order, spare batches for reuse.
+  static constexpr std::size_t kMaxQueued = 16;  ///< steps' batches waiting at most (then the run waits)
+  std::thread worker_;
+  std::mutex mu_;
+  std::condition_variable cv_;
+  std::deque<std::vector<OutputPoint>> queue_;
+  std::vector<std::vector<OutputPoint>> spare_;
+  bool closed_ = false;
+  std::exception_ptr error_;
+  void serve();
 };
 
 }  // namespace towsim

@@ -166,7 +166,8 @@ std::string state_component(const Model& m, int i) {
 RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOptions& options) {
   const auto wall0 = std::chrono::steady_clock::now();
   RunResult res;
-  CoupledSystem sys(m, options.threads);
+  // With threads > 1 the recorder takes one of them (run/recorder.hpp) and the Jacobian's colours the rest.
+  CoupledSystem sys(m, std::max(1, options.threads - 1));
   Recorder rec(m, res.history, options.threads);
   const int n = m.layout.size;
   Eigen::VectorXd x = x0, x_new(n), f0(n), f1(n), x_out(n);
@@ -308,6 +309,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
                   res.status.component + ": " + res.status.reason);
   for (const Mode& md : res.stability.unstable) res.events.push_back({0.0, "unstable_mode", md.text()});
   res.events.insert(res.events.end(), observer.events.begin(), observer.events.end());
+  rec.finish();
   res.final_state = x;
   res.evaluations = sys.evaluations;
   if (implicit) {

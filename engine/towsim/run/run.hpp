@@ -44,9 +44,10 @@ struct RunResult {
 };
 
 struct RunOptions {
-  /// OpenMP threads inside this run (esdirk3's Jacobian, coupling/newton_matrix.hpp; the output samples,
-  /// run/recorder.hpp). Only for a run that is the whole job: a study runs each case on one thread. The
-  /// results do not depend on it, bit for bit.
+  /// Threads inside this run: with more than one, the output samples are computed on a thread of their
+  /// own beside the steps (run/recorder.hpp), and esdirk3's Jacobian colours on the other threads - 1
+  /// (OpenMP, coupling/newton_matrix.hpp). Only for a run that is the whole job: a study runs each case
+  /// on one thread. The results do not depend on it, bit for bit.
   int threads = 1;
 };
 
