@@ -5,7 +5,8 @@
 // each at the default tolerance and at tighter ones: real-time factor (one core), step statistics, peak
 // top tension, peak depth and the RMS of the depth history against the reference (esdirk3 at
 // rtol = atol = 1e-8), with RK4 at a step it is clean at for comparison, and the default tolerance on two
-// OpenMP threads (the Jacobian's colours; the speed-up and whether the results are identical); (s) a sweep of (a) over tow speed
+// threads (the recorder beside the steps, run/recorder.hpp; the speed-up and whether the results are
+// identical); (s) a sweep of (a) over tow speed
 // and turn diameter. `bench_implicit [aAbs]` runs some of them. Prints figures; asserts nothing.
 #include <algorithm>
 #include <cmath>
@@ -68,7 +69,7 @@ void case_study(const char* title, const std::string& cfg, std::vector<std::stri
     report((std::string("esdirk3 tol ") + (std::string(tol) == "default" ? "default 1e-4/1e-6" : tol)).c_str(), m,
            one, ref);
     if (std::string(tol) != "default") continue;
-    // The same run with the Jacobian's colour evaluations on two OpenMP threads: the same answers, bit for bit.
+    // The same run on two threads (the recorder's samples beside the steps): the same answers, bit for bit.
     const RunResult two = best_of(m, 3, 2);
     report("esdirk3 default, 2 threads", m, two, ref);
     bool same = one.history.columns == two.history.columns && one.final_state == two.final_state;
