@@ -136,6 +136,39 @@ TEST_CASE("band LU with partial pivoting solves like a dense LU", "[implicit]") 
   CHECK((rhs - dense).norm() < 1e-10 * dense.norm());
 }
 
+// clear() after a factorization zeroes only that factorization's profile (each column's rows top .. low,
+// band_lu.hpp). Refilled with a matrix of another pattern and other pivots, the storage must factor and
+// solve exactly as a fresh one: a full band first (wide fill), then one with a wide block at one end and
+// a narrow band elsewhere (the coupled system's shape), then a singular one (after which the next clear
+// is a full one), then the others again. It fails when the clear leaves out a column's top row.
+TEST_CASE("band LU: a cleared factorization refills as a fresh one, bit for bit", "[implicit]") {
+  const int n = 30, kl = 6, ku = 5;
+  auto fill = [&](BandLu& b, int kind) {
+    for (int j = 0; j < n; ++j)
+      for (int i = std::max(0, j - ku); i <= std::min(n - 1, j + kl); ++i) {
+        const bool wide = kind == 0 || (i < 10 && j < 10), singular_col = kind == 2 && j == 12;
+        const bool in = wide || std::abs(i - j) <= 1;
+        b.at(i, j) = !in || singular_col ? 0.0 : (i == j && kind != 1 ? 0.0 : std::cos(0.3 + 2 * i + 5 * j + kind));
+      }
+  };
+  BandLu reused(n, kl, ku);
+  for (int kind : {0, 1, 2, 0, 1}) {
+    reused.clear();
+    fill(reused, kind);
+    BandLu fresh(n, kl, ku);
+    fill(fresh, kind);
+    INFO("kind " << kind);
+    const bool ok = fresh.factor();
+    REQUIRE(reused.factor() == ok);
+    CHECK(ok == (kind != 2));
+    if (!ok) continue;
+    Eigen::VectorXd a = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0), b = a;
+    fresh.solve(a);
+    reused.solve(b);
+    CHECK(a == b);
+  }
+}
+
 // The Schur complement of the augmented (states + tensions) band matrix is I - gh J of the ODE whose f
 // solves the tensions: both solves must agree to the forward-difference error of the two Jacobians
 // (relative steps 1e-7 and 1.5e-8, so about 1e-6 of gh |J| ~ 1). Three kinds of ends: point (sphere),

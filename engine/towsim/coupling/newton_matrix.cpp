@@ -245,6 +245,24 @@ int NewtonMatrix::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
 #pragma omp parallel for num_threads(static_cast<int>(work_.size())) schedule(static)
     for (int c = 0; c < nc; ++c) colour_columns(t, colours_[c], work_[omp_get_thread_num()]);
   }
+  // The eliminated columns' entries in the kept rows, column by column, for the solves' right-hand side:
+  // entry(i, p) = gh * (+-J(i, p)) off the diagonal, so the signed J(i, p) is kept once per Jacobian and
+  // the solve multiplies it by gh (the same product entry() forms).
+  moved_row_.clear();
+  moved_value_.clear();
+  for (std::size_t k = 0; k < eliminated_.size(); ++k) {
+    const int p = pos_state_[eliminated_[k].first];
+    for (const auto& [lo, hi] : rows_[p])
+      for (int i = lo; i < hi; ++i) {
+        if (red_[i] < 0) continue;
+        const double j = jac_[static_cast<std::size_t>(p) * (kl_ + ku_ + 1) + ku_ + i - p];
+        if (j != 0.0) {
+          moved_row_.push_back(red_[i]);
+          moved_value_.push_back(is_constraint_[i] ? j : -j);
+        }
+      }
+    moved_end_[k] = static_cast<int>(moved_row_.size());
+  }
   return 2 + nc;
 }
 
@@ -256,19 +274,6 @@ bool NewtonMatrix::factor(double gh) {
     for (const auto& [lo, hi] : rows_[a])
       for (int i = lo; i < hi; ++i)
         if (red_[i] >= 0) lu_.at(red_[i], c) = entry(i, a) + (p >= 0 ? gh * entry(i, p) : 0.0);
-  }
-  // The eliminated columns' entries in the kept rows, column by column, for the right-hand side.
-  moved_row_.clear();
-  moved_value_.clear();
-  for (std::size_t k = 0; k < eliminated_.size(); ++k) {
-    const int p = pos_state_[eliminated_[k].first];
-    for (const auto& [lo, hi] : rows_[p])
-      for (int i = lo; i < hi; ++i)
-        if (const double e = red_[i] >= 0 ? entry(i, p) : 0.0; e != 0.0) {
-          moved_row_.push_back(red_[i]);
-          moved_value_.push_back(e);
-        }
-    moved_end_[k] = static_cast<int>(moved_row_.size());
   }
   return lu_.factor();
 }
@@ -298,7 +303,7 @@ void NewtonMatrix::solve(Eigen::Ref<Eigen::VectorXd> rhs) {
   int e = 0;
   for (std::size_t k = 0; k < eliminated_.size(); ++k) {
     const double bp = rhs[eliminated_[k].first];
-    for (; e < moved_end_[k]; ++e) br_[moved_row_[e]] -= moved_value_[e] * bp;
+    for (; e < moved_end_[k]; ++e) br_[moved_row_[e]] -= (gh_ * moved_value_[e]) * bp;
   }
   lu_.solve(br_);
   for (int q = 0; q < nk; ++q) rhs[kept_state_[q]] = br_[kept_red_[q]];

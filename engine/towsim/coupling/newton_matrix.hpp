@@ -101,8 +101,8 @@ class NewtonMatrix {
   std::vector<int> partner_;                      ///< per reduced index: the position its column takes in, or -1
   std::vector<std::pair<int, int>> eliminated_;   ///< state indices (position, velocity) of each joint component
   std::vector<int> kept_state_, kept_red_;        ///< the states that are factored, and their reduced indices
-  // The eliminated columns' entries in the kept rows, for the right-hand side (set by factor()): column k's
-  // are [moved_end_[k - 1], moved_end_[k]).
+  // The eliminated columns' entries in the kept rows, for the right-hand side, over gh (set by evaluate():
+  // +-J, which the solve multiplies by gh): column k's are [moved_end_[k - 1], moved_end_[k]).
   std::vector<int> moved_end_, moved_row_;
   std::vector<double> moved_value_;
   BandLu lu_;

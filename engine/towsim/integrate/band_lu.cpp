@@ -15,11 +15,24 @@ void BandLu::resize(int n, int kl, int ku) {
   piv_.assign(static_cast<std::size_t>(std::max(n, 0)), 0);
   low_.assign(static_cast<std::size_t>(std::max(n, 0)), 0);
   top_.assign(static_cast<std::size_t>(std::max(n, 0)), 0);
+  profile_valid_ = false;
 }
 
-void BandLu::clear() { std::fill(ab_.begin(), ab_.end(), 0.0); }
+void BandLu::clear() {
+  if (!profile_valid_) {
+    std::fill(ab_.begin(), ab_.end(), 0.0);
+    return;
+  }
+  // Only the last factors' profile can hold nonzeros: rows top_[j] .. low_[j] of each column j.
+  for (int j = 0; j < n_; ++j) {
+    double* col = ab_.data() + static_cast<std::size_t>(j) * ld_ + kl_ + ku_ - j;
+    std::fill(col + top_[j], col + low_[j] + 1, 0.0);
+  }
+  profile_valid_ = false;
+}
 
 bool BandLu::factor() {
+  profile_valid_ = false;  // until top_ is known again (a singular matrix leaves it stale)
   for (int j = 0; j < n_; ++j) {
     int low = j;
     for (int i = std::min(n_ - 1, j + kl_); i > j; --i)
@@ -66,6 +79,7 @@ bool BandLu::factor() {
       }
     top_[j] = top;
   }
+  profile_valid_ = true;
   return true;
 }
 

@@ -21,7 +21,8 @@ class BandLu {
   int size() const { return n_; }
   int lower() const { return kl_; }
   int upper() const { return ku_; }
-  /// Sets every entry to zero (before filling in a new matrix).
+  /// Sets every entry to zero (before filling in a new matrix): after a factorization, only its profile
+  /// (the rest of the storage is zero already).
   void clear();
   /// Entry (i, j) of the matrix before factor(); |i - j| within the band (i - j <= kl, j - i <= ku).
   double& at(int i, int j) { return ab_[static_cast<std::size_t>(j) * ld_ + kl_ + ku_ + i - j]; }
@@ -36,6 +37,7 @@ class BandLu {
   std::vector<int> piv_;
   std::vector<int> low_;  ///< per column: the last row of L that may be nonzero
   std::vector<int> top_;  ///< per column: the first row of U that is nonzero
+  bool profile_valid_ = false;  ///< low_ and top_ bound every nonzero of the storage (after a factorization)
   double get(int i, int j) const { return ab_[static_cast<std::size_t>(j) * ld_ + kl_ + ku_ + i - j]; }
 };
 
