@@ -24,33 +24,34 @@ void BandLu::clear() {
     return;
   }
   // Only the last factors' profile can hold nonzeros: rows top_[j] .. low_[j] of each column j.
-  for (int j = 0; j < n_; ++j) {
-    double* col = ab_.data() + static_cast<std::size_t>(j) * ld_ + kl_ + ku_ - j;
-    std::fill(col + top_[j], col + low_[j] + 1, 0.0);
-  }
+  for (int j = 0; j < n_; ++j) std::fill(column(j) + top_[j], column(j) + low_[j] + 1, 0.0);
   profile_valid_ = false;
 }
 
 bool BandLu::factor() {
   profile_valid_ = false;  // until top_ is known again (a singular matrix leaves it stale)
   for (int j = 0; j < n_; ++j) {
+    const double* cj = column(j);
     int low = j;
     for (int i = std::min(n_ - 1, j + kl_); i > j; --i)
-      if (at(i, j) != 0.0) {
+      if (cj[i] != 0.0) {
         low = i;
         break;
       }
     low_[j] = low;
+    top_[j] = j;
   }
-  // U gets kl + ku super-diagonals from the interchanges; those rows of the storage start at zero.
+  // U gets kl + ku super-diagonals from the interchanges; those rows of the storage start at zero. Row j of
+  // U is final after step j, so each column's first nonzero row of U is the first step that finds it so.
   int ju = 0;
   for (int j = 0; j < n_; ++j) {
+    double* cj = column(j);
     const int km = low_[j] - j;
     int p = j;
-    double big = std::abs(at(j, j));
+    double big = std::abs(cj[j]);
     for (int i = j + 1; i <= j + km; ++i)
-      if (std::abs(at(i, j)) > big) {
-        big = std::abs(at(i, j));
+      if (std::abs(cj[i]) > big) {
+        big = std::abs(cj[i]);
         p = i;
       }
     piv_[j] = p;
@@ -58,41 +59,38 @@ bool BandLu::factor() {
     ju = std::max(ju, std::min(j + ku_ + (p - j), n_ - 1));
     if (p != j)
       for (int c = j; c <= ju; ++c) {
-        std::swap(at(p, c), at(j, c));
-        if (at(p, c) != 0.0) low_[c] = std::max(low_[c], p);
+        double* cc = column(c);
+        std::swap(cc[p], cc[j]);
+        if (cc[p] != 0.0) low_[c] = std::max(low_[c], p);
       }
-    const double inv = 1.0 / at(j, j);
-    for (int i = j + 1; i <= j + km; ++i) at(i, j) *= inv;
+    const double inv = 1.0 / cj[j];
+    for (int i = j + 1; i <= j + km; ++i) cj[i] *= inv;
     for (int c = j + 1; c <= ju; ++c) {
-      const double u = at(j, c);
+      double* cc = column(c);
+      const double u = cc[j];
       if (u == 0.0) continue;
-      for (int i = j + 1; i <= j + km; ++i) at(i, c) -= at(i, j) * u;
+      if (top_[c] > j) top_[c] = j;
+      for (int i = j + 1; i <= j + km; ++i) cc[i] -= cj[i] * u;
       low_[c] = std::max(low_[c], j + km);
     }
-  }
-  for (int j = 0; j < n_; ++j) {
-    int top = j;
-    for (int i = std::max(0, j - kl_ - ku_); i < j; ++i)
-      if (get(i, j) != 0.0) {
-        top = i;
-        break;
-      }
-    top_[j] = top;
   }
   profile_valid_ = true;
   return true;
 }
 
 void BandLu::solve(Eigen::Ref<Eigen::VectorXd> b) const {
+  double* x = b.data();
   for (int j = 0; j < n_; ++j) {
-    if (piv_[j] != j) std::swap(b[piv_[j]], b[j]);
-    const double bj = b[j];
-    for (int i = j + 1; i <= low_[j]; ++i) b[i] -= get(i, j) * bj;
+    if (piv_[j] != j) std::swap(x[piv_[j]], x[j]);
+    const double* cj = column(j);
+    const double bj = x[j];
+    for (int i = j + 1; i <= low_[j]; ++i) x[i] -= cj[i] * bj;
   }
   for (int j = n_ - 1; j >= 0; --j) {
-    b[j] /= get(j, j);
-    const double bj = b[j];
-    for (int i = top_[j]; i < j; ++i) b[i] -= get(i, j) * bj;
+    const double* cj = column(j);
+    x[j] /= cj[j];
+    const double bj = x[j];
+    for (int i = top_[j]; i < j; ++i) x[i] -= cj[i] * bj;
   }
 }
 

@@ -6,7 +6,9 @@
 // be nonzero (each column's lowest nonzero row, followed through the fill-in of the elimination, and the
 // first nonzero row of each column of U): a coupled system whose bodies widen the band at its two ends,
 // and a cable of narrow band between them, costs what its profile holds. The skipped entries are exact
-// zeros, so the factors and solutions are those of the full band (up to the sign of an exact zero).
+// zeros, so the factors and solutions are those of the full band (up to the sign of an exact zero). The
+// first nonzero row of each column of U is noted during the elimination (row j of U is final after step
+// j), not found by a scan of the band afterwards; the loops run over column pointers.
 #pragma once
 #include <Eigen/Core>
 #include <vector>
@@ -38,7 +40,9 @@ class BandLu {
   std::vector<int> low_;  ///< per column: the last row of L that may be nonzero
   std::vector<int> top_;  ///< per column: the first row of U that is nonzero
   bool profile_valid_ = false;  ///< low_ and top_ bound every nonzero of the storage (after a factorization)
-  double get(int i, int j) const { return ab_[static_cast<std::size_t>(j) * ld_ + kl_ + ku_ + i - j]; }
+  /// Column j of the storage, indexed by the row: column(j)[i] is entry (i, j), for i within the band.
+  double* column(int j) { return ab_.data() + static_cast<std::size_t>(j) * ld_ + kl_ + ku_ - j; }
+  const double* column(int j) const { return ab_.data() + static_cast<std::size_t>(j) * ld_ + kl_ + ku_ - j; }
 };
 
 }  // namespace towsim
