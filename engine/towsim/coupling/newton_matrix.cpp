@@ -198,6 +198,17 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
 
   jac_.assign(static_cast<std::size_t>(kl_ + ku_ + 1) * na_, 0.0);
   lu_.resize(nr_, rkl_, rku_);
+  // The factored matrix's entries as a list, in the order factor() used to visit them: where each goes, and
+  // the Jacobian entries it is made of (its own column's and, for a velocity, its position's).
+  auto jac_at = [&](int i, int j) { return static_cast<std::size_t>(j) * (kl_ + ku_ + 1) + ku_ + i - j; };
+  for (int c = 0; c < nr_; ++c) {
+    const int a = aug_of_red_[c], p = partner_[c];
+    for (const auto& [lo, hi] : rows_[a])
+      for (int i = lo; i < hi; ++i)
+        if (red_[i] >= 0)
+          fill_.push_back({lu_.offset(red_[i], c), jac_at(i, a), p >= 0 ? jac_at(i, p) : 0, p >= 0,
+                           is_constraint_[i] != 0, i == a});
+  }
   u0_.resize(na_);
   r0_.resize(na_);
   br_.resize(nr_);
@@ -246,8 +257,8 @@ int NewtonMatrix::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
     for (int c = 0; c < nc; ++c) colour_columns(t, colours_[c], work_[omp_get_thread_num()]);
   }
   // The eliminated columns' entries in the kept rows, column by column, for the solves' right-hand side:
-  // entry(i, p) = gh * (+-J(i, p)) off the diagonal, so the signed J(i, p) is kept once per Jacobian and
-  // the solve multiplies it by gh (the same product entry() forms).
+  // the Newton matrix's entry (i, p) is gh * (+-J(i, p)) off the diagonal (+ in a constraint row), so the
+  // signed J(i, p) is kept once per Jacobian and the solve multiplies it by gh.
   moved_row_.clear();
   moved_value_.clear();
   for (std::size_t k = 0; k < eliminated_.size(); ++k) {
@@ -269,11 +280,18 @@ int NewtonMatrix::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
 bool NewtonMatrix::factor(double gh) {
   gh_ = gh;
   lu_.clear();
-  for (int c = 0; c < nr_; ++c) {
-    const int a = aug_of_red_[c], p = partner_[c];
-    for (const auto& [lo, hi] : rows_[a])
-      for (int i = lo; i < hi; ++i)
-        if (red_[i] >= 0) lu_.at(red_[i], c) = entry(i, a) + (p >= 0 ? gh * entry(i, p) : 0.0);
+  // Each entry is the Newton matrix's (i, a), I - gh J in a state row and gh J in a constraint row, plus gh
+  // times its (i, p), p the position that a velocity's column takes in.
+  double* lu = lu_.data();
+  for (const Fill& f : fill_) {
+    const double g = gh * jac_[f.own];
+    const double own = f.constraint ? g : (f.diagonal ? 1.0 : 0.0) - g;
+    double moved = 0.0;
+    if (f.has_position) {
+      const double gp = gh * jac_[f.position];
+      moved = gh * (f.constraint ? gp : 0.0 - gp);
+    }
+    lu[f.dst] = own + moved;
   }
   return lu_.factor();
 }

@@ -105,6 +105,11 @@ class NewtonMatrix {
   // +-J, which the solve multiplies by gh): column k's are [moved_end_[k - 1], moved_end_[k]).
   std::vector<int> moved_end_, moved_row_;
   std::vector<double> moved_value_;
+  struct Fill {
+    std::size_t dst, own, position;  ///< offset in the band storage; of J(i, column), of J(i, its position)
+    bool has_position, constraint, diagonal;
+  };
+  std::vector<Fill> fill_;  ///< the factored matrix's entries, in column order
   BandLu lu_;
   Eigen::VectorXd u0_, r0_, br_;
   // What one evaluation of R works on: the augmented point u, its residual r and the pieces in between.
@@ -115,12 +120,6 @@ class NewtonMatrix {
   };
   std::vector<Work> work_;  ///< one per thread
   double& jac(int i, int j) { return jac_[static_cast<std::size_t>(j) * (kl_ + ku_ + 1) + ku_ + i - j]; }
-  /// Entry (i, j) of the augmented Newton matrix for gh_: I - gh J in the state rows, gh J in the
-  /// constraint rows; (i, j) within the band.
-  double entry(int i, int j) const {
-    const double g = gh_ * jac_[static_cast<std::size_t>(j) * (kl_ + ku_ + 1) + ku_ + i - j];
-    return is_constraint_[i] ? g : (i == j ? 1.0 : 0.0) - g;
-  }
   void residual(double t, Work& w, Scratch& s) const;  ///< w.r = R(w.u), evaluated in s
   void colour_columns(double t, const std::vector<int>& colour, Work& w);
 };

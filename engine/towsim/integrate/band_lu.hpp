@@ -27,7 +27,10 @@ class BandLu {
   /// (the rest of the storage is zero already).
   void clear();
   /// Entry (i, j) of the matrix before factor(); |i - j| within the band (i - j <= kl, j - i <= ku).
-  double& at(int i, int j) { return ab_[static_cast<std::size_t>(j) * ld_ + kl_ + ku_ + i - j]; }
+  double& at(int i, int j) { return ab_[offset(i, j)]; }
+  /// Where entry (i, j) is in data(), for a caller that fills the same pattern many times.
+  std::size_t offset(int i, int j) const { return static_cast<std::size_t>(j) * ld_ + kl_ + ku_ + i - j; }
+  double* data() { return ab_.data(); }
   /// Factors in place; false if a pivot is exactly zero (singular).
   bool factor();
   /// b <- A^-1 b with the factors.
