@@ -293,6 +293,8 @@ bool NewtonMatrix::factor(double gh) {
     }
     lu[f.dst] = own + moved;
   }
+  moved_scaled_.resize(moved_value_.size());
+  for (std::size_t e = 0; e < moved_value_.size(); ++e) moved_scaled_[e] = gh * moved_value_[e];
   return lu_.factor();
 }
 
@@ -321,7 +323,7 @@ void NewtonMatrix::solve(Eigen::Ref<Eigen::VectorXd> rhs) {
   int e = 0;
   for (std::size_t k = 0; k < eliminated_.size(); ++k) {
     const double bp = rhs[eliminated_[k].first];
-    for (; e < moved_end_[k]; ++e) br_[moved_row_[e]] -= (gh_ * moved_value_[e]) * bp;
+    for (; e < moved_end_[k]; ++e) br_[moved_row_[e]] -= moved_scaled_[e] * bp;
   }
   lu_.solve(br_);
   for (int q = 0; q < nk; ++q) rhs[kept_state_[q]] = br_[kept_red_[q]];

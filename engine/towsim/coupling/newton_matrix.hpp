@@ -101,10 +101,10 @@ class NewtonMatrix {
   std::vector<int> partner_;                      ///< per reduced index: the position its column takes in, or -1
   std::vector<std::pair<int, int>> eliminated_;   ///< state indices (position, velocity) of each joint component
   std::vector<int> kept_state_, kept_red_;        ///< the states that are factored, and their reduced indices
-  // The eliminated columns' entries in the kept rows, for the right-hand side, over gh (set by evaluate():
-  // +-J, which the solve multiplies by gh): column k's are [moved_end_[k - 1], moved_end_[k]).
+  // The eliminated columns' entries in the kept rows, for the right-hand side: over gh (+-J, set by
+  // evaluate()) and times the factored gh (set by factor()); column k's are [moved_end_[k - 1], moved_end_[k]).
   std::vector<int> moved_end_, moved_row_;
-  std::vector<double> moved_value_;
+  std::vector<double> moved_value_, moved_scaled_;
   struct Fill {
     std::size_t dst, own, position;  ///< offset in the band storage; of J(i, column), of J(i, its position)
     bool has_position, constraint, diagonal;
