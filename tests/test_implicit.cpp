@@ -375,11 +375,12 @@ TEST_CASE("esdirk3 flies a waypoint figure 8 as RK4 does", "[implicit][navigatio
   CHECK(r.evaluations < 25000);
 }
 
-// One run on several cores (issue 9): the Jacobian's colour evaluations and the recorder's output samples
-// on OpenMP threads, each with its own scratch. Every column and every sample is computed from the same
-// inputs on any thread, so the Newton matrix and the whole run must be identical bit for bit on 1, 2 and 3
-// threads (3 divides neither the colour count nor most steps' output counts, so the threads get unequal
-// shares); a thread sharing another's work arrays would show as a difference.
+// One run on several cores (issue 9): the Jacobian's colour evaluations on OpenMP threads, each with its
+// own scratch, and the recorder's output samples on a thread of their own beside the steps. Every column
+// and every sample is computed from the same inputs on any thread, so the Newton matrix and the whole run
+// must be identical bit for bit on 1, 2 and 3 threads (3 divides neither the colour count nor most steps'
+// output counts, so the threads get unequal shares); a thread sharing another's work arrays would show as a
+// difference.
 TEST_CASE("esdirk3's Jacobian and the recorder on several threads give the same run bit for bit", "[implicit]") {
   const Model m = load("default.yaml", {"simulation.integrator=esdirk3", "simulation.duration_s=100"});
   const Eigen::VectorXd x = initial_state(m);
