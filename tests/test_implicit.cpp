@@ -143,13 +143,14 @@ TEST_CASE("band LU with partial pivoting solves like a dense LU", "[implicit]") 
 // is a full one), then the others again. It fails when the clear leaves out a column's top row.
 TEST_CASE("band LU: a cleared factorization refills as a fresh one, bit for bit", "[implicit]") {
   const int n = 30, kl = 6, ku = 5;
+  auto fresh_pattern = [](int kind, int i, int j) {
+    const bool wide = kind == 0 || (i < 10 && j < 10), singular_col = kind == 2 && j == 12;
+    return (wide || std::abs(i - j) <= 1) && !singular_col;
+  };
   auto fill = [&](BandLu& b, int kind) {
     for (int j = 0; j < n; ++j)
-      for (int i = std::max(0, j - ku); i <= std::min(n - 1, j + kl); ++i) {
-        const bool wide = kind == 0 || (i < 10 && j < 10), singular_col = kind == 2 && j == 12;
-        const bool in = wide || std::abs(i - j) <= 1;
-        b.at(i, j) = !in || singular_col ? 0.0 : (i == j && kind != 1 ? 0.0 : std::cos(0.3 + 2 * i + 5 * j + kind));
-      }
+      for (int i = std::max(0, j - ku); i <= std::min(n - 1, j + kl); ++i)
+        b.at(i, j) = !fresh_pattern(kind, i, j) ? 0.0 : (i == j && kind != 1 ? 0.0 : std::cos(0.3 + 2 * i + 5 * j + kind));
   };
   BandLu reused(n, kl, ku);
   for (int kind : {0, 1, 2, 0, 1}) {
@@ -166,6 +167,21 @@ TEST_CASE("band LU: a cleared factorization refills as a fresh one, bit for bit"
     fresh.solve(a);
     reused.solve(b);
     CHECK(a == b);
+    // Told where each column's pattern ends (set_lowest_rows), the LU looks for the last nonzero from
+    // there: the same factors.
+    BandLu hinted(n, kl, ku);
+    std::vector<int> lowest(n);
+    for (int j = 0; j < n; ++j) {
+      lowest[j] = j;
+      for (int i = j; i <= std::min(n - 1, j + kl); ++i)
+        if (fresh_pattern(kind, i, j)) lowest[j] = i;
+    }
+    hinted.set_lowest_rows(lowest);
+    fill(hinted, kind);
+    REQUIRE(hinted.factor());
+    Eigen::VectorXd c = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);
+    hinted.solve(c);
+    CHECK(c == a);
   }
 }
 

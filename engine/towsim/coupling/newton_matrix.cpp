@@ -209,6 +209,15 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
           fill_.push_back({lu_.offset(red_[i], c), jac_at(i, a), p >= 0 ? jac_at(i, p) : 0, p >= 0,
                            is_constraint_[i] != 0, i == a});
   }
+  // Below its rows, every column of the factored matrix is zero, whatever the Jacobian's values.
+  std::vector<int> lowest(nr_);
+  for (int c = 0; c < nr_; ++c) {
+    lowest[c] = c;
+    for (const auto& [lo, hi] : rows_[aug_of_red_[c]])
+      for (int i = lo; i < hi; ++i)
+        if (red_[i] >= 0) lowest[c] = std::max(lowest[c], red_[i]);
+  }
+  lu_.set_lowest_rows(std::move(lowest));
   u0_.resize(na_);
   r0_.resize(na_);
   br_.resize(nr_);

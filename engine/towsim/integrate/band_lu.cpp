@@ -33,7 +33,8 @@ bool BandLu::factor() {
   for (int j = 0; j < n_; ++j) {
     const double* cj = column(j);
     int low = j;
-    for (int i = std::min(n_ - 1, j + kl_); i > j; --i)
+    const int from = std::min(n_ - 1, j + kl_);
+    for (int i = lowest_.empty() ? from : std::min(from, lowest_[j]); i > j; --i)
       if (cj[i] != 0.0) {
         low = i;
         break;

@@ -11,6 +11,7 @@
 // j), not found by a scan of the band afterwards; the loops run over column pointers.
 #pragma once
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 namespace towsim {
@@ -31,6 +32,10 @@ class BandLu {
   /// Where entry (i, j) is in data(), for a caller that fills the same pattern many times.
   std::size_t offset(int i, int j) const { return static_cast<std::size_t>(j) * ld_ + kl_ + ku_ + i - j; }
   double* data() { return ab_.data(); }
+  /// Promises that every matrix filled from now on is zero below row lowest[j] in column j (a caller that
+  /// fills the same pattern again and again): factor() then looks for each column's last nonzero from
+  /// there, not from the band's edge. Empty: no promise.
+  void set_lowest_rows(std::vector<int> lowest) { lowest_ = std::move(lowest); }
   /// Factors in place; false if a pivot is exactly zero (singular).
   bool factor();
   /// b <- A^-1 b with the factors.
@@ -43,6 +48,7 @@ class BandLu {
   std::vector<int> low_;  ///< per column: the last row of L that may be nonzero
   std::vector<int> top_;  ///< per column: the first row of U that is nonzero
   bool profile_valid_ = false;  ///< low_ and top_ bound every nonzero of the storage (after a factorization)
+  std::vector<int> lowest_;     ///< per column: no nonzero below this row in any matrix filled (or empty)
   /// Column j of the storage, indexed by the row: column(j)[i] is entry (i, j), for i within the band.
   double* column(int j) { return ab_.data() + static_cast<std::size_t>(j) * ld_ + kl_ + ku_ - j; }
   const double* column(int j) const { return ab_.data() + static_cast<std::size_t>(j) * ld_ + kl_ + ku_ - j; }
