@@ -200,13 +200,12 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
   lu_.resize(nr_, rkl_, rku_);
   // The factored matrix's entries as a list, in the order factor() used to visit them: where each goes, and
   // the Jacobian entries it is made of (its own column's and, for a velocity, its position's).
-  auto jac_at = [&](int i, int j) { return static_cast<std::size_t>(j) * (kl_ + ku_ + 1) + ku_ + i - j; };
   for (int c = 0; c < nr_; ++c) {
     const int a = aug_of_red_[c], p = partner_[c];
     for (const auto& [lo, hi] : rows_[a])
       for (int i = lo; i < hi; ++i)
         if (red_[i] >= 0)
-          fill_.push_back({lu_.offset(red_[i], c), jac_at(i, a), p >= 0 ? jac_at(i, p) : 0, p >= 0,
+          fill_.push_back({lu_.offset(red_[i], c), jac_offset(i, a), p >= 0 ? jac_offset(i, p) : 0, p >= 0,
                            is_constraint_[i] != 0, i == a});
   }
   // Below its rows, every column of the factored matrix is zero, whatever the Jacobian's values.
@@ -275,7 +274,7 @@ int NewtonMatrix::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
     for (const auto& [lo, hi] : rows_[p])
       for (int i = lo; i < hi; ++i) {
         if (red_[i] < 0) continue;
-        const double j = jac_[static_cast<std::size_t>(p) * (kl_ + ku_ + 1) + ku_ + i - p];
+        const double j = jac_[jac_offset(i, p)];
         if (j != 0.0) {
           moved_row_.push_back(red_[i]);
           moved_value_.push_back(is_constraint_[i] ? j : -j);

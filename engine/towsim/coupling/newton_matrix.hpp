@@ -119,7 +119,9 @@ class NewtonMatrix {
     Eigen::VectorXd u, r, x, T, xdot, res;
   };
   std::vector<Work> work_;  ///< one per thread
-  double& jac(int i, int j) { return jac_[static_cast<std::size_t>(j) * (kl_ + ku_ + 1) + ku_ + i - j]; }
+  /// Where J(i, j) is in jac_ (augmented indices, (i, j) within the band).
+  std::size_t jac_offset(int i, int j) const { return static_cast<std::size_t>(j) * (kl_ + ku_ + 1) + ku_ + i - j; }
+  double& jac(int i, int j) { return jac_[jac_offset(i, j)]; }
   void residual(double t, Work& w, Scratch& s) const;  ///< w.r = R(w.u), evaluated in s
   void colour_columns(double t, const std::vector<int>& colour, Work& w);
 };

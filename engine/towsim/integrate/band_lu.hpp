@@ -50,8 +50,8 @@ class BandLu {
   bool profile_valid_ = false;  ///< low_ and top_ bound every nonzero of the storage (after a factorization)
   std::vector<int> lowest_;     ///< per column: no nonzero below this row in any matrix filled (or empty)
   /// Column j of the storage, indexed by the row: column(j)[i] is entry (i, j), for i within the band.
-  double* column(int j) { return ab_.data() + static_cast<std::size_t>(j) * ld_ + kl_ + ku_ - j; }
-  const double* column(int j) const { return ab_.data() + static_cast<std::size_t>(j) * ld_ + kl_ + ku_ - j; }
+  double* column(int j) { return ab_.data() + offset(0, j); }
+  const double* column(int j) const { return ab_.data() + offset(0, j); }
 };
 
 }  // namespace towsim
