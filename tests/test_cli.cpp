@@ -65,3 +65,21 @@ TEST_CASE("towsim run writes time histories with units, the config and the versi
   (void)f.read_doubles("/shapes/down", &dims);
   CHECK(dims == std::vector<std::size_t>{1, 51});
 }
+
+// A run that stops early is said to, by its exit code (3), its line and its file; its wall time covers only
+// the part it simulated, so it prints no real-time factor (a speed figure counts only for a run that ended
+// ok). The default's towfish rolls 0.93 deg in the turn, past a limit of 0.5 deg.
+TEST_CASE("towsim run of a run that loses control exits 3, says where, and prints no speed figure", "[cli][status]") {
+  const towsim::test::TempDir d("cli-lost");
+  const auto out = d.path / "lost.h5";
+  const Result r = sh("run " + cfg("default.yaml") + " --set limits.towfish_roll_deg=0.5 -o " + out.string(), 60);
+  CHECK(r.code == 3);
+  CHECK_THAT(r.out, Catch::Contains("lost control at t = "));
+  CHECK_THAT(r.out, Catch::Contains("no speed figure"));
+  CHECK_THAT(r.out, !Catch::Contains("x real time"));
+  auto f = towsim::io::H5File::open_read(out.string());
+  CHECK(f.attr_string("/", "status") == "lost_control");
+  const Result ok = sh("run " + cfg("default.yaml") + " --set simulation.duration_s=5 -o " + out.string());
+  CHECK(ok.code == 0);
+  CHECK_THAT(ok.out, Catch::Contains("x real time"));
+}

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
+#include <sstream>
 
 #include "commands.hpp"
 #include "common.hpp"
@@ -155,9 +156,15 @@ int run_command(const RunArgs& a) {
   std::string command = "towsim run " + a.config;
   for (const auto& s : a.sets) command += " --set " + s;
   write_run_checked(out, model, r, command);
-  const double simulated = r.status.code == RunStatus::Code::ok ? model.sim.duration : r.status.time;
+  const bool ok = r.status.code == RunStatus::Code::ok;
+  const double simulated = ok ? model.sim.duration : r.status.time;
+  // A run that did not end ok gives no speed figure: its wall time covers only what it simulated, up to
+  // where it went wrong (the same rule as the benchmarks').
+  std::ostringstream speed;
+  if (ok) speed << simulated / r.wall_seconds << "x real time";
+  else speed << "no speed figure: the run did not end ok";
   std::cout << model.name << ": " << r.status.str() << "; " << simulated << " s simulated in " << r.wall_seconds
-            << " s wall (" << simulated / r.wall_seconds << "x real time), " << r.steps << " steps ("
+            << " s wall (" << speed.str() << "), " << r.steps << " steps ("
             << r.stats.rejected << " rejected, " << r.stats.newton_failures << " Newton failures, h " << r.stats.min_step
             << " .. " << r.stats.max_step << " s); max link drift " << r.max_drift << "\n";
   if (!r.stability.unstable.empty()) {
