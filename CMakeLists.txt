@@ -32,7 +32,6 @@ if(TOWSIM_FUZZ)  # the loaders need Eigen and yaml-cpp only
 else()
   towsim_require(CLI11 libcli11-dev)
   towsim_require(TBB libtbb-dev)
-  towsim_require(OpenMP "libgomp1 (part of g++)")
   towsim_require(Catch2 catch2)
   towsim_require(NLopt libnlopt-dev)
 endif()

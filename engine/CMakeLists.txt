@@ -12,7 +12,7 @@ target_include_directories(towsim_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${CMAK
 target_compile_definitions(towsim_core PUBLIC
   TOWSIM_VERSION="${PROJECT_VERSION}"
   TOWSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}" ${HDF5_DEFINITIONS})
-target_link_libraries(towsim_core PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb OpenMP::OpenMP_CXX NLopt::nlopt
+target_link_libraries(towsim_core PUBLIC Eigen3::Eigen yaml-cpp TBB::tbb NLopt::nlopt
   ${HDF5_HL_LIBRARIES} ${HDF5_LIBRARIES})
 target_compile_options(towsim_core PRIVATE -Wall -Wextra)
 # The Python module links the library into a shared object.

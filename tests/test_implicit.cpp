@@ -391,8 +391,9 @@ TEST_CASE("esdirk3 flies a waypoint figure 8 as RK4 does", "[implicit][navigatio
   CHECK(r.evaluations < 25000);
 }
 
-// One run on several cores (issue 9): the Jacobian's colour evaluations on OpenMP threads, each with its
-// own scratch, and the recorder's output samples on a thread of their own beside the steps. Every column
+// One run on several cores (issue 9): the Jacobian's colour evaluations shared out over the threads, each
+// with its own scratch, and the recorder's output samples on a thread of their own beside the steps, which
+// takes colours between its samples. Every column
 // and every sample is computed from the same inputs on any thread, so the Newton matrix and the whole run
 // must be identical bit for bit on 1, 2 and 3 threads (3 divides neither the colour count nor most steps'
 // output counts, so the threads get unequal shares); a thread sharing another's work arrays would show as a
@@ -401,7 +402,9 @@ TEST_CASE("esdirk3's Jacobian and the recorder on several threads give the same 
   const Model m = load("default.yaml", {"simulation.integrator=esdirk3", "simulation.duration_s=100"});
   const Eigen::VectorXd x = initial_state(m);
   Scratch s(m);
-  NewtonMatrix one(m), three(m, 3);
+  SharedLoop loop(3, 0);  // the calling thread and two of the loop's own
+  NewtonMatrix one(m), three(m);
+  three.share(&loop);
   CHECK(three.threads() == 3);
   one.evaluate(0.0, x, s);
   three.evaluate(0.0, x, s);

@@ -12,7 +12,7 @@ struct RunArgs {
   std::string config, out;
   std::vector<std::string> sets;
   bool out_given = false, allow_large = false, json = false;
-  int jobs = 1;  ///< OpenMP threads inside the run (0: all cores)
+  int jobs = 1;  ///< threads inside the run (0: all cores): the recorder's and the Jacobian's, run/run.hpp
 };
 int run_command(const RunArgs& a);
 int trim_command(const RunArgs& a);

@@ -37,7 +37,7 @@ int main(int argc, char** argv) {
   run->add_option("--set", ra.sets, set_help);
   auto* run_out = run->add_option("-o,--output", ra.out, "Output HDF5 file (default results/<config name>.h5)");
   run->add_flag("--allow-large", ra.allow_large, large_help);
-  run->add_option("-j,--jobs", ra.jobs, "Threads inside this run: the output samples on one, esdirk3's Jacobian on the others (default 1, 0: all cores); "
+  run->add_option("-j,--jobs", ra.jobs, "Threads inside this run: the output samples on one, esdirk3's Jacobian shared out over all (default 1, 0: all cores); "
                   "the results do not depend on it")->check(count_check(0, 1024, "-j"));
 
   auto* trim = app.add_subcommand("trim", "Compute the steady straight-tow state");

@@ -1,11 +1,11 @@
 // towsim run, trim and check.
-#include <omp.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 #include "commands.hpp"
 #include "common.hpp"
@@ -151,7 +151,7 @@ int run_command(const RunArgs& a) {
   make_parent(out);
   const Eigen::VectorXd x0 = initial_state(model);
   RunOptions options;
-  options.threads = a.jobs > 0 ? a.jobs : std::max(1, omp_get_num_procs());
+  options.threads = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const RunResult r = run_simulation(model, x0, options);
   std::string command = "towsim run " + a.config;
   for (const auto& s : a.sets) command += " --set " + s;

@@ -50,7 +50,7 @@ def run(config, set=None, allow_large=False, threads=1):
     diverged, lost_control), status_reason, status_component, status_time_s, steps, wall_s,
     initial_stability and unstable_growth_rate_per_s (the trim's unstable modes, as in a run file), config
     (the resolved YAML), source (version). A run that fails keeps what it computed (see `status`). `threads`:
-    threads inside this run: the output samples on one, esdirk3's Jacobian on the others (the results do not
+    threads inside this run: the output samples on one, esdirk3's Jacobian shared out over all (the results do not
     depend on it).
     """
     r = _towsim.run(str(config), _overrides(set), allow_large, int(threads))

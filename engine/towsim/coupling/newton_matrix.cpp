@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-#include <omp.h>
 
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/coupling/end.hpp"
@@ -33,7 +32,7 @@ double system_heading(const Model& m, double t, const Eigen::Ref<const Eigen::Ve
 
 }  // namespace
 
-NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
+NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
   const StateLayout& L = m.layout;
   const int N = L.links, nf = L.free_joints;
   n_ = L.size;
@@ -220,9 +219,14 @@ NewtonMatrix::NewtonMatrix(const Model& m, int threads) : m_(m) {
   u0_.resize(na_);
   r0_.resize(na_);
   br_.resize(nr_);
-  const int nw = std::clamp(threads, 1, std::max(static_cast<int>(colours_.size()), 1));
-  work_.reserve(nw);
-  for (int i = 0; i < nw; ++i) work_.emplace_back(m, n_, nt_);
+  work_.emplace_back(m, n_, nt_);
+}
+
+void NewtonMatrix::share(SharedLoop* loop) {
+  loop_ = loop;
+  const int members = loop ? loop->members() : 1;
+  while (static_cast<int>(work_.size()) < members) work_.emplace_back(m_, n_, nt_);
+  work_.erase(work_.begin() + members, work_.end());
 }
 
 void NewtonMatrix::residual(double t, Work& w, Scratch& s) const {
@@ -258,12 +262,10 @@ int NewtonMatrix::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
   residual(t, w0, s);
   r0_ = w0.r;
   const int nc = static_cast<int>(colours_.size());
-  if (work_.size() == 1) {
+  if (!loop_ || loop_->members() == 1)
     for (int c = 0; c < nc; ++c) colour_columns(t, colours_[c], w0);
-  } else {
-#pragma omp parallel for num_threads(static_cast<int>(work_.size())) schedule(static)
-    for (int c = 0; c < nc; ++c) colour_columns(t, colours_[c], work_[omp_get_thread_num()]);
-  }
+  else
+    loop_->run(nc, [&](int c, int member) { colour_columns(t, colours_[c], work_[member]); });
   // The eliminated columns' entries in the kept rows, column by column, for the solves' right-hand side:
   // the Newton matrix's entry (i, p) is gh * (+-J(i, p)) off the diagonal (+ in a constraint row), so the
   // signed J(i, p) is kept once per Jacobian and the solve multiplies it by gh.

@@ -40,11 +40,12 @@
 // steps. A current, waypoint lines and fixed heading targets break the symmetry; that only makes a kept
 // Jacobian less exact, which costs Newton iterations, never accuracy.
 //
-// The colours' evaluations are independent (each a pure function of t and its perturbed u), so with
-// threads > 1 they are shared out over OpenMP threads, each with its own Scratch and vectors. Every column
-// is computed from the same inputs on any thread, so the Jacobian, and the run, are the same bit for bit
-// whatever the thread count. Only for a run that is the whole job (towsim run -j): a study's cases are
-// already one per oneTBB worker, and a study never asks for threads here.
+// The colours' evaluations are independent (each a pure function of t and its perturbed u), so with a
+// shared loop (share(), parallel/shared_loop.hpp) they are shared out over its members, each with its own
+// Scratch and vectors: on two threads the run's thread and the recorder's, which takes colours between
+// its samples. Every column is computed from the same inputs on any thread, so the Jacobian, and the run,
+// are the same bit for bit whatever the thread count. Only for a run that is the whole job (towsim run
+// -j): a study's cases are already one per oneTBB worker, and a study never asks for threads here.
 #pragma once
 #include <Eigen/Core>
 #include <utility>
@@ -53,13 +54,16 @@
 #include "towsim/coupling/scratch.hpp"
 #include "towsim/integrate/band_lu.hpp"
 #include "towsim/model/model.hpp"
+#include "towsim/parallel/shared_loop.hpp"
 
 namespace towsim {
 
 class NewtonMatrix {
  public:
-  /// threads: OpenMP threads for the Jacobian's colour evaluations (1: none started).
-  explicit NewtonMatrix(const Model& model, int threads = 1);
+  explicit NewtonMatrix(const Model& model);
+  /// Shares the Jacobian's colour evaluations out over the loop's members (one work area each); nullptr:
+  /// all on the calling thread. The loop outlives this matrix's evaluations.
+  void share(SharedLoop* loop);
   /// Jacobian of R at (t, x) and the tensions that calc_derivative solves for there. Returns the number of
   /// evaluations of the equations it used.
   int evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Scratch& s);
@@ -118,7 +122,8 @@ class NewtonMatrix {
     Scratch s;
     Eigen::VectorXd u, r, x, T, xdot, res;
   };
-  std::vector<Work> work_;  ///< one per thread
+  std::vector<Work> work_;  ///< one per member of the shared loop
+  SharedLoop* loop_ = nullptr;
   /// Where J(i, j) is in jac_ (augmented indices, (i, j) within the band).
   std::size_t jac_offset(int i, int j) const { return static_cast<std::size_t>(j) * (kl_ + ku_ + 1) + ku_ + i - j; }
   double& jac(int i, int j) { return jac_[jac_offset(i, j)]; }

@@ -21,7 +21,7 @@ struct Sample {
   Eigen::Vector3d fish_euler, rmv_euler;  ///< roll, pitch, yaw of the towfish and the tow vehicle [rad], 0 if absent
 };
 
-Recorder::Recorder(const Model& m, TimeHistory& h, int threads)
+Recorder::Recorder(const Model& m, TimeHistory& h, SharedLoop* loop)
     : m_(m), h_(h), phases_(m.phases), s_(m), xdot_(m.layout.size) {
   const bool fish = m.layout.bottom.present();
   const bool veh = m.top.type == CableEnd::Type::vehicle;
@@ -88,7 +88,14 @@ Recorder::Recorder(const Model& m, TimeHistory& h, int threads)
     for (int i = 0; i < m.layout.top.tank_count; ++i)
       add("rmv_tank_" + v.tanks[i].name, "m^3", [i](const Sample& q) { return q.x[q.m.layout.top.tanks + i]; });
   }
-  if (threads > 1) worker_ = std::thread([this] { serve(); });
+  if (loop && loop->members() > 1) {
+    loop_ = loop;
+    loop_->on_start(1, [this] {
+      { std::lock_guard<std::mutex> lock(mu_); }  // the recorder's thread is waiting, or sees the loop before it waits
+      cv_.notify_all();
+    });
+    worker_ = std::thread([this] { serve(); });
+  }
 }
 
 void Recorder::add(const std::string& n, const std::string& u, std::function<double(const Sample&)> f) {
@@ -98,11 +105,12 @@ void Recorder::add(const std::string& n, const std::string& u, std::function<dou
   fn_.push_back(std::move(f));
 }
 
-void Recorder::compute(const std::vector<OutputPoint>& points, std::size_t count) {
+void Recorder::compute(const std::vector<OutputPoint>& points, std::size_t count, bool assist) {
   const std::size_t base = h_.samples();
   for (auto& c : h_.columns) c.resize(base + count);
   const Eigen::Vector3d none = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < count; ++i) {
+    if (assist && loop_->pending(1)) loop_->assist(1);  // the run waits for the loop; the samples can wait
     const OutputPoint& p = points[i];
     const Phase phase = phases_.phase(p.t, turn_state(m_, p.t, p.x));  // in time order: the tracker has a memory
     calc_derivative(m_, p.t, p.x, s_, xdot_);
@@ -147,13 +155,18 @@ void Recorder::serve() {
     std::vector<OutputPoint> batch;
     {
       std::unique_lock<std::mutex> lock(mu_);
-      cv_.wait(lock, [&] { return !queue_.empty() || closed_; });
+      cv_.wait(lock, [&] { return !queue_.empty() || closed_ || loop_->pending(1); });
+      if (loop_->pending(1)) {
+        lock.unlock();
+        loop_->assist(1);
+        continue;
+      }
       if (queue_.empty()) return;
       batch = std::move(queue_.front());
       queue_.pop_front();
     }
     try {
-      compute(batch, batch.size());
+      compute(batch, batch.size(), true);
     } catch (...) {
       std::lock_guard<std::mutex> lock(mu_);
       error_ = std::current_exception();

@@ -2,13 +2,15 @@
 // evaluation at that time's state (one list of {name, unit, value}, so names and values cannot drift
 // apart; the tow vehicle's channels exist only with a vehicle), and the cable's shape at the shape times.
 //
-// The output times within a step are recorded together. With threads > 1 they are computed on a thread of
-// the recorder's own while the run goes on with its next steps: the run hands over each step's points
-// (the interpolated states), and the recorder's thread evaluates them in time order, so the phase and turn
-// columns follow as before. Every sample is the same pure function of its time and state, in the
-// recorder's own Scratch, so the history is the same bit for bit whatever the thread count. Only for a run
-// that is the whole job (towsim run -j), as the Jacobian's colours (coupling/newton_matrix.hpp). finish()
-// waits for the last points; the history is complete only after it.
+// The output times within a step are recorded together. With a shared loop of two members or more they
+// are computed on a thread of the recorder's own while the run goes on with its next steps: the run hands
+// over each step's points (the interpolated states), and the recorder's thread evaluates them in time
+// order, so the phase and turn columns follow as before. Between two samples, and while it waits for
+// points, that thread takes part in the loop's work (member 1: the Jacobian's colours,
+// coupling/newton_matrix.hpp), so that two threads keep two cores busy. Every sample is the same pure
+// function of its time and state, in the recorder's own Scratch, so the history is the same bit for bit
+// whatever the thread count. Only for a run that is the whole job (towsim run -j). finish() waits for the
+// last points; the history is complete only after it.
 #pragma once
 #include <Eigen/Core>
 #include <condition_variable>
@@ -22,6 +24,7 @@
 
 #include "towsim/coupling/scratch.hpp"
 #include "towsim/model/model.hpp"
+#include "towsim/parallel/shared_loop.hpp"
 #include "towsim/run/events.hpp"
 #include "towsim/run/run.hpp"
 
@@ -37,9 +40,9 @@ struct OutputPoint {
 
 class Recorder {
  public:
-  /// Adds the channels of the model to h (empty columns). threads > 1: the samples are computed on a thread
-  /// of their own, beside the run.
-  Recorder(const Model& m, TimeHistory& h, int threads = 1);
+  /// Adds the channels of the model to h (empty columns). A loop of two members or more: the samples are
+  /// computed on a thread of their own, beside the run, which is the loop's member 1 (it outlives this).
+  Recorder(const Model& m, TimeHistory& h, SharedLoop* loop = nullptr);
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
@@ -59,7 +62,8 @@ class Recorder {
   Scratch s_;
   Eigen::VectorXd xdot_;
   void add(const std::string& n, const std::string& u, std::function<double(const Sample&)> f);
-  void compute(const std::vector<OutputPoint>& points, std::size_t count);
+  void compute(const std::vector<OutputPoint>& points, std::size_t count, bool assist = false);
+  SharedLoop* loop_ = nullptr;
 
   // The recorder's thread (threads > 1): batches of points in time order, spare batches for reuse.
   static constexpr std::size_t kMaxQueued = 16;  ///< steps' batches waiting at most (then the run waits)

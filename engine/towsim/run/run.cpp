@@ -24,8 +24,11 @@ namespace {
 
 class CoupledSystem : public OdeSystem {
  public:
-  CoupledSystem(const Model& m, int threads) : m_(m), s_(m) {
-    if (m.sim.method == Simulation::Method::esdirk3) newton_.emplace(m, threads);
+  CoupledSystem(const Model& m, SharedLoop* loop) : m_(m), s_(m) {
+    if (m.sim.method == Simulation::Method::esdirk3) {
+      newton_.emplace(m);
+      newton_->share(loop);
+    }
   }
   int size() const override { return m_.layout.size; }
   void derivative(double t, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> xdot) override {
@@ -166,9 +169,13 @@ std::string state_component(const Model& m, int i) {
 RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOptions& options) {
   const auto wall0 = std::chrono::steady_clock::now();
   RunResult res;
-  // With threads > 1 the recorder takes one of them (run/recorder.hpp) and the Jacobian's colours the rest.
-  CoupledSystem sys(m, std::max(1, options.threads - 1));
-  Recorder rec(m, res.history, options.threads);
+  // With threads > 1: the recorder's samples on a thread of their own (run/recorder.hpp), and the Jacobian's
+  // colours shared out over every thread, the recorder's between its samples (parallel/shared_loop.hpp).
+  std::optional<SharedLoop> loop;
+  if (options.threads > 1) loop.emplace(options.threads, 1);
+  SharedLoop* shared = loop ? &*loop : nullptr;
+  CoupledSystem sys(m, shared);
+  Recorder rec(m, res.history, shared);
   const int n = m.layout.size;
   Eigen::VectorXd x = x0, x_new(n), f0(n), f1(n), x_out(n);
   const double T = m.sim.duration, dt_out = 1.0 / m.sim.output_rate;

@@ -45,9 +45,10 @@ struct RunResult {
 
 struct RunOptions {
   /// Threads inside this run: with more than one, the output samples are computed on a thread of their
-  /// own beside the steps (run/recorder.hpp), and esdirk3's Jacobian colours on the other threads - 1
-  /// (OpenMP, coupling/newton_matrix.hpp). Only for a run that is the whole job: a study runs each case
-  /// on one thread. The results do not depend on it, bit for bit.
+  /// own beside the steps (run/recorder.hpp), and esdirk3's Jacobian colours are shared out over all of
+  /// them, the recorder's between its samples (parallel/shared_loop.hpp, coupling/newton_matrix.hpp). Only
+  /// for a run that is the whole job: a study runs each case on one thread. The results do not depend on
+  /// it, bit for bit.
   int threads = 1;
 };
 

@@ -59,7 +59,7 @@ StabilityReport linear_stability(const Model& m, double t, const Eigen::VectorXd
     rep.note = "no state to analyse";
     return rep;
   }
-  NewtonMatrix nm(m, 1);
+  NewtonMatrix nm(m);
   Scratch s(m);
   nm.evaluate(t, x, s);
   nm.turn_to(t, x);
