@@ -14,15 +14,26 @@ Vec6 hull_loads(const Hull& h, double rho, const Vec6& nu_r) {
   const double u = nu_r[0], v = nu_r[1], w = nu_r[2], p = nu_r[3], q = nu_r[4], r = nu_r[5];
   const double half_rho = 0.5 * rho, a_front = h.frontal_area();
   tau[0] -= half_rho * h.axial_drag_coeff * a_front * u * std::abs(u);
-  for (std::size_t i = 0; i < h.strip_x.size(); ++i) {
-    const double x = h.strip_x[i];
+  // The strips' sums in locals (in the same order), not in tau: stores to tau, which the compiler must
+  // assume may alias the strip arrays, made this loop 5 % of a coupled run.
+  double Ys = 0.0, Zs = 0.0, Ms = 0.0, Ns = 0.0;
+  const double* sx = h.strip_x.data();
+  const double* sr = h.strip_radius.data();
+  const double* sdx = h.strip_dx.data();
+  const double cd = h.crossflow_drag_coeff;
+  for (std::size_t i = 0, n = h.strip_x.size(); i < n; ++i) {
+    const double x = sx[i];
     const double vl = v + x * r, wl = w - x * q;
-    const double k = half_rho * h.crossflow_drag_coeff * 2.0 * h.strip_radius[i] * h.strip_dx[i] * std::sqrt(vl * vl + wl * wl);  // (not hypot: no overflow at these magnitudes, and 4 % of a run)
-    tau[1] -= k * vl;
-    tau[2] -= k * wl;
-    tau[4] += x * k * wl;
-    tau[5] -= x * k * vl;
+    const double k = half_rho * cd * 2.0 * sr[i] * sdx[i] * std::sqrt(vl * vl + wl * wl);  // (not hypot: no overflow at these magnitudes)
+    Ys -= k * vl;
+    Zs -= k * wl;
+    Ms += x * k * wl;
+    Ns -= x * k * vl;
   }
+  tau[1] = Ys;
+  tau[2] = Zs;
+  tau[4] = Ms;
+  tau[5] = Ns;
   const double x = h.body_lift_x;
   const double k = half_rho * h.body_lift_coeff * a_front * std::abs(u);
   const double Y = -k * (v + x * r), Z = -k * (w - x * q);
