@@ -87,7 +87,9 @@ void end_mobility(const CableEnd& end, const Environment& env, const Matrix3d& M
         y = *es.M_inv * g;
       } else {
         es.M_llt.compute(es.M);
-        es.P = es.M_llt.solve(es.J.transpose());
+        // Column by column: Eigen solves a 6 x 3 right-hand side with its general (blocked) kernel, at
+        // five times the cost of three vector solves.
+        for (int c = 0; c < 3; ++c) es.P.col(c) = es.M_llt.solve(es.J.row(c).transpose());
         y = es.M_llt.solve(g);
       }
       const Matrix3d W0 = es.J * es.P;
