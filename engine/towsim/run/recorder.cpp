@@ -22,7 +22,7 @@ struct Sample {
 };
 
 Recorder::Recorder(const Model& m, TimeHistory& h, SharedLoop* loop)
-    : m_(m), h_(h), phases_(m.phases), s_(m), xdot_(m.layout.size) {
+    : m_(m), h_(h), phases_(m.phases), s_(m), xdot_(m.layout.size), x_(m.layout.size) {
   const bool fish = m.layout.bottom.present();
   const bool veh = m.top.type == CableEnd::Type::vehicle;
   add("time", "s", [](const Sample& q) { return q.t; });
@@ -105,29 +105,31 @@ void Recorder::add(const std::string& n, const std::string& u, std::function<dou
   fn_.push_back(std::move(f));
 }
 
-void Recorder::compute(const std::vector<OutputPoint>& points, std::size_t count, bool assist) {
-  const std::size_t base = h_.samples();
+void Recorder::compute(const OutputSpan& span, bool assist) {
+  const std::size_t base = h_.samples(), count = span.times.size();
   for (auto& c : h_.columns) c.resize(base + count);
   const Eigen::Vector3d none = Eigen::Vector3d::Zero();
   for (std::size_t i = 0; i < count; ++i) {
     if (assist && loop_->pending(1)) loop_->assist(1);  // the run waits for the loop; the samples can wait
-    const OutputPoint& p = points[i];
-    const Phase phase = phases_.phase(p.t, turn_state(m_, p.t, p.x));  // in time order: the tracker has a memory
-    calc_derivative(m_, p.t, p.x, s_, xdot_);
-    const Sample q{m_, p.t, p.x, s_, p.drift, phase, phase == Phase::level ? 0 : phases_.turn_number(),
+    const double t = span.times[i];
+    hermite(span.x0, span.f0, span.x1, span.f1, span.h, span.thetas[i], x_);
+    const double drift = link_drift(m_, t, x_);
+    const Phase phase = phases_.phase(t, turn_state(m_, t, x_));  // in time order: the tracker has a memory
+    calc_derivative(m_, t, x_, s_, xdot_);
+    const Sample q{m_, t, x_, s_, drift, phase, phase == Phase::level ? 0 : phases_.turn_number(),
                    m_.layout.bottom.present() ? euler_zyx(s_.bottom.pose.R) : none,
                    m_.top.type == CableEnd::Type::vehicle ? euler_zyx(s_.top.pose.R) : none};
     for (std::size_t c = 0; c < fn_.size(); ++c) h_.columns[c][base + i] = fn_[c](q);
   }
 }
 
-void Recorder::record(const std::vector<OutputPoint>& points, std::size_t count) {
-  if (count == 0) return;
+void Recorder::record(const OutputSpan& span) {
+  if (span.times.empty()) return;
   if (!worker_.joinable()) {
-    compute(points, count);
+    compute(span);
     return;
   }
-  std::vector<OutputPoint> batch;
+  OutputSpan batch;
   {
     std::unique_lock<std::mutex> lock(mu_);
     cv_.wait(lock, [&] { return queue_.size() < kMaxQueued || error_; });
@@ -137,12 +139,14 @@ void Recorder::record(const std::vector<OutputPoint>& points, std::size_t count)
       spare_.pop_back();
     }
   }
-  batch.resize(count);
-  for (std::size_t i = 0; i < count; ++i) {
-    batch[i].t = points[i].t;
-    batch[i].drift = points[i].drift;
-    batch[i].x = points[i].x;
-  }
+  batch.t = span.t;
+  batch.h = span.h;
+  batch.x0 = span.x0;
+  batch.f0 = span.f0;
+  batch.x1 = span.x1;
+  batch.f1 = span.f1;
+  batch.times = span.times;
+  batch.thetas = span.thetas;
   {
     std::lock_guard<std::mutex> lock(mu_);
     queue_.push_back(std::move(batch));
@@ -152,7 +156,7 @@ void Recorder::record(const std::vector<OutputPoint>& points, std::size_t count)
 
 void Recorder::serve() {
   for (;;) {
-    std::vector<OutputPoint> batch;
+    OutputSpan batch;
     {
       std::unique_lock<std::mutex> lock(mu_);
       cv_.wait(lock, [&] { return !queue_.empty() || closed_ || loop_->pending(1); });
@@ -166,7 +170,7 @@ void Recorder::serve() {
       queue_.pop_front();
     }
     try {
-      compute(batch, batch.size(), true);
+      compute(batch, true);
     } catch (...) {
       std::lock_guard<std::mutex> lock(mu_);
       error_ = std::current_exception();

@@ -4,8 +4,8 @@
 //
 // The output times within a step are recorded together. With a shared loop of two members or more they
 // are computed on a thread of the recorder's own while the run goes on with its next steps: the run hands
-// over each step's points (the interpolated states), and the recorder's thread evaluates them in time
-// order, so the phase and turn columns follow as before. Between two samples, and while it waits for
+// over each step's ends and output times, and the recorder's thread interpolates and evaluates them in
+// time order, so the phase and turn columns follow as before. Between two samples, and while it waits for
 // points, that thread takes part in the loop's work (member 1: the Jacobian's colours,
 // coupling/newton_matrix.hpp), so that two threads keep two cores busy. Every sample is the same pure
 // function of its time and state, in the recorder's own Scratch, so the history is the same bit for bit
@@ -32,10 +32,12 @@ namespace towsim {
 
 struct Sample;
 
-/// One output time: the state there (by interpolation within the step) and its link drift.
-struct OutputPoint {
-  double t = 0.0, drift = 0.0;
-  Eigen::VectorXd x;
+/// The output times within one step [t, t + h]: the step's ends (states and derivatives), between which
+/// the recorder interpolates the state at each time (cubic Hermite), and the times with their fractions of h.
+struct OutputSpan {
+  double t = 0.0, h = 0.0;
+  Eigen::VectorXd x0, f0, x1, f1;
+  std::vector<double> times, thetas;
 };
 
 class Recorder {
@@ -46,8 +48,9 @@ class Recorder {
   ~Recorder();
   Recorder(const Recorder&) = delete;
   Recorder& operator=(const Recorder&) = delete;
-  /// Records the first `count` points (in time order, after those recorded before).
-  void record(const std::vector<OutputPoint>& points, std::size_t count);
+  /// Records the output times of a step (in time order, after those recorded before): the state at each
+  /// by Hermite interpolation between the step's ends, its link drift, and the channels.
+  void record(const OutputSpan& span);
   /// Records the joints' positions at t.
   void shape(double t, const Eigen::VectorXd& x);
   /// Waits until every point handed over is recorded; rethrows what an evaluation on the recorder's thread
@@ -62,16 +65,17 @@ class Recorder {
   Scratch s_;
   Eigen::VectorXd xdot_;
   void add(const std::string& n, const std::string& u, std::function<double(const Sample&)> f);
-  void compute(const std::vector<OutputPoint>& points, std::size_t count, bool assist = false);
+  Eigen::VectorXd x_;  ///< the interpolated state of the sample being computed
+  void compute(const OutputSpan& span, bool assist = false);
   SharedLoop* loop_ = nullptr;
 
-  // The recorder's thread (threads > 1): batches of points in time order, spare batches for reuse.
-  static constexpr std::size_t kMaxQueued = 16;  ///< steps' batches waiting at most (then the run waits)
+  // The recorder's thread (threads > 1): steps' spans in time order, spare spans for reuse.
+  static constexpr std::size_t kMaxQueued = 16;  ///< steps' spans waiting at most (then the run waits)
   std::thread worker_;
   std::mutex mu_;
   std::condition_variable cv_;
-  std::deque<std::vector<OutputPoint>> queue_;
-  std::vector<std::vector<OutputPoint>> spare_;
+  std::deque<OutputSpan> queue_;
+  std::vector<OutputSpan> spare_;
   bool closed_ = false;
   std::exception_ptr error_;
   void serve();

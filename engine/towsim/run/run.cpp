@@ -186,20 +186,26 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   auto t_out = [&] { return k_out < n_regular ? static_cast<double>(k_out) * dt_out : T; };
   auto t_shape = [&] { return static_cast<double>(k_shape) * m.sim.shape_interval; };
 
-  // Output at the times in [t, t + h], by Hermite interpolation between the step's ends, recorded together.
-  std::vector<OutputPoint> out;
+  // Output at the times in [t, t + h], by Hermite interpolation between the step's ends (in the recorder,
+  // on its thread with threads > 1), recorded together.
+  OutputSpan out;
   auto emit = [&](double t, double h) {
-    std::size_t count = 0;
+    out.times.clear();
+    out.thetas.clear();
     while (k_out < n_out && t_out() <= t + h + eps) {
-      const double th = h > 0 ? std::clamp((t_out() - t) / h, 0.0, 1.0) : 1.0;
-      if (count == out.size()) out.push_back({0.0, 0.0, Eigen::VectorXd(n)});
-      OutputPoint& p = out[count++];
-      hermite(x, f0, x_new, f1, h, th, p.x);
-      p.t = t_out();
-      p.drift = link_drift(m, p.t, p.x);
+      out.times.push_back(t_out());
+      out.thetas.push_back(h > 0 ? std::clamp((t_out() - t) / h, 0.0, 1.0) : 1.0);
       ++k_out;
     }
-    rec.record(out, count);
+    if (!out.times.empty()) {
+      out.t = t;
+      out.h = h;
+      out.x0 = x;
+      out.f0 = f0;
+      out.x1 = x_new;
+      out.f1 = f1;
+      rec.record(out);
+    }
     while (t_shape() <= std::min(T, t + h) + eps) {
       const double th = h > 0 ? std::clamp((t_shape() - t) / h, 0.0, 1.0) : 1.0;
       hermite(x, f0, x_new, f1, h, th, x_out);
