@@ -140,7 +140,7 @@ TEST_CASE("band LU with partial pivoting solves like a dense LU", "[implicit]") 
 // band_lu.hpp). Refilled with a matrix of another pattern and other pivots, the storage must factor and
 // solve exactly as a fresh one: a full band first (wide fill), then one with a wide block at one end and
 // a narrow band elsewhere (the coupled system's shape), then a singular one (after which the next clear
-// is a full one), then the others again. It fails when the clear leaves out a column's top row.
+// is a full one), then the others again. It fails when the clear leaves out a column's top row, and when a row's end is not followed through the fill-in.
 TEST_CASE("band LU: a cleared factorization refills as a fresh one, bit for bit", "[implicit]") {
   const int n = 30, kl = 6, ku = 5;
   auto fresh_pattern = [](int kind, int i, int j) {
@@ -167,16 +167,20 @@ TEST_CASE("band LU: a cleared factorization refills as a fresh one, bit for bit"
     fresh.solve(a);
     reused.solve(b);
     CHECK(a == b);
-    // Told where each column's pattern ends (set_lowest_rows), the LU looks for the last nonzero from
-    // there: the same factors.
+    // Told where each column's and each row's pattern ends (set_lowest_rows, set_last_columns), the LU
+    // looks for a column's last nonzero from there, and swaps and updates each row only up to its last
+    // possibly nonzero column, followed through the fill-in: the same factors.
     BandLu hinted(n, kl, ku);
-    std::vector<int> lowest(n);
+    std::vector<int> lowest(n), last(n);
     for (int j = 0; j < n; ++j) {
-      lowest[j] = j;
+      lowest[j] = last[j] = j;
       for (int i = j; i <= std::min(n - 1, j + kl); ++i)
         if (fresh_pattern(kind, i, j)) lowest[j] = i;
+      for (int c = j; c <= std::min(n - 1, j + ku); ++c)
+        if (fresh_pattern(kind, j, c)) last[j] = c;
     }
     hinted.set_lowest_rows(lowest);
+    hinted.set_last_columns(last);
     fill(hinted, kind);
     REQUIRE(hinted.factor());
     Eigen::VectorXd c = Eigen::VectorXd::LinSpaced(n, -1.0, 2.0);

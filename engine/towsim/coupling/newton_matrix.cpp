@@ -207,15 +207,21 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
           fill_.push_back({lu_.offset(red_[i], c), jac_offset(i, a), p >= 0 ? jac_offset(i, p) : 0, p >= 0,
                            is_constraint_[i] != 0, i == a});
   }
-  // Below its rows, every column of the factored matrix is zero, whatever the Jacobian's values.
-  std::vector<int> lowest(nr_);
+  // Below its rows every column of the factored matrix is zero, and right of its columns every row,
+  // whatever the Jacobian's values.
+  std::vector<int> lowest(nr_), last(nr_);
+  for (int r = 0; r < nr_; ++r) last[r] = r;
   for (int c = 0; c < nr_; ++c) {
     lowest[c] = c;
     for (const auto& [lo, hi] : rows_[aug_of_red_[c]])
       for (int i = lo; i < hi; ++i)
-        if (red_[i] >= 0) lowest[c] = std::max(lowest[c], red_[i]);
+        if (red_[i] >= 0) {
+          lowest[c] = std::max(lowest[c], red_[i]);
+          last[red_[i]] = std::max(last[red_[i]], c);
+        }
   }
   lu_.set_lowest_rows(std::move(lowest));
+  lu_.set_last_columns(std::move(last));
   u0_.resize(na_);
   r0_.resize(na_);
   br_.resize(nr_);

@@ -15,6 +15,7 @@ void BandLu::resize(int n, int kl, int ku) {
   piv_.assign(static_cast<std::size_t>(std::max(n, 0)), 0);
   low_.assign(static_cast<std::size_t>(std::max(n, 0)), 0);
   top_.assign(static_cast<std::size_t>(std::max(n, 0)), 0);
+  row_end_.assign(static_cast<std::size_t>(std::max(n, 0)), 0);
   profile_valid_ = false;
 }
 
@@ -42,8 +43,12 @@ bool BandLu::factor() {
     low_[j] = low;
     top_[j] = j;
   }
-  // U gets kl + ku super-diagonals from the interchanges; those rows of the storage start at zero. Row j of
-  // U is final after step j, so each column's first nonzero row of U is the first step that finds it so.
+  // Each row's last possibly nonzero column: from the promise, or the band's edge. The elimination of
+  // column j fills the rows of its L up to the pivot row's end; an interchange swaps two rows' ends.
+  for (int i = 0; i < n_; ++i) row_end_[i] = last_.empty() ? std::min(n_ - 1, i + ku_) : last_[i];
+  // U gets kl + ku super-diagonals from the interchanges (LAPACK's bound ju); those rows of the storage
+  // start at zero. Row j of U is final after step j, so each column's first nonzero row of U is the first
+  // step that finds it so. The loops over a row run to its end, not to ju: the rest of the row is zero.
   int ju = 0;
   for (int j = 0; j < n_; ++j) {
     double* cj = column(j);
@@ -58,15 +63,22 @@ bool BandLu::factor() {
     piv_[j] = p;
     if (big == 0.0) return false;
     ju = std::max(ju, std::min(j + ku_ + (p - j), n_ - 1));
-    if (p != j)
-      for (int c = j; c <= ju; ++c) {
+    if (p != j) {
+      const int end = std::min(ju, std::max(row_end_[j], row_end_[p]));
+      for (int c = j; c <= end; ++c) {
         double* cc = column(c);
         std::swap(cc[p], cc[j]);
         if (cc[p] != 0.0) low_[c] = std::max(low_[c], p);
       }
+      std::swap(row_end_[j], row_end_[p]);
+    }
+    const int end = std::min(ju, row_end_[j]);
     const double inv = 1.0 / cj[j];
-    for (int i = j + 1; i <= j + km; ++i) cj[i] *= inv;
-    for (int c = j + 1; c <= ju; ++c) {
+    for (int i = j + 1; i <= j + km; ++i) {
+      cj[i] *= inv;
+      row_end_[i] = std::max(row_end_[i], end);
+    }
+    for (int c = j + 1; c <= end; ++c) {
       double* cc = column(c);
       const double u = cc[j];
       if (u == 0.0) continue;

@@ -36,6 +36,10 @@ class BandLu {
   /// fills the same pattern again and again): factor() then looks for each column's last nonzero from
   /// there, not from the band's edge. Empty: no promise.
   void set_lowest_rows(std::vector<int> lowest) { lowest_ = std::move(lowest); }
+  /// Promises that every matrix filled from now on is zero right of column last[i] in row i: the
+  /// elimination then swaps and updates each row only up to its last possibly nonzero column (followed
+  /// through the fill-in), not up to the band's edge. Empty: no promise.
+  void set_last_columns(std::vector<int> last) { last_ = std::move(last); }
   /// Factors in place; false if a pivot is exactly zero (singular).
   bool factor();
   /// b <- A^-1 b with the factors.
@@ -49,6 +53,8 @@ class BandLu {
   std::vector<int> top_;  ///< per column: the first row of U that is nonzero
   bool profile_valid_ = false;  ///< low_ and top_ bound every nonzero of the storage (after a factorization)
   std::vector<int> lowest_;     ///< per column: no nonzero below this row in any matrix filled (or empty)
+  std::vector<int> last_;       ///< per row: no nonzero right of this column in any matrix filled (or empty)
+  std::vector<int> row_end_;    ///< per row, during factor(): its last possibly nonzero column
   /// Column j of the storage, indexed by the row: column(j)[i] is entry (i, j), for i within the band.
   double* column(int j) { return ab_.data() + offset(0, j); }
   const double* column(int j) const { return ab_.data() + offset(0, j); }
