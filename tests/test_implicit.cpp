@@ -453,8 +453,10 @@ TEST_CASE("a run that loses control records on two threads all that it records o
   CHECK(r2.history.samples() == r1.history.samples());
   CHECK(r1.history.columns == r2.history.columns);
   const auto& t = r1.history.columns[r1.history.column("time")];
+  // The output times of the step that lost control are recorded too, up to the loss: the last sample is
+  // within one output interval (0.02 s) of it, where the step is longer than a second.
   CHECK(t.back() <= r1.status.time);
-  CHECK(t.back() > r1.status.time - 1.0);  // the last accepted step's end (the failure at 208.8 s, the last sample at 208.3 s)
+  CHECK(t.back() > r1.status.time - 0.02 - 1e-9);
 }
 
 // towsim run -j: the threads are the run's own; the file's histories do not depend on them.
@@ -561,7 +563,9 @@ TEST_CASE("esdirk3 starts the step after a schedule breakpoint from the first-st
 // jumps there: with a Jacobian taken on one side and a stage on the other, Newton converged linearly
 // (contraction 0.35 to 0.6 with a fresh Jacobian) or failed, 6 times in the run, with 11 rejected steps
 // and 53 Jacobians. With the integral limits' corners rounded (physics/pid.hpp): 0 failures, 3 rejections,
-// 45 Jacobians, and 748 M instructions against 814 M (callgrind).
+// 45 Jacobians, and 748 M instructions against 814 M (callgrind). Since the tow vehicle's actuator rates
+// are measured against their rate limits (state_magnitudes): 1 failure, 3 rejections and 49 Jacobians,
+// against 8, 9 and 57 with the corners made sharp again (kSoftCorner 1e-9).
 TEST_CASE("esdirk3 runs the coupled default without a Newton failure where its loops pass their limits", "[implicit][control]") {
   const Model m = load("default.yaml", {});
   const RunResult r = run_simulation(m, initial_state(m));

@@ -168,6 +168,16 @@ void project_state(const Model& m, double t, Eigen::Ref<Eigen::VectorXd> x) {
   x.segment<3>(o + 7) -= p.R.transpose() * (along * d);
 }
 
+void state_magnitudes(const Model& m, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> mag) {
+  mag = x.cwiseAbs();
+  if (m.top.type != CableEnd::Type::vehicle) return;
+  const BodySlots& b = m.layout.top;
+  for (int k = 0; k < b.surfaces; ++k) {
+    const int o = b.actuator(k) + 1;
+    mag[o] = std::max(mag[o], m.top.vehicle.surfaces[k].actuator.rate_limit);
+  }
+}
+
 double mechanical_energy(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
   Scratch s(m);
   joint_kinematics(m, t, x, s);

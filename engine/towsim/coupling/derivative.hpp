@@ -46,6 +46,12 @@ void prepare_drag_solve(const Model& model, double t, const Eigen::Ref<const Eig
 /// rhs <- (I - gh J~)^-1 rhs with the blocks of prepare_drag_solve: dv = G_j b_v, dr = b_r + gh dv.
 void apply_drag_solve(const Model& model, const Scratch& s, double gh, Eigen::Ref<Eigen::VectorXd> rhs);
 
+/// The magnitudes against which esdirk3's relative tolerance measures the state (OdeSystem::magnitudes):
+/// |x_i|, but a control surface actuator's rate at least its rate limit. A servo's rate sits near zero in
+/// steady flight and swings to its limit in a manoeuvre; against atol alone (1e-6 rad/s, 2e-6 of a 25 deg/s
+/// limit) its error held the trials' figure 8 to steps of tenths of a second, with a rejection in six.
+void state_magnitudes(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> m);
+
 /// Post-step projection: renormalises the towfish quaternion and, marching down from the tow point, puts
 /// every joint held in x back at its link's exact length and removes the relative velocity along each
 /// link. The last link of a towfish (whose end is the body) is put right by translating the towfish.

@@ -59,7 +59,7 @@ Esdirk32::Esdirk32(int n, double rtol, double atol)
     : rtol_(rtol),
       atol_(atol),
       newton_tol_(std::max(10.0 * std::numeric_limits<double>::epsilon() / rtol, std::min(0.03, std::sqrt(rtol)))),
-      base_(n), z_(n), fz_(n), del_(n), w_(n), err_(n) {
+      base_(n), z_(n), fz_(n), del_(n), w_(n), err_(n), mag_(n), mag_new_(n) {
   for (auto& k : k_) k.resize(n);
 }
 
@@ -67,9 +67,14 @@ double Esdirk32::wnorm(const Eigen::VectorXd& v) const {
   return std::sqrt((v.array() * w_.array()).square().sum() / static_cast<double>(std::max<Eigen::Index>(1, v.size())));
 }
 
+void Esdirk32::set_weights(const OdeSystem& sys, const Eigen::VectorXd& x) {
+  sys.magnitudes(x, mag_);
+  w_ = 1.0 / (atol_ + rtol_ * mag_.array());
+}
+
 double Esdirk32::initial_step(OdeSystem& sys, double t, const Eigen::VectorXd& x, const Eigen::VectorXd& f0,
                               double h_max) {
-  w_ = 1.0 / (atol_ + rtol_ * x.array().abs());
+  set_weights(sys, x);
   const double d0 = wnorm(x), d1 = wnorm(f0);
   double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
   h0 = std::min(h0, h_max);
@@ -114,7 +119,7 @@ bool Esdirk32::newton(OdeSystem& sys, double t, double gh) {
 bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h, const Eigen::VectorXd& f0,
                         double& h_next) {
   if (!sys.has_newton()) throw std::invalid_argument("esdirk3: the system offers no Newton solves");
-  w_ = 1.0 / (atol_ + rtol_ * x.array().abs());
+  set_weights(sys, x);
   if (!jac_valid_ || jac_stale_) {
     sys.newton_jacobian(t, x);
     ++stats_.jacobians;
@@ -164,7 +169,8 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
   err_.setZero();
   for (int i = 0; i < 4; ++i) err_ += (h * (kB[i] - kBh[i])) * k_[i];
   sys.newton_solve(err_);
-  w_ = 1.0 / (atol_ + rtol_ * x.array().abs().max(z_.array().abs()));
+  sys.magnitudes(z_, mag_new_);
+  w_ = 1.0 / (atol_ + rtol_ * mag_.array().max(mag_new_.array()));
   double err = wnorm(err_);
   if (!std::isfinite(err)) err = 1e10;
   double fac = 0.9 * std::pow(std::max(err, 1e-10), -1.0 / 3.0);

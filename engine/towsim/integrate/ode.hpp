@@ -27,6 +27,11 @@ class OdeSystem {
   /// The predictor (t, x) of the stage that the coming solves serve: a system may adapt its kept J to it
   /// (an exact symmetry of its equations), without a new factorization.
   virtual void newton_at(double /*t*/, const Eigen::Ref<const Eigen::VectorXd>& /*x*/) {}
+  /// The size m_i against which a relative tolerance measures component i of x (Esdirk32's error weights
+  /// 1 / (atol + rtol m_i)): |x_i|, unless the system knows a component's own scale.
+  virtual void magnitudes(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> m) const {
+    m = x.cwiseAbs();
+  }
   long evaluations = 0;
 };
 
@@ -106,7 +111,8 @@ struct StepStats {
 /// gamma h changes (the step is kept when the controller would change it by less than 20 %). A Newton
 /// failure with a fresh J halves the step and holds later steps below 3/4 of the failed one, a bound that
 /// grows 2 % per accepted step (a kink in f, such as an actuator's rate limit, makes a large step fail
-/// again and again otherwise). Error: RMS of err_i / (atol + rtol max(|x_i|, |x_new_i|)), the
+/// again and again otherwise). Error: RMS of err_i / (atol + rtol max(m_i(x), m_i(x_new))) with the
+/// system's magnitudes m (OdeSystem::magnitudes; |x_i| by default), the
 /// embedded difference filtered by (I - gamma h J)^-1 (Hairer & Wanner II, IV.8) so that stiff components
 /// do not reject steps they damp.
 class Esdirk32 {
@@ -137,7 +143,8 @@ class Esdirk32 {
   StepStats stats_;
   double h_prev_ = 0.0, h_cap_ = 0.0;  ///< h_cap_: steps held below a size Newton failed at (grows 2 % a step)
   double t_cap_ = 0.0;                 ///< end of the failed step: past it, h_cap_ grows 50 % a step
-  Eigen::VectorXd k_[4], base_, z_, fz_, del_, w_, err_, x_prev_, f_prev_;
+  Eigen::VectorXd k_[4], base_, z_, fz_, del_, w_, err_, x_prev_, f_prev_, mag_, mag_new_;
+  void set_weights(const OdeSystem& sys, const Eigen::VectorXd& x);  ///< w_ from x's magnitudes, into mag_
   bool newton(OdeSystem& sys, double t, double gh);
   double wnorm(const Eigen::VectorXd& v) const;
 };

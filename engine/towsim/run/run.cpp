@@ -53,6 +53,9 @@ class CoupledSystem : public OdeSystem {
   bool newton_factor(double gh) override { return newton_->factor(gh); }
   void newton_solve(Eigen::Ref<Eigen::VectorXd> rhs) override { newton_->solve(rhs); }
   void newton_at(double t, const Eigen::Ref<const Eigen::VectorXd>& x) override { newton_->turn_to(t, x); }
+  void magnitudes(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> mag) const override {
+    state_magnitudes(m_, x, mag);
+  }
 
  private:
   const Model& m_;
@@ -294,7 +297,13 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     const double t_new = (T - t - h_step <= eps) ? T : t + h_step;
     const double drift = link_drift(m, t_new, x_new);
     res.max_drift = std::max(res.max_drift, drift);
-    if (!healthy(m, t_new, x_new, drift, res.status)) break;
+    if (!healthy(m, t_new, x_new, drift, res.status)) {
+      // A loss of control is a state the solution reached (a roll past its limit, a towfish that stopped):
+      // the step is as accurate as the others, so its output times are recorded, up to the loss. A
+      // diverged step's states are not a solution, and are not.
+      if (res.status.code == RunStatus::Code::lost_control) emit(t, t_new - t);
+      break;
+    }
     emit(t, t_new - t);
     sys.end_on_breakpoint(std::numeric_limits<double>::infinity());
     const bool on_break = t_new >= t_break - eps;  // f1 was its left limit, for the output above
