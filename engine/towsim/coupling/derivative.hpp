@@ -47,9 +47,11 @@ void prepare_drag_solve(const Model& model, double t, const Eigen::Ref<const Eig
 void apply_drag_solve(const Model& model, const Scratch& s, double gh, Eigen::Ref<Eigen::VectorXd> rhs);
 
 /// The magnitudes against which esdirk3's relative tolerance measures the state (OdeSystem::magnitudes):
-/// |x_i|, but a control surface actuator's rate at least its rate limit. A servo's rate sits near zero in
+/// |x_i|, but the tow vehicle's servo rates at least their rate limit. A servo's rate sits near zero in
 /// steady flight and swings to its limit in a manoeuvre; against atol alone (1e-6 rad/s, 2e-6 of a 25 deg/s
-/// limit) its error held the trials' figure 8 to steps of tenths of a second, with a rejection in six.
+/// limit) the rudder's held the trials' figure 8 to steps of tenths of a second, with a rejection in six.
+/// The towfish's fins keep |x_i|: their rates decide when a marginal towfish rolls over (docs/implicit.md,
+/// "Error weights").
 void state_magnitudes(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> m);
 
 /// Post-step projection: renormalises the towfish quaternion and, marching down from the tow point, puts
