@@ -231,8 +231,13 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
 void NewtonMatrix::share(SharedLoop* loop) {
   loop_ = loop;
   const int members = loop ? loop->members() : 1;
-  while (static_cast<int>(work_.size()) < members) work_.emplace_back(m_, n_, nt_);
-  work_.erase(work_.begin() + members, work_.end());
+  if (static_cast<int>(work_.size()) == members) return;
+  // New work areas, built in place: a Work is never moved (its Scratch holds Eigen factorizations whose
+  // state is unset until first used, and moving one reads it). They hold nothing between evaluations.
+  std::vector<Work> w;
+  w.reserve(static_cast<std::size_t>(members));
+  for (int i = 0; i < members; ++i) w.emplace_back(m_, n_, nt_);
+  work_.swap(w);
 }
 
 void NewtonMatrix::residual(double t, Work& w, Scratch& s) const {
