@@ -393,6 +393,11 @@ TEST_CASE("esdirk3 flies a waypoint figure 8 as RK4 does", "[implicit][navigatio
   // last step's cubic across it until 2026-12-17 (Esdirk32::restart): 62 335 evaluations, 822 Jacobians
   // and 342 Newton failures here, now 15 503, 28 and 2. Asked: fewer than 25 000 evaluations.
   CHECK(r.evaluations < 25000);
+  // The rudder servo's rate, near zero between the rudder's moves, held the steps to atol (1e-6 rad/s) until
+  // its error was measured against its rate limit (state_magnitudes): 1 767 steps and 436 rejections, now
+  // 1 206 and 29 (10 962 evaluations where there were 15 002), within the bounds above.
+  CHECK(r.stats.accepted < 1500);
+  CHECK(r.stats.rejected < 100);
 }
 
 // One run on several cores (issue 9): the Jacobian's colour evaluations shared out over the threads, each
@@ -627,4 +632,28 @@ TEST_CASE("the size estimate counts the steps an error-controlled run takes, wit
     CHECK(e.steps < 2.0 * taken);
     CHECK(e.seconds > 0.0);
   }
+}
+
+// esdirk3's error weights (OdeSystem::magnitudes): |x_i| for every state but the tow vehicle's servo rates,
+// which are measured against their rate limits; the towfish's fins keep |x_i| (docs/implicit.md, "Error
+// weights").
+TEST_CASE("the error weights measure the tow vehicle's servo rates against their rate limits, and nothing else", "[implicit]") {
+  const Model m = load("default.yaml");
+  Eigen::VectorXd x = initial_state(m), mag(x.size());
+  x *= -1.0;  // signs do not matter
+  state_magnitudes(m, x, mag);
+  std::vector<int> rate_slots;
+  for (int k = 0; k < m.layout.top.surfaces; ++k) {
+    const int o = m.layout.top.actuator(k) + 1;
+    rate_slots.push_back(o);
+    CHECK(mag[o] == std::max(std::abs(x[o]), m.top.vehicle.surfaces[k].actuator.rate_limit));
+    CHECK(mag[o] >= m.top.vehicle.surfaces[k].actuator.rate_limit);
+  }
+  REQUIRE(rate_slots.size() == 5);
+  for (int i = 0; i < x.size(); ++i)
+    if (std::find(rate_slots.begin(), rate_slots.end(), i) == rate_slots.end()) CHECK(mag[i] == std::abs(x[i]));
+  const Model p = load("prescribed.yaml");  // a towfish behind the prescribed point: every state at |x_i|
+  Eigen::VectorXd y = initial_state(p), mp(y.size());
+  state_magnitudes(p, y, mp);
+  CHECK(mp == y.cwiseAbs());
 }
