@@ -2,8 +2,10 @@
 // inputs, towsim's value, ratio or difference, and SIMRMS's figure as the paper gives it.
 #include <catch2/catch.hpp>
 
+#include <fstream>
 #include <sstream>
 
+#include "support.hpp"
 #include "towsim/study/trials.hpp"
 
 using namespace towsim::study;
@@ -95,4 +97,32 @@ TEST_CASE("trials CSV: one row per quantity and case, SI values, empty cells whe
   write_trials_csv(r, trials, UnitSystem::trials, tr);
   CHECK_THAT(tr.str(), Catch::Contains("tension_top_level,\"RMV tow tension, level\",1a,ratio,lbf,1,1,diverged,597,,521.18"));
   CHECK_THAT(tr.str(), Catch::Contains("rmv_pitch_level,\"RMV pitch, level\",1b,difference,deg,1,1,diverged,-0.62,,1.429999"));
+}
+
+// The trials data files are read as the waypoint files are (io/csv_file.hpp): a regular file of bounded
+// size, CRLF and '#' comment lines allowed; a missing file, a directory, /dev/zero, a short row and a cell
+// that is not a number are errors that name the file (and the line).
+TEST_CASE("the trials data files: comments and CRLF are read, bad files are named", "[trials]") {
+  const towsim::test::TempDir d("trials-csv");
+  const std::string data = std::string(TOWSIM_SOURCE_DIR) + "/data/";
+  const std::string inputs = (d.path / "inputs.csv").string();
+  auto write = [&](const std::string& text) {
+    std::ofstream(inputs, std::ios::binary) << text;
+  };
+  write("# the trials inputs\r\ncase,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint\r\n\r\n1,20,50,250,1895\r\n");
+  const auto t = read_trials(inputs, data + "trials-table1-calibration.csv");
+  REQUIRE(t.size() == 1);
+  CHECK(t[0].number == 1);
+  CHECK(t[0].rpm == 1895.0);
+  CHECK(t[0].published.at("rpm_level_trials") == 1890.0);
+  auto fails = [&](const std::string& path, const std::string& text) {
+    CHECK_THROWS_WITH(read_trials(path, data + "trials-table1-calibration.csv"), Catch::Contains(text));
+  };
+  fails((d.path / "none.csv").string(), "none.csv: cannot open the trials data file (not found)");
+  fails(d.path.string(), "not a regular file");
+  fails("/dev/zero", "/dev/zero: not a regular file");
+  write("case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint\n1,20,50,250\n");
+  fails(inputs, "inputs.csv:2: 4 fields, the header has 5");
+  write("case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint\n1,20,fifty,250,1895\n");
+  fails(inputs, "'fifty' is not a number");
 }

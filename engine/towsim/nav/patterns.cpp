@@ -1,10 +1,10 @@
 #include "towsim/nav/patterns.hpp"
 
 #include <cmath>
-#include <filesystem>
 #include <fstream>
-#include <sstream>
 #include <stdexcept>
+
+#include "towsim/io/csv_file.hpp"
 
 namespace towsim {
 
@@ -197,26 +197,11 @@ void write_waypoints_csv(const std::string& path, const std::vector<Waypoint>& w
 }
 
 std::vector<Waypoint> read_waypoints_csv(const std::string& path) {
-  // A regular file of bounded size: /dev/zero or a FIFO would never end, a directory reads as empty.
-  std::error_code ec;
-  const auto st = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(st)) throw std::runtime_error(path + ": cannot open the waypoint file (not found)");
-  if (!std::filesystem::is_regular_file(st)) throw std::runtime_error(path + ": not a regular file");
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec || size > kMaxWaypointFileBytes)
-    throw std::runtime_error(path + ": " + (ec ? "cannot read its size" : std::to_string(size) + " bytes") +
-                             "; waypoint files are limited to " + std::to_string(kMaxWaypointFileBytes) + " bytes");
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the waypoint file");
   std::vector<Waypoint> w;
-  std::string line;
-  for (int no = 1; std::getline(in, line); ++no) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
-    if (line.empty() || line[0] == '#') continue;
-    std::stringstream ss(line);
-    std::string cell;
-    std::vector<std::string> cells;
-    while (std::getline(ss, cell, ',')) cells.push_back(cell);
+  for (const io::CsvLine& l : io::read_csv_file(path, kMaxWaypointFileBytes, "waypoint file")) {
+    const int no = l.number;
+    const std::string& line = l.text;
+    const std::vector<std::string>& cells = l.cells;
     auto number = [&](std::size_t i, double& v) {
       char* end = nullptr;
       v = std::strtod(cells[i].c_str(), &end);

@@ -1,12 +1,13 @@
 #include "towsim/study/trials.hpp"
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <fstream>
 #include <iterator>
 #include <limits>
-#include <sstream>
 #include <stdexcept>
+
+#include "towsim/io/csv_file.hpp"
 
 namespace towsim::study {
 
@@ -20,25 +21,21 @@ double published_or_nan(const TrialsCase& c, const std::string& column) {
 
 constexpr double kLbPerN = 1.0 / 4.4482216152605, kDegPerRad = 180.0 / 3.14159265358979323846;
 
+// The trials data files: a header line, then rows of as many fields (io/csv_file.hpp: a regular file of at
+// most kMaxTrialsFileBytes, blank and '#' lines skipped).
+constexpr std::uintmax_t kMaxTrialsFileBytes = 1024 * 1024;
+
 std::vector<std::vector<std::string>> read_csv(const std::string& path, std::vector<std::string>& header) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open");
   std::vector<std::vector<std::string>> rows;
-  std::string line;
-  for (int no = 1; std::getline(in, line); ++no) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
-    if (line.empty()) continue;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+  for (io::CsvLine& l : io::read_csv_file(path, kMaxTrialsFileBytes, "trials data file")) {
     if (header.empty()) {
-      header = cells;
+      header = std::move(l.cells);
       continue;
     }
-    if (cells.size() != header.size())
-      throw std::runtime_error(path + ":" + std::to_string(no) + ": " + std::to_string(cells.size()) +
+    if (l.cells.size() != header.size())
+      throw std::runtime_error(path + ":" + std::to_string(l.number) + ": " + std::to_string(l.cells.size()) +
                                " fields, the header has " + std::to_string(header.size()));
-    rows.push_back(cells);
+    rows.push_back(std::move(l.cells));
   }
   return rows;
 }
