@@ -112,7 +112,8 @@ void Recorder::compute(const OutputSpan& span, bool assist) {
   for (std::size_t i = 0; i < count; ++i) {
     if (assist && loop_->pending(1)) loop_->assist(1);  // the run waits for the loop; the samples can wait
     const double t = span.times[i];
-    hermite(span.x0, span.f0, span.x1, span.f1, span.h, span.thetas[i], x_);
+    const double theta = span.h > 0 ? std::clamp((t - span.t) / span.h, 0.0, 1.0) : 1.0;
+    hermite(span.x0, span.f0, span.x1, span.f1, span.h, theta, x_);
     const double drift = link_drift(m_, t, x_);
     const Phase phase = phases_.phase(t, turn_state(m_, t, x_));  // in time order: the tracker has a memory
     calc_derivative(m_, t, x_, s_, xdot_);
@@ -129,7 +130,7 @@ void Recorder::record(const OutputSpan& span) {
     compute(span);
     return;
   }
-  OutputSpan batch;
+  Copy batch;
   {
     std::unique_lock<std::mutex> lock(mu_);
     cv_.wait(lock, [&] { return queue_.size() < kMaxQueued || error_; });
@@ -146,7 +147,6 @@ void Recorder::record(const OutputSpan& span) {
   batch.x1 = span.x1;
   batch.f1 = span.f1;
   batch.times = span.times;
-  batch.thetas = span.thetas;
   {
     std::lock_guard<std::mutex> lock(mu_);
     queue_.push_back(std::move(batch));
@@ -156,7 +156,7 @@ void Recorder::record(const OutputSpan& span) {
 
 void Recorder::serve() {
   for (;;) {
-    OutputSpan batch;
+    Copy batch;
     {
       std::unique_lock<std::mutex> lock(mu_);
       cv_.wait(lock, [&] { return !queue_.empty() || closed_ || loop_->pending(1); });
@@ -170,7 +170,7 @@ void Recorder::serve() {
       queue_.pop_front();
     }
     try {
-      compute(batch, true);
+      compute(batch.span(), true);
     } catch (...) {
       std::lock_guard<std::mutex> lock(mu_);
       error_ = std::current_exception();

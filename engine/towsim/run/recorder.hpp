@@ -32,12 +32,13 @@ namespace towsim {
 
 struct Sample;
 
-/// The output times within one step [t, t + h]: the step's ends (states and derivatives), between which
-/// the recorder interpolates the state at each time (cubic Hermite), and the times with their fractions of h.
+/// One step [t, t + h] and the output times within it: the step's ends (states and derivatives), between
+/// which the recorder interpolates the state at each time (cubic Hermite). The caller's vectors are only
+/// read; with a thread of its own, the recorder copies them for later.
 struct OutputSpan {
   double t = 0.0, h = 0.0;
-  Eigen::VectorXd x0, f0, x1, f1;
-  std::vector<double> times, thetas;
+  const Eigen::VectorXd &x0, &f0, &x1, &f1;
+  const std::vector<double>& times;
 };
 
 class Recorder {
@@ -69,13 +70,19 @@ class Recorder {
   void compute(const OutputSpan& span, bool assist = false);
   SharedLoop* loop_ = nullptr;
 
-  // The recorder's thread (threads > 1): steps' spans in time order, spare spans for reuse.
+  // The recorder's thread (threads > 1): copies of the steps' spans in time order, spare ones for reuse.
+  struct Copy {
+    double t = 0.0, h = 0.0;
+    Eigen::VectorXd x0, f0, x1, f1;
+    std::vector<double> times;
+    OutputSpan span() const { return {t, h, x0, f0, x1, f1, times}; }
+  };
   static constexpr std::size_t kMaxQueued = 16;  ///< steps' spans waiting at most (then the run waits)
   std::thread worker_;
   std::mutex mu_;
   std::condition_variable cv_;
-  std::deque<OutputSpan> queue_;
-  std::vector<OutputSpan> spare_;
+  std::deque<Copy> queue_;
+  std::vector<Copy> spare_;
   bool closed_ = false;
   std::exception_ptr error_;
   void serve();

@@ -191,24 +191,11 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
 
   // Output at the times in [t, t + h], by Hermite interpolation between the step's ends (in the recorder,
   // on its thread with threads > 1), recorded together.
-  OutputSpan out;
+  std::vector<double> times;
   auto emit = [&](double t, double h) {
-    out.times.clear();
-    out.thetas.clear();
-    while (k_out < n_out && t_out() <= t + h + eps) {
-      out.times.push_back(t_out());
-      out.thetas.push_back(h > 0 ? std::clamp((t_out() - t) / h, 0.0, 1.0) : 1.0);
-      ++k_out;
-    }
-    if (!out.times.empty()) {
-      out.t = t;
-      out.h = h;
-      out.x0 = x;
-      out.f0 = f0;
-      out.x1 = x_new;
-      out.f1 = f1;
-      rec.record(out);
-    }
+    times.clear();
+    for (; k_out < n_out && t_out() <= t + h + eps; ++k_out) times.push_back(t_out());
+    rec.record({t, h, x, f0, x_new, f1, times});
     while (t_shape() <= std::min(T, t + h) + eps) {
       const double th = h > 0 ? std::clamp((t_shape() - t) / h, 0.0, 1.0) : 1.0;
       hermite(x, f0, x_new, f1, h, th, x_out);
