@@ -140,7 +140,8 @@ TEST_CASE("band LU with partial pivoting solves like a dense LU", "[implicit]") 
 // band_lu.hpp). Refilled with a matrix of another pattern and other pivots, the storage must factor and
 // solve exactly as a fresh one: a full band first (wide fill), then one with a wide block at one end and
 // a narrow band elsewhere (the coupled system's shape), then a singular one (after which the next clear
-// is a full one), then the others again. It fails when the clear leaves out a column's top row, and when a row's end is not followed through the fill-in.
+// is a full one), then the others again. It fails when the clear leaves out a column's top row, and when a
+// row's end is not followed through the fill-in.
 TEST_CASE("band LU: a cleared factorization refills as a fresh one, bit for bit", "[implicit]") {
   const int n = 30, kl = 6, ku = 5;
   auto fresh_pattern = [](int kind, int i, int j) {
@@ -402,11 +403,10 @@ TEST_CASE("esdirk3 flies a waypoint figure 8 as RK4 does", "[implicit][navigatio
 
 // One run on several cores (issue 9): the Jacobian's colour evaluations shared out over the threads, each
 // with its own scratch, and the recorder's output samples on a thread of their own beside the steps, which
-// takes colours between its samples. Every column
-// and every sample is computed from the same inputs on any thread, so the Newton matrix and the whole run
-// must be identical bit for bit on 1, 2 and 3 threads (3 divides neither the colour count nor most steps'
-// output counts, so the threads get unequal shares); a thread sharing another's work arrays would show as a
-// difference.
+// takes colours between its samples. Every column and every sample is computed from the same inputs on any
+// thread, so the Newton matrix and the whole run must be identical bit for bit on 1, 2 and 3 threads (3
+// divides neither the colour count nor most steps' output counts, so the threads get unequal shares); a
+// thread sharing another's work arrays would show as a difference.
 TEST_CASE("esdirk3's Jacobian and the recorder on several threads give the same run bit for bit", "[implicit]") {
   const Model m = load("default.yaml", {"simulation.integrator=esdirk3", "simulation.duration_s=100"});
   const Eigen::VectorXd x = initial_state(m);

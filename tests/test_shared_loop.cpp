@@ -17,16 +17,27 @@ using towsim::SharedLoop;
 
 namespace {
 
-// Runs `loops` loops of n indices; each index records the member that ran it and is counted.
-void run_loops(SharedLoop& loop, int loops, int n, std::vector<int>& count, std::vector<long>& by_member) {
+// Runs `loops` loops of n indices; each index records the member that ran it and is counted. With
+// `wait_for_helper`, the owner's first index of the first loop waits (up to 10 s) until another member has
+// run an index: a loop that no helper ever joins then shows as by_member[1..] all zero.
+void run_loops(SharedLoop& loop, int loops, int n, std::vector<int>& count, std::vector<long>& by_member,
+               bool wait_for_helper = false) {
   count.assign(static_cast<std::size_t>(n), 0);
   by_member.assign(static_cast<std::size_t>(loop.members()), 0);
   std::vector<std::atomic<int>> c(static_cast<std::size_t>(n));
   std::vector<std::atomic<long>> b(static_cast<std::size_t>(loop.members()));
+  std::atomic<long> by_helpers{0};
+  bool waited = !wait_for_helper;
   for (int k = 0; k < loops; ++k)
     loop.run(n, [&](int i, int member) {
       c[i].fetch_add(1);
       b[member].fetch_add(1);
+      if (member != 0) by_helpers.fetch_add(1);
+      if (member == 0 && !waited) {
+        waited = true;
+        const auto until = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+        while (by_helpers.load() == 0 && std::chrono::steady_clock::now() < until) std::this_thread::yield();
+      }
       volatile double s = 0.0;  // some work, so that the members overlap
       for (int q = 0; q < 2000; ++q) s = s + q * 1e-9;
     });
@@ -42,11 +53,12 @@ TEST_CASE("a shared loop runs every index exactly once, on one member or several
   for (int members : {1, 2, 3}) {
     SharedLoop loop(members, 0);  // the owner and members - 1 threads of the loop's own
     CHECK(loop.members() == members);
-    run_loops(loop, 200, 52, count, by_member);
+    run_loops(loop, 200, 52, count, by_member, members > 1);
     for (int c : count) CHECK(c == 200);
     long total = 0;
     for (long b : by_member) total += b;
     CHECK(total == 200 * 52);
+    if (members > 1) CHECK(total > by_member[0]);  // the loop's own threads took part
   }
   SharedLoop loop(2, 0);
   loop.run(0, [](int, int) { FAIL("no index"); });
@@ -80,13 +92,14 @@ TEST_CASE("a helper busy with its own work joins a shared loop between its piece
   });
   std::vector<int> count;
   std::vector<long> by_member;
-  run_loops(loop, 300, 52, count, by_member);
+  run_loops(loop, 300, 52, count, by_member, true);
   stop = true;
   cv.notify_all();
   helper.join();
   for (int c : count) CHECK(c == 300);
   CHECK(by_member[0] + by_member[1] == 300 * 52);
   CHECK(by_member[0] > 0);  // the owner never waits for the helper to start
+  CHECK(by_member[1] > 0);  // the helper joined between its pieces
   CHECK(pieces > 0);
 
   // A helper that never calls assist: the owner runs every index itself.

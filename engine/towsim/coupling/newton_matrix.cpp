@@ -4,7 +4,6 @@
 #include <cmath>
 #include <limits>
 
-
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/coupling/end.hpp"
 #include "towsim/physics/rigid_body.hpp"
@@ -198,27 +197,22 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
   jac_.assign(static_cast<std::size_t>(kl_ + ku_ + 1) * na_, 0.0);
   lu_.resize(nr_, rkl_, rku_);
   // The factored matrix's entries as a list, in the order factor() used to visit them: where each goes, and
-  // the Jacobian entries it is made of (its own column's and, for a velocity, its position's).
+  // the Jacobian entries it is made of (its own column's and, for a velocity, its position's). Below these
+  // rows every column of the factored matrix is zero, and right of these columns every row, whatever the
+  // Jacobian's values: the band LU's pattern.
+  std::vector<int> lowest(nr_), last(nr_);
+  for (int r = 0; r < nr_; ++r) lowest[r] = last[r] = r;
   for (int c = 0; c < nr_; ++c) {
     const int a = aug_of_red_[c], p = partner_[c];
     for (const auto& [lo, hi] : rows_[a])
-      for (int i = lo; i < hi; ++i)
-        if (red_[i] >= 0)
-          fill_.push_back({lu_.offset(red_[i], c), jac_offset(i, a), p >= 0 ? jac_offset(i, p) : 0, p >= 0,
-                           is_constraint_[i] != 0, i == a});
-  }
-  // Below its rows every column of the factored matrix is zero, and right of its columns every row,
-  // whatever the Jacobian's values.
-  std::vector<int> lowest(nr_), last(nr_);
-  for (int r = 0; r < nr_; ++r) last[r] = r;
-  for (int c = 0; c < nr_; ++c) {
-    lowest[c] = c;
-    for (const auto& [lo, hi] : rows_[aug_of_red_[c]])
-      for (int i = lo; i < hi; ++i)
-        if (red_[i] >= 0) {
-          lowest[c] = std::max(lowest[c], red_[i]);
-          last[red_[i]] = std::max(last[red_[i]], c);
-        }
+      for (int i = lo; i < hi; ++i) {
+        const int r = red_[i];
+        if (r < 0) continue;
+        fill_.push_back({lu_.offset(r, c), jac_offset(i, a), p >= 0 ? jac_offset(i, p) : 0, p >= 0,
+                         is_constraint_[i] != 0, i == a});
+        lowest[c] = std::max(lowest[c], r);
+        last[r] = std::max(last[r], c);
+      }
   }
   lu_.set_lowest_rows(std::move(lowest));
   lu_.set_last_columns(std::move(last));
