@@ -219,15 +219,18 @@ TEST_CASE("esdirk3 Newton matrix: the joints' positions are not factored", "[imp
   CHECK(nc.lower() <= 40);
 }
 
-// A body's internal states (actuators, controllers, engine, tanks, fuel, guidance) reach only its own rows
-// and its end link's constraint, so their columns share evaluations with the cable columns beside the body;
-// only the pose reaches the neighbouring joints. With one group per body the coupled default's Jacobian
-// took 53 colours (55 evaluations of R) and the prescribed towfish's 46; now 50 and 41. The solve above
-// checks that no dependency was lost.
+// A body's block is split by what its rows depend on (newton_matrix.cpp): the servo rates, controllers and
+// guidance reach only the body's inner rows, so their columns share evaluations with the cable columns
+// beside the body; only the pose reaches the neighbouring joints, and the end link's constraint sees the
+// groups that drive the tow point's acceleration. With one group per body the coupled default's Jacobian
+// took 53 colours (55 evaluations of R) and the prescribed towfish's 46; as a pose and one more group 50
+// and 41; now 37 and 34. 37 is the number of columns that reach the first link's constraint row (the tow
+// vehicle's 23 dynamic states, two joints and two tensions), so no colouring of this pattern needs fewer.
+// The solves above check that no dependency was lost.
 TEST_CASE("esdirk3 Newton matrix: a body's internal states share the Jacobian's evaluations with the cable",
           "[implicit]") {
-  CHECK(NewtonMatrix(load("default.yaml")).colours() <= 50);
-  CHECK(NewtonMatrix(load("prescribed.yaml")).colours() <= 41);
+  CHECK(NewtonMatrix(load("default.yaml")).colours() <= 37);
+  CHECK(NewtonMatrix(load("prescribed.yaml")).colours() <= 34);
 }
 
 namespace {
@@ -429,7 +432,7 @@ TEST_CASE("esdirk3's Jacobian and the recorder on several threads give the same 
   two.threads = 2;
   const RunResult r2 = run_simulation(m, x, two);
   REQUIRE(r1.status.code == RunStatus::Code::ok);
-  CHECK(r1.stats.jacobians > 10);  // 21 in the first 100 s of the turn
+  CHECK(r1.stats.jacobians > 5);  // 8 in the first 100 s of the turn
   CHECK(r1.stats.accepted == r2.stats.accepted);
   CHECK(r1.history.columns == r2.history.columns);
   CHECK(r1.final_state == r2.final_state);
@@ -582,6 +585,19 @@ TEST_CASE("esdirk3 runs the coupled default without a Newton failure where its l
   CHECK(r.stats.jacobians <= 50);
 }
 
+// Each implicit stage's Newton iterations start from a predictor and stop at 1 % of the tolerance in the
+// Newton weights. In the coupled default: 3.16 iterations a stage with every stage started from the last
+// step's cubic and componentwise weights; 2.90 with the later two stages started from this step's slopes;
+// 2.89 with the vector-length Newton weights alone; 2.31 with both (newton_magnitudes).
+TEST_CASE("esdirk3 solves the coupled default's stages in few Newton iterations", "[implicit]") {
+  const Model m = load("default.yaml", {});
+  const RunResult r = run_simulation(m, initial_state(m));
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  const double stages = 3.0 * static_cast<double>(r.stats.accepted + r.stats.rejected);
+  INFO(r.stats.newton_iterations << " iterations in " << stages << " stages");
+  CHECK(r.stats.newton_iterations < 2.5 * stages);
+}
+
 // With 200 links of 1.25 m the stages of a 1 s step in the turn are stiff enough (c h / l about 60) that
 // the heading change across the step (0.04 rad) spoils a Jacobian turned to the step's start only: Newton
 // failed 135 times, 91 of them with a fresh Jacobian, in 336 steps. Turned to each stage's predictor: 47
@@ -656,4 +672,44 @@ TEST_CASE("the error weights measure the tow vehicle's servo rates against their
   Eigen::VectorXd y = initial_state(p), mp(y.size());
   state_magnitudes(p, y, mp);
   CHECK(mp == y.cwiseAbs());
+}
+
+// The Newton iterations' weights (OdeSystem::newton_magnitudes): the error weights', but each 3-vector of
+// the state at least its length (a joint's position and velocity, a body's velocity and rates), and the
+// towfish's servo rates at least their rate limits.
+TEST_CASE("the Newton weights measure each 3-vector against its length and every servo rate against its limit", "[implicit]") {
+  const Model m = load("default.yaml");
+  Eigen::VectorXd x = initial_state(m), err(x.size()), mag(x.size());
+  x *= -1.0;
+  const StateLayout& L = m.layout;
+  for (const BodySlots* b : {&L.top, &L.bottom}) x.segment<3>(b->pose + 10) << 0.01, -0.002, 0.0;  // turning
+  state_magnitudes(m, x, err);
+  newton_magnitudes(m, x, mag);
+  std::vector<char> vector_slot(x.size(), 0);
+  auto check_vector = [&](int o) {
+    const double length = x.segment<3>(o).norm();
+    REQUIRE(length > 0.0);
+    for (int k = 0; k < 3; ++k) {
+      CHECK(mag[o + k] == std::max(err[o + k], length));
+      vector_slot[o + k] = 1;
+    }
+  };
+  for (int j = 1; j <= L.free_joints; ++j) {
+    check_vector(L.joint(j));
+    check_vector(L.joint(j) + 3);
+  }
+  for (const BodySlots* b : {&L.top, &L.bottom}) {
+    check_vector(b->pose + 7);
+    check_vector(b->pose + 10);
+  }
+  for (int k = 0; k < L.bottom.surfaces; ++k) {
+    const int o = L.bottom.actuator(k) + 1;
+    CHECK(mag[o] == std::max(std::abs(x[o]), m.bottom.towfish.surfaces[k].actuator.rate_limit));
+    vector_slot[o] = 1;
+  }
+  for (int i = 0; i < x.size(); ++i)
+    if (!vector_slot[i]) CHECK(mag[i] == err[i]);  // the rest as the error test: |x_i|, the RMV's rates at their limits
+  // In a steady straight tow a joint's east velocity is near zero: componentwise it would be held to atol.
+  const int east = L.joint(L.free_joints / 2) + 4;
+  CHECK(std::abs(x[east]) < 1e-3 * mag[east]);
 }

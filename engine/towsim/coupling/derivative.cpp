@@ -178,6 +178,29 @@ void state_magnitudes(const Model& m, const Eigen::Ref<const Eigen::VectorXd>& x
   }
 }
 
+void newton_magnitudes(const Model& m, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> mag) {
+  state_magnitudes(m, x, mag);
+  const StateLayout& L = m.layout;
+  auto vector_length = [&](int o) {
+    const double v = x.segment<3>(o).norm();
+    for (int k = 0; k < 3; ++k) mag[o + k] = std::max(mag[o + k], v);
+  };
+  for (int j = 1; j <= L.free_joints; ++j) {
+    vector_length(L.joint(j));
+    vector_length(L.joint(j) + 3);
+  }
+  for (const BodySlots* b : {&L.top, &L.bottom})
+    if (b->present()) {
+      vector_length(b->pose + 7);
+      vector_length(b->pose + 10);
+    }
+  if (m.bottom.type == CableEnd::Type::towfish && L.bottom.present())
+    for (int k = 0; k < L.bottom.surfaces; ++k) {
+      const int o = L.bottom.actuator(k) + 1;
+      mag[o] = std::max(mag[o], m.bottom.towfish.surfaces[k].actuator.rate_limit);
+    }
+}
+
 double mechanical_energy(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {
   Scratch s(m);
   joint_kinematics(m, t, x, s);

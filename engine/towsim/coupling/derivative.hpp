@@ -53,6 +53,14 @@ void apply_drag_solve(const Model& model, const Scratch& s, double gh, Eigen::Re
 /// The towfish's fins keep |x_i|: their rates decide when a marginal towfish rolls over (docs/implicit.md,
 /// "Error weights").
 void state_magnitudes(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> m);
+/// The magnitudes against which esdirk3's Newton iterations measure their corrections
+/// (OdeSystem::newton_magnitudes): state_magnitudes, but every 3-vector of the state (a joint's position
+/// and velocity, a body's velocity and rates) at least its length, and the towfish's servo rates at least
+/// their rate limit too. Componentwise, the near-zero components (the sway of a joint in a straight tow, a
+/// joint's heave, a fin's rate between its moves) held each stage's iterations to their atol, 1e-6, where
+/// the vector is known to 1e-4 of its length: in the coupled default 2.90 iterations a stage where 2.31
+/// now do (docs/implicit.md, "Error weights"). The error test keeps state_magnitudes.
+void newton_magnitudes(const Model& model, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> m);
 
 /// Post-step projection: renormalises the towfish quaternion and, marching down from the tow point, puts
 /// every joint held in x back at its link's exact length and removes the relative velocity along each

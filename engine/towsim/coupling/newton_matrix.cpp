@@ -51,22 +51,72 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
     groups.push_back(g);
     return static_cast<int>(groups.size()) - 1;
   };
-  // A body's block is two groups: its pose (the tow point's kinematics, which the neighbouring joints and
-  // links see) and the rest (actuators, controllers, engine, tanks, fuel, guidance), which only the body's
-  // own rows and its end link's constraint (through the tow point's acceleration) see. Columns of the rest
-  // then share evaluations with cable columns next to the body: 52 evaluations per Jacobian for the
-  // coupled default, where one group per body took 55.
+  // A body's block is split by what its rows depend on (body_eval.cpp), so that columns which reach only
+  // the body's inner rows share evaluations with the cable columns beside the body:
+  //   pose            <- pose, deflections, engine, tanks, fuel, the end joint and the end link's tension
+  //   deflection k    <- rate k
+  //   rate k          <- pose, control, guidance, deflection k, rate k  (the command, then the servo)
+  //   control         <- pose, control, guidance      guidance <- pose, guidance
+  //   engine          <- pose, engine                 tanks <- tanks        fuel <- pose, engine, fuel
+  // and the end link's constraint sees the tow point's acceleration: the groups that the pose rows see. A
+  // state of no known kind depends on, and is seen by, the whole block. 39 evaluations per Jacobian for
+  // the coupled default, where the body as a pose and one more group took 52, and one group 55.
   const bool split = N > 0;
-  auto add_body = [&](const BodySlots& B, int& rest) {
-    rest = -1;
-    if (!B.present()) return -1;
-    if (!split || B.pose != B.begin || B.end - B.begin <= BodySlots::kPoseSize) return add_states(B.begin, B.end);
-    const int pose = add_states(B.begin, B.begin + BodySlots::kPoseSize);
-    rest = add_states(B.begin + BodySlots::kPoseSize, B.end);
-    return pose;
+  struct Parts {
+    int pose = -1, control = -1, engine = -1, tanks = -1, fuel = -1, guidance = -1;
+    std::vector<int> deflection, rate, other;
+    std::vector<int> all;
   };
-  int top_rest = -1, bottom_rest = -1;
-  const int top = add_body(L.top, top_rest);
+  auto add_body = [&](const BodySlots& B, Parts& P) {
+    if (!B.present()) return -1;
+    if (!split) {
+      P.pose = add_states(B.begin, B.end);
+      P.all = {P.pose};
+      return P.pose;
+    }
+    auto add = [&](int slot, int size, int& group) {
+      if (slot >= 0 && size > 0) P.all.push_back(group = add_states(slot, slot + size));
+    };
+    // In state order, so that the block stays contiguous in the augmented order.
+    for (int i = B.begin; i < B.end;) {
+      if (i == B.pose) {
+        add(B.pose, BodySlots::kPoseSize, P.pose);
+        i += BodySlots::kPoseSize;
+      } else if (i == B.actuators) {
+        for (int k = 0; k < B.surfaces; ++k) {
+          int d = -1, r = -1;
+          add(B.actuator(k), 1, d);
+          add(B.actuator(k) + 1, 1, r);
+          P.deflection.push_back(d);
+          P.rate.push_back(r);
+        }
+        i += 2 * B.surfaces;
+      } else if (i == B.control && B.controls > 0) {
+        add(B.control, B.controls, P.control);
+        i += B.controls;
+      } else if (i == B.engine) {
+        add(B.engine, StateLayout::kEngineSize, P.engine);
+        i += StateLayout::kEngineSize;
+      } else if (i == B.tanks && B.tank_count > 0) {
+        add(B.tanks, B.tank_count, P.tanks);
+        i += B.tank_count;
+      } else if (i == B.fuel) {
+        add(B.fuel, 1, P.fuel);
+        i += 1;
+      } else if (i == B.guidance) {
+        add(B.guidance, StateLayout::kGuidanceSize, P.guidance);
+        i += StateLayout::kGuidanceSize;
+      } else {
+        int g = -1;
+        add(i, 1, g);
+        P.other.push_back(g);
+        i += 1;
+      }
+    }
+    return P.pose;
+  };
+  Parts top_parts, bottom_parts;
+  const int top = add_body(L.top, top_parts);
   std::vector<int> joint(N + 1, -1), tension(N + 2, -1);
   for (int k = 1; k <= N; ++k) {
     groups.push_back(Group{next, next + 1, {}});
@@ -75,7 +125,7 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
     tension[k] = static_cast<int>(groups.size()) - 1;
     if (k <= nf) joint[k] = add_states(L.joint(k), L.joint(k) + 6);
   }
-  const int bottom = add_body(L.bottom, bottom_rest);
+  const int bottom = add_body(L.bottom, bottom_parts);
   if (top >= 0) joint[0] = top;
   if (bottom >= 0 && N > 0) joint[N] = bottom;
   // Any state not yet placed (none with the present layouts) goes last, in its own group.
@@ -97,20 +147,50 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
     dep_joints(groups[tension[k]], k - 2, k + 1);
     dep_tensions(groups[tension[k]], k - 1, k + 1);
   }
-  auto body_deps = [&](int pose, int rest, int joint_next, int link) {
-    for (int g : {pose, rest}) {
-      if (g < 0) continue;
-      groups[g].deps.push_back(pose);
-      if (rest >= 0) groups[g].deps.push_back(rest);
-      dep_joints(groups[g], joint_next, joint_next);
-      dep_tensions(groups[g], link, link);
+  auto body_deps = [&](const Parts& P, int joint_next, int link) {
+    if (!split) {
+      groups[P.pose].deps.push_back(P.pose);
+      dep_joints(groups[P.pose], joint_next, joint_next);
+      dep_tensions(groups[P.pose], link, link);
+      return;
     }
-    if (rest >= 0) groups[tension[link]].deps.push_back(rest);  // the tow point's acceleration
+    auto dep = [&](int g, std::initializer_list<int> on) {
+      if (g < 0) return;
+      for (int d : on)
+        if (d >= 0) groups[g].deps.push_back(d);
+    };
+    auto dep_all = [&](int g, const std::vector<int>& on) {
+      if (g >= 0) groups[g].deps.insert(groups[g].deps.end(), on.begin(), on.end());
+    };
+    // What the tow point's acceleration, and so the pose rows, see.
+    std::vector<int> dynamics = {P.pose, P.engine, P.tanks, P.fuel};
+    dynamics.insert(dynamics.end(), P.deflection.begin(), P.deflection.end());
+    dynamics.insert(dynamics.end(), P.other.begin(), P.other.end());
+    dynamics.erase(std::remove(dynamics.begin(), dynamics.end(), -1), dynamics.end());
+    dep_all(P.pose, dynamics);
+    dep_joints(groups[P.pose], joint_next, joint_next);
+    dep_tensions(groups[P.pose], link, link);
+    dep_all(tension[link], dynamics);
+    for (std::size_t k = 0; k < P.rate.size(); ++k) {
+      dep(P.deflection[k], {P.rate[k]});
+      dep(P.rate[k], {P.pose, P.control, P.guidance, P.deflection[k], P.rate[k]});
+      dep_all(P.rate[k], P.other);
+    }
+    dep(P.control, {P.pose, P.control, P.guidance});
+    dep(P.guidance, {P.pose, P.guidance});
+    dep(P.engine, {P.pose, P.engine});
+    dep(P.tanks, {P.tanks});
+    dep(P.fuel, {P.pose, P.engine, P.fuel});
+    for (int g : {P.control, P.guidance, P.engine, P.tanks, P.fuel}) dep_all(g, P.other);
+    for (int g : P.other) dep_all(g, P.all);
   };
-  if (top >= 0) body_deps(top, top_rest, 1, 1);
-  if (bottom >= 0) body_deps(bottom, bottom_rest, N - 1, N);
-  for (Group& g : groups)
-    if (g.deps.empty()) g.deps.push_back(static_cast<int>(&g - groups.data()));
+  if (top >= 0) body_deps(top_parts, 1, 1);
+  if (bottom >= 0) body_deps(bottom_parts, N - 1, N);
+  // Every row sees its own unknown: the Newton matrix's diagonal is in the pattern even where J's is zero.
+  for (Group& g : groups) {
+    const int self = static_cast<int>(&g - groups.data());
+    if (std::find(g.deps.begin(), g.deps.end(), self) == g.deps.end()) g.deps.push_back(self);
+  }
   for (const Group& g : groups)
     for (int d : g.deps) {
       kl_ = std::max(kl_, (g.end - 1) - groups[d].begin);

@@ -59,30 +59,32 @@ Esdirk32::Esdirk32(int n, double rtol, double atol)
     : rtol_(rtol),
       atol_(atol),
       newton_tol_(std::max(10.0 * std::numeric_limits<double>::epsilon() / rtol, std::min(0.03, std::sqrt(rtol)))),
-      base_(n), z_(n), fz_(n), del_(n), w_(n), err_(n), mag_(n), mag_new_(n) {
+      base_(n), z_(n), fz_(n), del_(n), w_(n), wn_(n), err_(n), mag_(n), mag_new_(n) {
   for (auto& k : k_) k.resize(n);
 }
 
-double Esdirk32::wnorm(const Eigen::VectorXd& v) const {
-  return std::sqrt((v.array() * w_.array()).square().sum() / static_cast<double>(std::max<Eigen::Index>(1, v.size())));
+double Esdirk32::wnorm(const Eigen::VectorXd& v, const Eigen::VectorXd& w) {
+  return std::sqrt((v.array() * w.array()).square().sum() / static_cast<double>(std::max<Eigen::Index>(1, v.size())));
 }
 
 void Esdirk32::set_weights(const OdeSystem& sys, const Eigen::VectorXd& x) {
   sys.magnitudes(x, mag_);
   w_ = 1.0 / (atol_ + rtol_ * mag_.array());
+  sys.newton_magnitudes(x, mag_new_);  // mag_new_ as scratch: the step's end sets it again
+  wn_ = 1.0 / (atol_ + rtol_ * mag_new_.array());
 }
 
 double Esdirk32::initial_step(OdeSystem& sys, double t, const Eigen::VectorXd& x, const Eigen::VectorXd& f0,
                               double h_max) {
   set_weights(sys, x);
-  const double d0 = wnorm(x), d1 = wnorm(f0);
+  const double d0 = wnorm(x, w_), d1 = wnorm(f0, w_);
   double h0 = (d0 < 1e-5 || d1 < 1e-5) ? 1e-6 : 0.01 * d0 / d1;
   h0 = std::min(h0, h_max);
   z_ = x + h0 * f0;
   sys.derivative(t + h0, z_, fz_);
   ++sys.evaluations;
   del_ = fz_ - f0;
-  const double d2 = wnorm(del_) / h0;
+  const double d2 = wnorm(del_, w_) / h0;
   const double big = std::max(d1, d2);
   const double h1 = big <= 1e-15 ? std::max(1e-6, 1e-3 * h0) : std::pow(0.01 / big, 1.0 / 3.0);
   return std::min({100.0 * h0, h1, h_max});
@@ -97,7 +99,7 @@ bool Esdirk32::newton(OdeSystem& sys, double t, double gh) {
     del_ = base_ + gh * fz_ - z_;
     sys.newton_solve(del_);
     z_ += del_;
-    const double nd = wnorm(del_);
+    const double nd = wnorm(del_, wn_);
     if (!std::isfinite(nd)) return false;
     if (it > 0) {
       const double theta = nd / prev;
@@ -114,6 +116,29 @@ bool Esdirk32::newton(OdeSystem& sys, double t, double gh) {
     }
   }
   return false;
+}
+
+void Esdirk32::predict(const Eigen::Ref<const Eigen::VectorXd>& x, double h, int i) {
+  if (i == 1) {  // the cubic through the last step's ends, extrapolated; else the first slope's Euler step
+    if (prev_valid_)
+      hermite(x_prev_, f_prev_, x, k_[0], h_prev_, 1.0 + kC[1] * h / h_prev_, z_);
+    else
+      z_ = x + (kC[1] * h) * k_[0];
+    return;
+  }
+  // Within the step: x plus the integral from 0 to c_i of the polynomial through the slopes k_j at c_j,
+  // j < i (line through two, parabola through three), an interpolation where the extrapolation of the last
+  // step's cubic reached past this step's start.
+  const double c = kC[i], c1 = kC[1];
+  if (i == 2) {
+    z_ = x + (h * c) * k_[0] + (h * c * c / (2.0 * c1)) * (k_[1] - k_[0]);
+    return;
+  }
+  const double c2 = kC[2];
+  auto integral = [c](double a, double b) { return c * c * c / 3.0 - (a + b) * c * c / 2.0 + a * b * c; };
+  const double w0 = integral(c1, c2) / (c1 * c2), w1 = integral(0.0, c2) / (c1 * (c1 - c2)),
+               w2 = integral(0.0, c1) / (c2 * (c2 - c1));
+  z_ = x + (h * w0) * k_[0] + (h * w1) * k_[1] + (h * w2) * k_[2];
 }
 
 bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, double h, const Eigen::VectorXd& f0,
@@ -143,11 +168,7 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
   for (int i = 1; i < 4; ++i) {
     base_ = x;
     for (int j = 0; j < i; ++j) base_ += (h * kA[i][j]) * k_[j];
-    // Predictor: the cubic through the last step's ends, extrapolated; else the previous stage's slope.
-    if (prev_valid_)
-      hermite(x_prev_, f_prev_, x, f0, h_prev_, 1.0 + kC[i] * h / h_prev_, z_);
-    else
-      z_ = base_ + gh * k_[i - 1];
+    predict(x, h, i);
     sys.newton_at(t + kC[i] * h, z_);  // the kept J follows the stage, not only the step's start
     if (!newton(sys, t + kC[i] * h, gh)) {
       ++stats_.newton_failures;
@@ -171,7 +192,7 @@ bool Esdirk32::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x,
   sys.newton_solve(err_);
   sys.magnitudes(z_, mag_new_);
   w_ = 1.0 / (atol_ + rtol_ * mag_.array().max(mag_new_.array()));
-  double err = wnorm(err_);
+  double err = wnorm(err_, w_);
   if (!std::isfinite(err)) err = 1e10;
   double fac = 0.9 * std::pow(std::max(err, 1e-10), -1.0 / 3.0);
   if (err <= 1.0) {

@@ -32,6 +32,11 @@ class OdeSystem {
   virtual void magnitudes(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> m) const {
     m = x.cwiseAbs();
   }
+  /// The sizes against which the Newton iterations' corrections are measured (their convergence test, with
+  /// the same tolerances): the error test's magnitudes unless the system knows better.
+  virtual void newton_magnitudes(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> m) const {
+    magnitudes(x, m);
+  }
   long evaluations = 0;
 };
 
@@ -102,8 +107,10 @@ struct StepStats {
 /// 2003): four stages, the first explicit (f at the step's start), three implicit with the same diagonal
 /// gamma = 0.4358665..., L-stable, stiffly accurate (the last stage is the solution), third order with an
 /// embedded second-order solution for error control. Each implicit stage is solved by a simplified Newton
-/// iteration with (I - gamma h J) from the system, started from the cubic through the last step's ends;
-/// J is re-evaluated only when the iterations slow down or fail (then also at the next 4 steps' starts),
+/// iteration with (I - gamma h J) from the system, the first implicit stage started from the cubic through
+/// the last step's ends, the later two from this step's earlier slopes (x plus the integral of the line or
+/// parabola through them: an interpolation, where the cubic extrapolated; 12 % fewer evaluations in the
+/// coupled default, 16 % in the trials' figure 8); J is re-evaluated only when the iterations slow down or fail (then also at the next 4 steps' starts),
 /// and the system is told each stage's predictor so that it can carry a kept J along an exact symmetry,
 /// up to 10 iterations a stage, each stage's iterations stopped when their estimated error is below
 /// min(0.03, sqrt(rtol)) of the error tolerance (Hairer & Wanner's choice in RADAU5; 0.01 at the default
@@ -143,10 +150,11 @@ class Esdirk32 {
   StepStats stats_;
   double h_prev_ = 0.0, h_cap_ = 0.0;  ///< h_cap_: steps held below a size Newton failed at (grows 2 % a step)
   double t_cap_ = 0.0;                 ///< end of the failed step: past it, h_cap_ grows 50 % a step
-  Eigen::VectorXd k_[4], base_, z_, fz_, del_, w_, err_, x_prev_, f_prev_, mag_, mag_new_;
-  void set_weights(const OdeSystem& sys, const Eigen::VectorXd& x);  ///< w_ from x's magnitudes, into mag_
+  Eigen::VectorXd k_[4], base_, z_, fz_, del_, w_, wn_, err_, x_prev_, f_prev_, mag_, mag_new_;
+  void set_weights(const OdeSystem& sys, const Eigen::VectorXd& x);  ///< w_, wn_ from x's magnitudes, into mag_
+  void predict(const Eigen::Ref<const Eigen::VectorXd>& x, double h, int i);  ///< z_: stage i's first iterate
   bool newton(OdeSystem& sys, double t, double gh);
-  double wnorm(const Eigen::VectorXd& v) const;
+  static double wnorm(const Eigen::VectorXd& v, const Eigen::VectorXd& w);
 };
 
 }  // namespace towsim

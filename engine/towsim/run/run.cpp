@@ -56,6 +56,9 @@ class CoupledSystem : public OdeSystem {
   void magnitudes(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> mag) const override {
     state_magnitudes(m_, x, mag);
   }
+  void newton_magnitudes(const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> mag) const override {
+    towsim::newton_magnitudes(m_, x, mag);
+  }
 
  private:
   const Model& m_;
