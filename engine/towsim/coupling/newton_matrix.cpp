@@ -232,14 +232,14 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
 
   auto turn_body = [&](const BodySlots& B) {
     if (!B.present()) return;
-    turned_.push_back({B.pose, B.pose + 1, false});
-    turned_.push_back({B.pose + 3, B.pose + 6, true});  // (w, z) and (x, y) of q_z(angle) q
-    turned_.push_back({B.pose + 4, B.pose + 5, true});
+    turned_.push_back({B.pose, B.pose + 1});
+    turned_half_.push_back({B.pose + 3, B.pose + 6});  // (w, z) and (x, y) of q_z(angle) q
+    turned_half_.push_back({B.pose + 4, B.pose + 5});
   };
   turn_body(L.top);
   for (int j = 1; j <= nf; ++j) {
-    turned_.push_back({L.joint(j), L.joint(j) + 1, false});
-    turned_.push_back({L.joint(j) + 3, L.joint(j) + 4, false});
+    turned_.push_back({L.joint(j), L.joint(j) + 1});
+    turned_.push_back({L.joint(j) + 3, L.joint(j) + 4});
   }
   turn_body(L.bottom);
 
@@ -263,7 +263,16 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
       kept_state_.push_back(i);
       kept_red_.push_back(red_[pos_state_[i]]);
     }
-  moved_end_.assign(eliminated_.size(), 0);
+  // The rows that a joint's three position columns reach (one list for the three: a group's columns
+  // share their rows), as reduced indices.
+  for (std::size_t k = 0; k < eliminated_.size(); k += 3) {
+    for (const auto& [lo, hi] : rows_[pos_state_[eliminated_[k].first]])
+      for (int i = lo; i < hi; ++i)
+        if (red_[i] >= 0) moved_row_.push_back(red_[i]);
+    moved_end_.push_back(static_cast<int>(moved_row_.size()));
+  }
+  moved_value_.assign(3 * moved_row_.size(), 0.0);
+  moved_scaled_.assign(3 * moved_row_.size(), 0.0);
   partner_.assign(nr_, -1);
   for (const auto& [p, v] : eliminated_) partner_[red_[pos_state_[v]]] = pos_state_[p];
   for (int c = 0; c < nr_; ++c)
@@ -351,24 +360,17 @@ int NewtonMatrix::evaluate(double t, const Eigen::Ref<const Eigen::VectorXd>& x,
     for (int c = 0; c < nc; ++c) colour_columns(t, colours_[c], w0);
   else
     loop_->run(nc, [&](int c, int member) { colour_columns(t, colours_[c], work_[member]); });
-  // The eliminated columns' entries in the kept rows, column by column, for the solves' right-hand side:
-  // the Newton matrix's entry (i, p) is gh * (+-J(i, p)) off the diagonal (+ in a constraint row), so the
-  // signed J(i, p) is kept once per Jacobian and the solve multiplies it by gh.
-  moved_row_.clear();
-  moved_value_.clear();
-  for (std::size_t k = 0; k < eliminated_.size(); ++k) {
-    const int p = pos_state_[eliminated_[k].first];
-    for (const auto& [lo, hi] : rows_[p])
-      for (int i = lo; i < hi; ++i) {
-        if (red_[i] < 0) continue;
-        const double j = jac_[jac_offset(i, p)];
-        if (j != 0.0) {
-          moved_row_.push_back(red_[i]);
-          moved_value_.push_back(is_constraint_[i] ? j : -j);
-        }
+  // The eliminated columns' entries in the kept rows, joint by joint, three to a row (x, y, z): the Newton
+  // matrix's entry (i, p) is gh * (+-J(i, p)) off the diagonal (+ in a constraint row), so the signed
+  // J(i, p) is kept once per Jacobian and the solve multiplies it by gh.
+  for (std::size_t k = 0, e = 0; k < eliminated_.size(); k += 3)
+    for (const int stop = moved_end_[k / 3]; static_cast<int>(e) < stop; ++e) {
+      const int i = aug_of_red_[moved_row_[e]];
+      for (int c = 0; c < 3; ++c) {
+        const double j = jac_[jac_offset(i, pos_state_[eliminated_[k + c].first])];
+        moved_value_[3 * e + c] = is_constraint_[i] ? j : -j;
       }
-    moved_end_[k] = static_cast<int>(moved_row_.size());
-  }
+    }
   return 2 + nc;
 }
 
@@ -402,11 +404,15 @@ void NewtonMatrix::turn_to(double t, const Eigen::Ref<const Eigen::VectorXd>& x)
 }
 
 void NewtonMatrix::rotate(Eigen::Ref<Eigen::VectorXd> v, double sign) const {
-  for (const Pair& p : turned_) {
-    const double cc = p.half ? cos_half_ : cos_, ss = sign * (p.half ? sin_half_ : sin_), a = v[p.i], b = v[p.j];
-    v[p.i] = cc * a - ss * b;
-    v[p.j] = ss * a + cc * b;
-  }
+  auto turn = [&v](const std::vector<Pair>& pairs, double cc, double ss) {
+    for (const Pair& p : pairs) {
+      const double a = v[p.i], b = v[p.j];
+      v[p.i] = cc * a - ss * b;
+      v[p.j] = ss * a + cc * b;
+    }
+  };
+  turn(turned_, cos_, sign * sin_);
+  turn(turned_half_, cos_half_, sign * sin_half_);
 }
 
 void NewtonMatrix::solve(Eigen::Ref<Eigen::VectorXd> rhs) {
@@ -414,11 +420,14 @@ void NewtonMatrix::solve(Eigen::Ref<Eigen::VectorXd> rhs) {
   br_.setZero();  // the constraint rows' right-hand side is zero
   const int nk = static_cast<int>(kept_state_.size());
   for (int q = 0; q < nk; ++q) br_[kept_red_[q]] = rhs[kept_state_[q]];
-  // dr = b_r + gh dv: the position columns move to the right-hand side with b_r.
-  int e = 0;
-  for (std::size_t k = 0; k < eliminated_.size(); ++k) {
-    const double bp = rhs[eliminated_[k].first];
-    for (; e < moved_end_[k]; ++e) br_[moved_row_[e]] -= moved_scaled_[e] * bp;
+  // dr = b_r + gh dv: the position columns move to the right-hand side with b_r, a joint's three at a time.
+  std::size_t e = 0;
+  for (std::size_t k = 0; k < eliminated_.size(); k += 3) {
+    const double b0 = rhs[eliminated_[k].first], b1 = rhs[eliminated_[k + 1].first], b2 = rhs[eliminated_[k + 2].first];
+    for (const std::size_t stop = static_cast<std::size_t>(moved_end_[k / 3]); e < stop; ++e) {
+      const double* v = &moved_scaled_[3 * e];
+      br_[moved_row_[e]] -= v[0] * b0 + v[1] * b1 + v[2] * b2;
+    }
   }
   lu_.solve(br_);
   for (int q = 0; q < nk; ++q) rhs[kept_state_[q]] = br_[kept_red_[q]];

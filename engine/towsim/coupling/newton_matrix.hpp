@@ -87,9 +87,9 @@ class NewtonMatrix {
   std::vector<char> is_constraint_;           ///< per augmented index
   struct Pair {
     int i, j;
-    bool half;  ///< a quaternion's pair, turned by half the angle
   };
-  std::vector<Pair> turned_;  ///< state pairs that the yaw rotation turns
+  std::vector<Pair> turned_;       ///< state pairs that the yaw rotation turns
+  std::vector<Pair> turned_half_;  ///< a quaternion's pairs, turned by half the angle
   double heading_ = 0.0;      ///< the system's heading where the Jacobian was evaluated [rad]
   double delta_ = 0.0;        ///< the heading change since, which the solves turn by [rad]
   double cos_ = 1.0, sin_ = 0.0, cos_half_ = 1.0, sin_half_ = 0.0;  ///< of delta_ and delta_ / 2
@@ -105,8 +105,9 @@ class NewtonMatrix {
   std::vector<int> partner_;                      ///< per reduced index: the position its column takes in, or -1
   std::vector<std::pair<int, int>> eliminated_;   ///< state indices (position, velocity) of each joint component
   std::vector<int> kept_state_, kept_red_;        ///< the states that are factored, and their reduced indices
-  // The eliminated columns' entries in the kept rows, for the right-hand side: over gh (+-J, set by
-  // evaluate()) and times the factored gh (set by factor()); column k's are [moved_end_[k - 1], moved_end_[k]).
+  // The eliminated columns' entries in the kept rows, for the right-hand side: the rows (reduced indices)
+  // that each joint's position columns reach (joint m's are [moved_end_[m - 1], moved_end_[m])), and per row the three
+  // columns' entries over gh (+-J, set by evaluate()) and times the factored gh (set by factor()).
   std::vector<int> moved_end_, moved_row_;
   std::vector<double> moved_value_, moved_scaled_;
   struct Fill {

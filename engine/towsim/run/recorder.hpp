@@ -77,7 +77,11 @@ class Recorder {
     std::vector<double> times;
     OutputSpan span() const { return {t, h, x0, f0, x1, f1, times}; }
   };
-  static constexpr std::size_t kMaxQueued = 16;  ///< steps' spans waiting at most (then the run waits)
+  /// Steps' spans waiting at most (then the run waits). The recorder is the slower thread in steady tow
+  /// (steps of seconds, tens of samples each) and the steps' thread in transients, so the queue carries
+  /// the samples of the steady stretches into the transients: 16 spans held the coupled default's two
+  /// threads to 1.33x one thread, 256 give 1.47x. 4 n doubles a span (11 kB for the coupled default).
+  static constexpr std::size_t kMaxQueued = 256;
   std::thread worker_;
   std::mutex mu_;
   std::condition_variable cv_;
