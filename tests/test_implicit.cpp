@@ -588,7 +588,7 @@ TEST_CASE("esdirk3 runs the coupled default without a Newton failure where its l
 // Each implicit stage's Newton iterations start from a predictor and stop at 1 % of the tolerance in the
 // Newton weights. In the coupled default: 3.16 iterations a stage with every stage started from the last
 // step's cubic and componentwise weights; 2.90 with the later two stages started from this step's slopes;
-// 2.89 with the vector-length Newton weights alone; 2.31 with both (newton_magnitudes).
+// 2.62 with the vector-length Newton weights alone (newton_magnitudes); 2.31 with both.
 TEST_CASE("esdirk3 solves the coupled default's stages in few Newton iterations", "[implicit]") {
   const Model m = load("default.yaml", {});
   const RunResult r = run_simulation(m, initial_state(m));
