@@ -9,6 +9,11 @@ foreach(src ${TOWSIM_BENCH_SOURCES})
 endforeach()
 # SUNDIALS ARKODE against esdirk3 (docs/implicit.md): only where libsundials-dev is installed, which the
 # project does not depend on.
+foreach(found TOWSIM_ARKODE_INCLUDE TOWSIM_ARKODE_LIB TOWSIM_NVECSERIAL_LIB)
+  if(${found} AND NOT EXISTS "${${found}}")  # found once, removed since: look again
+    unset(${found} CACHE)
+  endif()
+endforeach()
 find_path(TOWSIM_ARKODE_INCLUDE arkode/arkode_arkstep.h)
 find_library(TOWSIM_ARKODE_LIB sundials_arkode)
 find_library(TOWSIM_NVECSERIAL_LIB sundials_nvecserial)
