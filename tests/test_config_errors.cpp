@@ -471,7 +471,7 @@ simulation: {duration_s: 10}
     REQUIRE(ps.size() == 1);
     CHECK(ps[0].file == bad);
     CHECK(ps[0].value == (dir.path / "cables/nowhere.yaml").lexically_normal().string());
-    CHECK_THAT(ps[0].message, Contains("cannot open file"));
+    CHECK_THAT(ps[0].message, Contains("cannot open the configuration file (not found)"));
   }
 }
 

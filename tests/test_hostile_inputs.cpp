@@ -117,7 +117,7 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
   const std::vector<Case> corpus = {
       {"zero.yaml", "include: /dev/zero\n", 2, "'/dev/zero': not a regular file"},
       {"dir.yaml", "include: " + d.path.string() + "\n", 2, "not a regular file"},
-      {"missing.yaml", "include: nowhere.yaml\n", 2, "cannot open file (not found)"},
+      {"missing.yaml", "include: nowhere.yaml\n", 2, "cannot open the configuration file (not found)"},
       {"self.yaml", "include: self.yaml\n", 2, "includes nest deeper than 16"},
       {"dup.yaml", "include: " + kCfg + "\ncable: {links: 10}\ncable: {links: 20}\n", 2,
        "dup.yaml:3: key 'cable': duplicate key (first given at line 2)"},

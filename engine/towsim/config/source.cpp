@@ -1,12 +1,12 @@
 #include "towsim/config/source.hpp"
 
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 
 #include <yaml-cpp/eventhandler.h>
 
 #include "towsim/config/error.hpp"
+#include "towsim/io/bounded_file.hpp"
 
 namespace towsim::config {
 namespace fs = std::filesystem;
@@ -105,22 +105,9 @@ YAML::Node parse(const std::string& text, const std::string& name) {
 }  // namespace
 
 std::string read_config_file(const std::string& path, const std::string& referrer, const std::string& key) {
-  // Only regular files of bounded size: /dev/zero, a FIFO or a directory would hang or mislead.
-  std::error_code ec;
-  const auto st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) throw ConfigError({{referrer, 0, key, path, "cannot open file (not found)"}});
-  if (!fs::is_regular_file(st)) throw ConfigError({{referrer, 0, key, path, "not a regular file"}});
-  const auto size = fs::file_size(path, ec);
-  if (ec) throw ConfigError({{referrer, 0, key, path, "cannot read the file size: " + ec.message()}});
-  if (size > kMaxConfigBytes)
-    throw ConfigError({{referrer, 0, key, path,
-                        "file is " + std::to_string(size) + " bytes; configuration files are limited to " +
-                            std::to_string(kMaxConfigBytes) + " bytes"}});
-  std::ifstream in(path);
-  if (!in) throw ConfigError({{referrer, 0, key, path, "cannot open file"}});
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
+  io::BoundedFile f = io::read_bounded_file(path, kMaxConfigBytes, "configuration file");
+  if (!f.problem.empty()) throw ConfigError({{referrer, 0, key, path, f.problem}});
+  return std::move(f.text);
 }
 
 namespace {

@@ -1,24 +1,17 @@
 #include "towsim/io/csv_file.hpp"
 
-#include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
+
+#include "towsim/io/bounded_file.hpp"
 
 namespace towsim::io {
 
 std::vector<CsvLine> read_csv_file(const std::string& path, std::uintmax_t max_bytes, const std::string& what) {
-  std::error_code ec;
-  const auto st = std::filesystem::status(path, ec);
-  if (ec || !std::filesystem::exists(st)) throw std::runtime_error(path + ": cannot open the " + what + " (not found)");
-  if (!std::filesystem::is_regular_file(st)) throw std::runtime_error(path + ": not a regular file");
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec || size > max_bytes)
-    throw std::runtime_error(path + ": " + (ec ? "cannot read its size" : std::to_string(size) + " bytes") + "; " + what +
-                             "s are limited to " + std::to_string(max_bytes) + " bytes");
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot open the " + what);
+  const BoundedFile f = read_bounded_file(path, max_bytes, what);
+  if (!f.problem.empty()) throw std::runtime_error(path + ": " + f.problem);
   std::vector<CsvLine> lines;
+  std::istringstream in(f.text);
   std::string line;
   for (int no = 1; std::getline(in, line); ++no) {
     if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
