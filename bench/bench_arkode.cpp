@@ -35,12 +35,12 @@ namespace {
 using Map = Eigen::Map<Eigen::VectorXd>;
 
 struct Problem {
-  explicit Problem(const Model& model) : m(model), s(model), nm(model), x(model.layout.size) {}
+  explicit Problem(const Model& model) : m(model), s(model), nm(model), xdot(model.layout.size) {}
   const Model& m;
   Scratch s;
   NewtonMatrix nm;
   void* ark = nullptr;
-  Eigen::VectorXd x;
+  Eigen::VectorXd xdot;  ///< for the samples' evaluations
   long setups = 0, solves = 0, factorizations = 0, jacobian_evals = 0, jacobian_step = 0, conv_fails_seen = 0;
   bool valid = false;
   double gamma = -1.0;
@@ -136,7 +136,7 @@ Outcome run_arkode(const Model& m, double rtol, double atol, bool tuned) {
   long k_out = 0;
   double t = 0.0;
   auto sample = [&](double ts, const Eigen::Ref<const Eigen::VectorXd>& xs) {
-    calc_derivative(m, ts, xs, p.s, p.x);
+    calc_derivative(m, ts, xs, p.s, p.xdot);
     o.peak_tension = std::max(o.peak_tension, p.s.tow_force_n.norm());
     o.peak_depth = std::max(o.peak_depth, p.s.bottom.pose.r_o.z());
     o.drift = std::max(o.drift, link_drift(m, ts, xs));
@@ -218,9 +218,9 @@ int main() {
         continue;
       }
       std::printf("    %-34s %7.0fx real time (%.3f s) steps %5ld err-fail %3ld conv-fail %3ld f evals %6ld (+ %ld in %ld "
-                  "Jacobians) lu %4ld solves %6ld | peak T %+.4f %% peak depth %+.4f %% link drift %.1e\n",
+                  "Jacobians) Newton iterations %6ld lu %4ld solves %6ld | peak T %+.4f %% peak depth %+.4f %% link drift %.1e\n",
                   what, m.sim.duration / best.wall, best.wall, best.steps, best.error_fails, best.conv_fails, best.rhs,
-                  best.jacobian_evals, best.setups, best.factorizations, best.solves,
+                  best.jacobian_evals, best.setups, best.iterations, best.factorizations, best.solves,
                   100.0 * (best.peak_tension - Tr) / Tr, 100.0 * (best.peak_depth - zr) / zr, best.drift);
     }
   }

@@ -233,6 +233,15 @@ TEST_CASE("esdirk3 Newton matrix: a body's internal states share the Jacobian's 
   CHECK(NewtonMatrix(load("prescribed.yaml")).colours() <= 34);
 }
 
+// The split knows every kind of body state of the present layouts; a state of another kind would get a
+// wrong pattern, so it is refused rather than guessed (here the tow vehicle's fuel slot unnamed).
+TEST_CASE("esdirk3 Newton matrix: a body state of no known kind is refused", "[implicit]") {
+  Model m = load("default.yaml");
+  REQUIRE(m.layout.top.fuel >= 0);
+  m.layout.top.fuel = -1;
+  CHECK_THROWS_WITH(NewtonMatrix(m), Catch::Matchers::Contains("is of no kind its pattern knows"));
+}
+
 namespace {
 
 struct Errors {

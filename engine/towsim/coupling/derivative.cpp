@@ -168,14 +168,22 @@ void project_state(const Model& m, double t, Eigen::Ref<Eigen::VectorXd> x) {
   x.segment<3>(o + 7) -= p.R.transpose() * (along * d);
 }
 
-void state_magnitudes(const Model& m, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> mag) {
-  mag = x.cwiseAbs();
-  if (m.top.type != CableEnd::Type::vehicle) return;
-  const BodySlots& b = m.layout.top;
+namespace {
+
+// A body's servo rates at least their rate limits.
+void at_least_rate_limits(const BodySlots& b, const std::vector<LiftingSurface>& surfaces,
+                          Eigen::Ref<Eigen::VectorXd> mag) {
   for (int k = 0; k < b.surfaces; ++k) {
     const int o = b.actuator(k) + 1;
-    mag[o] = std::max(mag[o], m.top.vehicle.surfaces[k].actuator.rate_limit);
+    mag[o] = std::max(mag[o], surfaces[k].actuator.rate_limit);
   }
+}
+
+}  // namespace
+
+void state_magnitudes(const Model& m, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> mag) {
+  mag = x.cwiseAbs();
+  if (m.top.type == CableEnd::Type::vehicle) at_least_rate_limits(m.layout.top, m.top.vehicle.surfaces, mag);
 }
 
 void newton_magnitudes(const Model& m, const Eigen::Ref<const Eigen::VectorXd>& x, Eigen::Ref<Eigen::VectorXd> mag) {
@@ -195,10 +203,7 @@ void newton_magnitudes(const Model& m, const Eigen::Ref<const Eigen::VectorXd>& 
       vector_length(b->pose + 10);
     }
   if (m.bottom.type == CableEnd::Type::towfish && L.bottom.present())
-    for (int k = 0; k < L.bottom.surfaces; ++k) {
-      const int o = L.bottom.actuator(k) + 1;
-      mag[o] = std::max(mag[o], m.bottom.towfish.surfaces[k].actuator.rate_limit);
-    }
+    at_least_rate_limits(L.bottom, m.bottom.towfish.surfaces, mag);
 }
 
 double mechanical_energy(const Model& m, double t, const Eigen::Ref<const Eigen::VectorXd>& x) {

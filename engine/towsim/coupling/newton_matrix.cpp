@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/coupling/end.hpp"
@@ -59,23 +61,19 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
   //   control         <- pose, control, guidance      guidance <- pose, guidance
   //   engine          <- pose, engine                 tanks <- tanks        fuel <- pose, engine, fuel
   // and the end link's constraint sees the tow point's acceleration: the groups that the pose rows see. A
-  // state of no known kind depends on, and is seen by, the whole block. 39 evaluations per Jacobian for
-  // the coupled default, where the body as a pose and one more group took 52, and one group 55.
+  // body state of no kind listed here is a layout this pattern does not know, and refused (a wrong pattern
+  // would slow every Newton iteration unseen). 39 evaluations per Jacobian for the coupled default, where
+  // the body as a pose and one more group took 52, and one group 55.
   const bool split = N > 0;
   struct Parts {
     int pose = -1, control = -1, engine = -1, tanks = -1, fuel = -1, guidance = -1;
-    std::vector<int> deflection, rate, other;
-    std::vector<int> all;
+    std::vector<int> deflection, rate;
   };
   auto add_body = [&](const BodySlots& B, Parts& P) {
     if (!B.present()) return -1;
-    if (!split) {
-      P.pose = add_states(B.begin, B.end);
-      P.all = {P.pose};
-      return P.pose;
-    }
+    if (!split) return P.pose = add_states(B.begin, B.end);
     auto add = [&](int slot, int size, int& group) {
-      if (slot >= 0 && size > 0) P.all.push_back(group = add_states(slot, slot + size));
+      if (slot >= 0 && size > 0) group = add_states(slot, slot + size);
     };
     // In state order, so that the block stays contiguous in the augmented order.
     for (int i = B.begin; i < B.end;) {
@@ -107,10 +105,7 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
         add(B.guidance, StateLayout::kGuidanceSize, P.guidance);
         i += StateLayout::kGuidanceSize;
       } else {
-        int g = -1;
-        add(i, 1, g);
-        P.other.push_back(g);
-        i += 1;
+        throw std::logic_error("NewtonMatrix: body state " + std::to_string(i) + " is of no kind its pattern knows");
       }
     }
     return P.pose;
@@ -165,7 +160,6 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
     // What the tow point's acceleration, and so the pose rows, see.
     std::vector<int> dynamics = {P.pose, P.engine, P.tanks, P.fuel};
     dynamics.insert(dynamics.end(), P.deflection.begin(), P.deflection.end());
-    dynamics.insert(dynamics.end(), P.other.begin(), P.other.end());
     dynamics.erase(std::remove(dynamics.begin(), dynamics.end(), -1), dynamics.end());
     dep_all(P.pose, dynamics);
     dep_joints(groups[P.pose], joint_next, joint_next);
@@ -174,15 +168,12 @@ NewtonMatrix::NewtonMatrix(const Model& m) : m_(m) {
     for (std::size_t k = 0; k < P.rate.size(); ++k) {
       dep(P.deflection[k], {P.rate[k]});
       dep(P.rate[k], {P.pose, P.control, P.guidance, P.deflection[k], P.rate[k]});
-      dep_all(P.rate[k], P.other);
     }
     dep(P.control, {P.pose, P.control, P.guidance});
     dep(P.guidance, {P.pose, P.guidance});
     dep(P.engine, {P.pose, P.engine});
     dep(P.tanks, {P.tanks});
     dep(P.fuel, {P.pose, P.engine, P.fuel});
-    for (int g : {P.control, P.guidance, P.engine, P.tanks, P.fuel}) dep_all(g, P.other);
-    for (int g : P.other) dep_all(g, P.all);
   };
   if (top >= 0) body_deps(top_parts, 1, 1);
   if (bottom >= 0) body_deps(bottom_parts, N - 1, N);

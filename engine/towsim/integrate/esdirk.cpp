@@ -59,7 +59,7 @@ Esdirk32::Esdirk32(int n, double rtol, double atol)
     : rtol_(rtol),
       atol_(atol),
       newton_tol_(std::max(10.0 * std::numeric_limits<double>::epsilon() / rtol, std::min(0.03, std::sqrt(rtol)))),
-      base_(n), z_(n), fz_(n), del_(n), w_(n), wn_(n), err_(n), mag_(n), mag_new_(n) {
+      base_(n), z_(n), fz_(n), del_(n), w_(n), wn_(n), err_(n), mag_(n), mag_new_(n), newton_mag_(n) {
   for (auto& k : k_) k.resize(n);
 }
 
@@ -70,8 +70,8 @@ double Esdirk32::wnorm(const Eigen::VectorXd& v, const Eigen::VectorXd& w) {
 void Esdirk32::set_weights(const OdeSystem& sys, const Eigen::VectorXd& x) {
   sys.magnitudes(x, mag_);
   w_ = 1.0 / (atol_ + rtol_ * mag_.array());
-  sys.newton_magnitudes(x, mag_new_);  // mag_new_ as scratch: the step's end sets it again
-  wn_ = 1.0 / (atol_ + rtol_ * mag_new_.array());
+  sys.newton_magnitudes(x, newton_mag_);
+  wn_ = 1.0 / (atol_ + rtol_ * newton_mag_.array());
 }
 
 double Esdirk32::initial_step(OdeSystem& sys, double t, const Eigen::VectorXd& x, const Eigen::VectorXd& f0,

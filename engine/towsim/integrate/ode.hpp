@@ -110,10 +110,11 @@ struct StepStats {
 /// iteration with (I - gamma h J) from the system, the first implicit stage started from the cubic through
 /// the last step's ends, the later two from this step's earlier slopes (x plus the integral of the line or
 /// parabola through them: an interpolation, where the cubic extrapolated; 12 % fewer evaluations in the
-/// coupled default, 16 % in the trials' figure 8); J is re-evaluated only when the iterations slow down or fail (then also at the next 4 steps' starts),
-/// and the system is told each stage's predictor so that it can carry a kept J along an exact symmetry,
+/// coupled default, 16 % in the trials' figure 8); J is re-evaluated only when the iterations slow down or
+/// fail (then also at the next 4 steps' starts), and the system is told each stage's predictor so that it
+/// can carry a kept J along an exact symmetry,
 /// up to 10 iterations a stage, each stage's iterations stopped when their estimated error is below
-/// min(0.03, sqrt(rtol)) of the error tolerance (Hairer & Wanner's choice in RADAU5; 0.01 at the default
+/// min(0.03, sqrt(rtol)) of the tolerance in the system's Newton magnitudes (OdeSystem::newton_magnitudes) (Hairer & Wanner's choice in RADAU5; 0.01 at the default
 /// rtol 1e-4), and the matrix refactored only when
 /// gamma h changes (the step is kept when the controller would change it by less than 20 %). A Newton
 /// failure with a fresh J halves the step and holds later steps below 3/4 of the failed one, a bound that
@@ -150,7 +151,7 @@ class Esdirk32 {
   StepStats stats_;
   double h_prev_ = 0.0, h_cap_ = 0.0;  ///< h_cap_: steps held below a size Newton failed at (grows 2 % a step)
   double t_cap_ = 0.0;                 ///< end of the failed step: past it, h_cap_ grows 50 % a step
-  Eigen::VectorXd k_[4], base_, z_, fz_, del_, w_, wn_, err_, x_prev_, f_prev_, mag_, mag_new_;
+  Eigen::VectorXd k_[4], base_, z_, fz_, del_, w_, wn_, err_, x_prev_, f_prev_, mag_, mag_new_, newton_mag_;
   void set_weights(const OdeSystem& sys, const Eigen::VectorXd& x);  ///< w_, wn_ from x's magnitudes, into mag_
   void predict(const Eigen::Ref<const Eigen::VectorXd>& x, double h, int i);  ///< z_: stage i's first iterate
   bool newton(OdeSystem& sys, double t, double gh);
