@@ -6,7 +6,8 @@ Usage: /usr/bin/python3 postprocess/figures.py FILE.h5 [-o DIR] [--case K]... [-
 Writes into DIR (default results/figures):
   fig2-survey.png          the paper's Fig. 2: the preview-mode survey of CONFIG (towsim preview)
   fig3-case<K>.png         the paper's Fig. 3 of study case K (re-run by towsim case and towsim run, which
-                           give the heading, position and waypoints a study does not keep); of a run file:
+                           give the heading, position and waypoints a study does not keep); a case that is
+                           a sea-trials case: fig3-trials-case<N>.png, N as in Table 1; of a run file:
                            fig3-<file name>.png
   trials-comparison.png    predicted against trials per Table 1 quantity, with the numbers it shows in
   trials-comparison.csv    (towsim table FILE --trials --csv), for a study over the trials inputs
@@ -123,12 +124,17 @@ def case_title(study, case, trials_case):
     return f"Fig. 3: study {name}, case {case}{trials}: {status}\n{factors}"
 
 
+def case_figure_name(case, trials_case):
+    """Named by the trials case where there is one (Table 1's numbers, 1 to 12), else by the study case."""
+    return f"fig3-trials-case{trials_case}.png" if trials_case is not None else f"fig3-case{case}.png"
+
+
 def study_case_figure(program, study, case, trials_case, out, work):
     with h5py.File(study, "r") as f:
         row = list(f["case"][:]).index(case)
         status, reason = f["results/status"].asstr()[row], f["results/reason"].asstr()[row]
     if status in ("error", "infeasible"):
-        print(f"skipped fig3-case{case}.png: case {case} has no time histories ({status}: {reason})")
+        print(f"skipped {case_figure_name(case, trials_case)}: case {case} has no time histories ({status}: {reason})")
         return
     config, run = os.path.join(work, f"case{case}.yaml"), os.path.join(work, f"case{case}.h5")
     towsim(program, "case", study, str(case), stdout=config)
@@ -139,7 +145,8 @@ def study_case_figure(program, study, case, trials_case, out, work):
             raise
     check_rerun(study, case, run)
     data = time_histories.read_run(run)
-    save(time_histories.draw(data, case_title(study, case, trials_case)), os.path.join(out, f"fig3-case{case}.png"))
+    save(time_histories.draw(data, case_title(study, case, trials_case)),
+         os.path.join(out, case_figure_name(case, trials_case)))
 
 
 def run_figure(run, out):
@@ -160,7 +167,7 @@ def study_case_job(args):
         study_case_figure(*args)
         return None
     except (Failure, time_histories.MissingData, ValueError, OSError) as e:
-        return f"fig3-case{args[2]}.png: {e}"
+        return f"{case_figure_name(args[2], args[3])}: {e}"
 
 
 def study_cases(study, chosen):

@@ -63,11 +63,13 @@ output: {{rate_hz: 2}}
 out = os.path.join(WORK, "study.h5")
 run(TOWSIM, "study", study, "-o", out, "-q")
 
-# A study: Fig. 2, Fig. 3 of both cases, the trials comparison (case 1 plotted, case 2 withheld).
+# A study: Fig. 2, Fig. 3 of both cases, the trials comparison (case 1 plotted, case 2 withheld). The
+# study's cases 0 and 1 are trials cases 1 and 2, and their figures are named as Table 1 numbers them.
 drawn = os.path.join(WORK, "study-figures")
 r = run(TOWSIM, "figures", out, "-o", drawn)
-for name in ("fig2-survey.png", "fig3-case0.png", "fig3-case1.png", "trials-comparison.png"):
+for name in ("fig2-survey.png", "fig3-trials-case1.png", "fig3-trials-case2.png", "trials-comparison.png"):
     check_png(os.path.join(drawn, name))
+assert not os.path.exists(os.path.join(drawn, "fig3-case0.png"))
 with open(os.path.join(drawn, "trials-comparison.csv")) as f:
     rows = f.read().splitlines()
 assert rows[0] == "quantity,label,table,compare,units,case,study_case,status,trials,towsim,simrms", rows[0]
