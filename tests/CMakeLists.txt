@@ -43,6 +43,8 @@ if(TOWSIM_PYTHON_PACKAGE AND NOT TOWSIM_SANITIZE)
 endif()
 towsim_python_test("python: heat maps and run panels label units, reductions, failures and the turn" test_plots.py
                    ${CMAKE_SOURCE_DIR})
+towsim_python_test("python: trials_consistency names the pairs of cases no variant can meet together" test_trials_consistency.py
+                   ${CMAKE_SOURCE_DIR} ${TOWSIM_PY_WORK})
 towsim_python_test("python: towsim figures draws Fig. 2, Fig. 3, the trials comparison and the uncertainty bands; a missing channel is named"
                    test_figures.py $<TARGET_FILE:towsim> ${CMAKE_SOURCE_DIR} ${TOWSIM_PY_WORK})
 # Hidden [.long] test cases (not discovered above) run as one ctest test with the label "long":

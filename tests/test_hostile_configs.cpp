@@ -170,6 +170,8 @@ TEST_CASE("hostile configurations: counts and sizes that are NaN, infinite, huge
        "figure8.waypoint_spacing_m': the pattern would have more than 1000000 waypoints"},
       {check(kFigure8, {"vehicle.guidance.figure8.turn_diameter_m=0"}), 2,
        "key 'vehicle.guidance.figure8.turn_diameter_m' = '0': must be > 0"},
+      {check(kFigure8, {"vehicle.guidance.figure8.loop_angle_deg=180"}), 2,
+       "key 'vehicle.guidance.figure8.loop_angle_deg' = '180': must be in [200, 360]"},
   };
   towsim::test::expect_all(corpus);
 }

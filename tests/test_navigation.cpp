@@ -271,6 +271,63 @@ TEST_CASE("per-phase summary equals a hand computation on a synthetic history", 
   CHECK(std::isnan(summarize(m, r).values[0]));
 }
 
+TEST_CASE("figure 8: loops of less than a circle join on the crossing leg, which crosses the leg's line halfway",
+          "[navigation][figure8]") {
+  for (const double loop_deg : {360.0, 300.0, 270.0, 200.0})
+    for (const double sign : {1.0, -1.0}) {
+      INFO("loop " << loop_deg << " deg, first turn " << (sign > 0 ? "starboard" : "port"));
+      Figure8 f;
+      f.turn_diameter = 250.0;
+      f.leg_length = 400.0;
+      f.heading = 0.4;
+      f.first_turn_sign = sign;
+      f.spacing = 10.0;
+      f.loop_angle = loop_deg * kPi / 180.0;
+      f.start = Eigen::Vector2d(30.0, -20.0);
+      const std::vector<Waypoint> w = figure8_waypoints(f);
+      // In the leg's frame: along (x), to starboard (y); the first loop's centre at (400, sign R).
+      const Eigen::Vector2d h(std::cos(f.heading), std::sin(f.heading)), n(-h.y(), h.x());
+      const double R = 125.0, phi = f.loop_angle;
+      std::vector<Eigen::Vector2d> q;
+      for (const Waypoint& p : w) q.push_back({(Eigen::Vector2d(p.x, p.y) - f.start).dot(h), (Eigen::Vector2d(p.x, p.y) - f.start).dot(n)});
+      // The crossing leg's half length, from the loop's end (1 - cos phi) R off the line at heading phi.
+      const double half = loop_deg < 360.0 ? R * (1.0 - std::cos(phi)) / -std::sin(phi) : 0.0;
+      const Eigen::Vector2d c1(400.0, sign * R), d(std::cos(sign * phi), std::sin(sign * phi));
+      const Eigen::Vector2d b = c1 + sign * R * Eigen::Vector2d(std::sin(sign * phi), -std::cos(sign * phi));
+      const Eigen::Vector2d m = b + half * d, c2 = 2.0 * m - c1;
+      CHECK(m.y() == Approx(0.0).margin(1e-9));  // the crossing leg crosses the leg's line
+      double gap = 0.0;
+      int after = 0;
+      for (std::size_t i = 0; i < w.size(); ++i) {
+        if (i > 0) gap = std::max(gap, (q[i] - q[i - 1]).norm());
+        const double on_c1 = std::abs((q[i] - c1).norm() - R), on_c2 = std::abs((q[i] - c2).norm() - R);
+        const Eigen::Vector2d rel = q[i] - m;
+        const double on_cross = std::abs(rel.x() * d.y() - rel.y() * d.x());
+        if (w[i].turn == 1) CHECK(std::min(on_c1, on_cross) < 1e-6);
+        if (w[i].turn == 2) CHECK(std::min(on_c2, on_cross) < 1e-6);
+        if (w[i].turn == 0) CHECK(q[i].y() == Approx(0.0).margin(1e-6));  // both legs on the line
+        if (w[i].turn == 0 && i > 0 && w[i - 1].turn == 2) ++after;
+        if (w[i].turn != 0 && on_cross < 1e-6 && std::min(on_c1, on_c2) > 1e-6)
+          CHECK(w[i].turn == (rel.dot(d) <= 1e-9 ? 1 : 2));  // half of the crossing leg to each turn
+      }
+      CHECK(gap <= f.spacing + 1e-9);
+      CHECK(after == 1);  // one leg out, after turn 2
+      // The exit leg leaves on the line, heading the leg's way, from the second loop's end 2 m - (400, 0).
+      const Eigen::Vector2d exit_start = 2.0 * m - Eigen::Vector2d(400.0, 0.0);
+      std::size_t k = 0;
+      while (w[k].turn != 2) ++k;
+      while (w[k].turn == 2) ++k;
+      CHECK((q[k - 1] - exit_start).norm() < 1e-6);
+      CHECK((q.back() - exit_start).x() == Approx(400.0).margin(1e-6));
+      // Turn 1's loop ends at b, where the crossing leg (or, after a full circle, turn 2) begins: the heading
+      // has turned by the loop angle there.
+      std::size_t e = 0;
+      while (w[e].turn != 1) ++e;
+      while (w[e + 1].turn == 1 && std::abs((q[e + 1] - c1).norm() - R) < 1e-6) ++e;
+      CHECK((q[e] - b).norm() < 1e-6);
+    }
+}
+
 TEST_CASE("preview: a survey's geometry holds exactly, interleaved lanes keep the minimum turn diameter",
           "[navigation][preview]") {
   Survey s;

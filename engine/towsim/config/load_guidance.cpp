@@ -118,6 +118,7 @@ void read_guidance(Section g, Vehicle& v) {
       f8.leg_length = f.number("leg_length_m", Limits::positive());
       f8.first_turn_sign = side_sign(f, "direction");
       f8.spacing = f.number("waypoint_spacing_m", 10.0, Limits::positive());
+      f8.loop_angle = f.number("loop_angle_deg", 360.0, Limits::closed(200.0, 360.0)) * kDeg;
       f8.heading = gd.heading;
       try {
         gd.waypoints = figure8_waypoints(f8);

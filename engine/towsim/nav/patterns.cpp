@@ -129,10 +129,20 @@ std::vector<Waypoint> figure8_waypoints(const Figure8& f) {
   const double R = 0.5 * f.turn_diameter;
   Path p(f.start, f.spacing);
   p.line(f.start + f.leg_length * h, 0);
-  const V2 cross = p.at();
-  p.arc(cross + f.first_turn_sign * R * n, f.first_turn_sign * 2.0 * kPi, 1);
-  p.arc(cross - f.first_turn_sign * R * n, -f.first_turn_sign * 2.0 * kPi, 2);
-  p.line(cross + f.leg_length * h, 0);
+  const V2 a = p.at();
+  const double s = f.first_turn_sign, phi = f.loop_angle;
+  p.arc(a + s * R * n, s * phi, 1);
+  // The crossing leg is the circles' inner tangent through the leg's line at m, half of it to each turn: the
+  // first loop ends (1 - cos phi) R to the side of the line, heading phi off it. A full loop leaves none.
+  const V2 d = rotate(h, s * phi), b = p.at();
+  const double half = phi < 2.0 * kPi ? R * (1.0 - std::cos(phi)) / -std::sin(phi) : 0.0;
+  const V2 m = b + half * d;
+  if (half > 0.0) {
+    p.line(m, 1);
+    p.line(m + half * d, 2);
+  }
+  p.arc(p.at() - s * R * starboard(d), -s * phi, 2);
+  p.line(p.at() + f.leg_length * h, 0);
   return p.waypoints();
 }
 

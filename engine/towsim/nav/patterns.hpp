@@ -1,7 +1,9 @@
 // Generated maneuvers as waypoint lists (model/guidance.hpp), every waypoint tagged with the turn its line
 // belongs to (0 on a straight leg):
-//   figure8  the trials maneuver: a straight leg, a full circle one way, a full circle the other way
-//            (turns 1 and 2, meeting at the leg's end), and the same leg again
+//   figure8  the trials maneuver: a straight leg, a loop one way, a loop the other way (turns 1 and 2) and
+//            the same leg again. Loops of a full circle meet at the leg's end; a loop of less (over 180 deg)
+//            ends on a crossing leg, the circles' inner tangent, which crosses the leg's line halfway and
+//            belongs half to each turn, and the second loop leaves on the leg's line
 //   survey   preview mode's minehunting pattern (the paper's Fig. 2): parallel lanes of the swath length at
 //            the lane spacing, flown in alternate directions from lane 0. Where adjacent lanes are closer
 //            than the minimum turn diameter allows, the lanes are interleaved: the order has the fewest lane
@@ -25,6 +27,7 @@ struct Figure8 {
   double leg_length = 1000.0;       ///< straight leg before (and after) the turns [m]
   double heading = 0.0;             ///< of the leg [rad]
   double first_turn_sign = 1.0;     ///< +1: the first circle to starboard
+  double loop_angle = 2.0 * 3.14159265358979323846;  ///< heading change of each loop, in (pi, 2 pi] [rad]
   double spacing = 10.0;            ///< waypoint spacing [m]
   Eigen::Vector2d start = Eigen::Vector2d::Zero();
 };

@@ -1,0 +1,131 @@
+#!/usr/bin/python3
+"""Which of issue 8's per-case targets a family of model variants can meet together, pair by pair.
+
+Usage: /usr/bin/python3 postprocess/trials_consistency.py VARIANT.csv [VARIANT.csv ...] [--quantity Q ...]
+Each VARIANT.csv is `towsim table STUDY --trials --csv` of one variant of the model (a --set of a
+parameter, a switch of a mechanism): the same trials cases, other predictions.
+
+For a target "every case within a tolerance" (TOLERANCE of trials_comparison.py), two published cases i and
+j are both met only if towsim's predictions keep to the trials' difference within the two windows:
+  absolute tolerance d:  p_i - p_j <= (t_i + d) - (t_j - d)
+  relative tolerance e:  p_i / p_j <= t_i (1 + e) / (t_j (1 - e))   (magnitudes, all of one sign)
+A pair that breaks this in every variant is out of reach of the family: no variant meets both cases, and
+the breach says how far the variants' ordering of the two cases is from the trials'. The largest set of
+cases with no such pair bounds how many cases any one variant of the family could meet (a necessary
+condition: a set it names is not thereby met).
+
+Prints, per quantity, each pair out of reach (the trials' values, the bound, the variants' range) and the
+largest compatible set. Exit 0 when it printed; 1 on a bad file. Python's standard library only.
+"""
+import argparse
+import csv
+import itertools
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from trials_comparison import TOLERANCE, read_rows  # noqa: E402
+from units import display  # noqa: E402
+
+
+def _number(cell):
+    return float(cell) if cell.strip() else math.nan
+
+
+def read_variant(path, units):
+    """{quantity: {case: (trials, towsim)}} for the published cases that the study ran and that ended ok;
+    each quantity's SI units go into `units`."""
+    out = {}
+    for r in read_rows(path):
+        if r["quantity"] not in TOLERANCE or not r["study_case"].strip() or r["status"] != "ok":
+            continue
+        units[r["quantity"]] = r["units"]
+        trials, towsim = _number(r["trials"]), _number(r["towsim"])
+        if math.isfinite(trials) and math.isfinite(towsim):
+            out.setdefault(r["quantity"], {})[int(r["case"])] = (trials, towsim)
+    return out
+
+
+def pair_margin(kind, tol, ti, tj, pi, pj):
+    """How far the prediction pair (pi, pj) is past the largest p_i - p_j (or p_i / p_j) that lets both
+    cases meet their windows: > 0 means the pair cannot both be met; in the quantity's units (absolute) or
+    as a ratio minus one (relative)."""
+    if kind == "absolute":
+        return (pi - pj) - ((ti + tol) - (tj - tol))
+    if min(ti, tj, pi, pj) <= 0.0:
+        return -math.inf  # a relative window of a value of either sign bounds no ratio
+    return (pi / pj) / ((ti * (1.0 + tol)) / (tj * (1.0 - tol))) - 1.0
+
+
+def out_of_reach(variants, quantity):
+    """[(i, j, trials_i, trials_j, least margin over the variants, [p_i - p_j or p_i / p_j per variant])]
+    for the ordered pairs that every variant breaks, and the cases common to all variants."""
+    kind, tol = TOLERANCE[quantity]
+    tables = [v.get(quantity, {}) for v in variants]
+    cases = sorted(set.intersection(*(set(t) for t in tables))) if tables else []
+    pairs = []
+    for i, j in itertools.permutations(cases, 2):
+        ti, tj = tables[0][i][0], tables[0][j][0]
+        margins = [pair_margin(kind, tol, ti, tj, t[i][1], t[j][1]) for t in tables]
+        if min(margins) > 0.0:
+            seen = [(t[i][1] - t[j][1]) if kind == "absolute" else t[i][1] / t[j][1] for t in tables]
+            pairs.append((i, j, ti, tj, min(margins), seen))
+    return pairs, cases
+
+
+def largest_compatible(cases, pairs):
+    """The largest subset of cases that contains no pair out of reach (brute force: 8 published cases)."""
+    bad = {frozenset((i, j)) for i, j, *_ in pairs}
+    for size in range(len(cases), 0, -1):
+        for subset in itertools.combinations(cases, size):
+            if not any(frozenset(p) in bad for p in itertools.combinations(subset, 2)):
+                return list(subset)
+    return []
+
+
+def report(variants, units, quantities, out=sys.stdout):
+    for q in quantities:
+        kind, tol = TOLERANCE[q]
+        pairs, cases = out_of_reach(variants, q)
+        shown, scale = display(units.get(q, ""), "paper")
+        if kind == "absolute":
+            rule = f"within {tol * scale:g} {shown}: p_i - p_j <= (t_i - t_j) + {2 * tol * scale:g} {shown}"
+        else:
+            rule = f"within {tol:.0%}: p_i / p_j <= (t_i / t_j) x {(1 + tol) / (1 - tol):.4f}"
+        print(f"{q} ({rule}); {len(variants)} variants, published cases {cases}", file=out)
+        for i, j, ti, tj, margin, seen in pairs:
+            if kind == "absolute":
+                need = (ti - tj + 2 * tol) * scale
+                got = f"{min(seen) * scale:.2f} to {max(seen) * scale:.2f} {shown}"
+                print(f"  cases {i}, {j}: trials {ti * scale:.2f} and {tj * scale:.2f} {shown}; needs "
+                      f"p_{i} - p_{j} <= {need:.2f}, the variants give {got} (short by {margin * scale:.2f})",
+                      file=out)
+            else:
+                need = ti * (1 + tol) / (tj * (1 - tol))
+                print(f"  cases {i}, {j}: trials {ti * scale:.4g} and {tj * scale:.4g} {shown}; needs "
+                      f"p_{i} / p_{j} <= {need:.3f}, the variants give {min(seen):.3f} to {max(seen):.3f} "
+                      f"({margin:+.1%} past it)", file=out)
+        best = largest_compatible(cases, pairs)
+        print(f"  at most {len(best)} of {len(cases)} cases can meet the target together in this family "
+              f"(one largest compatible set: {best})", file=out)
+
+
+def main(argv):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("variants", nargs="+", help="`towsim table STUDY --trials --csv` of each variant")
+    ap.add_argument("--quantity", action="append", choices=sorted(TOLERANCE),
+                    help="a quantity to check (default: every quantity with a per-case target)")
+    a = ap.parse_args(argv)
+    try:
+        units = {}
+        variants = [read_variant(p, units) for p in a.variants]
+    except (OSError, ValueError, csv.Error) as e:
+        print(f"trials_consistency: {e}", file=sys.stderr)
+        return 1
+    report(variants, units, a.quantity or [q for q in TOLERANCE])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv[1:]))
