@@ -92,7 +92,7 @@ def report(variants, units, quantities, out=sys.stdout):
         if kind == "absolute":
             rule = f"within {tol * scale:g} {shown}: p_i - p_j <= (t_i - t_j) + {2 * tol * scale:g} {shown}"
         else:
-            rule = f"within {tol:.0%}: p_i / p_j <= (t_i / t_j) x {(1 + tol) / (1 - tol):.4f}"
+            rule = f"within {100 * tol:g} %: p_i / p_j <= (t_i / t_j) x {(1 + tol) / (1 - tol):.4f}"
         print(f"{q} ({rule}); {len(variants)} variants, published cases {cases}", file=out)
         for i, j, ti, tj, margin, seen in pairs:
             if kind == "absolute":

@@ -18,13 +18,13 @@ parameters:
   # trials' rpm, speed and tension, put through the open-water curves, give the most consistent RMV
   # resistance there (docs/calibration.md); started at 1.0, BOBYQA stops in a worse local minimum.
   - {key: vehicle.propulsion.propeller.wageningen_b.pitch_ratio, initial: 1.1, lower: 0.8, upper: 1.4}
-# Level flight only: the steady tow is what these parameters set. The turn extremes (minimum tension and
-# towfish speed, RMV roll) are left out of the fit and checked as predictions (docs/calibration.md).
-# sigma: the trials scatter of a level value (about 3 % in tension, speed and RMV depth, 1 % in rpm).
   # How much steady plane angle the depth loop's integral may hold (its anti-windup limit). The trials RMV
   # ran deeper the heavier the tow (3.1 m at 600 lb to 3.65 m at 3 100 lb, set point 3.0 m): an autopilot
   # that trims out every load would hold 3.0 m.
   - {key: vehicle.control.depth.integrator_limit_deg, initial: 3.0, lower: 0.05, upper: 20.0}
+# Level flight only: the steady tow is what these parameters set. The turn extremes (minimum tension and
+# towfish speed, RMV roll) are left out of the fit and checked as predictions (docs/calibration.md).
+# sigma: the trials scatter of a level value (about 3 % in tension, speed and RMV depth, 1 % in rpm).
 targets:
   - {quantity: tension_top_level, sigma: 0.03}
   - {quantity: speed_level, sigma: 0.03}
