@@ -2,8 +2,9 @@
 # 2437 rpm (about 10 kn), hull depth set point 3.0 m, towing the Aurora towfish at 100 m on 250 m of faired
 # cable; a steady tow, then one 250 m diameter turn to starboard. The prescribed tow point (the infinitely
 # large tow vehicle) stays a choice: configs/prescribed.yaml. The parameters fitted to the sea trials
-# (cable drag, RMV drag, engine installation efficiency) come from the calibration file; without that line
-# the estimates of the part files apply (docs/calibration.md).
+# (cable drag, RMV drag, propeller pitch ratio, depth-loop gain and ballast, with the depth loop's integral
+# off) come from the calibration file; without that line the estimates of the part files apply
+# (docs/calibration.md).
 name: default-coupled-turn
 calibration: calibration/trials-1998.yaml
 top_end: {type: vehicle}

@@ -18,10 +18,16 @@ parameters:
   # trials' rpm, speed and tension, put through the open-water curves, give the most consistent RMV
   # resistance there (docs/calibration.md); started at 1.0, BOBYQA stops in a worse local minimum.
   - {key: vehicle.propulsion.propeller.wageningen_b.pitch_ratio, initial: 1.1, lower: 0.8, upper: 1.4}
-  # How much steady plane angle the depth loop's integral may hold (its anti-windup limit). The trials RMV
-  # ran deeper the heavier the tow (3.1 m at 600 lb to 3.65 m at 3 100 lb, set point 3.0 m): an autopilot
-  # that trims out every load would hold 3.0 m.
-  - {key: vehicle.control.depth.integrator_limit_deg, initial: 3.0, lower: 0.05, upper: 20.0}
+  # The depth loop's proportional gain and the fixed ballast. The trials RMV ran deeper the heavier the tow
+  # (3.1 m at 600 lb to 3.65 m at 3 100 lb, set point 3.0 m), and rose in the turns by about as much as the
+  # tow load fell: a steady depth error in proportion to the load, the mark of a depth loop without
+  # integral action (fixed below). The gain sets how far the RMV sinks per unit of down force; the ballast
+  # (mass at the fixed CG; the trials' ballast was set by hand and not logged) where it floats under none.
+  - {key: vehicle.control.depth.kp, initial: 0.4, lower: 0.05, upper: 2.0}
+  - {key: vehicle.mass.fixed_mass_kg, initial: 4650, lower: 4300, upper: 5000}
+# Settings the fit is made with and that the calibration file carries: the depth loop without integral.
+fixed:
+  - {key: vehicle.control.depth.ki, value: 0}
 # Level flight only: the steady tow is what these parameters set. The turn extremes (minimum tension and
 # towfish speed, RMV roll) are left out of the fit and checked as predictions (docs/calibration.md).
 # sigma: the trials scatter of a level value (about 3 % in tension, speed and RMV depth, 1 % in rpm).
@@ -30,4 +36,4 @@ targets:
   - {quantity: speed_level, sigma: 0.03}
   - {quantity: rpm_level, sigma: 0.01}
   - {quantity: rmv_depth_level, sigma: 0.03}
-optimizer: {max_evaluations: 60, xtol_rel: 2e-3}
+optimizer: {max_evaluations: 100, xtol_rel: 2e-3}

@@ -91,6 +91,44 @@ TEST_CASE("calibrate: the fit recovers the parameters that made the measurements
   CHECK(src.file_of("cable.loading.normal_drag_coeff") == d / "fitted.yaml");
 }
 
+TEST_CASE("calibrate: a fixed setting is applied to every evaluation and written into the calibration file",
+          "[calibrate]") {
+  TempDir d("calibrate-fixed");
+  const std::string header = "case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint,tension_level_trials_lb,vdt_speed_level_trials_mps\n";
+  const std::string path = synthetic_setup(d, header + "1,60,150,250,2200,1,1\n2,100,250,250,2437,1,1\n");
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  // Without the cable's tangential drag the level tension falls (docs/calibration.md: by 8 to 30 %).
+  const std::string fixed_path = d.file("cal-fixed.yaml", text + "fixed:\n  - {key: cable.loading.tangential_drag_coeff, value: 0}\n");
+  const calibrate::CalibrationDef plain = calibrate::load_calibration(path), fixed = calibrate::load_calibration(fixed_path);
+  REQUIRE(fixed.fixed.size() == 1);
+  CHECK(fixed.fixed[0].key == "cable.loading.tangential_drag_coeff");
+  CHECK(fixed.fixed[0].value == "0");
+  const std::vector<double> x{0.45, 0.25};
+  calibrate::Calibrator a(plain, d / "work-a", 0, false), b(fixed, d / "work-b", 0, false);
+  const auto ra = a.evaluate(x, a.fit_cases()), rb = b.evaluate(x, b.fit_cases());
+  REQUIRE(ra.size() == 4);
+  REQUIRE(rb.size() == 4);
+  for (int c = 0; c < 2; ++c) {
+    INFO("case " << c + 1 << ": tension " << ra[2 * c].towsim << " N, with the fixed setting " << rb[2 * c].towsim << " N");
+    CHECK(rb[2 * c].towsim < 0.95 * ra[2 * c].towsim);
+  }
+  // The file carries the fixed value beside the fitted ones, and says which is which.
+  calibrate::FitResult f;
+  f.x = x;
+  f.initial = x;
+  f.std_error = {0.01, 0.01};
+  f.at_bound = {false, false};
+  f.cases = {1, 2};
+  calibrate::write_calibration_file(d / "fitted.yaml", fixed, f, "test");
+  std::ifstream out(d / "fitted.yaml");
+  const std::string written((std::istreambuf_iterator<char>(out)), std::istreambuf_iterator<char>());
+  CHECK_THAT(written, Catch::Contains("#   cable.loading.tangential_drag_coeff = 0 (fixed, not fitted)"));
+  const YAML::Node y = YAML::LoadFile(d / "fitted.yaml");
+  CHECK(y["cable"]["loading"]["tangential_drag_coeff"].as<double>() == 0.0);
+  CHECK(y["cable"]["loading"]["normal_drag_coeff"].as<double>() == Approx(0.45));
+}
+
 TEST_CASE("a killed calibration's scratch folder is removed by the next calibration, a live one's is kept",
           "[calibrate][cli]") {
   TempDir d("calibrate-scratch");
@@ -177,6 +215,10 @@ TEST_CASE("calibration definitions: one located error per mistake", "[calibrate]
              Catch::Contains("fitted twice"));
   CHECK_THAT(error_of(p + "targets:\n  - {quantity: tension_top_level, sigma: 0}\n"), Catch::Contains("sigma"));
   CHECK_THAT(error_of(p + t + "cases: [1, 1]\n"), Catch::Contains("distinct"));
+  CHECK_THAT(error_of(p + t + "fixed:\n  - {key: cable.loading.normal_drag_coeff, value: 0.3}\n"),
+             Catch::Contains("fixed.0.key") && Catch::Contains("both fitted and fixed"));
+  CHECK_THAT(error_of(p + t + "fixed:\n  - {key: vehicle.control.depth.ki}\n"), Catch::Contains("fixed.0.value"));
+  CHECK(error_of(p + t + "fixed:\n  - {key: vehicle.control.depth.ki, value: 0}\n") == "(accepted)");
   CHECK_THAT(error_of(p + t + "optimiser: {max_evaluations: 5}\n"), Catch::Contains("optimiser"));
   CHECK(error_of(p + t) == "(accepted)");
 }
@@ -186,23 +228,34 @@ TEST_CASE("the shipped calibration: made by studies/calibration.yaml, within its
   const auto def = calibrate::load_calibration(std::string(TOWSIM_SOURCE_DIR) + "/studies/calibration.yaml");
   const auto fit = config::Source::from_file(std::string(TOWSIM_CONFIG_DIR) + "/calibration/trials-1998.yaml");
   const auto dflt = config::Source::from_file(std::string(TOWSIM_CONFIG_DIR) + "/default.yaml");
-  for (const auto& p : def.parameters) {
-    INFO(p.key);
-    YAML::Node a = YAML::Clone(fit.root()), b = YAML::Clone(dflt.root());
+  const auto at = [](const config::Source& src, const std::string& key) {
+    YAML::Node n = YAML::Clone(src.root());
     std::size_t from = 0;
     for (;;) {
-      const auto dot = p.key.find('.', from);
-      const std::string part = p.key.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
-      a.reset(YAML::Node(a[part]));
-      b.reset(YAML::Node(b[part]));
-      if (dot == std::string::npos) break;
+      const auto dot = key.find('.', from);
+      n.reset(YAML::Node(n[key.substr(from, dot == std::string::npos ? std::string::npos : dot - from)]));
+      if (dot == std::string::npos) return n;
       from = dot + 1;
     }
+  };
+  for (const auto& p : def.parameters) {
+    INFO(p.key);
+    const YAML::Node a = at(fit, p.key), b = at(dflt, p.key);
     REQUIRE(a.IsScalar());
     CHECK(a.as<double>() >= p.lower);
     CHECK(a.as<double>() <= p.upper);
     CHECK(b.as<double>() == a.as<double>());
     CHECK(dflt.file_of(p.key).find("calibration/trials-1998.yaml") != std::string::npos);
+  }
+  // The fixed settings the fit was made with come with it.
+  REQUIRE(!def.fixed.empty());
+  for (const auto& f : def.fixed) {
+    INFO(f.key);
+    const YAML::Node a = at(fit, f.key);
+    REQUIRE(a.IsScalar());
+    CHECK(a.Scalar() == f.value);
+    CHECK(at(dflt, f.key).Scalar() == f.value);
+    CHECK(dflt.file_of(f.key).find("calibration/trials-1998.yaml") != std::string::npos);
   }
 }
 

@@ -157,8 +157,9 @@ TEST_CASE("a limit's rounded corner: continuous with a continuous slope, within 
 }
 
 TEST_CASE("esdirk3 holds a trimmed steady tow whose depth loop and governor sit at their limits", "[vehicle][control][implicit]") {
-  // 100 m on 160 m at 2600 rpm: power limited (the governor's rack at 1) and the RMV's depth loop at its
-  // calibrated integral limit, both with a steady error. With conditional integration the integrals' rates
+  // 100 m on 160 m at 2600 rpm: power limited (the governor's rack at 1) and the RMV's depth loop at an
+  // integral limit of 2.46 deg (the calibration's before 2026-12-18; the shipped depth loop has no integral
+  // now), both with a steady error. With conditional integration the integrals' rates
   // jumped there, and esdirk3 at its default tolerances needed about 190 steps in the first 5 s of this
   // tow and 10 000 in the 200 s default-study case (default-study case 29); on 2026-12-17 the same kind of
   // jump moved the level RMV depth of default-study case 33 by 0.4 m. Bounds: a steady tow needs no more
@@ -166,7 +167,8 @@ TEST_CASE("esdirk3 holds a trimmed steady tow whose depth loop and governor sit 
   // tow slowly) within 1 mm of RMV depth and 1e-5 of tension.
   const std::vector<std::string> sets{"vehicle.guidance.turn=null", "simulation.duration_s=120", "cable.length_m=160",
                                       "towfish.control.depth_setpoint_m=100", "vehicle.propulsion.governor.rpm_setpoint=2600",
-                                      "vehicle.fuel.fill=0.1", "vehicle.tanks.0.fill=0.8"};
+                                      "vehicle.fuel.fill=0.1", "vehicle.tanks.0.fill=0.8", "vehicle.control.depth.kp=0.15",
+                                      "vehicle.control.depth.ki=0.03", "vehicle.control.depth.integrator_limit_deg=2.46"};
   std::vector<std::string> implicit = sets;
   implicit.push_back("simulation.integrator=esdirk3");
   const Model m = load("default.yaml", implicit), ref = load("default.yaml", sets);
@@ -200,7 +202,9 @@ TEST_CASE("RMV alone: steady speed rises with rpm", "[vehicle]") {
 }
 
 TEST_CASE("RMV alone: depth and pitch return to their set points after a disturbance", "[vehicle][control]") {
-  const Model m = alone({"simulation.duration_s=90", "vehicle.guidance.turn=null"});
+  // The estimate's depth loop, with its integral: the calibrated one has none and holds a steady error.
+  const Model m = alone({"simulation.duration_s=90", "vehicle.guidance.turn=null", "vehicle.control.depth.kp=0.15",
+                         "vehicle.control.depth.ki=0.03"});
   Eigen::VectorXd x = trim(m).x;
   const int o = m.layout.top.pose;
   x[o + 2] += 0.4;  // 0.4 m deeper
@@ -213,6 +217,19 @@ TEST_CASE("RMV alone: depth and pitch return to their set points after a disturb
   // Bounds: 2 cm of depth and 0.1 deg of pitch after 90 s (the loops' settling time is about 30 s).
   CHECK(std::abs(channel(r, "rmv_depth").back() - 3.0) < 0.02);
   CHECK(std::abs(channel(r, "rmv_pitch").back()) < 0.1 * 3.14159265358979 / 180.0);
+  // The calibrated loop, without integral: back to the trim's depth, which misses the set point by the
+  // steady error that holds the planes' trim (kp e = the plane angle the buoyancy needs).
+  const Model p = alone({"simulation.duration_s=90", "vehicle.guidance.turn=null"});
+  REQUIRE(p.top.vehicle.loops[kChDepth].ki == 0.0);
+  const SteadyState ps = trim(p);
+  Eigen::VectorXd y = ps.x;
+  y[o + 2] += 0.4;
+  const RunResult rp = run_simulation(p, y);
+  REQUIRE(rp.status.code == RunStatus::Code::ok);
+  INFO("trim depth " << ps.vehicle.depth << " m, after 90 s " << channel(rp, "rmv_depth").back() << " m");
+  CHECK(std::abs(ps.vehicle.depth - 3.0) > 0.01);
+  CHECK(std::abs(channel(rp, "rmv_depth").back() - ps.vehicle.depth) < 0.02);
+  CHECK(std::abs(channel(rp, "rmv_pitch").back()) < 0.1 * 3.14159265358979 / 180.0);
 }
 
 TEST_CASE("limit: an infinitely heavy tow vehicle reproduces the prescribed tow point", "[vehicle][limit]") {
@@ -309,8 +326,9 @@ TEST_CASE("momentum: fluid loads and thrust off, the horizontal momentum of RMV 
 
 TEST_CASE("mast: released at rest, the vehicle heaves to the depth where the mast's buoyancy balances its weight",
           "[vehicle][hydrostatics]") {
-  // Mast and CG on the vertical through the centre of buoyancy (no pitch coupling), engine stopped.
-  Model m = alone({"vehicle.mast.x_m=0", "vehicle.mass.fixed_cg_m=[0, 0, 0.257]", "vehicle.tanks.0.position_m=[0, 0, 0.1]",
+  // Mast and CG on the vertical through the centre of buoyancy (no pitch coupling), engine stopped. The
+  // estimate's fixed mass (the calibrated ballast, 100 kg more, sinks the vehicle with both tanks full).
+  Model m = alone({"vehicle.mast.x_m=0", "vehicle.mass.fixed_mass_kg=4493", "vehicle.mass.fixed_cg_m=[0, 0, 0.257]", "vehicle.tanks.0.position_m=[0, 0, 0.1]",
                    "vehicle.tanks.1.position_m=[0, 0, 0.1]", "vehicle.tanks.0.fill=1", "vehicle.tanks.1.fill=1", "vehicle.fuel.position_m=[0, 0, 0.25]",
                    "vehicle.control.enabled=false", "vehicle.guidance.turn=null", "simulation.duration_s=1500",
                    "simulation.integrator=rk4", "simulation.step_s=0.1", "vehicle.propulsion.governor.kp_per_rpm=0",
@@ -330,6 +348,8 @@ TEST_CASE("mast: released at rest, the vehicle heaves to the depth where the mas
   const double l = (mass - m.env.rho * v.hull_volume) / (m.env.rho * v.mast.section_area);
   const double z_eq = l + 0.5 * v.hull.diameter;
   INFO("closed form " << z_eq << " m, simulated " << channel(r, "rmv_depth").back() << " m");
+  REQUIRE(l > 0.0);
+  REQUIRE(l < v.mast.height);  // the mast pierces the surface: there is an equilibrium to float at
   // 1 cm: the heave oscillation (period about 25 s) decays under cross-flow drag; 1500 s leave < 1 cm.
   CHECK(std::abs(channel(r, "rmv_depth").back() - z_eq) < 0.01);
 }
@@ -660,6 +680,12 @@ TEST_CASE("the coupled trim judges the towfish depth's reach at the speed the to
   } catch (const TrimError& e) {
     const std::string msg = e.what();
     INFO(msg);
-    CHECK(msg.find("140.00 m cannot be reached at 2.97 m/s") != std::string::npos);
+    // At the speed the vehicle settles to under this deeper tow: a little below the 108 m tow's.
+    const std::string lead = "140.00 m cannot be reached at ";
+    const auto at = msg.find(lead);
+    REQUIRE(at != std::string::npos);
+    const double speed = std::stod(msg.substr(at + lead.size()));
+    CHECK(speed < s.vehicle.speed);
+    CHECK(speed > s.vehicle.speed - 0.2);
   }
 }

@@ -105,8 +105,10 @@ int check_study_command(const std::string& file, const std::vector<std::string>&
 
 int check_calibration_command(const std::string& file, const std::vector<std::string>& sets, bool allow_large) {
   const calibrate::CalibrationDef c = calibrate::load_calibration(file);
-  // Its study's cases with every parameter at its initial value, then each parameter at its bounds.
+  // Its study's cases with the fixed settings and every parameter at its initial value, then each parameter
+  // at its bounds.
   std::vector<std::string> at_initial = sets;
+  for (const calibrate::FixedSetting& f : c.fixed) at_initial.push_back(f.key + "=" + f.value);
   for (const calibrate::Parameter& p : c.parameters) at_initial.push_back(p.key + "=" + json_number(p.initial));
   const ExpandedStudy s = expanded_study(c.study_path, at_initial);
   const config::Source base = config::Source::from_file(s.def.base_path);
@@ -127,7 +129,7 @@ int check_calibration_command(const std::string& file, const std::vector<std::st
       }
     }
   std::cout << file << ": ok (calibration " << c.name << ": " << c.parameters.size() << " parameters, valid at "
-            << "their initial values and bounds; " << c.targets.size() << " targets; study " << c.study_path << ")\n";
+            << "their initial values and bounds; " << c.fixed.size() << " fixed settings; " << c.targets.size() << " targets; study " << c.study_path << ")\n";
   return kOk;
 }
 

@@ -58,6 +58,13 @@ CalibrationDef load_calibration_string(const std::string& text, const std::strin
     p.finish();
     d.parameters.push_back(q);
   }
+  if (root.has("fixed"))
+    for (Section f : root.list("fixed")) {
+      FixedSetting q{f.text("key"), f.text("value")};
+      if (!keys.insert(q.key).second) f.problem("key", "is both fitted and fixed, or fixed twice");
+      f.finish();
+      d.fixed.push_back(q);
+    }
   std::set<std::string> names;
   for (const auto& q : study::trials_quantities()) names.insert(q.quantity);
   std::set<std::string> seen_targets;

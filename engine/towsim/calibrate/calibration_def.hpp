@@ -8,6 +8,8 @@
 //   cases: [1, 3, 4, 6, 7, 9, 10, 12]        # optional: the default is every case with measurements
 //   parameters:
 //     - {key: cable.loading.normal_drag_coeff, initial: 0.5, lower: 0.1, upper: 1.5}
+//   fixed:                                   # optional: settings the fit is made with, not fitted, and
+//     - {key: vehicle.control.depth.ki, value: 0}   # written into the calibration file beside the fit
 //   targets:                                 # a Table 1 quantity and its weight 1 / sigma
 //     - {quantity: tension_top_level, sigma: 0.03}    # relative for magnitudes (3 %)
 //     - {quantity: rmv_roll_turn_extreme, sigma: 3}   # in deg for angles (the table's unit)
@@ -23,6 +25,12 @@ struct Parameter {
   double initial = 0, lower = 0, upper = 0;
 };
 
+/// A setting applied to every case before the fit and written into the calibration file: a structural choice
+/// the fitted values depend on (a controller term switched off), not a parameter the fit moves.
+struct FixedSetting {
+  std::string key, value;
+};
+
 struct Target {
   std::string quantity;  ///< a Table 1 quantity (study::trials_quantities())
   double sigma = 0;      ///< relative (magnitudes) or in the table's unit (angles)
@@ -33,6 +41,7 @@ struct CalibrationDef {
   std::string study_path, inputs_csv, measurements_csv;  ///< resolved paths
   std::vector<int> cases;                                ///< trials case numbers to fit (empty: all published)
   std::vector<Parameter> parameters;
+  std::vector<FixedSetting> fixed;
   std::vector<Target> targets;
   int max_evaluations = 60;
   double xtol_rel = 1e-3;

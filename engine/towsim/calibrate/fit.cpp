@@ -129,6 +129,7 @@ std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const s
   }
   s.histories = false;
   std::vector<std::string> sets;
+  for (const FixedSetting& f : def_.fixed) sets.push_back(f.key + "=" + f.value);
   for (std::size_t j = 0; j < x.size(); ++j) sets.push_back(def_.parameters[j].key + "=" + number_text(x[j]));
   study::add_command_line_set(s, sets);
   study::ExecOptions o;

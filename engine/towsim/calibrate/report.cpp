@@ -21,6 +21,24 @@ std::string fmt(const char* f, double v) {
 
 std::string pad(const std::string& s, std::size_t w) { return s.size() >= w ? s : s + std::string(w - s.size(), ' '); }
 
+// root[a][b]...[z] = value for the key a.b...z, creating the mappings on the way.
+void put_nested(YAML::Node root, const std::string& key, const std::string& value) {
+  YAML::Node cur = root;
+  std::size_t from = 0;
+  for (;;) {
+    const auto dot = key.find('.', from);
+    const std::string part = key.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
+    if (dot == std::string::npos) {
+      cur[part] = value;
+      return;
+    }
+    if (!cur[part]) cur[part] = YAML::Node(YAML::NodeType::Map);
+    YAML::Node next = cur[part];
+    cur.reset(next);
+    from = dot + 1;
+  }
+}
+
 void print_residuals(std::ostream& os, const CalibrationDef& def, const FitResult& f) {
   os << "\nresiduals (towsim against trials; r in sigmas, before -> after)\n";
   os << pad("quantity", 24) << " case      trials  towsim before  towsim after   r before  r after  status\n";
@@ -66,6 +84,7 @@ void print_fit(std::ostream& os, const CalibrationDef& def, const FitResult& f) 
                   f.std_error[j], q.lower, q.upper, f.at_bound[j] ? "  AT BOUND" : "");
     os << buf;
   }
+  for (const FixedSetting& x : def.fixed) os << pad(x.key, 48) << " fixed at " << x.value << " (not fitted)\n";
   if (f.correlation.size() > 0 && def.parameters.size() > 1) {
     os << "\ncorrelation of the fitted parameters\n";
     for (std::size_t a = 0; a < def.parameters.size(); ++a) {
@@ -106,23 +125,9 @@ void print_leave_one_out(std::ostream& os, const CalibrationDef& def, const FitR
 void write_calibration_file(const std::string& path, const CalibrationDef& def, const FitResult& f,
                             const std::string& command) {
   YAML::Node root(YAML::NodeType::Map);
-  for (std::size_t j = 0; j < def.parameters.size(); ++j) {
-    const std::string& key = def.parameters[j].key;
-    YAML::Node cur = root;
-    std::size_t from = 0;
-    for (;;) {
-      const auto dot = key.find('.', from);
-      const std::string part = key.substr(from, dot == std::string::npos ? std::string::npos : dot - from);
-      if (dot == std::string::npos) {
-        cur[part] = fmt("%.4g", f.x[j]);  // (a plain scalar of four significant digits)
-        break;
-      }
-      if (!cur[part]) cur[part] = YAML::Node(YAML::NodeType::Map);
-      YAML::Node next = cur[part];
-      cur.reset(next);
-      from = dot + 1;
-    }
-  }
+  for (const FixedSetting& x : def.fixed) put_nested(root, x.key, x.value);
+  for (std::size_t j = 0; j < def.parameters.size(); ++j)
+    put_nested(root, def.parameters[j].key, fmt("%.4g", f.x[j]));  // (a plain scalar of four significant digits)
   YAML::Emitter e;
   e << root;
   const std::string tmp = path + ".tmp";
@@ -138,6 +143,7 @@ void write_calibration_file(const std::string& path, const CalibrationDef& def, 
       out << "#   " << def.parameters[j].key << " = " << fmt("%.4g", f.x[j]) << " +- " << fmt("%.2g", f.std_error[j])
           << " (initial " << fmt("%.4g", f.initial[j]) << ", range " << fmt("%.4g", def.parameters[j].lower) << " to "
           << fmt("%.4g", def.parameters[j].upper) << (f.at_bound[j] ? ", AT BOUND" : "") << ")\n";
+    for (const FixedSetting& x : def.fixed) out << "#   " << x.key << " = " << x.value << " (fixed, not fitted)\n";
     out << "# A configuration applies this file with `calibration: <this file>` (docs/calibration.md).\n"
         << e.c_str() << "\n";
     if (!out.flush()) throw std::runtime_error(path + ": write failed");

@@ -135,7 +135,7 @@ std::vector<Waypoint> figure8_waypoints(const Figure8& f) {
   // The crossing leg is the circles' inner tangent through the leg's line at m, half of it to each turn: the
   // first loop ends (1 - cos phi) R to the side of the line, heading phi off it. A full loop leaves none.
   const V2 d = rotate(h, s * phi), b = p.at();
-  const double half = phi < 2.0 * kPi ? R * (1.0 - std::cos(phi)) / -std::sin(phi) : 0.0;
+  const double half = phi < 2.0 * kPi - 1e-9 ? R * (1.0 - std::cos(phi)) / -std::sin(phi) : 0.0;
   const V2 m = b + half * d;
   if (half > 0.0) {
     p.line(m, 1);

@@ -18,9 +18,11 @@ namespace towsim {
 constexpr double kAntiWindupTracking = 1.0;  ///< T_t [s]
 
 /// dI/dt of an integral of gain ki whose term `demand` is clamped to `held`: the error, less the
-/// back-calculation of what the clamp cuts off (the rpm governor's rack uses it too).
+/// back-calculation of what the clamp cuts off (the rpm governor's rack uses it too). ki = 0 is a loop
+/// without integral: its state stays where it started (the trim's 0), where it would otherwise grow
+/// without bound under the loop's steady error and weigh in the step's error test for nothing.
 inline double back_calculated_rate(double error, double demand, double held, double ki) {
-  return ki == 0.0 ? error : error - (demand - held) / (ki * kAntiWindupTracking);
+  return ki == 0.0 ? 0.0 : error - (demand - held) / (ki * kAntiWindupTracking);
 }
 
 /// Half-width of a saturation's rounded corner, as a fraction of the limit.

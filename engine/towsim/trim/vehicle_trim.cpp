@@ -216,7 +216,9 @@ SteadyState trim_with_vehicle(const Model& m) {
     if (std::abs(need) > 1e-12 && (l.ki == 0.0 || std::abs(need) > l.integrator_limit))
       ss.warning += std::string(ss.warning.empty() ? "" : "; ") + "the vehicle's " +
                     (k == kChPitch ? "pitch" : "depth") + " loop holds its trim command of " +
-                    fmt(vt.channels[k] * 180.0 / kPi) + " deg beyond its integral limit, with a steady error: " +
+                    fmt(vt.channels[k] * 180.0 / kPi) +
+                    (l.ki == 0.0 ? " deg without integral (ki 0)" : " deg beyond its integral limit") +
+                    ", with a steady error: " +
                     (k == kChPitch ? "pitch " + fmt(vt.pitch * 180.0 / kPi) + " deg (set point " +
                                          fmt(v.pitch_setpoint * 180.0 / kPi) + ")"
                                    : "depth " + fmt(vt.depth) + " m (set point " + fmt(v.depth_setpoint) + ")");
