@@ -105,7 +105,7 @@ def report(variants, units, quantities, out=sys.stdout):
                 need = ti * (1 + tol) / (tj * (1 - tol))
                 print(f"  cases {i}, {j}: trials {ti * scale:.4g} and {tj * scale:.4g} {shown}; needs "
                       f"p_{i} / p_{j} <= {need:.3f}, the variants give {min(seen):.3f} to {max(seen):.3f} "
-                      f"({margin:+.1%} past it)", file=out)
+                      f"({margin:+.2%} past it)", file=out)
         best = largest_compatible(cases, pairs)
         print(f"  at most {len(best)} of {len(cases)} cases can meet the target together in this family "
               f"(one largest compatible set: {best})", file=out)

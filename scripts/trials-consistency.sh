@@ -22,7 +22,7 @@ variants=(
   "bg-reduced|vehicle.mass.fixed_cg_m.2=0.15"
   "full-fuel-empty-tanks|vehicle.fuel.fill=1.0 vehicle.tanks.0.fill=0 vehicle.tanks.1.fill=0"
   "no-roll-loop|vehicle.control.roll.kp=0 vehicle.control.roll.ki=0 vehicle.control.roll.kd=0"
-  "depth-loop-p-only|vehicle.control.depth.ki=0 vehicle.control.depth.kp=0.3"
+  "depth-integral-limited|vehicle.control.depth.kp=0.15 vehicle.control.depth.ki=0.03 vehicle.control.depth.integrator_limit_deg=2.46"
   "weak-yaw-loop|vehicle.control.yaw.kp=0.4 vehicle.control.yaw.kd=0.8"
   "slow-governor|vehicle.propulsion.governor.kp_per_rpm=0.0005 vehicle.propulsion.governor.ki_per_rpm_s=0.00005"
   "port-first|$f8.direction=port"
