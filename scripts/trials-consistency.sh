@@ -34,7 +34,7 @@ csvs=()
 for v in "${variants[@]}"; do
   name=${v%%|*} sets=${v#*|} args=()
   for s in $sets; do args+=(--set "$s"); done
-  "$build/towsim" study "$src/studies/table1.yaml" -q -o "$out/$name.h5" "${args[@]}"
+  "$build/towsim" study "$src/studies/table1.yaml" -q -o "$out/$name.h5" "${args[@]}" > "$out/$name.log"
   "$build/towsim" table "$out/$name.h5" --trials --csv > "$out/$name.csv"
   csvs+=("$out/$name.csv")
 done
