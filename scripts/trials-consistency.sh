@@ -25,7 +25,7 @@ variants=(
   "depth-integral-limited|vehicle.control.depth.kp=0.15 vehicle.control.depth.ki=0.03 vehicle.control.depth.integrator_limit_deg=2.46"
   "weak-yaw-loop|vehicle.control.yaw.kp=0.4 vehicle.control.yaw.kd=0.8"
   "slow-governor|vehicle.propulsion.governor.kp_per_rpm=0.0005 vehicle.propulsion.governor.ki_per_rpm_s=0.00005"
-  "port-first|$f8.direction=port"
+  "starboard-first|$f8.direction=starboard"
   "waypoints-50m|$f8.waypoint_spacing_m=50"
   "loops-300deg|$f8.loop_angle_deg=300"
   "loops-240deg|$f8.loop_angle_deg=240"
