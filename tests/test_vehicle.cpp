@@ -328,7 +328,8 @@ TEST_CASE("mast: released at rest, the vehicle heaves to the depth where the mas
           "[vehicle][hydrostatics]") {
   // Mast and CG on the vertical through the centre of buoyancy (no pitch coupling), engine stopped. The
   // estimate's fixed mass (the calibrated ballast, 100 kg more, sinks the vehicle with both tanks full).
-  Model m = alone({"vehicle.mast.x_m=0", "vehicle.mass.fixed_mass_kg=4493", "vehicle.mass.fixed_cg_m=[0, 0, 0.257]", "vehicle.tanks.0.position_m=[0, 0, 0.1]",
+  Model m = alone({"vehicle.mast.x_m=0", "vehicle.mass.fixed_mass_kg=4493", "vehicle.mass.fixed_cg_m=[0, 0, 0.257]",
+                   "vehicle.tanks.0.position_m=[0, 0, 0.1]",
                    "vehicle.tanks.1.position_m=[0, 0, 0.1]", "vehicle.tanks.0.fill=1", "vehicle.tanks.1.fill=1", "vehicle.fuel.position_m=[0, 0, 0.25]",
                    "vehicle.control.enabled=false", "vehicle.guidance.turn=null", "simulation.duration_s=1500",
                    "simulation.integrator=rk4", "simulation.step_s=0.1", "vehicle.propulsion.governor.kp_per_rpm=0",
