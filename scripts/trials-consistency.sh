@@ -1,14 +1,16 @@
 #!/bin/bash
 # The trials study under a family of model variants, then which published cases the family can meet
 # together for each per-case target (postprocess/trials_consistency.py, docs/calibration.md).
-# Usage: scripts/trials-consistency.sh [BUILD_DIR] [OUT_DIR]   (defaults build, results/consistency)
+# Usage: scripts/trials-consistency.sh [--check] [BUILD_DIR] [OUT_DIR]   (defaults build, results/consistency)
+#   --check: validate every variant (towsim check of the trials study with its settings) and stop.
 # Each variant changes one parameter or mechanism from the shipped calibration; the family spans the
 # fitted parameters' plausible ranges, the unlogged state (fuel, tanks, BG), the controllers and the
 # maneuver's unlogged details (turn direction, loop angle, waypoint spacing).
 set -euo pipefail
 src=$(cd "$(dirname "$0")/.." && pwd)
+check_only=0
+if [ "${1:-}" = "--check" ]; then check_only=1; shift; fi
 build=${1:-$src/build} out=${2:-$src/results/consistency}
-mkdir -p "$out"
 f8=vehicle.guidance.figure8
 variants=(
   "shipped|"
@@ -30,10 +32,22 @@ variants=(
   "loops-300deg|$f8.loop_angle_deg=300"
   "loops-240deg|$f8.loop_angle_deg=240"
 )
+set_args() {  # the --set arguments of variant $1 into args
+  args=()
+  local s
+  for s in ${1#*|}; do args+=(--set "$s"); done
+}
+for v in "${variants[@]}"; do  # every variant valid before any study runs
+  set_args "$v"
+  "$build/towsim" check "$src/studies/table1.yaml" "${args[@]}" > /dev/null ||
+    { echo "trials-consistency: variant ${v%%|*} is not a valid configuration" >&2; exit 2; }
+done
+[ "$check_only" = 1 ] && { echo "trials-consistency: ${#variants[@]} variants valid"; exit 0; }
+mkdir -p "$out"
 csvs=()
 for v in "${variants[@]}"; do
-  name=${v%%|*} sets=${v#*|} args=()
-  for s in $sets; do args+=(--set "$s"); done
+  name=${v%%|*}
+  set_args "$v"
   "$build/towsim" study "$src/studies/table1.yaml" -q -o "$out/$name.h5" "${args[@]}" > "$out/$name.log"
   "$build/towsim" table "$out/$name.h5" --trials --csv > "$out/$name.csv"
   csvs+=("$out/$name.csv")

@@ -47,6 +47,8 @@ towsim_python_test("python: trials_consistency names the pairs of cases no varia
                    ${CMAKE_SOURCE_DIR} ${TOWSIM_PY_WORK})
 towsim_python_test("python: towsim figures draws Fig. 2, Fig. 3, the trials comparison and the uncertainty bands; a missing channel is named"
                    test_figures.py $<TARGET_FILE:towsim> ${CMAKE_SOURCE_DIR} ${TOWSIM_PY_WORK})
+add_test(NAME "scripts/trials-consistency.sh: every variant is a valid configuration of the trials study"
+         COMMAND bash ${CMAKE_SOURCE_DIR}/scripts/trials-consistency.sh --check ${CMAKE_BINARY_DIR})
 # Hidden [.long] test cases (not discovered above) run as one ctest test with the label "long":
 # ctest --preset release -L long (the release preset excludes the label).
 add_test(NAME long-tests COMMAND towsim_tests "[long]")
