@@ -1,5 +1,7 @@
 # The trials maneuver: a straight leg, a 250 m diameter circle to starboard, one to port, the leg again
 # (the coupled default system). Phases and the Table 1 level and turn values come from the guidance.
+# studies/table1.yaml flies it beginning to port, the direction the trials' roll signs point to
+# (docs/calibration.md, "The sign").
 include: default.yaml
 name: figure8
 vehicle:
