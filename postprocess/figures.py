@@ -36,6 +36,7 @@ sys.path.insert(0, HERE)
 import preview  # noqa: E402
 import time_histories  # noqa: E402
 import trials_comparison  # noqa: E402
+import trials_csv  # noqa: E402
 import uncertainty_bands  # noqa: E402
 
 MAX_DEFAULT_CASES = 20
@@ -95,7 +96,7 @@ def trials_figure(program, study, out):
         name = f.attrs["study"]
     save(trials_comparison.draw(trials_comparison.read(table), f"Predicted against trials, study {name}"),
          os.path.join(out, "trials-comparison.png"))
-    return {int(r["study_case"]): int(r["case"]) for r in trials_comparison.read_rows(table) if r["study_case"].strip()}
+    return {int(r["study_case"]): int(r["case"]) for r in trials_csv.read_rows(table) if r["study_case"].strip()}
 
 
 def check_rerun(study, case, run):

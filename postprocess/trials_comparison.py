@@ -8,8 +8,6 @@ status,trials,towsim,simrms, one row per quantity and trials case, empty cells w
 Cases without published trials values, and cases not in the study, are not plotted. SI inside; shown in
 the paper's units (lb, deg, m, m/s). Needs Debian's python3-numpy and python3-matplotlib.
 """
-import csv
-import math
 import os
 import sys
 
@@ -21,34 +19,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import csv_figure  # noqa: E402
+from trials_csv import TOLERANCE, number, read_rows  # noqa: E402
 from units import display  # noqa: E402
-
-# Issue 8's targets on the published cases, (kind, half width in SI): relative to the trials value, or absolute.
-TOLERANCE = {
-    "tension_top_level": ("relative", 0.05),
-    "rpm_level": ("relative", 0.015),
-    "speed_level": ("relative", 0.05),
-    "tension_top_turn_min": ("relative", 0.15),
-    "speed_turn_min": ("relative", 0.10),
-    "rmv_roll_turn_extreme": ("absolute", math.radians(5.0)),
-}
-COLUMNS = ["quantity", "label", "table", "compare", "units", "case", "study_case", "status", "trials", "towsim",
-           "simrms"]
-
-
-def _number(cell):
-    return float(cell) if cell.strip() else math.nan
-
-
-def read_rows(path):
-    """The rows of a trials CSV as dicts of strings, the header checked."""
-    with open(path, newline="") as f:
-        reader = csv.DictReader(f)
-        if reader.fieldnames != COLUMNS:
-            raise ValueError(f"{path}: header {reader.fieldnames}, expected {','.join(COLUMNS)} "
-                             "(towsim table STUDY --trials --csv)")
-        return list(reader)
-
 
 def read(path):
     """{quantity: {"label", "units", "rows": [(case, status, trials, towsim, simrms)]}} in file order, the
@@ -57,8 +29,8 @@ def read(path):
     for r in read_rows(path):
         q = out.setdefault(r["quantity"], {"label": r["label"], "units": r["units"], "rows": []})
         if r["study_case"].strip():
-            q["rows"].append((int(r["case"]), r["status"], _number(r["trials"]), _number(r["towsim"]),
-                              _number(r["simrms"])))
+            q["rows"].append((int(r["case"]), r["status"], number(r["trials"]), number(r["towsim"]),
+                              number(r["simrms"])))
     return out
 
 

@@ -25,12 +25,8 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from trials_comparison import TOLERANCE, read_rows  # noqa: E402
+from trials_csv import TOLERANCE, number, read_rows  # noqa: E402
 from units import display  # noqa: E402
-
-
-def _number(cell):
-    return float(cell) if cell.strip() else math.nan
 
 
 def read_variant(path, units):
@@ -41,7 +37,7 @@ def read_variant(path, units):
         if r["quantity"] not in TOLERANCE or not r["study_case"].strip() or r["status"] != "ok":
             continue
         units[r["quantity"]] = r["units"]
-        trials, towsim = _number(r["trials"]), _number(r["towsim"])
+        trials, towsim = number(r["trials"]), number(r["towsim"])
         if math.isfinite(trials) and math.isfinite(towsim):
             out.setdefault(r["quantity"], {})[int(r["case"])] = (trials, towsim)
     return out

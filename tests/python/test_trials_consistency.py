@@ -12,6 +12,9 @@ import sys
 sys.path.insert(0, sys.argv[1] + "/postprocess")
 import trials_consistency as tc  # noqa: E402
 
+# It reads tables only: no plotting or array packages come with it (its docstring says standard library).
+assert not {"matplotlib", "numpy", "h5py"} & set(sys.modules), sorted(sys.modules)
+
 HEADER = "quantity,label,table,compare,units,case,study_case,status,trials,towsim,simrms\n"
 
 
