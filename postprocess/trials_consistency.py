@@ -43,30 +43,43 @@ def read_variant(path, units):
     return out
 
 
-def pair_margin(kind, tol, ti, tj, pi, pj):
-    """How far the prediction pair (pi, pj) is past the largest p_i - p_j (or p_i / p_j) that lets both
-    cases meet their windows: > 0 means the pair cannot both be met; in the quantity's units (absolute) or
-    as a ratio minus one (relative)."""
+def pair_bound(kind, tol, ti, tj):
+    """The largest p_i - p_j (absolute tolerance) or p_i / p_j (relative) that lets both cases meet their
+    windows; None where a relative window of a value of either sign bounds no ratio."""
     if kind == "absolute":
-        return (pi - pj) - ((ti + tol) - (tj - tol))
-    if min(ti, tj, pi, pj) <= 0.0:
-        return -math.inf  # a relative window of a value of either sign bounds no ratio
-    return (pi / pj) / ((ti * (1.0 + tol)) / (tj * (1.0 - tol))) - 1.0
+        return (ti + tol) - (tj - tol)
+    return ti * (1.0 + tol) / (tj * (1.0 - tol)) if min(ti, tj) > 0.0 else None
+
+
+def pair_value(kind, pi, pj):
+    """The predictions' p_i - p_j or p_i / p_j (None for a ratio of values of either sign)."""
+    if kind == "absolute":
+        return pi - pj
+    return pi / pj if min(pi, pj) > 0.0 else None
+
+
+def pair_margin(kind, bound, value):
+    """How far a prediction pair is past the bound: > 0 means the two cases cannot both be met; in the
+    quantity's units (absolute) or as a ratio minus one (relative)."""
+    if bound is None or value is None:
+        return -math.inf
+    return value - bound if kind == "absolute" else value / bound - 1.0
 
 
 def out_of_reach(variants, quantity):
-    """[(i, j, trials_i, trials_j, least margin over the variants, [p_i - p_j or p_i / p_j per variant])]
-    for the ordered pairs that every variant breaks, and the cases common to all variants."""
+    """[(i, j, trials_i, trials_j, bound, least margin over the variants, [p_i - p_j or p_i / p_j per
+    variant])] for the ordered pairs that every variant breaks, and the cases common to all variants."""
     kind, tol = TOLERANCE[quantity]
     tables = [v.get(quantity, {}) for v in variants]
     cases = sorted(set.intersection(*(set(t) for t in tables))) if tables else []
     pairs = []
     for i, j in itertools.permutations(cases, 2):
         ti, tj = tables[0][i][0], tables[0][j][0]
-        margins = [pair_margin(kind, tol, ti, tj, t[i][1], t[j][1]) for t in tables]
-        if min(margins) > 0.0:
-            seen = [(t[i][1] - t[j][1]) if kind == "absolute" else t[i][1] / t[j][1] for t in tables]
-            pairs.append((i, j, ti, tj, min(margins), seen))
+        bound = pair_bound(kind, tol, ti, tj)
+        seen = [pair_value(kind, t[i][1], t[j][1]) for t in tables]
+        margin = min(pair_margin(kind, bound, v) for v in seen)
+        if margin > 0.0:
+            pairs.append((i, j, ti, tj, bound, margin, seen))
     return pairs, cases
 
 
@@ -90,17 +103,15 @@ def report(variants, units, quantities, out=sys.stdout):
         else:
             rule = f"within {100 * tol:g} %: p_i / p_j <= (t_i / t_j) x {(1 + tol) / (1 - tol):.4f}"
         print(f"{q} ({rule}); {len(variants)} variants, published cases {cases}", file=out)
-        for i, j, ti, tj, margin, seen in pairs:
+        for i, j, ti, tj, bound, margin, seen in pairs:
             if kind == "absolute":
-                need = (ti - tj + 2 * tol) * scale
                 got = f"{min(seen) * scale:.2f} to {max(seen) * scale:.2f} {shown}"
                 print(f"  cases {i}, {j}: trials {ti * scale:.2f} and {tj * scale:.2f} {shown}; needs "
-                      f"p_{i} - p_{j} <= {need:.2f}, the variants give {got} (short by {margin * scale:.2f})",
+                      f"p_{i} - p_{j} <= {bound * scale:.2f}, the variants give {got} (short by {margin * scale:.2f})",
                       file=out)
             else:
-                need = ti * (1 + tol) / (tj * (1 - tol))
                 print(f"  cases {i}, {j}: trials {ti * scale:.4g} and {tj * scale:.4g} {shown}; needs "
-                      f"p_{i} / p_{j} <= {need:.3f}, the variants give {min(seen):.3f} to {max(seen):.3f} "
+                      f"p_{i} / p_{j} <= {bound:.3f}, the variants give {min(seen):.3f} to {max(seen):.3f} "
                       f"({margin:+.2%} past it)", file=out)
         best = largest_compatible(cases, pairs)
         print(f"  at most {len(best)} of {len(cases)} cases can meet the target together in this family "

@@ -230,6 +230,10 @@ TEST_CASE("RMV alone: depth and pitch return to their set points after a disturb
   CHECK(std::abs(ps.vehicle.depth - 3.0) > 0.01);
   CHECK(std::abs(channel(rp, "rmv_depth").back() - ps.vehicle.depth) < 0.02);
   CHECK(std::abs(channel(rp, "rmv_pitch").back()) < 0.1 * 3.14159265358979 / 180.0);
+  // A loop without integral keeps its integral state where the trim put it (0), under its steady error
+  // and the 0.4 m disturbance (it used to integrate the error, unused, without bound).
+  CHECK(ps.x[p.layout.top.control + kChDepth] == 0.0);
+  CHECK(rp.final_state[p.layout.top.control + kChDepth] == 0.0);
 }
 
 TEST_CASE("limit: an infinitely heavy tow vehicle reproduces the prescribed tow point", "[vehicle][limit]") {

@@ -50,7 +50,8 @@ assert sorted(variants[0]["speed_turn_min"]) == [1, 2, 3]  # case 4 has no study
 pairs, cases = tc.out_of_reach(variants, "speed_turn_min")
 assert cases == [1, 2, 3], cases
 assert [(i, j) for i, j, *_ in pairs] == [(1, 2)], pairs
-i, j, ti, tj, margin, seen = pairs[0]
+i, j, ti, tj, bound, margin, seen = pairs[0]
+assert abs(bound - (4.0 * 1.1) / (3.0 * 0.9)) < 1e-12, bound
 assert abs(margin - (4.0 / 2.4) / ((4.0 * 1.1) / (3.0 * 0.9)) + 1.0) < 1e-12, margin  # the least breach: b's
 assert abs(seen[0] - 4.2 / 2.5) < 1e-12 and abs(seen[1] - 4.0 / 2.4) < 1e-12, seen
 assert tc.largest_compatible(cases, pairs) == [1, 3], tc.largest_compatible(cases, pairs)

@@ -112,17 +112,16 @@ struct StepStats {
 /// parabola through them: an interpolation, where the cubic extrapolated; 12 % fewer evaluations in the
 /// coupled default, 16 % in the trials' figure 8); J is re-evaluated only when the iterations slow down or
 /// fail (then also at the next 4 steps' starts), and the system is told each stage's predictor so that it
-/// can carry a kept J along an exact symmetry,
-/// up to 10 iterations a stage, each stage's iterations stopped when their estimated error is below
-/// min(0.03, sqrt(rtol)) of the tolerance in the system's Newton magnitudes (OdeSystem::newton_magnitudes) (Hairer & Wanner's choice in RADAU5; 0.01 at the default
-/// rtol 1e-4), and the matrix refactored only when
-/// gamma h changes (the step is kept when the controller would change it by less than 20 %). A Newton
-/// failure with a fresh J halves the step and holds later steps below 3/4 of the failed one, a bound that
-/// grows 2 % per accepted step (a kink in f, such as an actuator's rate limit, makes a large step fail
-/// again and again otherwise). Error: RMS of err_i / (atol + rtol max(m_i(x), m_i(x_new))) with the
-/// system's magnitudes m (OdeSystem::magnitudes; |x_i| by default), the
-/// embedded difference filtered by (I - gamma h J)^-1 (Hairer & Wanner II, IV.8) so that stiff components
-/// do not reject steps they damp.
+/// can carry a kept J along an exact symmetry; up to 10 iterations a stage, each stage's iterations
+/// stopped when their estimated error is below min(0.03, sqrt(rtol)) of the tolerance, measured in the
+/// system's Newton magnitudes (OdeSystem::newton_magnitudes; Hairer & Wanner's choice in RADAU5; 0.01 at
+/// the default rtol 1e-4), and the matrix refactored only when gamma h changes (the step is kept when the
+/// controller would change it by less than 20 %). A Newton failure with a fresh J halves the step and
+/// holds later steps below 3/4 of the failed one, a bound that grows 2 % per accepted step (a kink in f,
+/// such as an actuator's rate limit, makes a large step fail again and again otherwise). Error: RMS of
+/// err_i / (atol + rtol max(m_i(x), m_i(x_new))) with the system's magnitudes m (OdeSystem::magnitudes;
+/// |x_i| by default), the embedded difference filtered by (I - gamma h J)^-1 (Hairer & Wanner II, IV.8)
+/// so that stiff components do not reject steps they damp.
 class Esdirk32 {
  public:
   Esdirk32(int n, double rtol, double atol);
