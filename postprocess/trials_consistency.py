@@ -5,7 +5,7 @@ Usage: /usr/bin/python3 postprocess/trials_consistency.py VARIANT.csv [VARIANT.c
 Each VARIANT.csv is `towsim table STUDY --trials --csv` of one variant of the model (a --set of a
 parameter, a switch of a mechanism): the same trials cases, other predictions.
 
-For a target "every case within a tolerance" (TOLERANCE of trials_comparison.py), two published cases i and
+For a target "every case within a tolerance" (TOLERANCE of trials_csv.py), two published cases i and
 j are both met only if towsim's predictions keep to the trials' difference within the two windows:
   absolute tolerance d:  p_i - p_j <= (t_i + d) - (t_j - d)
   relative tolerance e:  p_i / p_j <= t_i (1 + e) / (t_j (1 - e))   (magnitudes, all of one sign)
