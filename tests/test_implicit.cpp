@@ -626,18 +626,25 @@ TEST_CASE("esdirk3's kept Jacobian follows each stage's heading on a long couple
 // them again, all through the turn. With the rate held at zero at a stop and at the rate limit (jumps of f
 // in the state), esdirk3 took 3 637 steps and 1 613 Newton failures in the first 120 s, with steps down to
 // 5e-6 s; with the continuous actuator law 1 225 steps and 57 failures, the smallest 8e-4 s. (The steps
-// are now also held below 0.075 s by the straight tow's unstable fin mode, test_stability.cpp: 2 474
-// steps, 73 failures, the smallest 2.3e-3 s.) Asked: fewer than 200 failures, no step below 5e-4 s.
+// are now also held below 0.075 s by the straight tow's unstable fin mode, test_stability.cpp.) The
+// smallest step is one step's statistic and moves with any parameter: over cable drags 0.60 to 0.66 it
+// ran from 2.7e-4 s (the shipped fit's 0.6256, one step) to 3.1e-3 s, with 2 376 to 2 472 steps and 28 to
+// 50 failures (2026-12-18). A collapse is many steps and failures and steps of microseconds, so asked, at
+// the shipped drag and at both ends of that range: fewer than 200 failures and 3 000 steps, no step below
+// 1e-4 s (50 times the old collapse's).
 TEST_CASE("esdirk3 keeps its steps where the towfish's fins sit at their stops and rate limits", "[implicit][actuator]") {
-  // The cable's drag of the calibration these figures were measured with (2026-12-17): the whipped run's
-  // smallest step moves with it (2.7e-4 s at the 2026-12-18 fit's 0.6256, 40 failures in 2 402 steps).
-  const Model m = load("prescribed.yaml", {"tow_point.speed_kn=16", "tow_point.turn.diameter_m=50",
-                                           "simulation.duration_s=120", "cable.loading.normal_drag_coeff=0.6198"});
-  const RunResult r = run_simulation(m, initial_state(m));
-  REQUIRE(r.status.code == RunStatus::Code::ok);
-  INFO(r.stats.accepted << " steps, " << r.stats.newton_failures << " Newton failures, smallest " << r.stats.min_step);
-  CHECK(r.stats.newton_failures < 200);
-  CHECK(r.stats.min_step > 5e-4);
+  for (const char* drag : {"", "cable.loading.normal_drag_coeff=0.60", "cable.loading.normal_drag_coeff=0.66"}) {
+    std::vector<std::string> sets{"tow_point.speed_kn=16", "tow_point.turn.diameter_m=50", "simulation.duration_s=120"};
+    if (*drag) sets.push_back(drag);
+    const Model m = load("prescribed.yaml", sets);
+    const RunResult r = run_simulation(m, initial_state(m));
+    INFO((*drag ? drag : "the shipped drag") << ": " << r.stats.accepted << " steps, " << r.stats.newton_failures
+                                               << " Newton failures, smallest " << r.stats.min_step);
+    REQUIRE(r.status.code == RunStatus::Code::ok);
+    CHECK(r.stats.newton_failures < 200);
+    CHECK(r.stats.accepted < 3000);
+    CHECK(r.stats.min_step > 1e-4);
+  }
 }
 
 // The size estimate that `towsim check` prints and the limits use: for error-controlled steps it used to
