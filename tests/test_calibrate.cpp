@@ -218,6 +218,8 @@ TEST_CASE("calibration definitions: one located error per mistake", "[calibrate]
   CHECK_THAT(error_of(p + t + "fixed:\n  - {key: cable.loading.normal_drag_coeff, value: 0.3}\n"),
              Catch::Contains("fixed.0.key") && Catch::Contains("both fitted and fixed"));
   CHECK_THAT(error_of(p + t + "fixed:\n  - {key: vehicle.control.depth.ki}\n"), Catch::Contains("fixed.0.value"));
+  CHECK_THAT(error_of(p + t + "fixed:\n  - {key: cable.loading, value: 0}\n"),
+             Catch::Contains("fixed.0.key") && Catch::Contains("overlaps 'cable.loading.normal_drag_coeff'"));
   CHECK(error_of(p + t + "fixed:\n  - {key: vehicle.control.depth.ki, value: 0}\n") == "(accepted)");
   CHECK_THAT(error_of(p + t + "optimiser: {max_evaluations: 5}\n"), Catch::Contains("optimiser"));
   CHECK(error_of(p + t) == "(accepted)");

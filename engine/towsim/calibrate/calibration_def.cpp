@@ -62,6 +62,9 @@ CalibrationDef load_calibration_string(const std::string& text, const std::strin
     for (Section f : root.list("fixed")) {
       FixedSetting q{f.text("key"), f.text("value")};
       if (!keys.insert(q.key).second) f.problem("key", "is both fitted and fixed, or fixed twice");
+      for (const std::string& k : keys)  // a.b fixed and a.b.c fitted (or the other way) set one value twice
+        if (k != q.key && (k.rfind(q.key + ".", 0) == 0 || q.key.rfind(k + ".", 0) == 0))
+          f.problem("key", "overlaps '" + k + "', which is also fitted or fixed");
       f.finish();
       d.fixed.push_back(q);
     }
