@@ -2,11 +2,13 @@
 #include <catch2/catch.hpp>
 #include <Eigen/Eigenvalues>
 #include <cmath>
+#include <cstdio>
 #include <complex>
 
 #include "support.hpp"
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/coupling/scratch.hpp"
+#include "towsim/model/number_text.hpp"
 #include "towsim/run/run.hpp"
 #include "towsim/run/summary.hpp"
 #include "towsim/run/stability.hpp"
@@ -207,13 +209,23 @@ TEST_CASE("simulation.resolve_unstable_modes: false keeps esdirk3's steps free a
 
 TEST_CASE("towsim check names an unstable trim and counts the steps that resolve it", "[stability][cli]") {
   // The size estimate took esdirk3's typical step (215 steps, 0.07 s for the 16 kn circle, which takes
-  // 8 773 steps): it now trims, finds the mode and counts duration_s / the resolving step (0.075 s).
+  // 8 773 steps): it now trims, finds the mode and counts duration_s / the resolving step (about 0.07 s).
+  // The expected step and count come from the same analysis run here, so that a recalibration, which moves
+  // the mode's growth rate, does not move the test.
+  const Model m = load("prescribed.yaml", {"tow_point.speed_kn=16", "tow_point.turn.diameter_m=50"});
+  const StabilityReport rep = linear_stability(m, 0.0, initial_state(m));
+  REQUIRE(!rep.unstable.empty());
+  const double h = rep.step_bound(m.sim.max_step);
+  REQUIRE(h < 0.5 * m.sim.max_step);
+  char held[32];
+  std::snprintf(held, sizeof held, "estimate %.3g steps", m.sim.duration / h);
   const auto r = towsim::test::towsim_cli(std::string("check ") + TOWSIM_CONFIG_DIR +
                                           "/prescribed.yaml --set tow_point.speed_kn=16 --set tow_point.turn.diameter_m=50");
   INFO(r.out);
   CHECK(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("initial state: unstable mode in towfish") &&
-                        Catch::Contains("esdirk3's steps held at or below 0.0745") && Catch::Contains("estimate 4.03e+03 steps"));
+                        Catch::Contains("esdirk3's steps held at or below " + number_text(h) + " s") &&
+                        Catch::Contains(held));
   const auto calm = towsim::test::towsim_cli(std::string("check ") + TOWSIM_CONFIG_DIR + "/default.yaml");
   CHECK(calm.code == 0);
   CHECK_THAT(calm.out, !Catch::Contains("initial state"));

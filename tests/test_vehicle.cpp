@@ -616,8 +616,10 @@ TEST_CASE("fuel: BG and the roll period change with the fuel state as the mass p
   // roll from 2 deg of heel at rest. Roll stiffness K = g m z_G - B_m z_m (mast buoyancy B_m at the centroid
   // z_m of its immersed length, above the origin); the roll mode carries sway and yaw along (no restoring
   // force there), so its inertia is 1 / [(M_lat)^-1]_pp over (v, p, r) of the rigid-body plus added mass.
+  // The law needs the mast to pierce the surface in both fuel states: the fixed mass is the estimate's
+  // (4 493 kg; the calibrated ballast is heavier, and at 4 611 kg the empty vehicle's 4.5 m mast sinks).
   auto period = [](double fill, double& predicted) {
-    const Model m = alone(at_rest({"vehicle.fuel.fill=" + std::to_string(fill),
+    const Model m = alone(at_rest({"vehicle.mass.fixed_mass_kg=4493", "vehicle.fuel.fill=" + std::to_string(fill),
                                    "vehicle.fuel.position_m=[0, 0, 0.40]", "vehicle.mass.fixed_cg_m=[0, 0, 0.257]",
                                    "vehicle.mast.x_m=0", "vehicle.tanks.0.position_m=[0, 0, 0.1]",
                                    "vehicle.tanks.1.position_m=[0, 0, 0.1]", "vehicle.tanks.0.fill=1", "simulation.duration_s=30",
@@ -629,6 +631,9 @@ TEST_CASE("fuel: BG and the roll period change with the fuel state as the mass p
     const Hydrostatic eq = hydrostatic_equilibrium(m, mp);
     const double g = m.env.g, Bm = mp.mass * g - m.env.rho * g * v.hull_volume;
     const double l = Bm / (m.env.rho * g * v.mast.section_area);
+    INFO("fuel fill " << fill << ": mast immersion " << l << " m of " << v.mast.height);
+    REQUIRE(l > 0.0);
+    REQUIRE(l < v.mast.height);
     const double K = g * mp.mass * mp.cg_b.z() - Bm * (v.mast.foot_z - 0.5 * l);
     const Mat6 M = mp.M_rb + v.added_mass;
     const std::array<int, 3> lat = {1, 3, 5};
