@@ -83,6 +83,23 @@ TEST_CASE("calibrate: the fit recovers the parameters that made the measurements
   CHECK(f.correlation(0, 0) == Approx(1.0));
   CHECK(f.correlation(0, 1) == Approx(f.correlation(1, 0)));
   CHECK(std::abs(f.correlation(0, 1)) <= 1.0 + 1e-9);
+  // The out-of-fit check, one per case: each towfish held its level depth (its set point within 0.5 m)
+  // and left it by less than 2.3 % in the 10 s of turn; a departure is a distance, never negative.
+  REQUIRE(f.checks.size() == 2);
+  const double setpoint[] = {60.0, 100.0};
+  for (int c = 0; c < 2; ++c) {
+    INFO("case " << f.checks[c].case_number << ": level depth " << f.checks[c].depth_level << " m, departure "
+                 << f.checks[c].depth_departure << " m");
+    CHECK(f.checks[c].case_number == c + 1);
+    CHECK(f.checks[c].status == "ok");
+    CHECK(f.checks[c].depth_level == Approx(setpoint[c]).margin(0.5));
+    CHECK(f.checks[c].depth_departure >= 0.0);
+    CHECK(f.checks[c].depth_departure < study::kTowfishDepthAgreement * setpoint[c]);
+  }
+  std::ostringstream report;
+  calibrate::print_fit(report, def, f);
+  CHECK_THAT(report.str(), Catch::Contains("out of the fit, at the fitted values: towfish depth in the turns") &&
+                               !Catch::Contains("warning: the towfish left its depth"));
   // The calibration file holds the fitted values, nested by their keys, and is applied by `calibration:`.
   calibrate::write_calibration_file(d / "fitted.yaml", def, f, "test");
   d.file("run.yaml", "include: " + std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml\ncalibration: fitted.yaml\n");
@@ -127,6 +144,14 @@ TEST_CASE("calibrate: a fixed setting is applied to every evaluation and written
   const YAML::Node y = YAML::LoadFile(d / "fitted.yaml");
   CHECK(y["cable"]["loading"]["tangential_drag_coeff"].as<double>() == 0.0);
   CHECK(y["cable"]["loading"]["normal_drag_coeff"].as<double>() == Approx(0.45));
+  // A towfish that left its depth by more than the paper's 2.3 % is named (case 2: 2.5 m of 100 m), one
+  // within it is not (case 1: 1.2 m of 60 m, 2.0 %).
+  f.checks = {{1, "ok", 60.0, 1.2}, {2, "ok", 100.0, 2.5}};
+  std::ostringstream report;
+  calibrate::print_fit(report, fixed, f);
+  INFO(report.str());
+  CHECK_THAT(report.str(), Catch::Contains("  case 1 1.20 m (2.0 %)  ok\n  case 2 2.50 m (2.5 %)  ok\n") &&
+                               Catch::Contains("warning: the towfish left its depth by more than 2.3 % in the turns of case 2:"));
 }
 
 TEST_CASE("a killed calibration's scratch folder is removed by the next calibration, a live one's is kept",

@@ -42,11 +42,11 @@ TEST_CASE("trials tables: published cases matched by inputs, ratios and differen
   r.q["rmv_pitch_level"] = {0.0, (-0.62 + 2.0) * 3.14159265358979323846 / 180.0};  // 2 deg above the trials
   r.q["power_limited_fraction"] = {0.0, 0.25};
   r.q["rmv_roll_level"] = {0.0, -1e-9};  // rounds to zero: printed 0.000, not -0.000
-  // Towfish depth: case 2 rose 1.2 m in its turns and sank 0.4 m (departure 1.2 m, 3 % of 40 m); case 1 sank
-  // 0.5 m and rose 0.1 m (0.5 m, 2.5 % of 20 m).
+  // Towfish depth: case 2 rose 1.2 m in its turns and sank 0.4 m (departure 1.2 m, 3 % of 40 m: beyond the
+  // paper's 2.3 %); case 1 sank 0.4 m and rose 0.1 m (0.4 m, 2 % of 20 m).
   r.q["depth_level"] = {40.0, 20.0};
   r.q["depth_turn_min"] = {38.8, 19.9};
-  r.q["depth_turn_max"] = {40.4, 20.5};
+  r.q["depth_turn_max"] = {40.4, 20.4};
   std::ostringstream os;
   print_trials_tables(r, trials, os);
   const std::string out = os.str();
@@ -63,8 +63,9 @@ TEST_CASE("trials tables: published cases matched by inputs, ratios and differen
   CHECK_THAT(out, Catch::Contains("case 1 0.25 LIMITED"));
   CHECK_THAT(out, Catch::Contains("case 2 0.00"));
   CHECK_THAT(out, Catch::Contains("case 3 - "));
-  CHECK_THAT(out, Catch::Contains("Towfish depth in the turns (largest departure from its level depth, m and %): "
-                                  "case 1 0.5 (2.5 %); case 2 1.2 (3.0 %); case 3 - (not in the study)"));
+  CHECK_THAT(out, Catch::Contains("Towfish depth in the turns (largest departure from its level depth, m and %; the paper "
+                                  "has SIMRMS within 2.3 % of the trials): case 1 0.4 (2.0 %); case 2 1.2 (3.0 %) BEYOND "
+                                  "2.3 %; case 3 - (not in the study)"));
 }
 
 TEST_CASE("trials CSV: one row per quantity and case, SI values, empty cells where there is no value", "[trials]") {

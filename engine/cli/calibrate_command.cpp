@@ -42,7 +42,7 @@ int calibrate_command(const CalibrateArgs& a) {
   if (a.evaluate_only) {
     f.cases = cal.fit_cases();
     f.initial = f.x = start;
-    f.before = f.after = cal.evaluate(start, f.cases);
+    f.before = f.after = cal.evaluate(start, f.cases, &f.checks);
     f.cost_before = f.cost = calibrate::cost_of(f.after);
     f.std_error.assign(start.size(), NAN);
     f.at_bound.assign(start.size(), false);

@@ -115,7 +115,8 @@ Calibrator::Calibrator(const CalibrationDef& def, std::string work_dir, int jobs
   fs::create_directories(work_dir_);
 }
 
-std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const std::vector<int>& cases) {
+std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const std::vector<int>& cases,
+                                           std::vector<CaseCheck>* checks) {
   // The study restricted to `cases` (a list design: every factor keeps the levels of those rows).
   study::StudyDef s = study_;
   std::vector<std::size_t> ks;
@@ -145,8 +146,18 @@ std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const s
   const std::vector<long> rows = study::match_trials_rows(r, trials_);
   ++evaluations_;
   std::vector<Residual> out;
+  if (checks) checks->clear();
   for (std::size_t k : ks) {
     const long i = rows[k];
+    if (checks) {
+      CaseCheck c;
+      c.case_number = trials_[k].number;
+      c.status = i < 0 ? "missing" : r.status[static_cast<std::size_t>(i)];
+      const auto lv = r.q.find("depth_level");
+      c.depth_level = i < 0 || lv == r.q.end() ? NAN : lv->second[static_cast<std::size_t>(i)];
+      c.depth_departure = study::towfish_depth_departure(r, i);
+      checks->push_back(c);
+    }
     // An error is a mistake in the input (a parameter key, a value out of range), not a model failure.
     if (i >= 0 && r.status[static_cast<std::size_t>(i)] == "error")
       throw std::runtime_error("calibration case " + std::to_string(trials_[k].number) + " failed with an error: " +
@@ -223,7 +234,7 @@ FitResult Calibrator::fit(const std::vector<int>& cases, const std::vector<doubl
   if (o.error) std::rethrow_exception(o.error);
   f.stop = stop_text(res);
   f.x = o.best_x;  // the best evaluated point (BOBYQA returns it too; this also covers a stop by error)
-  f.after = evaluate(f.x, cases);
+  f.after = evaluate(f.x, cases, &f.checks);
   f.cost = cost_of(f.after);
   f.at_bound.resize(p);
   for (std::size_t j = 0; j < p; ++j) {

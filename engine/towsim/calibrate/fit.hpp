@@ -24,11 +24,21 @@ struct Residual {
   double trials = 0, towsim = 0, residual = 0;  ///< trials and towsim in the table's unit
 };
 
+/// An out-of-fit check of one case: how far its towfish left its level depth in the turns (the paper's
+/// section D; study::towfish_depth_departure). A fit that asks more of the towfish's wing than it has
+/// shows here and in no residual.
+struct CaseCheck {
+  int case_number = 0;
+  std::string status;
+  double depth_level = 0, depth_departure = 0;  ///< [m]; NaN where the case has no value
+};
+
 struct FitResult {
   std::vector<double> initial, x, std_error;
   std::vector<bool> at_bound;     ///< the fitted value lies on (within 1e-6 of the range of) a bound
   Eigen::MatrixXd correlation;    ///< p x p (NaN where a parameter is not identified)
   std::vector<Residual> before, after;  ///< at the initial and the fitted values
+  std::vector<CaseCheck> checks;        ///< at the fitted values, one per case
   double cost_before = 0, cost = 0;     ///< sum of squared residuals
   int evaluations = 0;
   std::string stop;               ///< why the optimiser stopped
@@ -49,8 +59,10 @@ class Calibrator {
 
   /// The trials cases with measurements that the definition fits (its `cases`, or all published ones).
   const std::vector<int>& fit_cases() const { return fit_cases_; }
-  /// Residuals (in case, then target order) at parameters `x` over trials cases `cases`.
-  std::vector<Residual> evaluate(const std::vector<double>& x, const std::vector<int>& cases);
+  /// Residuals (in case, then target order) at parameters `x` over trials cases `cases`; with `checks`,
+  /// also each case's out-of-fit check.
+  std::vector<Residual> evaluate(const std::vector<double>& x, const std::vector<int>& cases,
+                                 std::vector<CaseCheck>* checks = nullptr);
   /// Fits the parameters to `cases` from `start` with at most `max_evaluations` evaluations (the Jacobian
   /// and its 2 p evaluations come on top when `uncertainty`).
   FitResult fit(const std::vector<int>& cases, const std::vector<double>& start, int max_evaluations,

@@ -57,6 +57,26 @@ void print_residuals(std::ostream& os, const CalibrationDef& def, const FitResul
   os << "\n";
 }
 
+void print_checks(std::ostream& os, const FitResult& f) {
+  os << "\nout of the fit, at the fitted values: towfish depth in the turns (largest departure from its level depth;"
+     << " the paper has SIMRMS within " << fmt("%.1f", 100.0 * study::kTowfishDepthAgreement) << " % of the trials)\n";
+  std::vector<int> beyond;
+  for (const CaseCheck& c : f.checks) {
+    const double frac = c.depth_departure / c.depth_level;
+    os << "  case " << c.case_number;
+    if (std::isfinite(frac)) os << fmt(" %.2f m", c.depth_departure) << fmt(" (%.1f %%)", 100.0 * frac);
+    else os << " -";
+    os << "  " << c.status << "\n";
+    if (frac > study::kTowfishDepthAgreement) beyond.push_back(c.case_number);
+  }
+  if (!beyond.empty()) {
+    os << "warning: the towfish left its depth by more than " << fmt("%.1f", 100.0 * study::kTowfishDepthAgreement)
+       << " % in the turns of case";
+    for (std::size_t k = 0; k < beyond.size(); ++k) os << (k ? ", " : (beyond.size() > 1 ? "s " : " ")) << beyond[k];
+    os << ": its wing may be asked for more lift than it has (docs/calibration.md)\n";
+  }
+}
+
 }  // namespace
 
 double mean_abs_residual(const std::vector<Residual>& r, const std::string& quantity) {
@@ -95,6 +115,7 @@ void print_fit(std::ostream& os, const CalibrationDef& def, const FitResult& f) 
     }
   }
   print_residuals(os, def, f);
+  print_checks(os, f);
 }
 
 void print_leave_one_out(std::ostream& os, const CalibrationDef& def, const FitResult& f,

@@ -1,5 +1,6 @@
 #include "towsim/study/trials.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
@@ -213,24 +214,32 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
     os << (k ? ";" : "") << buf;
   }
   os << "\n";
-  // Section D of the paper: the towfish held its depth through the turns (SIMRMS within 2.3 % of the trials).
-  // A towfish whose wing ran out of lift shows here, where Table 1 has no column for it.
-  os << "Towfish depth in the turns (largest departure from its level depth, m and %):";
-  const auto lv = r.q.find("depth_level"), lo = r.q.find("depth_turn_min"), hi = r.q.find("depth_turn_max");
+  // Table 1 has no column for it; a towfish whose wing ran out of lift shows here (kTowfishDepthAgreement).
+  char agreement[16];
+  std::snprintf(agreement, sizeof agreement, "%.1f %%", 100.0 * kTowfishDepthAgreement);
+  os << "Towfish depth in the turns (largest departure from its level depth, m and %; the paper has SIMRMS within "
+     << agreement << " of the trials):";
   for (std::size_t k = 0; k < trials.size(); ++k) {
     const long i = row_of[k];
-    const bool have = i >= 0 && lv != r.q.end() && lo != r.q.end() && hi != r.q.end() && std::isfinite(lv->second[i]) &&
-                      std::isfinite(lo->second[i]) && std::isfinite(hi->second[i]) && lv->second[i] > 0;
-    if (!have) {
+    const double d = towfish_depth_departure(r, i);
+    if (!std::isfinite(d)) {
       std::snprintf(buf, sizeof buf, " case %d - (%s)", trials[k].number, i < 0 ? "not in the study" : r.status[i].c_str());
     } else {
-      const double d = std::max(lv->second[i] - lo->second[i], hi->second[i] - lv->second[i]);
-      std::snprintf(buf, sizeof buf, " case %d %.1f (%.1f %%)%s", trials[k].number, d, 100.0 * d / lv->second[i],
-                    r.status[i] != "ok" ? (" (" + r.status[i] + ")").c_str() : "");
+      const double f = d / r.q.at("depth_level")[i];
+      std::snprintf(buf, sizeof buf, " case %d %.1f (%.1f %%)%s%s", trials[k].number, d, 100.0 * f,
+                    f > kTowfishDepthAgreement ? (std::string(" BEYOND ") + agreement).c_str() : "", r.status[i] != "ok" ? (" (" + r.status[i] + ")").c_str() : "");
     }
     os << (k ? ";" : "") << buf;
   }
   os << "\n";
+}
+
+double towfish_depth_departure(const StudyResults& r, long i) {
+  const auto lv = r.q.find("depth_level"), lo = r.q.find("depth_turn_min"), hi = r.q.find("depth_turn_max");
+  if (i < 0 || lv == r.q.end() || lo == r.q.end() || hi == r.q.end()) return NAN;
+  const auto k = static_cast<std::size_t>(i);
+  const double level = lv->second[k], below = level - lo->second[k], above = hi->second[k] - level;
+  return std::isfinite(below) && std::isfinite(above) && level > 0 ? std::max(below, above) : NAN;
 }
 
 void write_trials_csv(const StudyResults& r, const std::vector<TrialsCase>& trials, UnitSystem u, std::ostream& os) {

@@ -2,8 +2,8 @@
 // Simulation of a Semi-Submersible Towing a Large Towfish"): for each case of a study over the trials
 // inputs (towfish depth, scope, turn diameter, rpm set point), the trials value, towsim's prediction, their
 // ratio (or difference, for angles) and SIMRMS's published figure, laid out as Tables 1a, 1b and 1c; then
-// the mean absolute error of towsim and of SIMRMS per quantity over the published cases, and which cases
-// are power limited. Cases without published measurements show towsim's prediction alone.
+// the mean absolute error of towsim and of SIMRMS per quantity over the published cases, which cases are
+// power limited, and how far each towfish left its depth in the turns. Cases without published measurements show towsim's prediction alone.
 #pragma once
 #include <map>
 #include <ostream>
@@ -56,6 +56,14 @@ std::vector<long> match_trials_rows(const StudyDef& s, const CaseTable& t, const
 /// The study row of each trials case, -1 where the study has no such case. The study's factors must include
 /// the towfish depth, the cable length, a turn diameter and the rpm set point; cases match by those values.
 std::vector<long> match_trials_rows(const StudyResults& r, const std::vector<TrialsCase>& trials);
+
+/// Section D of the paper: the trials' towfish held its depth through the turns, and SIMRMS's towfish depth
+/// was within this fraction of the trials' in level flight and in turns.
+inline constexpr double kTowfishDepthAgreement = 0.023;
+
+/// Study row i's largest departure of the towfish from its level depth in the turns,
+/// max(depth_level - depth_turn_min, depth_turn_max - depth_level) [m]; NaN where a value is missing.
+double towfish_depth_departure(const StudyResults& r, long i);
 
 /// Tables 1a-c and the error summary. The study's factors must include the towfish depth, the cable length,
 /// a turn diameter and the rpm set point; its cases are matched to the trials cases by those values.
