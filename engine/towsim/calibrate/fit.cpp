@@ -19,7 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string number_text(double v) {
+// A parameter value as a `--set` override: every digit, so that the run sees the optimiser's value exactly.
+std::string exact_text(double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.17g", v);
   return buf;
@@ -131,7 +132,7 @@ std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const s
   s.histories = false;
   std::vector<std::string> sets;
   for (const FixedSetting& f : def_.fixed) sets.push_back(f.key + "=" + f.value);
-  for (std::size_t j = 0; j < x.size(); ++j) sets.push_back(def_.parameters[j].key + "=" + number_text(x[j]));
+  for (std::size_t j = 0; j < x.size(); ++j) sets.push_back(def_.parameters[j].key + "=" + exact_text(x[j]));
   study::add_command_line_set(s, sets);
   study::ExecOptions o;
   o.output = (fs::path(work_dir_) / "evaluation.h5").string();
