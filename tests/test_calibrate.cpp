@@ -93,7 +93,7 @@ TEST_CASE("calibrate: the fit recovers the parameters that made the measurements
     CHECK(f.checks[c].case_number == c + 1);
     CHECK(f.checks[c].status == "ok");
     CHECK(f.checks[c].depth_level == Approx(setpoint[c]).margin(0.5));
-    CHECK(f.checks[c].depth_departure >= 0.0);
+    REQUIRE(std::isfinite(f.checks[c].depth_departure));
     CHECK(f.checks[c].depth_departure < study::kTowfishDepthAgreement * setpoint[c]);
   }
   std::ostringstream report;
@@ -145,13 +145,20 @@ TEST_CASE("calibrate: a fixed setting is applied to every evaluation and written
   CHECK(y["cable"]["loading"]["tangential_drag_coeff"].as<double>() == 0.0);
   CHECK(y["cable"]["loading"]["normal_drag_coeff"].as<double>() == Approx(0.45));
   // A towfish that left its depth by more than the paper's 2.3 % is named (case 2: 2.5 m of 100 m), one
-  // within it is not (case 1: 1.2 m of 60 m, 2.0 %).
-  f.checks = {{1, "ok", 60.0, 1.2}, {2, "ok", 100.0, 2.5}};
+  // within it is not (case 1: 1.2 m of 60 m, 2.0 %), nor one at 2.3 % as printed (case 4: 2.33 m of
+  // 100 m), nor a case without a value (case 3).
+  f.checks = {{1, "ok", 60.0, 1.2}, {2, "ok", 100.0, 2.5}, {3, "diverged", NAN, NAN}, {4, "ok", 100.0, 2.33}};
   std::ostringstream report;
   calibrate::print_fit(report, fixed, f);
   INFO(report.str());
-  CHECK_THAT(report.str(), Catch::Contains("  case 1 1.20 m (2.0 %)  ok\n  case 2 2.50 m (2.5 %)  ok\n") &&
+  CHECK_THAT(report.str(), Catch::Contains("  case 1 1.20 m (2.0 %)  ok\n  case 2 2.50 m (2.5 %)  ok\n"
+                                           "  case 3 -  diverged\n  case 4 2.33 m (2.3 %)  ok\n") &&
                                Catch::Contains("warning: the towfish left its depth by more than 2.3 % in the turns of case 2:"));
+  // Two beyond: the warning names both.
+  f.checks[0].depth_departure = 6.0;
+  std::ostringstream two;
+  calibrate::print_fit(two, fixed, f);
+  CHECK_THAT(two.str(), Catch::Contains("in the turns of cases 1, 2:"));
 }
 
 TEST_CASE("a killed calibration's scratch folder is removed by the next calibration, a live one's is kept",

@@ -216,7 +216,9 @@ TEST_CASE("towsim check names an unstable trim and counts the steps that resolve
   const StabilityReport rep = linear_stability(m, 0.0, initial_state(m));
   REQUIRE(!rep.unstable.empty());
   const double h = rep.step_bound(m.sim.max_step);
-  REQUIRE(h < 0.5 * m.sim.max_step);
+  // The mode doubles in about 0.9 s with a period of about 0.67 s; its resolving step is about 0.07 s.
+  CHECK(h > 0.03);
+  CHECK(h < 0.15);
   char held[32];
   std::snprintf(held, sizeof held, "estimate %.3g steps", m.sim.duration / h);
   const auto r = towsim::test::towsim_cli(std::string("check ") + TOWSIM_CONFIG_DIR +

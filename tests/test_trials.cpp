@@ -43,7 +43,7 @@ TEST_CASE("trials tables: published cases matched by inputs, ratios and differen
   r.q["power_limited_fraction"] = {0.0, 0.25};
   r.q["rmv_roll_level"] = {0.0, -1e-9};  // rounds to zero: printed 0.000, not -0.000
   // Towfish depth: case 2 rose 1.2 m in its turns and sank 0.4 m (departure 1.2 m, 3 % of 40 m: beyond the
-  // paper's 2.3 %); case 1 sank 0.4 m and rose 0.1 m (0.4 m, 2 % of 20 m).
+  // paper's 2.3 %); case 1 rose 0.1 m and sank 0.4 m (0.4 m, 2 % of 20 m).
   r.q["depth_level"] = {40.0, 20.0};
   r.q["depth_turn_min"] = {38.8, 19.9};
   r.q["depth_turn_max"] = {40.4, 20.4};

@@ -617,7 +617,8 @@ TEST_CASE("fuel: BG and the roll period change with the fuel state as the mass p
   // z_m of its immersed length, above the origin); the roll mode carries sway and yaw along (no restoring
   // force there), so its inertia is 1 / [(M_lat)^-1]_pp over (v, p, r) of the rigid-body plus added mass.
   // The law needs the mast to pierce the surface in both fuel states: the fixed mass is the estimate's
-  // (4 493 kg; the calibrated ballast is heavier, and at 4 611 kg the empty vehicle's 4.5 m mast sinks).
+  // (4 493 kg). The shipped calibration's 4 593 kg leaves the empty vehicle 4.42 m of its 4.5 m mast under
+  // water, and at 4 611 kg (a fit with the cable's tangential drag) the mast sinks.
   auto period = [](double fill, double& predicted) {
     const Model m = alone(at_rest({"vehicle.mass.fixed_mass_kg=4493", "vehicle.fuel.fill=" + std::to_string(fill),
                                    "vehicle.fuel.position_m=[0, 0, 0.40]", "vehicle.mass.fixed_cg_m=[0, 0, 0.257]",

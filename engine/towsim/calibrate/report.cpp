@@ -58,6 +58,7 @@ void print_residuals(std::ostream& os, const CalibrationDef& def, const FitResul
 }
 
 void print_checks(std::ostream& os, const FitResult& f) {
+  if (f.checks.empty()) return;
   os << "\nout of the fit, at the fitted values: towfish depth in the turns (largest departure from its level depth;"
      << " the paper has SIMRMS within " << fmt("%.1f", 100.0 * study::kTowfishDepthAgreement) << " % of the trials)\n";
   std::vector<int> beyond;
@@ -67,7 +68,7 @@ void print_checks(std::ostream& os, const FitResult& f) {
     if (std::isfinite(frac)) os << fmt(" %.2f m", c.depth_departure) << fmt(" (%.1f %%)", 100.0 * frac);
     else os << " -";
     os << "  " << c.status << "\n";
-    if (frac > study::kTowfishDepthAgreement) beyond.push_back(c.case_number);
+    if (study::beyond_depth_agreement(frac)) beyond.push_back(c.case_number);
   }
   if (!beyond.empty()) {
     os << "warning: the towfish left its depth by more than " << fmt("%.1f", 100.0 * study::kTowfishDepthAgreement)

@@ -214,7 +214,7 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
     os << (k ? ";" : "") << buf;
   }
   os << "\n";
-  // Table 1 has no column for it; a towfish whose wing ran out of lift shows here (kTowfishDepthAgreement).
+  // Table 1 has no column for it; a towfish whose wing ran out of lift shows here.
   char agreement[16];
   std::snprintf(agreement, sizeof agreement, "%.1f %%", 100.0 * kTowfishDepthAgreement);
   os << "Towfish depth in the turns (largest departure from its level depth, m and %; the paper has SIMRMS within "
@@ -226,8 +226,10 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
       std::snprintf(buf, sizeof buf, " case %d - (%s)", trials[k].number, i < 0 ? "not in the study" : r.status[i].c_str());
     } else {
       const double f = d / r.q.at("depth_level")[i];
-      std::snprintf(buf, sizeof buf, " case %d %.1f (%.1f %%)%s%s", trials[k].number, d, 100.0 * f,
-                    f > kTowfishDepthAgreement ? (std::string(" BEYOND ") + agreement).c_str() : "", r.status[i] != "ok" ? (" (" + r.status[i] + ")").c_str() : "");
+      const std::string beyond = beyond_depth_agreement(f) ? std::string(" BEYOND ") + agreement : "";
+      const std::string status = r.status[i] != "ok" ? " (" + r.status[i] + ")" : "";
+      std::snprintf(buf, sizeof buf, " case %d %.1f (%.1f %%)%s%s", trials[k].number, d, 100.0 * f, beyond.c_str(),
+                    status.c_str());
     }
     os << (k ? ";" : "") << buf;
   }
@@ -238,8 +240,9 @@ double towfish_depth_departure(const StudyResults& r, long i) {
   const auto lv = r.q.find("depth_level"), lo = r.q.find("depth_turn_min"), hi = r.q.find("depth_turn_max");
   if (i < 0 || lv == r.q.end() || lo == r.q.end() || hi == r.q.end()) return NAN;
   const auto k = static_cast<std::size_t>(i);
-  const double level = lv->second[k], below = level - lo->second[k], above = hi->second[k] - level;
-  return std::isfinite(below) && std::isfinite(above) && level > 0 ? std::max(below, above) : NAN;
+  // Depth is positive down: the turn's minimum is where the towfish rose most, its maximum where it sank most.
+  const double level = lv->second[k], rise = level - lo->second[k], sink = hi->second[k] - level;
+  return std::isfinite(rise) && std::isfinite(sink) && level > 0 ? std::max(rise, sink) : NAN;
 }
 
 void write_trials_csv(const StudyResults& r, const std::vector<TrialsCase>& trials, UnitSystem u, std::ostream& os) {

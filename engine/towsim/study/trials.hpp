@@ -3,8 +3,10 @@
 // inputs (towfish depth, scope, turn diameter, rpm set point), the trials value, towsim's prediction, their
 // ratio (or difference, for angles) and SIMRMS's published figure, laid out as Tables 1a, 1b and 1c; then
 // the mean absolute error of towsim and of SIMRMS per quantity over the published cases, which cases are
-// power limited, and how far each towfish left its depth in the turns. Cases without published measurements show towsim's prediction alone.
+// power limited, and how far each towfish left its depth in the turns.
+// Cases without published measurements show towsim's prediction alone.
 #pragma once
+#include <cmath>
 #include <map>
 #include <ostream>
 #include <string>
@@ -57,9 +59,15 @@ std::vector<long> match_trials_rows(const StudyDef& s, const CaseTable& t, const
 /// the towfish depth, the cable length, a turn diameter and the rpm set point; cases match by those values.
 std::vector<long> match_trials_rows(const StudyResults& r, const std::vector<TrialsCase>& trials);
 
-/// Section D of the paper: the trials' towfish held its depth through the turns, and SIMRMS's towfish depth
-/// was within this fraction of the trials' in level flight and in turns.
+/// Section D of the paper: SIMRMS's towfish depth was within this fraction of the trials' in level flight
+/// and in turns. Taken here as the threshold on towsim's towfish leaving its own level depth in the turns.
 inline constexpr double kTowfishDepthAgreement = 0.023;
+
+/// Whether a departure of `fraction` of the depth is beyond kTowfishDepthAgreement, judged at the 0.1 % that
+/// the outputs print (so that "2.3 %" is never marked beyond 2.3 %).
+inline bool beyond_depth_agreement(double fraction) {
+  return std::round(1000.0 * fraction) > std::round(1000.0 * kTowfishDepthAgreement);
+}
 
 /// Study row i's largest departure of the towfish from its level depth in the turns,
 /// max(depth_level - depth_turn_min, depth_turn_max - depth_level) [m]; NaN where a value is missing.
