@@ -25,9 +25,13 @@ parameters:
   # (mass at the fixed CG; the trials' ballast was set by hand and not logged) where it floats under none.
   - {key: vehicle.control.depth.kp, initial: 0.4, lower: 0.05, upper: 2.0}
   - {key: vehicle.mass.fixed_mass_kg, initial: 4650, lower: 4300, upper: 5000}
-# Settings the fit is made with and that the calibration file carries: the depth loop without integral.
+# Settings the fit is made with and that the calibration file carries: the depth loop without integral,
+# and the equivalent screw of the contra-rotating pair with the pair's blade area. Two rotors of the
+# estimate's B4-70 hold about 1.4 times the disc's area in blades; the B-series ends at 1.05. Fitted free,
+# the area ratio runs to that bound (sum of squares 31.0 -> 25.5; docs/calibration.md).
 fixed:
   - {key: vehicle.control.depth.ki, value: 0}
+  - {key: vehicle.propulsion.propeller.wageningen_b.area_ratio, value: 1.05}
 # Level flight only: the steady tow is what these parameters set. The turn extremes (minimum tension and
 # towfish speed, RMV roll) are left out of the fit and checked as predictions (docs/calibration.md).
 # sigma: the trials scatter of a level value (about 3 % in tension, speed and RMV depth, 1 % in rpm).

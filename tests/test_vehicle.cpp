@@ -51,8 +51,10 @@ Model alone(const std::vector<std::string>& sets = {}) {
 }  // namespace
 
 TEST_CASE("propulsion: thrust and torque equal the Wageningen B4-70 curves at bollard and at speed", "[vehicle][propulsion]") {
-  // P/D 1.0, the published curve below (the calibration fits the pitch ratio: docs/calibration.md).
-  const Model m = load("default.yaml", {"vehicle.propulsion.propeller.wageningen_b.pitch_ratio=1.0"});
+  // The B4-70 at P/D 1.0, the published curve below (the calibration fits the pitch ratio and takes the
+  // contra-rotating pair's blade area, 1.05: docs/calibration.md).
+  const Model m = load("default.yaml", {"vehicle.propulsion.propeller.wageningen_b.pitch_ratio=1.0",
+                                        "vehicle.propulsion.propeller.wageningen_b.area_ratio=0.70"});
   const Propulsion& p = m.top.vehicle.propulsion;
   const double rho = m.env.rho, n = 15.0, D = p.diameter;
   for (double u : {0.0, 3.0, 5.5}) {
@@ -674,17 +676,21 @@ TEST_CASE("fuel: BG and the roll period change with the fuel state as the mass p
 // trimmed there as a prescribed tow: a depth the wing could not reach at 5 m/s ended the trim as
 // infeasible, whatever speed the rpm set point gives. At 1600 rpm (3.0 m/s) 108 m on 150 m of cable is
 // within the wing's reach (to 110.5 m; 103.8 m at 5 m/s); 140 m is out of reach at any speed here, and
-// the message names the speed the vehicle settled to.
+// the message names the speed the vehicle settled to. The ballast is 4 593 kg (the fit of 2026-12-18): at
+// 3 m/s the planes lift little, and with the heavier ballast of later fits the vehicle cannot carry the
+// wing-limited towfish's pull at all ("no steady flight", with the towfish's reach named beside it).
 TEST_CASE("the coupled trim judges the towfish depth's reach at the speed the tow vehicle settles to",
           "[vehicle][trim]") {
   const Model slow = load("default.yaml", {"cable.length_m=150", "towfish.control.depth_setpoint_m=108",
-                                           "vehicle.propulsion.governor.rpm_setpoint=1600"});
+                                           "vehicle.propulsion.governor.rpm_setpoint=1600",
+                                           "vehicle.mass.fixed_mass_kg=4593"});
   const SteadyState s = trim(slow);
   CHECK(s.depth == Approx(108.0).margin(1e-6));
   CHECK(s.vehicle.speed == Approx(3.02).margin(0.05));
   CHECK(s.unreachable.empty());
   const Model deep = load("default.yaml", {"cable.length_m=150", "towfish.control.depth_setpoint_m=140",
-                                           "vehicle.propulsion.governor.rpm_setpoint=1600"});
+                                           "vehicle.propulsion.governor.rpm_setpoint=1600",
+                                           "vehicle.mass.fixed_mass_kg=4593"});
   try {
     (void)trim(deep);
     FAIL("trim found an equilibrium for 140 m on 150 m of cable");
@@ -699,4 +705,12 @@ TEST_CASE("the coupled trim judges the towfish depth's reach at the speed the to
     CHECK(speed < s.vehicle.speed);
     CHECK(speed > s.vehicle.speed - 0.2);
   }
+  // 100 kg more ballast: the vehicle cannot carry that pull at 3 m/s, and the message says what the
+  // towfish was doing meanwhile.
+  const Model heavy = load("default.yaml", {"cable.length_m=150", "towfish.control.depth_setpoint_m=140",
+                                            "vehicle.propulsion.governor.rpm_setpoint=1600",
+                                            "vehicle.mass.fixed_mass_kg=4693"});
+  CHECK_THROWS_WITH(trim(heavy), Catch::Contains("no steady flight of the tow vehicle found at 1600 rpm") &&
+                                     Catch::Contains("the towfish's depth was out of reach too (no equilibrium: "
+                                                     "depth set point 140.00 m cannot be reached at "));
 }

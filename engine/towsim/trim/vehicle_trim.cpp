@@ -186,9 +186,16 @@ SteadyState trim_with_vehicle(const Model& m) {
     ok = newton(t, c, true);
     rack = 1.0;
   }
-  if (!ok)
+  if (!ok) {
+    // A towfish out of reach rides at its wing's limit and can load the vehicle beyond what it can carry:
+    // say so, since it is often the cause.
+    const std::string fish = t.cable_trim.unreachable.empty()
+                                 ? ""
+                                 : "; at the last speed tried the towfish's depth was out of reach too (" +
+                                       t.cable_trim.unreachable + ")";
     throw TrimError("no steady flight of the tow vehicle found at " + fmt(p.rpm_setpoint, 0) +
-                    " rpm (speed, plane commands and shaft speed did not converge)");
+                    " rpm (speed, plane commands and shaft speed did not converge)" + fish);
+  }
   t.set_rack(rack);
   // The towfish's depth is judged at the speed the vehicle settles to, not at the speeds tried on the way.
   if (!t.cable_trim.unreachable.empty()) throw TrimError(t.cable_trim.unreachable);
