@@ -677,8 +677,9 @@ TEST_CASE("fuel: BG and the roll period change with the fuel state as the mass p
 // infeasible, whatever speed the rpm set point gives. At 1600 rpm (3.0 m/s) 108 m on 150 m of cable is
 // within the wing's reach (to 110.5 m; 103.8 m at 5 m/s); 140 m is out of reach at any speed here, and
 // the message names the speed the vehicle settled to. The ballast is 4 593 kg (the fit of 2026-12-18): at
-// 3 m/s the planes lift little, and with the heavier ballast of later fits the vehicle cannot carry the
-// wing-limited towfish's pull at all ("no steady flight", with the towfish's reach named beside it).
+// 3 m/s the planes lift little, and with the heavier ballast of later fits the vehicle's trim under the
+// wing-limited towfish's pull does not converge ("no steady flight", with the towfish's reach named beside
+// it; whether no steady flight exists there or the Newton iteration misses it is not settled).
 TEST_CASE("the coupled trim judges the towfish depth's reach at the speed the tow vehicle settles to",
           "[vehicle][trim]") {
   const Model slow = load("default.yaml", {"cable.length_m=150", "towfish.control.depth_setpoint_m=108",
@@ -705,8 +706,8 @@ TEST_CASE("the coupled trim judges the towfish depth's reach at the speed the to
     CHECK(speed < s.vehicle.speed);
     CHECK(speed > s.vehicle.speed - 0.2);
   }
-  // 100 kg more ballast: the vehicle cannot carry that pull at 3 m/s, and the message says what the
-  // towfish was doing meanwhile.
+  // 100 kg more ballast: no steady flight is found at 3 m/s, and the message says what the towfish was
+  // doing meanwhile.
   const Model heavy = load("default.yaml", {"cable.length_m=150", "towfish.control.depth_setpoint_m=140",
                                             "vehicle.propulsion.governor.rpm_setpoint=1600",
                                             "vehicle.mass.fixed_mass_kg=4693"});
