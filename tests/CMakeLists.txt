@@ -45,6 +45,8 @@ towsim_python_test("python: heat maps and run panels label units, reductions, fa
                    ${CMAKE_SOURCE_DIR})
 towsim_python_test("python: trials_consistency names the pairs of cases no variant can meet together" test_trials_consistency.py
                    ${CMAKE_SOURCE_DIR} ${TOWSIM_PY_WORK})
+towsim_python_test("python: resistance_consistency sums the B-series thrust at the blade area ratio it is given"
+                   test_resistance_consistency.py ${CMAKE_SOURCE_DIR})
 towsim_python_test("python: towsim figures draws Fig. 2, Fig. 3, the trials comparison and the uncertainty bands; a missing channel is named"
                    test_figures.py $<TARGET_FILE:towsim> ${CMAKE_SOURCE_DIR} ${TOWSIM_PY_WORK})
 add_test(NAME "scripts/trials-consistency.sh: every variant is a valid configuration of the trials study"
