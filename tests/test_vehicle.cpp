@@ -4,6 +4,7 @@
 // mast heave stiffness, Kirchhoff's equations for a general added mass, and
 // located config errors.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <fstream>
@@ -676,10 +677,10 @@ TEST_CASE("fuel: BG and the roll period change with the fuel state as the mass p
 // trimmed there as a prescribed tow: a depth the wing could not reach at 5 m/s ended the trim as
 // infeasible, whatever speed the rpm set point gives. At 1600 rpm (3.0 m/s) 108 m on 150 m of cable is
 // within the wing's reach (to 110.5 m; 103.8 m at 5 m/s); 140 m is out of reach at any speed here, and
-// the message names the speed the vehicle settled to. The ballast is 4 593 kg (the fit of 2026-12-18): at
-// 3 m/s the planes lift little, and with the heavier ballast of later fits the vehicle's trim under the
-// wing-limited towfish's pull does not converge ("no steady flight", with the towfish's reach named beside
-// it; whether no steady flight exists there or the Newton iteration misses it is not settled).
+// the message names the speed the vehicle settled to. The ballast is 4 593 kg (the fit of 2026-12-18). At
+// 3 m/s the planes lift little: with the 4 618 kg of the fit of 2026-12-24 the wing-limited towfish's pull
+// takes the bow planes past their stall, and until the trim also tried the branch beyond their limit
+// ("the coupled trim finds the steady flight past the bow planes' stall") it ended "no steady flight".
 TEST_CASE("the coupled trim judges the towfish depth's reach at the speed the tow vehicle settles to",
           "[vehicle][trim]") {
   const Model slow = load("default.yaml", {"cable.length_m=150", "towfish.control.depth_setpoint_m=108",
@@ -714,4 +715,70 @@ TEST_CASE("the coupled trim judges the towfish depth's reach at the speed the to
   CHECK_THROWS_WITH(trim(heavy), Catch::Contains("no steady flight of the tow vehicle found at 1600 rpm") &&
                                      Catch::Contains("the towfish's depth was out of reach too (no equilibrium: "
                                                      "depth set point 140.00 m cannot be reached at "));
+}
+
+TEST_CASE("the coupled trim warns of planes at their deflection limit", "[vehicle][trim]") {
+  // 1600 rpm (3 m/s, where the planes lift little) under a 108 m tow on 150 m: at 4 618 kg the bow planes
+  // hold the depth at 21 deg of their 25; 25 kg more ballast takes them to the stop, and the RMV settles
+  // at 4.2 m on its mast's buoyancy.
+  const std::vector<std::string> slow = {"cable.length_m=150", "towfish.control.depth_setpoint_m=108",
+                                         "vehicle.propulsion.governor.rpm_setpoint=1600"};
+  std::vector<std::string> within = slow, beyond = slow;
+  within.push_back("vehicle.mass.fixed_mass_kg=4618");
+  beyond.push_back("vehicle.mass.fixed_mass_kg=4643");
+  const SteadyState a = trim(load("default.yaml", within));
+  INFO(a.warning);
+  CHECK(a.warning.find("deflection limit") == std::string::npos);
+  const Model m = load("default.yaml", beyond);
+  const SteadyState b = trim(m);
+  INFO(b.warning);
+  CHECK(b.warning.find("at their deflection limit in the trim: bow_stbd -25.0, bow_port -25.0 deg") != std::string::npos);
+  CHECK(b.vehicle.depth > a.vehicle.depth + 0.2);
+  const double limit = m.top.vehicle.surfaces[0].actuator.deflection_limit;
+  CHECK(std::abs(b.vehicle.deflections[0]) == Approx(limit).epsilon(1e-9));
+}
+
+TEST_CASE("the coupled trim finds the steady flight past the bow planes' stall, where the mast carries the tow",
+          "[vehicle][trim]") {
+  // Default tow (100 m, 2 437 rpm) on shorter and shorter cable: the bow planes hold the depth until their
+  // stall (22 deg), where their lift is at its maximum. A little shorter, the pre-stall balance is gone and
+  // the vehicle runs deeper with the planes at their 25 deg limit, its mast's buoyancy taking the load;
+  // shorter still, the towfish cannot reach 100 m. Every length is one or the other: the trim converges or
+  // names the towfish's reach, never "no steady flight" (until 2026-12-24 Newton stalled at the lift's
+  // maximum for 139 and 140 m, where a run flown into that state settles at its limit, as below).
+  for (int length = 134; length <= 146; ++length) {
+    const Model m = load("default.yaml", {"cable.length_m=" + std::to_string(length)});
+    INFO(length << " m of cable");
+    try {
+      const SteadyState s = trim(m);
+      CHECK(s.depth == Approx(100.0).margin(1e-6));
+    } catch (const TrimError& e) {
+      INFO(e.what());
+      CHECK(std::string(e.what()).find("depth set point 100.00 m cannot be reached") != std::string::npos);
+      CHECK(std::string(e.what()).find("no steady flight") == std::string::npos);
+    }
+  }
+  // At 1 600 rpm with 5 060 kg of fixed mass (a 60 m tow on 250 m) the trim also needs the far branch. The
+  // run that starts there stays there: it is an equilibrium of the dynamics, not of the trim's iteration
+  // alone. (At 140 m above the towfish's wing sits at 14.7 deg, inside its integral limit's rounded corner,
+  // where the towfish settles 0.18 m above its set point and lifts the RMV by 4 cm; not a test of this.)
+  const Model m = load("default.yaml", {"vehicle.propulsion.governor.rpm_setpoint=1600", "towfish.control.depth_setpoint_m=60",
+                                        "vehicle.mass.fixed_mass_kg=5060", "vehicle.guidance.turn=null",
+                                        "simulation.duration_s=120"});
+  const SteadyState s = trim(m);
+  INFO(s.warning);
+  const double limit = m.top.vehicle.surfaces[0].actuator.deflection_limit;
+  CHECK(std::abs(s.vehicle.deflections[0]) == Approx(limit).epsilon(1e-9));
+  CHECK(s.vehicle.depth > 4.0);
+  CHECK(s.vehicle.depth < 0.5 + m.top.vehicle.mast.height);
+  const RunResult r = run_simulation(m, s.x);
+  INFO(r.status.str());
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  // 120 s at 59 kW burn 0.5 kg of fuel, which adds 0.14 kg of weight: 2 mm deeper on the mast (69 kg per m).
+  const std::vector<double>& depth = channel(r, "rmv_depth");
+  const std::vector<double>& speed = channel(r, "rmv_speed");
+  CHECK(*std::max_element(depth.begin(), depth.end()) - s.vehicle.depth < 0.005);
+  CHECK(*std::min_element(depth.begin(), depth.end()) - s.vehicle.depth > -0.001);
+  CHECK(std::abs(speed.back() - s.vehicle.speed) < 0.001);
+  CHECK(std::abs(channel(r, "rmv_deflection_bow_stbd").back()) == Approx(limit).epsilon(1e-6));
 }

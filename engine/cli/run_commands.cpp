@@ -16,6 +16,7 @@
 #include "towsim/model/number_text.hpp"
 #include "towsim/run/run.hpp"
 #include "towsim/run/stability.hpp"
+#include "towsim/trim/at_rest.hpp"
 #include "towsim/trim/trim.hpp"
 
 namespace towsim::cli {
@@ -130,6 +131,11 @@ int check_command(const RunArgs& a) {
   }
   if (!a.allow_large) config::check_run_limits(est, {}, a.config);
   if (!stability.empty()) std::cout << stability << "\n";
+  if (model.top.type == CableEnd::Type::vehicle) {
+    const AtRestReport rest = at_rest_report(model);
+    std::cout << rest.text() << "\n";
+    if (!rest.warning().empty()) std::cout << "warning: " << rest.warning() << "\n";
+  }
   std::cout << a.config << ": ok (" << model.cable.links() << " links, state size " << model.layout.size
             << "; estimate " << est.str() << ")\n";
   return kOk;

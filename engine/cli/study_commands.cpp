@@ -15,6 +15,7 @@
 #include "towsim/study/failures.hpp"
 #include "towsim/study/results.hpp"
 #include "towsim/study/validate.hpp"
+#include "towsim/trim/at_rest.hpp"
 
 namespace towsim::cli {
 
@@ -62,10 +63,14 @@ int check_cases(const std::string& file, const ExpandedStudy& s, const config::S
   const study::CaseTable& t = s.table;
   const study::StudyEstimate est = study::estimate_study(s.def, t, 1, 1);
   if (!allow_large) study::check_study_limits(est, {}, 0);
-  std::vector<std::string> errors, infeasible;
+  std::vector<std::string> errors, infeasible, sinking;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     try {
-      config::load_model(base.with_overrides(study::case_overrides(s.def, t, r)), false);
+      const Model m = config::load_model(base.with_overrides(study::case_overrides(s.def, t, r)), false);
+      if (m.top.type == CableEnd::Type::vehicle) {
+        const std::string shortfall = at_rest_report(m).shortfall();
+        if (!shortfall.empty()) sinking.push_back("case " + std::to_string(t.case_id[r]) + ": " + shortfall);
+      }
     } catch (const config::ConfigError& e) {
       std::string what;
       for (const config::Problem& p : e.problems()) what += (what.empty() ? "" : "; ") + p.str();
@@ -83,6 +88,12 @@ int check_cases(const std::string& file, const ExpandedStudy& s, const config::S
               << " cases ask for a state that no cable shape can reach; the study records them as infeasible"
               << " (and more if their trim finds no steady state):\n";
     print_some(infeasible);
+  }
+  if (!sinking.empty()) {
+    std::cerr << file << ": warning: in " << sinking.size() << " of " << t.rows.size()
+              << " cases the vehicle at rest would sink even with its tow recovered (under way its planes and"
+              << " speed hold it up; `towsim check` on a case's configuration, from `towsim case`, says more):\n";
+    print_some(sinking);
   }
   if (!errors.empty()) {
     std::cerr << file << ": " << errors.size() << " of " << t.rows.size()

@@ -1,6 +1,7 @@
 // The coupled steady straight tow with the tow vehicle at the top end (trim.hpp).
 #include <Eigen/Dense>
 #include <cmath>
+#include <algorithm>
 #include <array>
 #include <map>
 #include <sstream>
@@ -169,6 +170,52 @@ bool newton(VehicleTrimmer& t, Candidate& c, bool limited) {
   return t.residual(c, limited).head(n).norm() < 1e-6;
 }
 
+// Newton, and if it fails, Newton again from the depth command's far side. Between a plane's stall and its
+// deflection limit its lift falls as the command grows; beyond the limit the deflection stays and the depth
+// loop's steady error goes on growing, so the vehicle runs deeper and the mast's buoyancy takes the load.
+// From a start near zero Newton can stall in the dip between the two (the heave residual has a local
+// minimum of its size near the lift's maximum) while a steady flight exists on the far branch. Returns
+// false with c at the first attempt's last iterate.
+bool solve(VehicleTrimmer& t, Candidate& c, bool limited) {
+  const Candidate start = c;
+  if (newton(t, c, limited)) return true;
+  const Candidate failed = c;
+  for (const double f : {1.5, 2.0, 3.0}) {
+    Candidate far = start;
+    far.U = failed.U;
+    far.c_depth = f * failed.c_depth;
+    if (newton(t, far, limited)) {
+      c = far;
+      return true;
+    }
+  }
+  c = failed;
+  return false;
+}
+
+// The planes that the last candidate's commands put into their stall (the blend of physics/lifting_surface.cpp
+// begins min(0.03 rad, stall / 2) before the stall angle; in the straight trim the flow meets them nearly
+// head on, so the deflection is their incidence): near its maximum lift a plane gives no more for more
+// command, and the iteration cannot balance the tow's pull with it.
+std::string stalled_planes(const Vehicle& v, const Candidate& c) {
+  const double channel[kChannels] = {0.0, c.c_pitch, c.c_depth, 0.0};
+  std::string names;
+  double stall = 0.0;
+  for (int i = 0; i < v.surface_count(); ++i) {
+    double d = 0.0;
+    for (int k = 0; k < kChannels; ++k) d += v.allocation(i, k) * channel[k];
+    const LiftingSurface& f = v.surfaces[i];
+    d = std::clamp(d, -f.actuator.deflection_limit, f.actuator.deflection_limit);
+    if (std::abs(d) <= f.stall_angle - std::min(0.03, 0.5 * f.stall_angle)) continue;
+    names += (names.empty() ? "" : ", ") + f.name + " " + fmt(d * 180.0 / kPi, 1);
+    stall = f.stall_angle;
+  }
+  if (names.empty()) return "";
+  return "; the last iterate had planes at their stall (" + names + " deg, stall near " + fmt(stall * 180.0 / kPi, 1) +
+         " deg): near their maximum lift, more command gives no more, the likely reason that no balance with this " +
+         "tow was found";
+}
+
 }  // namespace
 
 SteadyState trim_with_vehicle(const Model& m) {
@@ -179,11 +226,11 @@ SteadyState trim_with_vehicle(const Model& m) {
   Candidate c{5.0, 0.0, 0.0, n_set};
   bool limited = false;
   // Rack free: the shaft at its set point; the governor's integral then holds the rack that balances it.
-  bool ok = newton(t, c, false);
+  bool ok = solve(t, c, false);
   double rack = ok ? t.rack_needed(c) : NAN;
   if (ok && rack > 1.0) {
     limited = true;
-    ok = newton(t, c, true);
+    ok = solve(t, c, true);
     rack = 1.0;
   }
   if (!ok) {
@@ -194,7 +241,7 @@ SteadyState trim_with_vehicle(const Model& m) {
                                  : "; at the last speed tried the towfish's depth was out of reach too (" +
                                        t.cable_trim.unreachable + ")";
     throw TrimError("no steady flight of the tow vehicle found at " + fmt(p.rpm_setpoint, 0) +
-                    " rpm (speed, plane commands and shaft speed did not converge)" + fish);
+                    " rpm (speed, plane commands and shaft speed did not converge)" + stalled_planes(v, c) + fish);
   }
   t.set_rack(rack);
   // The towfish's depth is judged at the speed the vehicle settles to, not at the speeds tried on the way.
@@ -230,6 +277,14 @@ SteadyState trim_with_vehicle(const Model& m) {
                                          fmt(v.pitch_setpoint * 180.0 / kPi) + ")"
                                    : "depth " + fmt(vt.depth) + " m (set point " + fmt(v.depth_setpoint) + ")");
   }
+  // A plane at its stop: the loop's command is not what the plane gives, and nothing is left to manoeuvre.
+  std::string stops;
+  for (int i = 0; i < v.surface_count(); ++i)
+    if (std::abs(vt.deflections[i]) >= v.surfaces[i].actuator.deflection_limit * (1.0 - 1e-9))
+      stops += (stops.empty() ? "" : ", ") + v.surfaces[i].name + " " + fmt(vt.deflections[i] * 180.0 / kPi, 1);
+  if (!stops.empty())
+    ss.warning += std::string(ss.warning.empty() ? "" : "; ") + "at their deflection limit in the trim: " + stops +
+                  " deg (no authority left for a disturbance or a turn)";
   if (limited)
     ss.warning += std::string(ss.warning.empty() ? "" : "; ") + "power limited: " + fmt(vt.engine_rpm, 0) +
                   " rpm of the " + fmt(p.rpm_setpoint, 0) + " rpm set point";

@@ -1,0 +1,106 @@
+#include "towsim/trim/at_rest.hpp"
+
+#include <algorithm>
+#include <limits>
+
+#include "towsim/physics/mass_properties.hpp"
+#include "towsim/trim/format.hpp"
+
+namespace towsim {
+
+AtRest at_rest(const Vehicle& v, double rho, const std::vector<double>& tanks, double fuel_fill, double load) {
+  AtRest r;
+  r.mass = vehicle_mass_properties(v, rho, tanks.data(), fuel_fill).mass + load;
+  r.hull_buoyancy = rho * v.hull_volume;
+  r.mast_height = v.mast.present ? v.mast.height : 0.0;
+  const double mast_volume = v.mast.present ? v.mast.section_area * v.mast.height : 0.0;
+  r.max_buoyancy = r.hull_buoyancy + rho * mast_volume;
+  r.mast_immersion = v.mast.present ? (r.mass - r.hull_buoyancy) / (rho * v.mast.section_area)
+                                    : std::numeric_limits<double>::quiet_NaN();
+  return r;
+}
+
+std::vector<double> fullest_tanks(const Vehicle& v) {
+  std::vector<double> out;
+  for (const BallastTank& t : v.tanks) {
+    // Between consecutive command ends the summed rate is constant: step through them, clamping at empty
+    // and full as the derivative does (coupling/body_eval.cpp, tank_rate).
+    std::vector<double> times{0.0};
+    for (const BallastTank::Command& c : t.schedule) {
+      times.push_back(c.start);
+      times.push_back(c.start + c.duration);
+    }
+    std::sort(times.begin(), times.end());
+    double w = t.initial, most = w;
+    for (std::size_t i = 0; i + 1 < times.size(); ++i) {
+      double rate = 0.0;
+      for (const BallastTank::Command& c : t.schedule)
+        if (times[i] >= c.start && times[i] < c.start + c.duration) rate += c.rate;
+      w = std::clamp(w + rate * (times[i + 1] - times[i]), 0.0, t.capacity);
+      most = std::max(most, w);
+    }
+    out.push_back(most);
+  }
+  return out;
+}
+
+double hanging_tow(const Model& m) {
+  if (m.top.type != CableEnd::Type::vehicle) return 0.0;
+  double end = 0.0;  // the end body's weight in water [N]
+  if (m.bottom.type == CableEnd::Type::towfish)
+    end = m.env.g * (m.bottom.towfish.mass - m.env.rho * m.bottom.towfish.displaced_volume);
+  else if (m.bottom.type == CableEnd::Type::sphere)
+    end = m.bottom.sphere.wet_weight;
+  const double cable = m.docked ? 0.0 : m.cable.wet_weight_per_length * m.cable.scope();
+  return std::max(0.0, cable + end) / m.env.g;
+}
+
+AtRestReport at_rest_report(const Model& m) {
+  const Vehicle& v = m.top.vehicle;
+  std::vector<double> start;
+  for (const BallastTank& t : v.tanks) start.push_back(t.initial);
+  AtRestReport r;
+  r.tow = hanging_tow(m);
+  r.start = at_rest(v, m.env.rho, start, v.fuel.initial_fill);
+  const std::vector<double> full = fullest_tanks(v);
+  r.heaviest = at_rest(v, m.env.rho, full, 0.0);
+  for (std::size_t i = 0; i < full.size(); ++i) r.tanks_fill = r.tanks_fill || full[i] > start[i];
+  r.with_tow = at_rest(v, m.env.rho, start, v.fuel.initial_fill, r.tow);
+  return r;
+}
+
+namespace {
+
+std::string state_text(const AtRest& a) {
+  if (a.sinks()) return "sinks (" + fmt(-a.reserve(), 0) + " kg beyond the hull's and the whole mast's buoyancy)";
+  if (a.mast_immersion < 0.0) return "the hull rises through the surface (" + fmt(-a.reserve(), 0) + " kg light)";
+  return "mast immersed " + fmt(a.mast_immersion) + " m of " + fmt(a.mast_height) + " (reserve " +
+         fmt(a.reserve(), 0) + " kg)";
+}
+
+}  // namespace
+
+std::string AtRestReport::text() const {
+  std::string s = "at rest (no way on): " + state_text(start) +
+                  "; with the fuel burnt" + (tanks_fill ? " and the tanks at their fullest: " : ": ") +
+                  state_text(heaviest);
+  if (tow > 0.0) s += "; with the tow hanging below (" + fmt(tow, 0) + " kg in water): " + state_text(with_tow);
+  return s;
+}
+
+std::string AtRestReport::shortfall() const {
+  if (start.sinks()) return fmt(-start.reserve(), 0) + " kg short";
+  if (heaviest.sinks())
+    return fmt(-heaviest.reserve(), 0) + " kg short once its fuel is burnt" +
+           (tanks_fill ? " and its tanks are at their fullest" : "");
+  return "";
+}
+
+std::string AtRestReport::warning() const {
+  const std::string s = shortfall();
+  if (s.empty()) return "";
+  return "at rest the vehicle would sink even with its tow recovered: " + s +
+         " of what the hull and the whole mast displace (under way its planes and speed can still hold it up)";
+}
+
+}  // namespace towsim
