@@ -59,19 +59,20 @@ TEST_CASE("at rest: a released vehicle settles at the reported mast immersion, o
     // Burning the half-full fuel adds 84 kg: the heaviest state sinks, and the warning says when.
     CHECK(rep.heaviest.sinks());
     CHECK(rep.warning().find("once its fuel is burnt") != std::string::npos);
-    const RunResult r = release(m, 3.0);
+    // Released 0.5 m above where the report puts it (its mast's top stays above water as it overshoots).
+    const double reported = rep.start.mast_immersion - m.top.vehicle.mast.foot_z;
+    const RunResult r = release(m, reported - 0.5);
     INFO(r.status.str());
     REQUIRE(r.status.code == RunStatus::Code::ok);
-    // Released 1.4 m above its equilibrium, it still heaves by about 2 cm after 1500 s (the cross-flow drag
-    // is quadratic, so the amplitude decays like 1/t, not exponentially): the centre of the last 300 s of
-    // the oscillation (about 12 periods of 25 s) is the equilibrium, within the 1 mm its decay shifts it.
+    // After 1500 s it still heaves by millimetres (the cross-flow drag is quadratic, so the amplitude decays
+    // like 1/t, not exponentially): the centre of the last 300 s of the oscillation (about 12 periods of
+    // 25 s) is the equilibrium, within the 1 mm its decay shifts it.
     const auto centre = [&](const std::string& name) {
       const std::vector<double>& c = channel(r, name);
       const auto [lo, hi] = std::minmax_element(c.end() - 3000, c.end());
       return 0.5 * (*lo + *hi);
     };
     const double settled = centre("rmv_depth");
-    const double reported = rep.start.mast_immersion - m.top.vehicle.mast.foot_z;
     INFO("reported " << reported << " m, settled about " << settled << " m");
     CHECK(std::abs(settled - reported) < 0.002);
     CHECK(std::abs(centre("rmv_mast_immersion") - rep.start.mast_immersion) < 0.002);
@@ -81,11 +82,21 @@ TEST_CASE("at rest: a released vehicle settles at the reported mast immersion, o
     const AtRestReport rep = at_rest_report(m);
     REQUIRE(rep.start.sinks());
     CHECK(rep.warning().find("would sink even with its tow recovered: 40 kg short of") != std::string::npos);
+    // The run ends when the mast's top goes under (vehicle.limits.mast_top_depth_m, default 0), with the
+    // hull axis 5.0 m deep.
     const RunResult r = release(m, 3.0);
-    // With the mast under, 392 N of weight against the hull's cross-flow drag: it sinks at about 0.25 m/s and
-    // does not come back; 1500 s take it far below the mast's top (hull axis 5.0 m deep).
-    const std::vector<double>& d = channel(r, "rmv_depth");
-    INFO(r.status.str() << "; last depth " << d.back());
+    INFO(r.status.str());
+    CHECK(r.status.code == RunStatus::Code::lost_control);
+    CHECK(r.status.reason.find("submerged: the mast's top") != std::string::npos);
+    CHECK(channel(r, "rmv_depth").back() == Approx(0.5 + m.top.vehicle.mast.height).margin(0.05));
+    // Without that limit it sinks on, 392 N of weight against the hull's cross-flow drag, and does not come
+    // back: 1500 s take it far below.
+    Model deep = m;
+    deep.top.vehicle.mast_top_limit = 1e6;
+    const RunResult rd = release(deep, 3.0);
+    const std::vector<double>& d = channel(rd, "rmv_depth");
+    INFO(rd.status.str() << "; last depth " << d.back());
+    CHECK(rd.status.code == RunStatus::Code::ok);
     CHECK(d.back() > 50.0);
     CHECK(d.back() > d[d.size() - 100]);
   }
@@ -98,7 +109,7 @@ TEST_CASE("at rest: the heaviest state has the fuel burnt and each tank at the f
   const Model m = level_at_rest({"vehicle.tanks.0.schedule=[{start_s: 20, duration_s: 20, rate_m3_s: 0.004}, "
                                  "{start_s: 40, duration_s: 40, rate_m3_s: -0.004}, {start_s: 90, duration_s: 5, rate_m3_s: 0.004}]",
                                  "vehicle.tanks.1.schedule=[{start_s: 10, duration_s: 50, rate_m3_s: 0.004}]",
-                                 "simulation.duration_s=100", "simulation.integrator=esdirk3",
+                                 "simulation.duration_s=100", "simulation.integrator=esdirk3", "vehicle.limits.mast_top_depth_m=1000",
                                  "simulation.step_s=null"});
   const std::vector<double> full = fullest_tanks(m.top.vehicle);
   REQUIRE(full.size() == 2);

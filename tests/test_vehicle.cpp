@@ -782,3 +782,18 @@ TEST_CASE("the coupled trim finds the steady flight past the bow planes' stall, 
   CHECK(std::abs(speed.back() - s.vehicle.speed) < 0.001);
   CHECK(std::abs(channel(r, "rmv_deflection_bow_stbd").back()) == Approx(limit).epsilon(1e-6));
 }
+
+TEST_CASE("a trim with the mast's top under water is no steady flight, unless the limit allows it", "[vehicle][trim]") {
+  // 5 120 kg at 1 600 rpm: the bow planes at their limit cannot hold the vehicle up before its whole mast is
+  // under; the balance the trim finds is 6 m deep, with no air for the engine.
+  const std::vector<std::string> heavy = {"vehicle.propulsion.governor.rpm_setpoint=1600",
+                                          "towfish.control.depth_setpoint_m=60", "vehicle.mass.fixed_mass_kg=5120"};
+  CHECK_THROWS_WITH(trim(load("default.yaml", heavy)),
+                    Catch::Contains("no steady flight of the tow vehicle with its mast's top above water at 1600 rpm") &&
+                        Catch::Contains("beyond vehicle.limits.mast_top_depth_m 0.00"));
+  std::vector<std::string> allowed = heavy;
+  allowed.push_back("vehicle.limits.mast_top_depth_m=5");
+  const Model m = load("default.yaml", allowed);
+  const SteadyState s = trim(m);
+  CHECK(s.vehicle.depth > 0.5 + m.top.vehicle.mast.height);
+}

@@ -277,6 +277,7 @@ void read_vehicle(Section s, Vehicle& v, const Environment& env) {
   if (auto g = s.optional_sub("guidance")) read_guidance(*g, v);
   if (auto l = s.optional_sub("limits")) {
     v.roll_limit = l->number("roll_deg", 60.0, Limits::open(0.0, 180.0)) * kDeg;
+    v.mast_top_limit = l->number("mast_top_depth_m", 0.0, Limits::non_negative());
     l->finish();
   } else {
     v.roll_limit = 60.0 * kDeg;

@@ -131,6 +131,8 @@ struct Vehicle {
   // Loss of control: the case is stopped and recorded as lost_control.
   double roll_limit = 1.0;      ///< [rad]
   double broach_depth = 0.0;    ///< hull-axis depth at which the hull breaks the surface [m]
+  /// The mast's top deeper than this is loss of control: the diesel breathes through the mast [m].
+  double mast_top_limit = 0.0;
   double inertia_scale = 1.0;   ///< multiplies the whole mass matrix (1e6: the infinitely large vehicle limit)
   int surface_count() const { return static_cast<int>(surfaces.size()); }
 };

@@ -2,8 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace towsim {
+
+double mast_top_depth(const Mast& mast, const Eigen::Vector3d& r_o, const Eigen::Matrix3d& R_nb) {
+  if (!mast.present) return -std::numeric_limits<double>::infinity();
+  return (r_o + R_nb * Eigen::Vector3d(mast.x, 0.0, mast.foot_z - mast.height)).z();
+}
 
 MastLoads mast_loads(const Mast& mast, double rho, double g, bool fluid, const Eigen::Vector3d& r_o,
                      const Eigen::Matrix3d& R_nb, const Vec6& nu_r) {

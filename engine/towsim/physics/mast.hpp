@@ -21,6 +21,10 @@ struct MastLoads {
   double volume = 0.0;      ///< immersed volume [m^3]
 };
 
+/// Depth of the mast's top, the foot's depth less height x cos(tilt) (negative: above the surface) [m];
+/// -infinity without a mast.
+double mast_top_depth(const Mast& mast, const Eigen::Vector3d& r_o, const Eigen::Matrix3d& R_nb);
+
 /// r_o: origin position NED; nu_r: velocity through the water (body axes).
 MastLoads mast_loads(const Mast& mast, double rho, double g, bool fluid, const Eigen::Vector3d& r_o,
                      const Eigen::Matrix3d& R_nb, const Vec6& nu_r);

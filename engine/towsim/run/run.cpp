@@ -11,6 +11,7 @@
 #include "towsim/coupling/newton_matrix.hpp"
 #include "towsim/integrate/ode.hpp"
 #include "towsim/model/number_text.hpp"
+#include "towsim/physics/mast.hpp"
 #include "towsim/physics/rigid_body.hpp"
 #include "towsim/physics/tow_point.hpp"
 #include "towsim/run/breakpoints.hpp"
@@ -122,6 +123,11 @@ bool healthy(const Model& m, double t, const Eigen::VectorXd& x, double drift, R
                                      number_text(v.roll_limit * kDeg));
     if (p.r_o.z() < v.broach_depth)
       return lost("tow vehicle", "broached: hull axis at " + number_text(p.r_o.z()) + " m depth, the hull top out of the water");
+    const double top = mast_top_depth(v.mast, p.r_o, p.R);
+    if (top > v.mast_top_limit)
+      return lost("tow vehicle", "submerged: the mast's top " + number_text(top) +
+                                     " m under water, beyond vehicle.limits.mast_top_depth_m " +
+                                     number_text(v.mast_top_limit) + " (the engine breathes through the mast)");
   }
   if (m.layout.bottom.present()) {
     const BodyPose p = body_pose(x, m.layout.bottom.pose);

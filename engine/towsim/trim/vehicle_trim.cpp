@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "towsim/coupling/derivative.hpp"
+#include "towsim/physics/mast.hpp"
 #include "towsim/physics/pid.hpp"
 #include "towsim/physics/propulsion.hpp"
 #include "towsim/physics/rigid_body.hpp"
@@ -84,6 +85,7 @@ class VehicleTrimmer {
   }
 
   void set_rack(double r) { rack_ = r; }
+  const Eigen::Matrix3d& attitude() const { return R_; }  ///< of the last state built
   Scratch& scratch() { return s_; }
   const Eigen::VectorXd& xdot() const { return xdot_; }
   SteadyState cable_trim;
@@ -285,6 +287,13 @@ SteadyState trim_with_vehicle(const Model& m) {
   if (!stops.empty())
     ss.warning += std::string(ss.warning.empty() ? "" : "; ") + "at their deflection limit in the trim: " + stops +
                   " deg (no authority left for a disturbance or a turn)";
+  // Balanced with its mast's top under water is not flight for a vehicle whose engine breathes through it
+  // (the run would stop at once, run.cpp).
+  const double top = mast_top_depth(v.mast, Eigen::Vector3d(0.0, 0.0, vt.depth), t.attitude());
+  if (top > v.mast_top_limit)
+    throw TrimError("no steady flight of the tow vehicle with its mast's top above water at " +
+                    fmt(p.rpm_setpoint, 0) + " rpm: its trim balances at " + fmt(vt.depth) + " m depth, the top " +
+                    fmt(top) + " m under (beyond vehicle.limits.mast_top_depth_m " + fmt(v.mast_top_limit) + ")");
   if (limited)
     ss.warning += std::string(ss.warning.empty() ? "" : "; ") + "power limited: " + fmt(vt.engine_rpm, 0) +
                   " rpm of the " + fmt(p.rpm_setpoint, 0) + " rpm set point";
