@@ -9,6 +9,7 @@
 #include <cmath>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 #include "support.hpp"
 #include "towsim/config/error.hpp"
@@ -687,7 +688,10 @@ TEST_CASE("the coupled trim judges the towfish depth's reach at the speed the to
                                            "vehicle.propulsion.governor.rpm_setpoint=1600",
                                            "vehicle.mass.fixed_mass_kg=4593"});
   const SteadyState s = trim(slow);
-  CHECK(s.depth == Approx(108.0).margin(1e-6));
+  // Near its reach the wing is in its integral limit's rounded corner: 2.5 cm of steady error (the test
+  // "a towfish loop whose integral cannot hold ...").
+  CHECK(s.depth == Approx(108.0).margin(0.05));
+  CHECK(s.depth <= 108.0);
   CHECK(s.vehicle.speed == Approx(3.02).margin(0.05));
   CHECK(s.unreachable.empty());
   const Model deep = load("default.yaml", {"cable.length_m=150", "towfish.control.depth_setpoint_m=140",
@@ -751,7 +755,10 @@ TEST_CASE("the coupled trim finds the steady flight past the bow planes' stall, 
     INFO(length << " m of cable");
     try {
       const SteadyState s = trim(m);
-      CHECK(s.depth == Approx(100.0).margin(1e-6));
+      // Within 1 m: near the reach the towfish's wing is in its integral limit's rounded corner, whose
+      // steady error grows toward the limit (0.18 m at 14.7 deg of the 15).
+      CHECK(s.depth == Approx(100.0).margin(1.0));
+      CHECK(s.depth <= 100.0);
     } catch (const TrimError& e) {
       INFO(e.what());
       CHECK(std::string(e.what()).find("depth set point 100.00 m cannot be reached") != std::string::npos);
@@ -760,8 +767,7 @@ TEST_CASE("the coupled trim finds the steady flight past the bow planes' stall, 
   }
   // At 1 600 rpm with 5 060 kg of fixed mass (a 60 m tow on 250 m) the trim also needs the far branch. The
   // run that starts there stays there: it is an equilibrium of the dynamics, not of the trim's iteration
-  // alone. (At 140 m above the towfish's wing sits at 14.7 deg, inside its integral limit's rounded corner,
-  // where the towfish settles 0.18 m above its set point and lifts the RMV by 4 cm; not a test of this.)
+  // alone. (140 m above has its own test: its towfish's wing is in its integral limit's rounded corner.)
   const Model m = load("default.yaml", {"vehicle.propulsion.governor.rpm_setpoint=1600", "towfish.control.depth_setpoint_m=60",
                                         "vehicle.mass.fixed_mass_kg=5060", "vehicle.guidance.turn=null",
                                         "simulation.duration_s=120"});
@@ -796,4 +802,44 @@ TEST_CASE("a trim with the mast's top under water is no steady flight, unless th
   const Model m = load("default.yaml", allowed);
   const SteadyState s = trim(m);
   CHECK(s.vehicle.depth > 0.5 + m.top.vehicle.mast.height);
+}
+
+TEST_CASE("a towfish loop whose integral cannot hold the trim command alone trims at its steady error, as the run settles",
+          "[vehicle][trim][control]") {
+  // The default tow on 140 m of cable needs 14.7 deg of wing, inside the 5 % rounded corner of its integral's
+  // 15 deg limit (physics/pid.hpp): there dI/dt = 0 only with a steady error, and the towfish settles 0.18 m
+  // above its set point. Until 2026-12-24 the trim put it at the set point, and a run from it drifted 0.18 m
+  // in 40 s and lifted the vehicle by 4 cm. Now the trim is where the run stays.
+  const Model m = load("default.yaml", {"cable.length_m=140", "vehicle.guidance.turn=null", "simulation.duration_s=120"});
+  const SteadyState s = trim(m);
+  INFO(s.warning);
+  CHECK(s.warning.find("the towfish's depth loop holds its trim command of 14.") != std::string::npos);
+  CHECK(s.warning.find("rounded corner") != std::string::npos);
+  CHECK(s.depth < 100.0 - 0.1);
+  CHECK(s.depth > 100.0 - 0.3);
+  const RunResult r = run_simulation(m, s.x);
+  INFO(r.status.str());
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  // 120 s of fuel burn sink the vehicle by 1 cm (the test above); the towfish follows within its loop.
+  for (const auto& [name, start, tol] : {std::tuple{"depth", s.depth, 0.005}, std::tuple{"rmv_depth", s.vehicle.depth, 0.012}}) {
+    const std::vector<double>& c = channel(r, name);
+    INFO(name << ": trim " << start << ", run " << *std::min_element(c.begin(), c.end()) << " .. "
+              << *std::max_element(c.begin(), c.end()));
+    CHECK(*std::max_element(c.begin(), c.end()) - start < tol);
+    CHECK(start - *std::min_element(c.begin(), c.end()) < tol);
+  }
+  // Without integral action (ki 0) behind a prescribed tow point: the steady error is the command over kp.
+  const Model p = load("prescribed.yaml", {"towfish.control.depth.ki=0", "tow_point.motion=straight", "tow_point.turn=null",
+                                          "simulation.duration_s=120"});
+  const SteadyState sp = trim(p);
+  INFO(sp.warning);
+  CHECK(sp.warning.find("without integral (ki 0)") != std::string::npos);
+  const Pid& k = p.bottom.towfish.control.depth;
+  CHECK(sp.depth == Approx(p.bottom.towfish.control.depth_setpoint - (sp.wing - k.feed_forward) / k.kp).epsilon(1e-9));
+  const RunResult rp = run_simulation(p, sp.x);
+  INFO(rp.status.str());
+  REQUIRE(rp.status.code == RunStatus::Code::ok);
+  const std::vector<double>& d = channel(rp, "depth");
+  CHECK(*std::max_element(d.begin(), d.end()) - sp.depth < 1e-3);
+  CHECK(sp.depth - *std::min_element(d.begin(), d.end()) < 1e-3);
 }

@@ -141,12 +141,22 @@ struct FishTrim {
   double moment_y;  // pitch moment about the tow point (body)
 };
 
+// The steady depth and pitch with which the towfish's loops give a command: the set point, less the steady
+// error a loop leaves when its integral cannot hold the command alone (no integral, or within its limit's
+// rounded corner; physics/pid.hpp), so that the trim is an equilibrium of the dynamics there too.
+double steady_depth(const Towfish& f, double wing) {
+  return f.control.depth_setpoint - loop_equilibrium(f.control.depth, wing - f.control.depth.feed_forward).error;
+}
+double steady_pitch(const Towfish& f, double pitch_cmd) {
+  return f.control.pitch_setpoint - loop_equilibrium(f.control.pitch, pitch_cmd - f.control.pitch.feed_forward).error;
+}
+
 FishTrim fish_loads(const Model& m, const Plane& p, double wing, double pitch_cmd) {
   const Towfish& f = m.bottom.towfish;
   FishTrim ft;
   const double heading = std::atan2(-p.trail.y(), -p.trail.x());
   const double yaw = (m.env.current_n - p.V).head<2>().norm() > 1e-9 ? heading : m.tow.heading;
-  ft.R = quat_from_euler(f.control.roll_setpoint, f.control.pitch_setpoint, yaw).toRotationMatrix();
+  ft.R = quat_from_euler(f.control.roll_setpoint, steady_pitch(f, pitch_cmd), yaw).toRotationMatrix();
   ft.nu.setZero();
   ft.nu.head<3>() = ft.R.transpose() * p.V;
   ft.defl.assign(f.surfaces.size(), 0.0);
@@ -191,19 +201,22 @@ void place_towfish(const Model& m, const Eigen::Matrix3d& R, const Vector3d& r_t
   }
 }
 
-// Sets each integral so that the PID output equals the trim command (no error, no rate at trim).
-double integral_for(const Pid& k, double command, std::string& warning, const char* loop) {
+// Sets each integral so that the PID output equals the trim command with dI/dt = 0 (physics/pid.hpp). Where
+// the integral alone cannot give it (no integral action, or a command within the limit's rounded corner or
+// beyond it) the loop holds it with a steady error, which the trim has put in the towfish's depth or pitch
+// (steady_depth, steady_pitch); the warning gives it. `unit` and `scale` print the error.
+double integral_for(const Pid& k, double command, std::string& warning, const char* loop, const char* unit,
+                    double scale) {
   const double need = command - k.feed_forward;
   if (std::abs(need) < 1e-15) return 0.0;
-  if (k.ki == 0.0 || std::abs(need) > k.integrator_limit) {
-    warning += std::string(warning.empty() ? "" : "; ") + "the " + loop + " loop cannot hold its trim command of " +
-               fmt(command * 180.0 / kPi) + " deg (feed-forward + integral limit)";
-  }
-  // The trim puts the towfish at its set points, so the integral alone holds the command, as far as its
-  // limit allows (within the limit's rounded corner, physics/pid.hpp, dI/dt is then not quite zero).
-  if (k.ki == 0.0) return 0.0;
-  const double L = k.integrator_limit;
-  return std::copysign(soft_limit_inverse(std::min(std::abs(need), L), L), need) / k.ki;
+  const LoopEquilibrium eq = loop_equilibrium(k, need);
+  if (std::abs(eq.error) > 0.0)
+    warning += std::string(warning.empty() ? "" : "; ") + "the towfish's " + loop + " loop holds its trim command of " +
+               fmt(command * 180.0 / kPi) + " deg " + (k.ki == 0.0                         ? "without integral (ki 0)"
+                : std::abs(need) > k.integrator_limit ? "beyond its integral limit"
+                                                      : "in its integral limit's rounded corner") +
+               ", with a steady error of " + fmt(eq.error * scale, 3) + " " + unit;
+  return eq.integral;
 }
 
 }  // namespace
@@ -261,17 +274,24 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
       throw TrimError("no pitch equilibrium: the tail fins cannot balance the towfish at its pitch set point of " +
                       fmt(f.control.pitch_setpoint * 180.0 / kPi) + " deg within +-" +
                       fmt(pitch_lim * 180.0 / kPi) + " deg");
+    // The towfish at the depth its loop settles to with this wing command: the set point, unless its
+    // integral cannot hold the command alone.
+    auto miss = [&](double w) { return depth_of(w) - steady_depth(f, w); };
+    const double ma = miss(lo), mb = miss(hi);
     double wing = 0.0;
-    if ((za - z_ref) * (zb - z_ref) > 0.0) {
+    if (ma * mb > 0.0) {
       ss.unreachable = "no equilibrium: depth set point " + fmt(z_ref) + " m cannot be reached at " +
                        fmt(m.tow.speed) + " m/s with " + fmt(m.cable.scope(), 1) + " m of cable; the wing reaches " +
                        fmt(std::min(za, zb)) + " to " + fmt(std::max(za, zb)) +
                        " m with the fins balancing pitch (wing " + fmt(lo * 180.0 / kPi, 1) + " to " +
                        fmt(hi * 180.0 / kPi, 1) + " deg)";
+      if ((za - z_ref) * (zb - z_ref) <= 0.0)
+        ss.unreachable += ", but near its limit the depth loop's integral cannot hold the command alone, and its "
+                          "steady error leaves the towfish short of the set point";
       if (!options.nearest_depth) throw TrimError(ss.unreachable);
-      wing = std::abs(za - z_ref) < std::abs(zb - z_ref) ? lo : hi;
+      wing = std::abs(ma) < std::abs(mb) ? lo : hi;
     } else {
-      wing = find_root([&](double w) { return depth_of(w) - z_ref; }, lo, hi, za - z_ref, zb - z_ref, 1e-12);
+      wing = find_root(miss, lo, hi, ma, mb, 1e-12);
     }
     pitch_cmd = solve_pitch(wing);
     const FishTrim ft = fish_loads(m, p, wing, pitch_cmd);
@@ -279,12 +299,12 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
     place_joints(m, cab.e, r0, p.V, ss.x);
     place_towfish(m, ft.R, r0 + cab.end_offset, ft.nu, ft.defl, ss.x);
     const int c = m.layout.bottom.control;
-    ss.x[c + 0] = integral_for(f.control.depth, wing, ss.warning, "depth");
-    ss.x[c + 1] = integral_for(f.control.pitch, pitch_cmd, ss.warning, "pitch");
+    ss.x[c + 0] = integral_for(f.control.depth, wing, ss.warning, "depth", "m", 1.0);
+    ss.x[c + 1] = integral_for(f.control.pitch, pitch_cmd, ss.warning, "pitch", "deg", 180.0 / kPi);
     ss.wing = wing;
     ss.pitch_command = pitch_cmd;
     ss.deflections = ft.defl;
-    ss.pitch = f.control.pitch_setpoint;
+    ss.pitch = steady_pitch(f, pitch_cmd);
     ss.depth = ss.x[m.layout.bottom.pose + 2];
     ss.tension_bottom = (ft.F_n).norm();
   } else {
