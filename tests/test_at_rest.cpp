@@ -147,6 +147,12 @@ TEST_CASE("at rest: the tow hanging below weighs the cable's wet weight over its
   const Model docked = load("default.yaml", {"end_body.type=docked"});
   REQUIRE(docked.docked);
   CHECK(hanging_tow(docked) == Approx(fish).epsilon(1e-9));
+  // ... and it is carried, not a tow to recover: in the vehicle's own states.
+  const AtRestReport d = at_rest_report(docked);
+  const AtRestReport alone = at_rest_report(load("default.yaml", {"end_body=null", "cable=null", "towfish=null"}));
+  CHECK(d.tow == 0.0);
+  CHECK(d.start.mass - alone.start.mass == Approx(fish).epsilon(1e-9));
+  CHECK(d.text().find("with the tow hanging below") == std::string::npos);
   // A prescribed tow point has no vehicle to hang from.
   CHECK(hanging_tow(load("prescribed.yaml")) == 0.0);
 }

@@ -60,12 +60,14 @@ AtRestReport at_rest_report(const Model& m) {
   std::vector<double> start;
   for (const BallastTank& t : v.tanks) start.push_back(t.initial);
   AtRestReport r;
-  r.tow = hanging_tow(m);
-  r.start = at_rest(v, m.env.rho, start, v.fuel.initial_fill);
+  // A docked towfish is part of the vehicle, not a tow that could be recovered.
+  const double carried = m.docked ? hanging_tow(m) : 0.0;
+  r.tow = m.docked ? 0.0 : hanging_tow(m);
+  r.start = at_rest(v, m.env.rho, start, v.fuel.initial_fill, carried);
   const std::vector<double> full = fullest_tanks(v);
-  r.heaviest = at_rest(v, m.env.rho, full, 0.0);
+  r.heaviest = at_rest(v, m.env.rho, full, 0.0, carried);
   for (std::size_t i = 0; i < full.size(); ++i) r.tanks_fill = r.tanks_fill || full[i] > start[i];
-  r.with_tow = at_rest(v, m.env.rho, start, v.fuel.initial_fill, r.tow);
+  r.with_tow = at_rest(v, m.env.rho, start, v.fuel.initial_fill, carried + r.tow);
   return r;
 }
 

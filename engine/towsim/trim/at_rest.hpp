@@ -38,6 +38,7 @@ double hanging_tow(const Model& m);
 /// A model's tow vehicle at rest (the model must have one: top.type == vehicle): in its initial state, the
 /// heaviest it can become (all its fuel burnt, which adds rho / rho_fuel - 1 of the fuel's mass, and its
 /// tanks at the fullest their schedules take them to), and in its initial state with the tow hanging below.
+/// A docked towfish is carried in all three (its weight in water is part of the vehicle's), and tow is 0.
 struct AtRestReport {
   AtRest start, heaviest, with_tow;
   double tow = 0.0;             ///< hanging_tow [kg]
