@@ -88,7 +88,7 @@ TEST_CASE("at rest: a released vehicle settles at the reported mast immersion, o
     INFO(r.status.str());
     CHECK(r.status.code == RunStatus::Code::lost_control);
     CHECK(r.status.reason.find("submerged: the mast's top") != std::string::npos);
-    CHECK(channel(r, "rmv_depth").back() == Approx(0.5 + m.top.vehicle.mast.height).margin(0.05));
+    CHECK(channel(r, "rmv_depth").back() == Approx(m.top.vehicle.mast.height - m.top.vehicle.mast.foot_z).margin(0.05));
     // Without that limit it sinks on, 392 N of weight against the hull's cross-flow drag, and does not come
     // back: 1500 s take it far below.
     Model deep = m;
@@ -104,32 +104,36 @@ TEST_CASE("at rest: a released vehicle settles at the reported mast immersion, o
 
 TEST_CASE("at rest: the heaviest state has the fuel burnt and each tank at the fullest its schedule takes it to",
           "[vehicle][hydrostatics]") {
-  // Bow tank (0.2 m^3, half full): floods 0.004 m^3/s for 20 s (+0.08), vents for 40 s (-0.16), floods again
-  // for 5 s (+0.02): fullest 0.18 m^3 at 40 s. Stern tank: floods past its capacity (clamped at 0.2 m^3).
-  const Model m = level_at_rest({"vehicle.tanks.0.schedule=[{start_s: 20, duration_s: 20, rate_m3_s: 0.004}, "
-                                 "{start_s: 40, duration_s: 40, rate_m3_s: -0.004}, {start_s: 90, duration_s: 5, rate_m3_s: 0.004}]",
+  // Bow tank (0.2 m^3, half full): vents 0.004 m^3/s for 40 s, empty (clamped) at 25 s; from 50 s floods
+  // 0.004 m^3/s for 30 s, and from 60 s 0.002 m^3/s more for 20 s (overlapping): 0.12 + 0.04 = 0.16 m^3 at
+  // 80 s, its fullest; then vents 0.004 m^3/s for 10 s. Stern tank: floods past its capacity (clamped at 0.2).
+  const Model m = level_at_rest({"vehicle.tanks.0.schedule=[{start_s: 0, duration_s: 40, rate_m3_s: -0.004}, "
+                                 "{start_s: 50, duration_s: 30, rate_m3_s: 0.004}, {start_s: 60, duration_s: 20, rate_m3_s: 0.002}, "
+                                 "{start_s: 85, duration_s: 10, rate_m3_s: -0.004}]",
                                  "vehicle.tanks.1.schedule=[{start_s: 10, duration_s: 50, rate_m3_s: 0.004}]",
                                  "simulation.duration_s=100", "simulation.integrator=esdirk3", "vehicle.limits.mast_top_depth_m=1000",
                                  "simulation.step_s=null"});
   const std::vector<double> full = fullest_tanks(m.top.vehicle);
   REQUIRE(full.size() == 2);
-  CHECK(full[0] == Approx(0.18).epsilon(1e-12));
+  CHECK(full[0] == Approx(0.16).epsilon(1e-12));
   CHECK(full[1] == Approx(0.2).epsilon(1e-12));
   // The run's tanks reach the same fullest volumes (the derivative's own clamping; esdirk3 ends its steps on
-  // the schedule's breakpoints, so the flow's corners are not smeared over a step). The stern tank's state
-  // passes its capacity by what the step that reaches it carries on (1e-4 m^3); the mass properties clamp
-  // it, so the run's largest mass, both tanks at their fullest at t = 40 s, is the check for it.
+  // the schedule's breakpoints, so the flow's corners are not smeared over a step). A tank's state passes
+  // empty or full by what the step that reaches it carries on (1e-4 m^3); the mass properties clamp it, so
+  // the run's largest mass, both tanks at their fullest at t = 80 s, is the check for the stern tank.
   const RunResult r = release(m, 3.0);
   INFO(r.status.str());
   const std::vector<double>& bow = channel(r, "rmv_tank_bow");
   const std::vector<double>& mass = channel(r, "rmv_mass");
-  CHECK(*std::max_element(bow.begin(), bow.end()) == Approx(full[0]).margin(1e-6));
+  CHECK(*std::max_element(bow.begin(), bow.end()) == Approx(full[0]).margin(2e-4));
+  CHECK(*std::min_element(bow.begin(), bow.end()) == Approx(0.0).margin(2e-4));
   const AtRest fullest = at_rest(m.top.vehicle, m.env.rho, full, m.top.vehicle.fuel.initial_fill);
   CHECK(*std::max_element(mass.begin(), mass.end()) == Approx(fullest.mass).margin(1e-3));
   // Heaviest: the tanks' extra water plus the burnt fuel replaced by sea water, 0.75 m^3 x 0.5 x (1025 - 800).
   const AtRestReport rep = at_rest_report(m);
-  const double extra = 1025.0 * (0.18 - 0.1 + 0.2 - 0.1) + 0.75 * 0.5 * (1025.0 - 800.0);
+  const double extra = 1025.0 * (0.16 - 0.1 + 0.2 - 0.1) + 0.75 * 0.5 * (1025.0 - 800.0);
   CHECK(rep.heaviest.mass - rep.start.mass == Approx(extra).epsilon(1e-9));
+  CHECK(rep.tanks_fill);
 }
 
 TEST_CASE("at rest: the tow hanging below weighs the cable's wet weight over its scope and the towfish's net weight",

@@ -688,10 +688,11 @@ TEST_CASE("the coupled trim judges the towfish depth's reach at the speed the to
                                            "vehicle.propulsion.governor.rpm_setpoint=1600",
                                            "vehicle.mass.fixed_mass_kg=4593"});
   const SteadyState s = trim(slow);
-  // Near its reach the wing is in its integral limit's rounded corner: 2.5 cm of steady error (the test
-  // "a towfish loop whose integral cannot hold ...").
-  CHECK(s.depth == Approx(108.0).margin(0.05));
-  CHECK(s.depth <= 108.0);
+  // Near its reach the wing is in its integral limit's rounded corner: the towfish settles short of the
+  // set point by the loop's steady error, 2.5 cm here (the test "a towfish loop whose integral cannot ...").
+  const Pid& k = slow.bottom.towfish.control.depth;
+  CHECK(s.depth == Approx(108.0 - loop_hold(k, s.wing).error).margin(1e-6));
+  CHECK(s.depth < 108.0);
   CHECK(s.vehicle.speed == Approx(3.02).margin(0.05));
   CHECK(s.unreachable.empty());
   const Model deep = load("default.yaml", {"cable.length_m=150", "towfish.control.depth_setpoint_m=140",
@@ -755,12 +756,15 @@ TEST_CASE("the coupled trim finds the steady flight past the bow planes' stall, 
     INFO(length << " m of cable");
     try {
       const SteadyState s = trim(m);
-      // Within 1 m: near the reach the towfish's wing is in its integral limit's rounded corner, whose
-      // steady error grows toward the limit (0.18 m at 14.7 deg of the 15).
-      CHECK(s.depth == Approx(100.0).margin(1.0));
-      CHECK(s.depth <= 100.0);
+      // At the set point less its loop's steady error: near the reach the wing is in its integral limit's
+      // rounded corner (0.18 m at 14.7 deg of the 15).
+      CHECK(s.depth == Approx(100.0 - loop_hold(m.bottom.towfish.control.depth, s.wing).error).margin(1e-6));
+      // 139 and 140 m: on the far branch, the bow planes at their limit.
+      if (length == 139 || length == 140)
+        CHECK(std::abs(s.vehicle.deflections[0]) == Approx(m.top.vehicle.surfaces[0].actuator.deflection_limit).epsilon(1e-9));
     } catch (const TrimError& e) {
       INFO(e.what());
+      CHECK(length < 139);  // from 139 m on, the set point is in reach
       CHECK(std::string(e.what()).find("depth set point 100.00 m cannot be reached") != std::string::npos);
       CHECK(std::string(e.what()).find("no steady flight") == std::string::npos);
     }
@@ -820,7 +824,8 @@ TEST_CASE("a towfish loop whose integral cannot hold the trim command alone trim
   const RunResult r = run_simulation(m, s.x);
   INFO(r.status.str());
   REQUIRE(r.status.code == RunStatus::Code::ok);
-  // 120 s of fuel burn sink the vehicle by 1 cm (the test above); the towfish follows within its loop.
+  // 120 s at 237 kW burn 2.0 kg of fuel, which adds 0.55 kg of weight: 8 mm deeper on the mast (69 kg per
+  // m); the towfish follows within its loop.
   for (const auto& [name, start, tol] : {std::tuple{"depth", s.depth, 0.005}, std::tuple{"rmv_depth", s.vehicle.depth, 0.012}}) {
     const std::vector<double>& c = channel(r, name);
     INFO(name << ": trim " << start << ", run " << *std::min_element(c.begin(), c.end()) << " .. "
@@ -842,4 +847,12 @@ TEST_CASE("a towfish loop whose integral cannot hold the trim command alone trim
   const std::vector<double>& d = channel(rp, "depth");
   CHECK(*std::max_element(d.begin(), d.end()) - sp.depth < 1e-3);
   CHECK(sp.depth - *std::min_element(d.begin(), d.end()) < 1e-3);
+  // No proportional term and an integral limited to 3 deg: no steady error can make up the rest of the
+  // wing's command, and the warning says what the loop gives at most.
+  const Model q = load("prescribed.yaml", {"towfish.control.depth.kp=0", "towfish.control.depth.integrator_limit_deg=3",
+                                          "tow_point.motion=straight", "tow_point.turn=null"});
+  const SteadyState sq = trim(q);
+  INFO(sq.warning);
+  CHECK(sq.warning.find("the towfish's depth loop cannot hold its trim command of ") != std::string::npos);
+  CHECK(sq.warning.find("it gives at most 3.00 deg") != std::string::npos);
 }

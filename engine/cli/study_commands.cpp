@@ -92,7 +92,8 @@ int check_cases(const std::string& file, const ExpandedStudy& s, const config::S
   if (!sinking.empty()) {
     std::cerr << file << ": warning: in " << sinking.size() << " of " << t.rows.size()
               << " cases the vehicle at rest would sink even with its tow recovered (under way its planes and"
-              << " speed hold it up; `towsim check` on a case's configuration, from `towsim case`, says more):\n";
+              << " speed may still hold it up; `towsim check` on a case's configuration, from `towsim case`, says"
+              << " more):\n";
     print_some(sinking);
   }
   if (!errors.empty()) {

@@ -45,14 +45,17 @@ std::vector<double> fullest_tanks(const Vehicle& v) {
 }
 
 double hanging_tow(const Model& m) {
-  if (m.top.type != CableEnd::Type::vehicle) return 0.0;
+  // An anchored cable is not a tow that hangs from the vehicle.
+  if (m.top.type != CableEnd::Type::vehicle || m.bottom.type == CableEnd::Type::anchor) return 0.0;
   double end = 0.0;  // the end body's weight in water [N]
   if (m.bottom.type == CableEnd::Type::towfish)
     end = m.env.g * (m.bottom.towfish.mass - m.env.rho * m.bottom.towfish.displaced_volume);
   else if (m.bottom.type == CableEnd::Type::sphere)
     end = m.bottom.sphere.wet_weight;
-  const double cable = m.docked ? 0.0 : m.cable.wet_weight_per_length * m.cable.scope();
-  return std::max(0.0, cable + end) / m.env.g;
+  // Docked, the towfish is carried, lighter than water or not; on a cable a light one takes off at most
+  // the cable's weight.
+  if (m.docked) return end / m.env.g;
+  return std::max(0.0, m.cable.wet_weight_per_length * m.cable.scope() + end) / m.env.g;
 }
 
 AtRestReport at_rest_report(const Model& m) {
@@ -74,8 +77,11 @@ AtRestReport at_rest_report(const Model& m) {
 namespace {
 
 std::string state_text(const AtRest& a) {
-  if (a.sinks()) return "sinks (" + fmt(-a.reserve(), 0) + " kg beyond the hull's and the whole mast's buoyancy)";
-  if (a.mast_immersion < 0.0) return "the hull rises through the surface (" + fmt(-a.reserve(), 0) + " kg light)";
+  const std::string buoyancy = a.mast_height > 0.0 ? "the hull's and the whole mast's buoyancy" : "the hull's buoyancy";
+  if (a.sinks()) return "sinks (" + fmt(-a.reserve(), 0) + " kg beyond " + buoyancy + ")";
+  if (a.mass < a.hull_buoyancy)
+    return "the hull rises through the surface (" + fmt(a.hull_buoyancy - a.mass, 0) + " kg lighter than it displaces)";
+  if (a.mast_height == 0.0) return "floats only with its hull awash (no mast)";
   return "mast immersed " + fmt(a.mast_immersion) + " m of " + fmt(a.mast_height) + " (reserve " +
          fmt(a.reserve(), 0) + " kg)";
 }

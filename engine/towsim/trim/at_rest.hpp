@@ -4,8 +4,9 @@
 // immersed in the model (the broach ends a run), so at zero heel and trim the mast's immersion is
 //   l = (m + m_load - rho V_hull) / (rho A_mast),
 // with m the vehicle's mass (fixed mass, ballast water, fuel bags' contents) and m_load a weight in water
-// hanging from it, as a mass. Trim from a CG off the mast's axis is left out: it tilts the mast, which
-// changes its immersed length by the cosine, a few mm.
+// hanging from it, as a mass. The immersed volume A_mast l follows from the weight alone, so l holds at any
+// heel or trim while the hull is under; the depth of the hull for it depends on the trim, which a CG off
+// the mast's axis gives and this leaves out.
 #pragma once
 #include <string>
 #include <vector>
@@ -32,7 +33,8 @@ std::vector<double> fullest_tanks(const Vehicle& v);
 
 /// The weight in water, as a mass, of a model's tow hanging straight down from its tow vehicle: the cable's
 /// wet weight over its whole length and the end body's net weight (a towfish lighter than water takes off
-/// at most the cable's weight) [kg]. 0 without a tow vehicle.
+/// at most the cable's weight) [kg]. Docked: the towfish's net weight, light or not. 0 without a tow
+/// vehicle or with the cable's end anchored.
 double hanging_tow(const Model& m);
 
 /// A model's tow vehicle at rest (the model must have one: top.type == vehicle): in its initial state, the

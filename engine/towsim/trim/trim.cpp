@@ -8,6 +8,7 @@
 #include "towsim/physics/pid.hpp"
 #include "towsim/physics/rigid_body.hpp"
 #include "towsim/trim/format.hpp"
+#include "towsim/trim/hold_warning.hpp"
 #include "towsim/physics/tow_point.hpp"
 #include "towsim/physics/towfish_loads.hpp"
 
@@ -145,10 +146,10 @@ struct FishTrim {
 // error a loop leaves when its integral cannot hold the command alone (no integral, or within its limit's
 // rounded corner; physics/pid.hpp), so that the trim is an equilibrium of the dynamics there too.
 double steady_depth(const Towfish& f, double wing) {
-  return f.control.depth_setpoint - loop_equilibrium(f.control.depth, wing - f.control.depth.feed_forward).error;
+  return f.control.depth_setpoint - loop_hold(f.control.depth, wing).error;
 }
 double steady_pitch(const Towfish& f, double pitch_cmd) {
-  return f.control.pitch_setpoint - loop_equilibrium(f.control.pitch, pitch_cmd - f.control.pitch.feed_forward).error;
+  return f.control.pitch_setpoint - loop_hold(f.control.pitch, pitch_cmd).error;
 }
 
 FishTrim fish_loads(const Model& m, const Plane& p, double wing, double pitch_cmd) {
@@ -202,21 +203,13 @@ void place_towfish(const Model& m, const Eigen::Matrix3d& R, const Vector3d& r_t
 }
 
 // Sets each integral so that the PID output equals the trim command with dI/dt = 0 (physics/pid.hpp). Where
-// the integral alone cannot give it (no integral action, or a command within the limit's rounded corner or
-// beyond it) the loop holds it with a steady error, which the trim has put in the towfish's depth or pitch
-// (steady_depth, steady_pitch); the warning gives it. `unit` and `scale` print the error.
-double integral_for(const Pid& k, double command, std::string& warning, const char* loop, const char* unit,
-                    double scale) {
-  const double need = command - k.feed_forward;
-  if (std::abs(need) < 1e-15) return 0.0;
-  const LoopEquilibrium eq = loop_equilibrium(k, need);
-  if (std::abs(eq.error) > 0.0)
-    warning += std::string(warning.empty() ? "" : "; ") + "the towfish's " + loop + " loop holds its trim command of " +
-               fmt(command * 180.0 / kPi) + " deg " + (k.ki == 0.0                         ? "without integral (ki 0)"
-                : std::abs(need) > k.integrator_limit ? "beyond its integral limit"
-                                                      : "in its integral limit's rounded corner") +
-               ", with a steady error of " + fmt(eq.error * scale, 3) + " " + unit;
-  return eq.integral;
+// the integral alone cannot give it, the loop holds it with the steady error that the trim has put in the
+// towfish's depth or pitch (steady_depth, steady_pitch), and the warning says so.
+double integral_for(const Pid& k, double command, std::string& warning, const char* loop, const std::string& result) {
+  if (std::abs(command - k.feed_forward) < 1e-15) return 0.0;
+  const std::string w = hold_warning("towfish", loop, k, command, result);
+  if (!w.empty()) warning += std::string(warning.empty() ? "" : "; ") + w;
+  return loop_hold(k, command).integral;
 }
 
 }  // namespace
@@ -271,7 +264,7 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
     hi = shrink(hi);
     const double za = std::isfinite(lo) ? depth_of(lo) : lo, zb = std::isfinite(hi) ? depth_of(hi) : hi;
     if (!std::isfinite(za) || !std::isfinite(zb))
-      throw TrimError("no pitch equilibrium: the tail fins cannot balance the towfish at its pitch set point of " +
+      throw TrimError("no pitch equilibrium: the tail fins cannot balance the towfish near its pitch set point of " +
                       fmt(f.control.pitch_setpoint * 180.0 / kPi) + " deg within +-" +
                       fmt(pitch_lim * 180.0 / kPi) + " deg");
     // The towfish at the depth its loop settles to with this wing command: the set point, unless its
@@ -299,12 +292,16 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
     place_joints(m, cab.e, r0, p.V, ss.x);
     place_towfish(m, ft.R, r0 + cab.end_offset, ft.nu, ft.defl, ss.x);
     const int c = m.layout.bottom.control;
-    ss.x[c + 0] = integral_for(f.control.depth, wing, ss.warning, "depth", "m", 1.0);
-    ss.x[c + 1] = integral_for(f.control.pitch, pitch_cmd, ss.warning, "pitch", "deg", 180.0 / kPi);
+    const double depth = steady_depth(f, wing), pitch = steady_pitch(f, pitch_cmd);
+    ss.x[c + 0] = integral_for(f.control.depth, wing, ss.warning, "depth",
+                               "depth " + fmt(depth) + " m (set point " + fmt(z_ref) + ")");
+    ss.x[c + 1] = integral_for(f.control.pitch, pitch_cmd, ss.warning, "pitch",
+                               "pitch " + fmt(pitch * 180.0 / kPi) + " deg (set point " +
+                                   fmt(f.control.pitch_setpoint * 180.0 / kPi) + ")");
     ss.wing = wing;
     ss.pitch_command = pitch_cmd;
     ss.deflections = ft.defl;
-    ss.pitch = steady_pitch(f, pitch_cmd);
+    ss.pitch = pitch;
     ss.depth = ss.x[m.layout.bottom.pose + 2];
     ss.tension_bottom = (ft.F_n).norm();
   } else {

@@ -12,6 +12,7 @@
 #include "towsim/physics/propulsion.hpp"
 #include "towsim/physics/rigid_body.hpp"
 #include "towsim/trim/format.hpp"
+#include "towsim/trim/hold_warning.hpp"
 #include "towsim/trim/trim.hpp"
 
 namespace towsim {
@@ -24,14 +25,21 @@ struct Candidate {
   double U, c_pitch, c_depth, n;
 };
 
+// Surface i's deflection for a candidate's pitch and depth commands, within its limit.
+double trim_deflection(const Vehicle& v, const Candidate& c, int i) {
+  const double d = v.allocation(i, kChPitch) * c.c_pitch + v.allocation(i, kChDepth) * c.c_depth;
+  const double lim = v.surfaces[i].actuator.deflection_limit;
+  return std::clamp(d, -lim, lim);
+}
+
 class VehicleTrimmer {
  public:
   explicit VehicleTrimmer(const Model& m) : m_(m), v_(m.top.vehicle), L_(m.layout), s_(m), xdot_(m.layout.size) {}
 
   // The steady attitude and depth of a candidate. A loop whose integral cannot hold its command alone (at
   // its anti-windup limit, or without integral action) holds it with a steady error: kp e = need - held.
-  double pitch_of(const Candidate& c) const { return v_.pitch_setpoint - steady_error(v_.loops[kChPitch], c.c_pitch); }
-  double depth_of(const Candidate& c) const { return v_.depth_setpoint - steady_error(v_.loops[kChDepth], c.c_depth); }
+  double pitch_of(const Candidate& c) const { return v_.pitch_setpoint - loop_hold(v_.loops[kChPitch], c.c_pitch).error; }
+  double depth_of(const Candidate& c) const { return v_.depth_setpoint - loop_hold(v_.loops[kChDepth], c.c_depth).error; }
 
   // The state for a candidate: the vehicle in steady flight, the cable and towfish trimmed behind it.
   Eigen::VectorXd state(const Candidate& c, bool limited) {
@@ -45,12 +53,8 @@ class VehicleTrimmer {
     x.segment<3>(B.pose) = r_o_;
     x.segment<4>(B.pose + 3) << q.w(), q.x(), q.y(), q.z();
     x.segment<3>(B.pose + 7) = R_.transpose() * V;
-    double channel[kChannels] = {0.0, c.c_pitch, c.c_depth, 0.0};
-    for (int i = 0; i < B.surfaces; ++i) {
-      double d = 0.0;
-      for (int k = 0; k < kChannels; ++k) d += v_.allocation(i, k) * channel[k];
-      x[B.actuator(i)] = std::clamp(d, -v_.surfaces[i].actuator.deflection_limit, v_.surfaces[i].actuator.deflection_limit);
-    }
+    const double channel[kChannels] = {0.0, c.c_pitch, c.c_depth, 0.0};
+    for (int i = 0; i < B.surfaces; ++i) x[B.actuator(i)] = trim_deflection(v_, c, i);
     for (int k = 0; k < kChannels; ++k) x[B.control + k] = integral(v_.loops[k], channel[k]);
     const Propulsion& p = v_.propulsion;
     x[B.engine] = c.n;
@@ -102,14 +106,10 @@ class VehicleTrimmer {
   double rack_ = 0.5;
   std::map<std::array<double, 3>, SteadyState> cache_;  ///< by speed and tow point (x, z)
 
-  // The steady error and integral with which the loop gives `command` (physics/pid.hpp).
-  static double steady_error(const Pid& k, double command) {
-    return loop_equilibrium(k, command - k.feed_forward).error;
-  }
+  // The integral with which the loop gives `command` in steady flight (physics/pid.hpp).
   static double integral(const Pid& k, double command) {
-    const double need = command - k.feed_forward;
-    if (std::abs(need) < 1e-15) return 0.0;
-    return loop_equilibrium(k, need).integral;
+    if (std::abs(command - k.feed_forward) < 1e-15) return 0.0;
+    return loop_hold(k, command).integral;
   }
 
   // Cable and towfish trimmed behind a prescribed point at the vehicle's tow point and velocity.
@@ -177,11 +177,13 @@ bool newton(VehicleTrimmer& t, Candidate& c, bool limited) {
 // loop's steady error goes on growing, so the vehicle runs deeper and the mast's buoyancy takes the load.
 // From a start near zero Newton can stall in the dip between the two (the heave residual has a local
 // minimum of its size near the lift's maximum) while a steady flight exists on the far branch. Returns
-// false with c at the first attempt's last iterate.
+// false with c at the first attempt's last iterate (newton leaves c where it stopped, or at its start when
+// the residual there is not finite).
 bool solve(VehicleTrimmer& t, Candidate& c, bool limited) {
   const Candidate start = c;
   if (newton(t, c, limited)) return true;
   const Candidate failed = c;
+  if (std::abs(failed.c_depth) < 1e-3) return false;  // no far side to start from (e.g. a non-finite start)
   for (const double f : {1.5, 2.0, 3.0}) {
     Candidate far = start;
     far.U = failed.U;
@@ -192,6 +194,7 @@ bool solve(VehicleTrimmer& t, Candidate& c, bool limited) {
     }
   }
   c = failed;
+  (void)t.residual(c, limited);  // the trimmer's cable trim is the failed iterate's again, for the message
   return false;
 }
 
@@ -200,22 +203,18 @@ bool solve(VehicleTrimmer& t, Candidate& c, bool limited) {
 // head on, so the deflection is their incidence): near its maximum lift a plane gives no more for more
 // command, and the iteration cannot balance the tow's pull with it.
 std::string stalled_planes(const Vehicle& v, const Candidate& c) {
-  const double channel[kChannels] = {0.0, c.c_pitch, c.c_depth, 0.0};
   std::string names;
-  double stall = 0.0;
   for (int i = 0; i < v.surface_count(); ++i) {
-    double d = 0.0;
-    for (int k = 0; k < kChannels; ++k) d += v.allocation(i, k) * channel[k];
     const LiftingSurface& f = v.surfaces[i];
-    d = std::clamp(d, -f.actuator.deflection_limit, f.actuator.deflection_limit);
+    const double d = trim_deflection(v, c, i);
     if (std::abs(d) <= f.stall_angle - std::min(0.03, 0.5 * f.stall_angle)) continue;
-    names += (names.empty() ? "" : ", ") + f.name + " " + fmt(d * 180.0 / kPi, 1);
-    stall = f.stall_angle;
+    names += (names.empty() ? "" : ", ") + f.name + " " + fmt(d * 180.0 / kPi, 1) + " (stall " +
+             fmt(f.stall_angle * 180.0 / kPi, 1) + ")";
   }
   if (names.empty()) return "";
-  return "; the last iterate had planes at their stall (" + names + " deg, stall near " + fmt(stall * 180.0 / kPi, 1) +
-         " deg): near their maximum lift, more command gives no more, the likely reason that no balance with this " +
-         "tow was found";
+  return "; the first attempt's last iterate had planes at their stall (" + names +
+         " deg): near their maximum lift, more command gives no more, the likely reason that no balance with "
+         "this tow was found";
 }
 
 }  // namespace
@@ -266,18 +265,13 @@ SteadyState trim_with_vehicle(const Model& m) {
   vt.tow_tension = s.tow_force_n.norm();
   vt.channels = {0.0, c.c_pitch, c.c_depth, 0.0};
   vt.deflections = s.top_out.deflection;
-  for (int k = 0; k < kChannels; ++k) {
-    const Pid& l = v.loops[k];
-    const double need = vt.channels[k] - l.feed_forward;
-    if (std::abs(need) > 1e-12 && (l.ki == 0.0 || std::abs(need) > l.integrator_limit))
-      ss.warning += std::string(ss.warning.empty() ? "" : "; ") + "the vehicle's " +
-                    (k == kChPitch ? "pitch" : "depth") + " loop holds its trim command of " +
-                    fmt(vt.channels[k] * 180.0 / kPi) +
-                    (l.ki == 0.0 ? " deg without integral (ki 0)" : " deg beyond its integral limit") +
-                    ", with a steady error: " +
-                    (k == kChPitch ? "pitch " + fmt(vt.pitch * 180.0 / kPi) + " deg (set point " +
-                                         fmt(v.pitch_setpoint * 180.0 / kPi) + ")"
-                                   : "depth " + fmt(vt.depth) + " m (set point " + fmt(v.depth_setpoint) + ")");
+  for (const int k : {kChPitch, kChDepth}) {
+    if (std::abs(vt.channels[k] - v.loops[k].feed_forward) < 1e-12) continue;
+    const std::string w = hold_warning(
+        "vehicle", k == kChPitch ? "pitch" : "depth", v.loops[k], vt.channels[k],
+        k == kChPitch ? "pitch " + fmt(vt.pitch * 180.0 / kPi) + " deg (set point " + fmt(v.pitch_setpoint * 180.0 / kPi) + ")"
+                      : "depth " + fmt(vt.depth) + " m (set point " + fmt(v.depth_setpoint) + ")");
+    if (!w.empty()) ss.warning += std::string(ss.warning.empty() ? "" : "; ") + w;
   }
   // A plane at its stop: the loop's command is not what the plane gives, and nothing is left to manoeuvre.
   std::string stops;
@@ -291,9 +285,12 @@ SteadyState trim_with_vehicle(const Model& m) {
   // (the run would stop at once, run.cpp).
   const double top = mast_top_depth(v.mast, Eigen::Vector3d(0.0, 0.0, vt.depth), t.attitude());
   if (top > v.mast_top_limit)
-    throw TrimError("no steady flight of the tow vehicle with its mast's top above water at " +
-                    fmt(p.rpm_setpoint, 0) + " rpm: its trim balances at " + fmt(vt.depth) + " m depth, the top " +
-                    fmt(top) + " m under (beyond vehicle.limits.mast_top_depth_m " + fmt(v.mast_top_limit) + ")");
+    throw TrimError("no steady flight of the tow vehicle with its mast's top " +
+                    (v.mast_top_limit > 0.0 ? "within " + fmt(v.mast_top_limit) + " m of the surface"
+                                            : std::string("above water")) +
+                    " at " + fmt(p.rpm_setpoint, 0) + " rpm: its trim balances at " + fmt(vt.depth) +
+                    " m depth, the top " + fmt(top) + " m under (beyond vehicle.limits.mast_top_depth_m " +
+                    fmt(v.mast_top_limit) + ")");
   if (limited)
     ss.warning += std::string(ss.warning.empty() ? "" : "; ") + "power limited: " + fmt(vt.engine_rpm, 0) +
                   " rpm of the " + fmt(p.rpm_setpoint, 0) + " rpm set point";
