@@ -27,7 +27,8 @@ struct Candidate {
 
 // Surface i's deflection for a candidate's pitch and depth commands, within its limit.
 double trim_deflection(const Vehicle& v, const Candidate& c, int i) {
-  const double d = v.allocation(i, kChPitch) * c.c_pitch + v.allocation(i, kChDepth) * c.c_depth;
+  double d = 0.0;  // summed from +0, so that a surface without these channels (the rudder) is at +0, not -0
+  for (const int k : {kChPitch, kChDepth}) d += v.allocation(i, k) * (k == kChPitch ? c.c_pitch : c.c_depth);
   const double lim = v.surfaces[i].actuator.deflection_limit;
   return std::clamp(d, -lim, lim);
 }
