@@ -14,6 +14,7 @@
 #include "towsim/run/run.hpp"
 #include "towsim/study/executor.hpp"
 #include "towsim/study/validate.hpp"
+#include "towsim/trim/at_rest.hpp"
 #include "towsim/trim/trim.hpp"
 
 namespace py = pybind11;
@@ -101,6 +102,29 @@ py::dict trim(const std::string& config, const std::vector<std::string>& sets) {
 }
 
 // A study, checked and run as `towsim study` runs it; returns the report (the study file is `output`).
+py::dict at_rest(const std::string& config, const std::vector<std::string>& sets) {
+  const towsim::Model m = towsim::config::load_model_file(config, sets);
+  if (m.top.type != towsim::CableEnd::Type::vehicle)
+    throw py::value_error(config + ": no tow vehicle (top end " + std::string("is not `vehicle`): nothing floats at rest"));
+  const towsim::AtRestReport r = towsim::at_rest_report(m);
+  auto state = [](const towsim::AtRest& a) {
+    py::dict d;
+    d["mass_kg"] = a.mass;
+    d["mast_immersion_m"] = a.mast_immersion;
+    d["reserve_kg"] = a.reserve();
+    d["sinks"] = a.sinks();
+    return d;
+  };
+  py::dict out;
+  out["start"] = state(r.start);
+  out["heaviest"] = state(r.heaviest);
+  out["with_tow"] = state(r.with_tow);
+  out["tow_kg"] = r.tow;
+  out["mast_height_m"] = r.start.mast_height;
+  out["warning"] = r.warning();
+  return out;
+}
+
 py::dict study(const std::string& file, const std::string& output, int jobs, const std::vector<std::string>& sets,
                bool resume, bool progress, bool allow_large) {
   towsim::study::StudyDef s = towsim::study::load_study(file);
@@ -136,7 +160,7 @@ py::dict study(const std::string& file, const std::string& output, int jobs, con
 }  // namespace
 
 PYBIND11_MODULE(_towsim, m) {
-  m.doc() = "towsim engine (use the towsim package: towsim.run, towsim.trim, towsim.study and the loaders)";
+  m.doc() = "towsim engine (use the towsim package: towsim.run, towsim.trim, towsim.at_rest, towsim.study and the loaders)";
   // Errors in the user's terms: a bad configuration or study is a ValueError naming file, line, key and value.
   py::register_exception_translator([](std::exception_ptr p) {
     try {
@@ -155,6 +179,7 @@ PYBIND11_MODULE(_towsim, m) {
   m.def("long_name", &towsim::io::long_name, "description of a channel or summary quantity");
   m.def("run", &run, py::arg("config"), py::arg("sets"), py::arg("allow_large") = false, py::arg("threads") = 1);
   m.def("trim", &trim, py::arg("config"), py::arg("sets"));
+  m.def("at_rest", &at_rest, py::arg("config"), py::arg("sets"));
   m.def("study", &study, py::arg("file"), py::arg("output"), py::arg("jobs"), py::arg("sets"), py::arg("resume"),
         py::arg("progress"), py::arg("allow_large"));
 }

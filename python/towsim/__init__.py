@@ -19,7 +19,7 @@ import xarray as xr
 from . import _towsim
 
 __version__ = _towsim.version()
-__all__ = ["run", "trim", "study", "open_run", "open_study", "study_table", "__version__"]
+__all__ = ["run", "trim", "at_rest", "study", "open_run", "open_study", "study_table", "__version__"]
 
 
 def _overrides(set):
@@ -81,6 +81,15 @@ def trim(config, set=None):
     """The steady straight tow of `config`: a dict in SI (tensions [N], depth and layback [m], angles [rad],
     deflections per surface [rad], and with a tow vehicle its speed, rpm, power and thrust)."""
     return _towsim.trim(str(config), _overrides(set))
+
+
+def at_rest(config, set=None):
+    """Where the tow vehicle of `config` floats with its engine stopped, as `towsim check` prints it: for its
+    initial state ("start"), the heaviest it can become ("heaviest": fuel burnt, tanks at their fullest) and
+    its initial state with the tow hanging below ("with_tow"), each its mass [kg], the mast's immersion [m]
+    (beyond the mast's height: it sinks), the buoyancy left with the mast under [kg] and whether it sinks; the tow's weight in water [kg] and the
+    warning `towsim check` gives (empty if none). A configuration without a tow vehicle is a ValueError."""
+    return _towsim.at_rest(str(config), _overrides(set))
 
 
 def study(study_file, output=None, jobs=0, set=None, resume=False, progress=False, allow_large=False):

@@ -74,6 +74,23 @@ for key in ("tension_top_N", "tension_bottom_N", "towfish_depth_m", "layback_m")
     assert abs(t[key] - j[key]) <= 1e-9 * abs(j[key]), (key, t[key], j[key])
 assert abs(t["vehicle"]["engine_rpm"] - j["vehicle"]["engine_rpm"]) <= 1e-6
 
+# The vehicle at rest: the numbers `towsim check` prints (to the kg and cm it rounds to), and its warning.
+rest = towsim.at_rest(DEFAULT)
+line = cli("check", DEFAULT).splitlines()[0]
+assert line.startswith("at rest (no way on): mast immersed "), line
+assert f"mast immersed {rest['start']['mast_immersion_m']:.2f} m" in line, (line, rest)
+assert f"(reserve {rest['start']['reserve_kg']:.0f} kg)" in line, (line, rest)
+assert f"({rest['tow_kg']:.0f} kg in water)" in line, (line, rest)
+assert not rest["start"]["sinks"] and rest["warning"] == ""
+assert abs(rest["with_tow"]["mass_kg"] - rest["start"]["mass_kg"] - rest["tow_kg"]) < 1e-9
+heavy = towsim.at_rest(DEFAULT, set={"vehicle.fuel.fill": 0.05, "vehicle.tanks.0.fill": 1, "vehicle.tanks.1.fill": 1})
+assert heavy["start"]["sinks"] and "would sink" in heavy["warning"], heavy
+try:
+    towsim.at_rest(os.path.join(CONFIGS, "prescribed.yaml"))
+    raise AssertionError("no error for a configuration without a tow vehicle")
+except ValueError as e:
+    assert "no tow vehicle" in str(e), e
+
 # A 4-case study: the table equals the command line's study file, case by case.
 study = os.path.join(WORK, "pkg.yaml")
 DEPTH, SPEED = "towfish.control.depth_setpoint_m", "tow_point.speed_kn"
