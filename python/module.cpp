@@ -101,7 +101,7 @@ py::dict trim(const std::string& config, const std::vector<std::string>& sets) {
   return out;
 }
 
-// A study, checked and run as `towsim study` runs it; returns the report (the study file is `output`).
+// The tow vehicle at rest, as `towsim check` prints it (trim/at_rest.hpp).
 py::dict at_rest(const std::string& config, const std::vector<std::string>& sets) {
   const towsim::Model m = towsim::config::load_model_file(config, sets);
   if (m.top.type != towsim::CableEnd::Type::vehicle)
@@ -125,6 +125,7 @@ py::dict at_rest(const std::string& config, const std::vector<std::string>& sets
   return out;
 }
 
+// A study, checked and run as `towsim study` runs it; returns the report (the study file is `output`).
 py::dict study(const std::string& file, const std::string& output, int jobs, const std::vector<std::string>& sets,
                bool resume, bool progress, bool allow_large) {
   towsim::study::StudyDef s = towsim::study::load_study(file);

@@ -750,7 +750,7 @@ TEST_CASE("the coupled trim finds the steady flight past the bow planes' stall, 
   // the vehicle runs deeper with the planes at their 25 deg limit, its mast's buoyancy taking the load;
   // shorter still, the towfish cannot reach 100 m. Every length is one or the other: the trim converges or
   // names the towfish's reach, never "no steady flight" (until 2026-12-24 Newton stalled at the lift's
-  // maximum for 139 and 140 m, where a run flown into that state settles at its limit, as below).
+  // maximum for 137 to 140 m, where a run flown into that state settles at its limit, as below).
   for (int length = 134; length <= 146; ++length) {
     const Model m = load("default.yaml", {"cable.length_m=" + std::to_string(length)});
     INFO(length << " m of cable");
@@ -759,12 +759,12 @@ TEST_CASE("the coupled trim finds the steady flight past the bow planes' stall, 
       // At the set point less its loop's steady error: near the reach the wing is in its integral limit's
       // rounded corner (0.18 m at 14.7 deg of the 15).
       CHECK(s.depth == Approx(100.0 - loop_hold(m.bottom.towfish.control.depth, s.wing).error).margin(1e-6));
-      // 139 and 140 m: on the far branch, the bow planes at their limit.
-      if (length == 139 || length == 140)
+      // 137 to 140 m: on the far branch, the bow planes at their limit.
+      if (length >= 137 && length <= 140)
         CHECK(std::abs(s.vehicle.deflections[0]) == Approx(m.top.vehicle.surfaces[0].actuator.deflection_limit).epsilon(1e-9));
     } catch (const TrimError& e) {
       INFO(e.what());
-      CHECK(length < 139);  // from 139 m on, the set point is in reach
+      CHECK(length < 137);  // from 137 m on, the set point is in reach
       CHECK(std::string(e.what()).find("depth set point 100.00 m cannot be reached") != std::string::npos);
       CHECK(std::string(e.what()).find("no steady flight") == std::string::npos);
     }
@@ -780,7 +780,7 @@ TEST_CASE("the coupled trim finds the steady flight past the bow planes' stall, 
   const double limit = m.top.vehicle.surfaces[0].actuator.deflection_limit;
   CHECK(std::abs(s.vehicle.deflections[0]) == Approx(limit).epsilon(1e-9));
   CHECK(s.vehicle.depth > 4.0);
-  CHECK(s.vehicle.depth < 0.5 + m.top.vehicle.mast.height);
+  CHECK(s.vehicle.depth < m.top.vehicle.mast.height - m.top.vehicle.mast.foot_z);
   const RunResult r = run_simulation(m, s.x);
   INFO(r.status.str());
   REQUIRE(r.status.code == RunStatus::Code::ok);
@@ -805,7 +805,7 @@ TEST_CASE("a trim with the mast's top under water is no steady flight, unless th
   allowed.push_back("vehicle.limits.mast_top_depth_m=5");
   const Model m = load("default.yaml", allowed);
   const SteadyState s = trim(m);
-  CHECK(s.vehicle.depth > 0.5 + m.top.vehicle.mast.height);
+  CHECK(s.vehicle.depth > m.top.vehicle.mast.height - m.top.vehicle.mast.foot_z);
 }
 
 TEST_CASE("a towfish loop whose integral cannot hold the trim command alone trims at its steady error, as the run settles",
@@ -847,12 +847,15 @@ TEST_CASE("a towfish loop whose integral cannot hold the trim command alone trim
   const std::vector<double>& d = channel(rp, "depth");
   CHECK(*std::max_element(d.begin(), d.end()) - sp.depth < 1e-3);
   CHECK(sp.depth - *std::min_element(d.begin(), d.end()) < 1e-3);
-  // No proportional term and an integral limited to 3 deg: no steady error can make up the rest of the
-  // wing's command, and the warning says what the loop gives at most.
+  // No proportional term and an integral limited to 3 deg: no steady error can make up more, so the wing's
+  // reach is what the loop can give, and 100 m is out of it.
   const Model q = load("prescribed.yaml", {"towfish.control.depth.kp=0", "towfish.control.depth.integrator_limit_deg=3",
                                           "tow_point.motion=straight", "tow_point.turn=null"});
-  const SteadyState sq = trim(q);
-  INFO(sq.warning);
-  CHECK(sq.warning.find("the towfish's depth loop cannot hold its trim command of ") != std::string::npos);
-  CHECK(sq.warning.find("it gives at most 3.00 deg") != std::string::npos);
+  CHECK_THROWS_WITH(trim(q), Catch::Contains("depth set point 100.00 m cannot be reached") &&
+                                 Catch::Contains("(wing -3.0 to 3.0 deg, what its depth loop, without a proportional "
+                                                 "term, can give)"));
+  // The same for the tow vehicle's depth loop, without kp and ki: it holds its planes at the feed-forward.
+  CHECK_THROWS_WITH(trim(load("default.yaml", {"vehicle.control.depth.kp=0", "vehicle.control.depth.ki=0"})),
+                    Catch::Contains("no steady flight of the tow vehicle: its depth loop would need ") &&
+                        Catch::Contains("without a proportional term it gives 0.00 to 0.00 deg"));
 }

@@ -30,7 +30,7 @@ SurfaceCoefficients post_stall_coefficients(const LiftingSurface& s, double a) {
 
 SurfaceCoefficients surface_coefficients(const LiftingSurface& s, double alpha) {
   const double a = std::abs(alpha), sign = alpha < 0.0 ? -1.0 : 1.0;
-  const double width = std::min(0.03, 0.5 * s.stall_angle);
+  const double width = stall_blend_half_width(s);
   const double t = (a - s.stall_angle + width) / (2.0 * width);
   if (t <= 0.0) return attached_coefficients(s, alpha);
   const SurfaceCoefficients post = post_stall_coefficients(s, a);

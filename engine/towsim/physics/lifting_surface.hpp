@@ -12,6 +12,7 @@
 #pragma once
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 
 #include "towsim/model/model.hpp"
 
@@ -22,6 +23,10 @@ struct SurfaceCoefficients {
 };
 
 SurfaceCoefficients surface_coefficients(const LiftingSurface& s, double alpha);
+
+/// Half-width of the blend between the attached and the post-stall laws: min(0.03 rad, stall / 2). Below
+/// stall_angle minus this the attached law is exact.
+inline double stall_blend_half_width(const LiftingSurface& s) { return std::min(0.03, 0.5 * s.stall_angle); }
 
 /// Force on the surface in body axes for deflection delta [rad] and the surface's velocity through the
 /// water u_b (body axes) [m/s].

@@ -83,16 +83,7 @@ inline LoopEquilibrium loop_equilibrium(const Pid& k, double need) {
   return {std::copysign(s, need) / k.ki, std::copysign(e, need)};
 }
 
-/// The loop holding `command` in steady flight: its equilibrium and the output it gives there, which falls
-/// short of the command only where no steady error can make up the difference (kp = 0 beyond the limit).
-struct LoopHold {
-  double integral = 0.0, error = 0.0, output = 0.0;
-  bool short_of(double command) const { return std::abs(output - command) > 1e-9 * std::max(1.0, std::abs(command)); }
-};
-
-inline LoopHold loop_hold(const Pid& k, double command) {
-  const LoopEquilibrium eq = loop_equilibrium(k, command - k.feed_forward);
-  return {eq.integral, eq.error, k.feed_forward + k.kp * eq.error + held_term(k, k.ki * eq.integral)};
-}
+/// The loop's equilibrium holding `command` (feed-forward included) in steady flight.
+inline LoopEquilibrium loop_hold(const Pid& k, double command) { return loop_equilibrium(k, command - k.feed_forward); }
 
 }  // namespace towsim

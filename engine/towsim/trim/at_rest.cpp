@@ -76,30 +76,37 @@ AtRestReport at_rest_report(const Model& m) {
 
 namespace {
 
+// A mass in kg to the kg, or to 0.1 kg below 1 kg (so that a shortfall never prints as 0).
+std::string kg(double v) { return fmt(v, std::abs(v) < 1.0 ? 1 : 0); }
+
+std::string displaced(const AtRest& a) {
+  return a.mast_height > 0.0 ? "the hull and the whole mast displace" : "the hull displaces";
+}
+
 std::string state_text(const AtRest& a) {
-  const std::string buoyancy = a.mast_height > 0.0 ? "the hull's and the whole mast's buoyancy" : "the hull's buoyancy";
-  if (a.sinks()) return "sinks (" + fmt(-a.reserve(), 0) + " kg beyond " + buoyancy + ")";
+  if (a.sinks()) return "sinks (" + kg(-a.reserve()) + " kg more than " + displaced(a) + ")";
   if (a.mass < a.hull_buoyancy)
-    return "the hull rises through the surface (" + fmt(a.hull_buoyancy - a.mass, 0) + " kg lighter than it displaces)";
+    return "the hull rises through the surface (" + kg(a.hull_buoyancy - a.mass) + " kg lighter than it displaces)";
   if (a.mast_height == 0.0) return "floats only with its hull awash (no mast)";
-  return "mast immersed " + fmt(a.mast_immersion) + " m of " + fmt(a.mast_height) + " (reserve " +
-         fmt(a.reserve(), 0) + " kg)";
+  return "mast immersed " + fmt(a.mast_immersion) + " m of " + fmt(a.mast_height) + " (reserve " + kg(a.reserve()) +
+         " kg)";
 }
 
 }  // namespace
 
 std::string AtRestReport::text() const {
-  std::string s = "at rest (no way on): " + state_text(start) +
-                  "; with the fuel burnt" + (tanks_fill ? " and the tanks at their fullest: " : ": ") +
-                  state_text(heaviest);
-  if (tow > 0.0) s += "; with the tow hanging below (" + fmt(tow, 0) + " kg in water): " + state_text(with_tow);
+  std::string s = "at rest (no way on): " + state_text(start);
+  if (heaviest.mass > start.mass)
+    s += "; with the fuel burnt" + std::string(tanks_fill ? " and the tanks at their fullest: " : ": ") +
+         state_text(heaviest);
+  if (tow > 0.0) s += "; with the tow hanging below (" + kg(tow) + " kg in water): " + state_text(with_tow);
   return s;
 }
 
 std::string AtRestReport::shortfall() const {
-  if (start.sinks()) return fmt(-start.reserve(), 0) + " kg short";
+  if (start.sinks()) return kg(-start.reserve()) + " kg short";
   if (heaviest.sinks())
-    return fmt(-heaviest.reserve(), 0) + " kg short once its fuel is burnt" +
+    return kg(-heaviest.reserve()) + " kg short once its fuel is burnt" +
            (tanks_fill ? " and its tanks are at their fullest" : "");
   return "";
 }
@@ -107,8 +114,8 @@ std::string AtRestReport::shortfall() const {
 std::string AtRestReport::warning() const {
   const std::string s = shortfall();
   if (s.empty()) return "";
-  return "at rest the vehicle would sink even with its tow recovered: " + s +
-         " of what the hull and the whole mast displace (under way its planes and speed can still hold it up)";
+  return "at rest the vehicle would sink even with its tow recovered: " + s + " of what " + displaced(start) +
+         " (under way its planes and speed can still hold it up)";
 }
 
 }  // namespace towsim

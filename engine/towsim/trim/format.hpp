@@ -1,4 +1,4 @@
-// Fixed-point formatting of numbers in trim messages.
+// Fixed-point formatting of numbers in trim messages, and the joining of a warning's clauses.
 #pragma once
 #include <sstream>
 #include <string>
@@ -11,6 +11,12 @@ inline std::string fmt(double v, int prec = 2) {
   os.precision(prec);
   os << v;
   return os.str();
+}
+
+/// Adds a clause to a trim warning ("; "-separated); an empty clause adds nothing.
+inline void append_warning(std::string& warning, const std::string& clause) {
+  if (clause.empty()) return;
+  warning += (warning.empty() ? "" : "; ") + clause;
 }
 
 }  // namespace towsim

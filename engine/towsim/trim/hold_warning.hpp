@@ -1,8 +1,9 @@
-// The trim's warning for an autopilot loop whose integral cannot hold its trim command alone, shared by the
-// towfish's and the tow vehicle's trims.
+// The trim's warning for an autopilot loop whose integral cannot hold its trim command alone, and the range of
+// commands a loop can hold at all, shared by the towfish's and the tow vehicle's trims.
 #pragma once
 #include <cmath>
 #include <string>
+#include <utility>
 
 #include "towsim/physics/pid.hpp"
 #include "towsim/trim/format.hpp"
@@ -10,22 +11,26 @@
 namespace towsim {
 
 /// Empty when the integral alone holds `command` [rad]. Otherwise why not, and `result` (what the steady
-/// error leaves, e.g. "depth 99.82 m (set point 100.00)"); or, when no steady error can make it up, what the
-/// loop gives at most.
+/// error leaves, e.g. "depth 99.82 m (set point 100.00)").
 inline std::string hold_warning(const std::string& who, const char* loop, const Pid& k, double command,
                                 const std::string& result) {
   constexpr double kDeg = 180.0 / 3.14159265358979323846;
-  const LoopHold h = loop_hold(k, command);
-  const std::string head = "the " + who + "'s " + loop + " loop ";
-  if (h.short_of(command))
-    return head + "cannot hold its trim command of " + fmt(command * kDeg) + " deg: it gives at most " +
-           fmt(h.output * kDeg) + " deg (feed-forward, kp " + fmt(k.kp, 3) + " and its integral limit)";
+  const LoopEquilibrium h = loop_hold(k, command);
   if (h.error == 0.0) return "";
   const double need = std::abs(command - k.feed_forward);
   const char* why = k.ki == 0.0                 ? "without integral (ki 0)"
                     : need > k.integrator_limit ? "beyond its integral limit"
                                                 : "in its integral limit's rounded corner";
-  return head + "holds its trim command of " + fmt(command * kDeg) + " deg " + why + ", with a steady error: " + result;
+  return "the " + who + "'s " + loop + " loop holds its trim command of " + fmt(command * kDeg) + " deg " + why +
+         ", with a steady error: " + result;
+}
+
+/// The commands the loop can give in steady flight: all with a proportional term (a steady error makes up
+/// any), otherwise the feed-forward plus what its integral holds (nothing without one) [rad].
+inline std::pair<double, double> loop_range(const Pid& k) {
+  if (k.kp > 0.0) return {-INFINITY, INFINITY};
+  const double held = k.ki > 0.0 ? k.integrator_limit : 0.0;
+  return {k.feed_forward - held, k.feed_forward + held};
 }
 
 }  // namespace towsim

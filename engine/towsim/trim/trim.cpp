@@ -206,9 +206,7 @@ void place_towfish(const Model& m, const Eigen::Matrix3d& R, const Vector3d& r_t
 // the integral alone cannot give it, the loop holds it with the steady error that the trim has put in the
 // towfish's depth or pitch (steady_depth, steady_pitch), and the warning says so.
 double integral_for(const Pid& k, double command, std::string& warning, const char* loop, const std::string& result) {
-  if (std::abs(command - k.feed_forward) < 1e-15) return 0.0;
-  const std::string w = hold_warning("towfish", loop, k, command, result);
-  if (!w.empty()) warning += std::string(warning.empty() ? "" : "; ") + w;
+  append_warning(warning, hold_warning("towfish", loop, k, command, result));
   return loop_hold(k, command).integral;
 }
 
@@ -229,13 +227,18 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
     const Towfish& f = m.bottom.towfish;
     const double wing_lim = f.surfaces[0].actuator.deflection_limit;
     const double pitch_lim = fin_pitch_limit(f);
+    // The commands within the surfaces' limits that the loops can give in steady flight (all, with a
+    // proportional term; a loop without one holds only its feed-forward and integral).
+    const auto [depth_lo, depth_hi] = loop_range(f.control.depth);
+    const auto [pitch_lo_loop, pitch_hi_loop] = loop_range(f.control.pitch);
+    const double pitch_lo = std::max(-pitch_lim, pitch_lo_loop), pitch_hi = std::min(pitch_lim, pitch_hi_loop);
     double pitch_cmd = 0.0;
     // Inner solve: the pitch-fin command that zeroes the moment about the tow point.
     auto solve_pitch = [&](double wing) {
       auto g = [&](double c) { return fish_loads(m, p, wing, c).moment_y; };
-      const double ga = g(-pitch_lim), gb = g(pitch_lim);
-      if (ga * gb > 0.0) return std::numeric_limits<double>::quiet_NaN();
-      return find_root(g, -pitch_lim, pitch_lim, ga, gb, 1e-12);
+      const double ga = g(pitch_lo), gb = g(pitch_hi);
+      if (!(pitch_lo < pitch_hi) || ga * gb > 0.0) return std::numeric_limits<double>::quiet_NaN();
+      return find_root(g, pitch_lo, pitch_hi, ga, gb, 1e-12);
     };
     auto depth_of = [&](double wing) {
       pitch_cmd = solve_pitch(wing);
@@ -248,12 +251,13 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
     const double z_ref = f.control.depth_setpoint;
     // The wing range over which the fins can balance pitch: shrink each end toward the middle
     // (bisection on the boundary of the balanced range) when the fins saturate at the wing's limit.
-    double lo = -wing_lim, hi = wing_lim;
-    const double mid_z = depth_of(0.0);
+    double lo = std::max(-wing_lim, depth_lo), hi = std::min(wing_lim, depth_hi);
+    const bool loop_bound = lo > -wing_lim || hi < wing_lim;
+    const double mid = 0.5 * (lo + hi), mid_z = depth_of(mid);
     auto shrink = [&](double end) {
       if (std::isfinite(depth_of(end))) return end;
       if (!std::isfinite(mid_z)) return std::numeric_limits<double>::quiet_NaN();
-      double good = 0.0, bad = end;
+      double good = mid, bad = end;
       for (int it = 0; it < 40; ++it) {
         const double m = 0.5 * (good + bad);
         (std::isfinite(depth_of(m)) ? good : bad) = m;
@@ -265,8 +269,11 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
     const double za = std::isfinite(lo) ? depth_of(lo) : lo, zb = std::isfinite(hi) ? depth_of(hi) : hi;
     if (!std::isfinite(za) || !std::isfinite(zb))
       throw TrimError("no pitch equilibrium: the tail fins cannot balance the towfish near its pitch set point of " +
-                      fmt(f.control.pitch_setpoint * 180.0 / kPi) + " deg within +-" +
-                      fmt(pitch_lim * 180.0 / kPi) + " deg");
+                      fmt(f.control.pitch_setpoint * 180.0 / kPi) + " deg within " + fmt(pitch_lo * 180.0 / kPi) +
+                      " to " + fmt(pitch_hi * 180.0 / kPi) + " deg" +
+                      (pitch_lo > -pitch_lim || pitch_hi < pitch_lim ? " (what its pitch loop, without a proportional "
+                                                                       "term, can give)"
+                                                                     : ""));
     // The towfish at the depth its loop settles to with this wing command: the set point, unless its
     // integral cannot hold the command alone.
     auto miss = [&](double w) { return depth_of(w) - steady_depth(f, w); };
@@ -277,7 +284,8 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
                        fmt(m.tow.speed) + " m/s with " + fmt(m.cable.scope(), 1) + " m of cable; the wing reaches " +
                        fmt(std::min(za, zb)) + " to " + fmt(std::max(za, zb)) +
                        " m with the fins balancing pitch (wing " + fmt(lo * 180.0 / kPi, 1) + " to " +
-                       fmt(hi * 180.0 / kPi, 1) + " deg)";
+                       fmt(hi * 180.0 / kPi, 1) + " deg" +
+                       (loop_bound ? ", what its depth loop, without a proportional term, can give)" : ")");
       if ((za - z_ref) * (zb - z_ref) <= 0.0)
         ss.unreachable += ", but near its limit the depth loop's integral cannot hold the command alone, and its "
                           "steady error leaves the towfish short of the set point";

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "towsim/coupling/derivative.hpp"
+#include "towsim/physics/lifting_surface.hpp"
 #include "towsim/physics/mast.hpp"
 #include "towsim/physics/pid.hpp"
 #include "towsim/physics/propulsion.hpp"
@@ -108,10 +109,7 @@ class VehicleTrimmer {
   std::map<std::array<double, 3>, SteadyState> cache_;  ///< by speed and tow point (x, z)
 
   // The integral with which the loop gives `command` in steady flight (physics/pid.hpp).
-  static double integral(const Pid& k, double command) {
-    if (std::abs(command - k.feed_forward) < 1e-15) return 0.0;
-    return loop_hold(k, command).integral;
-  }
+  static double integral(const Pid& k, double command) { return loop_hold(k, command).integral; }
 
   // Cable and towfish trimmed behind a prescribed point at the vehicle's tow point and velocity.
   void place_cable(double U, const Eigen::Vector3d& V, Eigen::VectorXd& x) {
@@ -199,8 +197,8 @@ bool solve(VehicleTrimmer& t, Candidate& c, bool limited) {
   return false;
 }
 
-// The planes that the last candidate's commands put into their stall (the blend of physics/lifting_surface.cpp
-// begins min(0.03 rad, stall / 2) before the stall angle; in the straight trim the flow meets them nearly
+// The planes that the last candidate's commands put into their stall (where the blend of
+// physics/lifting_surface.cpp begins; in the straight trim the flow meets them nearly
 // head on, so the deflection is their incidence): near its maximum lift a plane gives no more for more
 // command, and the iteration cannot balance the tow's pull with it.
 std::string stalled_planes(const Vehicle& v, const Candidate& c) {
@@ -208,7 +206,7 @@ std::string stalled_planes(const Vehicle& v, const Candidate& c) {
   for (int i = 0; i < v.surface_count(); ++i) {
     const LiftingSurface& f = v.surfaces[i];
     const double d = trim_deflection(v, c, i);
-    if (std::abs(d) <= f.stall_angle - std::min(0.03, 0.5 * f.stall_angle)) continue;
+    if (std::abs(d) <= f.stall_angle - stall_blend_half_width(f)) continue;
     names += (names.empty() ? "" : ", ") + f.name + " " + fmt(d * 180.0 / kPi, 1) + " (stall " +
              fmt(f.stall_angle * 180.0 / kPi, 1) + ")";
   }
@@ -267,12 +265,19 @@ SteadyState trim_with_vehicle(const Model& m) {
   vt.channels = {0.0, c.c_pitch, c.c_depth, 0.0};
   vt.deflections = s.top_out.deflection;
   for (const int k : {kChPitch, kChDepth}) {
-    if (std::abs(vt.channels[k] - v.loops[k].feed_forward) < 1e-12) continue;
-    const std::string w = hold_warning(
-        "vehicle", k == kChPitch ? "pitch" : "depth", v.loops[k], vt.channels[k],
-        k == kChPitch ? "pitch " + fmt(vt.pitch * 180.0 / kPi) + " deg (set point " + fmt(v.pitch_setpoint * 180.0 / kPi) + ")"
-                      : "depth " + fmt(vt.depth) + " m (set point " + fmt(v.depth_setpoint) + ")");
-    if (!w.empty()) ss.warning += std::string(ss.warning.empty() ? "" : "; ") + w;
+    const char* loop = k == kChPitch ? "pitch" : "depth";
+    // A loop without a proportional term holds only its feed-forward and integral: beyond that no steady
+    // error makes up the command, and the trim's attitude or depth would not be where the run stays.
+    const auto [lo, hi] = loop_range(v.loops[k]);
+    if (vt.channels[k] < lo || vt.channels[k] > hi)
+      throw TrimError("no steady flight of the tow vehicle: its " + std::string(loop) + " loop would need " +
+                      fmt(vt.channels[k] * 180.0 / kPi) + " deg, and without a proportional term it gives " +
+                      fmt(lo * 180.0 / kPi) + " to " + fmt(hi * 180.0 / kPi) + " deg");
+    append_warning(ss.warning, hold_warning("vehicle", loop, v.loops[k], vt.channels[k],
+                                            k == kChPitch ? "pitch " + fmt(vt.pitch * 180.0 / kPi) + " deg (set point " +
+                                                                fmt(v.pitch_setpoint * 180.0 / kPi) + ")"
+                                                          : "depth " + fmt(vt.depth) + " m (set point " +
+                                                                fmt(v.depth_setpoint) + ")"));
   }
   // A plane at its stop: the loop's command is not what the plane gives, and nothing is left to manoeuvre.
   std::string stops;
@@ -280,8 +285,8 @@ SteadyState trim_with_vehicle(const Model& m) {
     if (std::abs(vt.deflections[i]) >= v.surfaces[i].actuator.deflection_limit * (1.0 - 1e-9))
       stops += (stops.empty() ? "" : ", ") + v.surfaces[i].name + " " + fmt(vt.deflections[i] * 180.0 / kPi, 1);
   if (!stops.empty())
-    ss.warning += std::string(ss.warning.empty() ? "" : "; ") + "at their deflection limit in the trim: " + stops +
-                  " deg (no authority left for a disturbance or a turn)";
+    append_warning(ss.warning, "at their deflection limit in the trim: " + stops +
+                                   " deg (no authority left for a disturbance or a turn)");
   // Balanced with its mast's top under water is not flight for a vehicle whose engine breathes through it
   // (the run would stop at once, run.cpp).
   const double top = mast_top_depth(v.mast, Eigen::Vector3d(0.0, 0.0, vt.depth), t.attitude());
@@ -293,8 +298,8 @@ SteadyState trim_with_vehicle(const Model& m) {
                     " m depth, the top " + fmt(top) + " m under (beyond vehicle.limits.mast_top_depth_m " +
                     fmt(v.mast_top_limit) + ")");
   if (limited)
-    ss.warning += std::string(ss.warning.empty() ? "" : "; ") + "power limited: " + fmt(vt.engine_rpm, 0) +
-                  " rpm of the " + fmt(p.rpm_setpoint, 0) + " rpm set point";
+    append_warning(ss.warning, "power limited: " + fmt(vt.engine_rpm, 0) + " rpm of the " + fmt(p.rpm_setpoint, 0) +
+                                   " rpm set point");
   if (m.layout.links > 0) ss.tension_top = vt.tow_tension;
   return ss;
 }
