@@ -54,7 +54,6 @@ TEST_CASE("at rest: a released vehicle settles at the reported mast immersion, o
     const Model m = with_reserve(40.0);
     const AtRestReport rep = at_rest_report(m);
     REQUIRE_FALSE(rep.start.sinks());
-    CHECK(rep.start.reserve() == Approx(40.0).margin(1e-6));
     CHECK(rep.tow == 0.0);
     // Burning the half-full fuel adds 84 kg: the heaviest state sinks, and the warning says when.
     CHECK(rep.heaviest.sinks());

@@ -10,6 +10,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "towsim/model/surface.hpp"
 
@@ -85,5 +86,16 @@ inline LoopEquilibrium loop_equilibrium(const Pid& k, double need) {
 
 /// The loop's equilibrium holding `command` (feed-forward included) in steady flight.
 inline LoopEquilibrium loop_hold(const Pid& k, double command) { return loop_equilibrium(k, command - k.feed_forward); }
+
+/// Where the loop's measured quantity settles while it holds `command`: the set point, less the steady error.
+inline double held_at(double setpoint, const Pid& k, double command) { return setpoint - loop_hold(k, command).error; }
+
+/// The commands the loop can give in steady flight: all with a proportional term (a steady error makes up
+/// any), otherwise the feed-forward plus what its integral holds (nothing without one) [rad].
+inline std::pair<double, double> loop_range(const Pid& k) {
+  if (k.kp > 0.0) return {-INFINITY, INFINITY};
+  const double held = k.ki > 0.0 ? k.integrator_limit : 0.0;
+  return {k.feed_forward - held, k.feed_forward + held};
+}
 
 }  // namespace towsim

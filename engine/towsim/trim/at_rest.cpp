@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <limits>
 
+#include "towsim/coupling/body_eval.hpp"
 #include "towsim/physics/mass_properties.hpp"
 #include "towsim/trim/format.hpp"
 
@@ -23,8 +24,8 @@ AtRest at_rest(const Vehicle& v, double rho, const std::vector<double>& tanks, d
 std::vector<double> fullest_tanks(const Vehicle& v) {
   std::vector<double> out;
   for (const BallastTank& t : v.tanks) {
-    // Between consecutive command ends the summed rate is constant: step through them, clamping at empty
-    // and full as the derivative does (coupling/body_eval.cpp, tank_rate).
+    // Between consecutive command ends the rate is constant: step through them with the derivative's own
+    // rate (coupling/body_eval.hpp), clamping at empty and full as the run's mass properties do.
     std::vector<double> times{0.0};
     for (const BallastTank::Command& c : t.schedule) {
       times.push_back(c.start);
@@ -33,10 +34,7 @@ std::vector<double> fullest_tanks(const Vehicle& v) {
     std::sort(times.begin(), times.end());
     double w = t.initial, most = w;
     for (std::size_t i = 0; i + 1 < times.size(); ++i) {
-      double rate = 0.0;
-      for (const BallastTank::Command& c : t.schedule)
-        if (times[i] >= c.start && times[i] < c.start + c.duration) rate += c.rate;
-      w = std::clamp(w + rate * (times[i + 1] - times[i]), 0.0, t.capacity);
+      w = std::clamp(w + tank_rate(t, times[i], w) * (times[i + 1] - times[i]), 0.0, t.capacity);
       most = std::max(most, w);
     }
     out.push_back(most);

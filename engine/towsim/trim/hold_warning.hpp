@@ -1,9 +1,8 @@
-// The trim's warning for an autopilot loop whose integral cannot hold its trim command alone, and the range of
-// commands a loop can hold at all, shared by the towfish's and the tow vehicle's trims.
+// The trim's warning for an autopilot loop whose integral cannot hold its trim command alone, shared by the
+// towfish's and the tow vehicle's trims.
 #pragma once
 #include <cmath>
 #include <string>
-#include <utility>
 
 #include "towsim/physics/pid.hpp"
 #include "towsim/trim/format.hpp"
@@ -23,14 +22,6 @@ inline std::string hold_warning(const std::string& who, const char* loop, const 
                                                 : "in its integral limit's rounded corner";
   return "the " + who + "'s " + loop + " loop holds its trim command of " + fmt(command * kDeg) + " deg " + why +
          ", with a steady error: " + result;
-}
-
-/// The commands the loop can give in steady flight: all with a proportional term (a steady error makes up
-/// any), otherwise the feed-forward plus what its integral holds (nothing without one) [rad].
-inline std::pair<double, double> loop_range(const Pid& k) {
-  if (k.kp > 0.0) return {-INFINITY, INFINITY};
-  const double held = k.ki > 0.0 ? k.integrator_limit : 0.0;
-  return {k.feed_forward - held, k.feed_forward + held};
 }
 
 }  // namespace towsim

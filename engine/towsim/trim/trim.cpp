@@ -145,11 +145,9 @@ struct FishTrim {
 // The steady depth and pitch with which the towfish's loops give a command: the set point, less the steady
 // error a loop leaves when its integral cannot hold the command alone (no integral, or within its limit's
 // rounded corner; physics/pid.hpp), so that the trim is an equilibrium of the dynamics there too.
-double steady_depth(const Towfish& f, double wing) {
-  return f.control.depth_setpoint - loop_hold(f.control.depth, wing).error;
-}
+double steady_depth(const Towfish& f, double wing) { return held_at(f.control.depth_setpoint, f.control.depth, wing); }
 double steady_pitch(const Towfish& f, double pitch_cmd) {
-  return f.control.pitch_setpoint - loop_hold(f.control.pitch, pitch_cmd).error;
+  return held_at(f.control.pitch_setpoint, f.control.pitch, pitch_cmd);
 }
 
 FishTrim fish_loads(const Model& m, const Plane& p, double wing, double pitch_cmd) {

@@ -40,8 +40,8 @@ class VehicleTrimmer {
 
   // The steady attitude and depth of a candidate. A loop whose integral cannot hold its command alone (at
   // its anti-windup limit, or without integral action) holds it with a steady error: kp e = need - held.
-  double pitch_of(const Candidate& c) const { return v_.pitch_setpoint - loop_hold(v_.loops[kChPitch], c.c_pitch).error; }
-  double depth_of(const Candidate& c) const { return v_.depth_setpoint - loop_hold(v_.loops[kChDepth], c.c_depth).error; }
+  double pitch_of(const Candidate& c) const { return held_at(v_.pitch_setpoint, v_.loops[kChPitch], c.c_pitch); }
+  double depth_of(const Candidate& c) const { return held_at(v_.depth_setpoint, v_.loops[kChDepth], c.c_depth); }
 
   // The state for a candidate: the vehicle in steady flight, the cable and towfish trimmed behind it.
   Eigen::VectorXd state(const Candidate& c, bool limited) {
