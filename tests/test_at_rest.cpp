@@ -116,16 +116,17 @@ TEST_CASE("at rest: the heaviest state has the fuel burnt and each tank at the f
   REQUIRE(full.size() == 2);
   CHECK(full[0] == Approx(0.16).epsilon(1e-12));
   CHECK(full[1] == Approx(0.2).epsilon(1e-12));
-  // The run's tanks reach the same fullest volumes (the derivative's own clamping; esdirk3 ends its steps on
-  // the schedule's breakpoints, so the flow's corners are not smeared over a step). A tank's state passes
-  // empty or full by what the step that reaches it carries on (1e-4 m^3); the mass properties clamp it, so
-  // the run's largest mass, both tanks at their fullest at t = 80 s, is the check for the stern tank.
+  // The run's tanks follow the same flow (model/tank_flow.hpp), and esdirk3 ends its steps where each tank
+  // empties or fills, so they reach their fullest and empty exactly, without passing them (both to 1e-12
+  // m^3, rounding); the run's largest mass, both tanks at their fullest at t = 80 s, checks the pair.
   const RunResult r = release(m, 3.0);
   INFO(r.status.str());
   const std::vector<double>& bow = channel(r, "rmv_tank_bow");
+  const std::vector<double>& stern = channel(r, "rmv_tank_stern");
   const std::vector<double>& mass = channel(r, "rmv_mass");
-  CHECK(*std::max_element(bow.begin(), bow.end()) == Approx(full[0]).margin(2e-4));
-  CHECK(*std::min_element(bow.begin(), bow.end()) == Approx(0.0).margin(2e-4));
+  CHECK(*std::max_element(bow.begin(), bow.end()) == Approx(full[0]).margin(1e-12));
+  CHECK(*std::min_element(bow.begin(), bow.end()) == Approx(0.0).margin(1e-12));
+  CHECK(*std::max_element(stern.begin(), stern.end()) == Approx(full[1]).margin(1e-12));
   const AtRest fullest = at_rest(m.top.vehicle, m.env.rho, full, m.top.vehicle.fuel.initial_fill);
   CHECK(*std::max_element(mass.begin(), mass.end()) == Approx(fullest.mass).margin(1e-3));
   // Heaviest: the tanks' extra water plus the burnt fuel replaced by sea water, 0.75 m^3 x 0.5 x (1025 - 800).

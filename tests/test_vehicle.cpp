@@ -19,6 +19,7 @@
 #include "towsim/physics/propulsion.hpp"
 #include "towsim/physics/towfish_loads.hpp"
 #include "towsim/physics/rigid_body.hpp"
+#include "towsim/model/tank_flow.hpp"
 #include "towsim/run/breakpoints.hpp"
 
 using namespace towsim;
@@ -612,6 +613,60 @@ TEST_CASE("error-controlled steps end on the schedule's breakpoints: ballast tan
     const Vehicle& v = m.top.vehicle;
     CHECK(channel(r, "rmv_tank_bow").back() == Approx(v.tanks[0].initial + 0.08).epsilon(1e-9));
     CHECK(channel(r, "rmv_tank_stern").back() == Approx(v.tanks[1].initial - 0.02).epsilon(1e-9));
+  }
+}
+
+// A tank commanded past full or empty. Bow tank (0.1 of 0.2 m^3) floods 4 l/s from 20 s for 40 s: full at
+// 45 s, the last 15 s of the command left without effect. Stern tank (0.1 m^3) vents 3 l/s from 50 s for
+// 50 s, empty at 50 + 0.1 / 0.003 = 83.3 s; from 90 s a 1 l/s flood overlaps the vent (net -2 l/s on an
+// empty tank: nothing) and runs on alone from 100 to 110 s: 0.01 m^3 at the end. Asked: the flow is these
+// intervals (closed form, to rounding); its ends are breakpoints; a run under esdirk3 and dopri5 never takes
+// a tank past full or empty (1e-12 m^3: rounding) and ends each where the flow puts it (1e-9); rk4's fixed
+// 0.05 s steps straddle the fill and empty times and end within one step's flow (4 l/s x 0.05 s).
+TEST_CASE("ballast: a tank commanded past full or empty stops there, and error-controlled steps end where it does",
+          "[vehicle][implicit]") {
+  const std::vector<std::string> sets = {
+      "vehicle.tanks.0.schedule=[{start_s: 20, duration_s: 40, rate_m3_s: 0.004}]",
+      "vehicle.tanks.1.schedule=[{start_s: 50, duration_s: 50, rate_m3_s: -0.003}, {start_s: 90, duration_s: 20, rate_m3_s: 0.001}]",
+      "simulation.duration_s=150"};
+  const Model base = alone(at_rest(sets));
+  const BallastTank &bow = base.top.vehicle.tanks[0], &stern = base.top.vehicle.tanks[1];
+  REQUIRE(bow.flow.size() == 1);
+  CHECK(bow.flow[0].start == 20.0);
+  CHECK(bow.flow[0].end == Approx(45.0).epsilon(1e-12));
+  CHECK(bow.flow[0].rate == 0.004);
+  REQUIRE(stern.flow.size() == 2);
+  CHECK(stern.flow[0].start == 50.0);
+  CHECK(stern.flow[0].end == Approx(50.0 + 0.1 / 0.003).epsilon(1e-12));
+  CHECK(stern.flow[1].start == 100.0);
+  CHECK(stern.flow[1].end == 110.0);
+  CHECK(stern.flow[1].rate == 0.001);
+  CHECK(tank_water(bow, 150.0) == Approx(0.2).epsilon(1e-12));
+  CHECK(tank_water(stern, 95.0) == 0.0);
+  CHECK(tank_water(stern, 150.0) == Approx(0.01).epsilon(1e-12));
+  const std::vector<double> breaks = schedule_breakpoints(base);
+  CHECK(std::count_if(breaks.begin(), breaks.end(), [](double b) { return std::abs(b - 45.0) < 1e-9; }) == 1);
+  CHECK(std::count_if(breaks.begin(), breaks.end(), [](double b) { return std::abs(b - (50.0 + 0.1 / 0.003)) < 1e-9; }) == 1);
+  for (const char* method : {"esdirk3", "dopri5", "rk4"}) {
+    std::vector<std::string> s = sets;
+    s.push_back(std::string("simulation.integrator=") + method);
+    if (std::string(method) == "rk4") s.push_back("simulation.step_s=0.05");
+    const Model m = alone(at_rest(s));
+    const Hydrostatic eq = hydrostatic_equilibrium(m, mass_at(m, {m.top.vehicle.tanks[0].initial, m.top.vehicle.tanks[1].initial},
+                                                              m.top.vehicle.fuel.initial_fill));
+    Eigen::VectorXd x;
+    start_at(m, x, eq.depth, eq.pitch, 0.0);
+    const RunResult r = run_simulation(m, x);
+    INFO(method << ": " << r.status.str());
+    REQUIRE(r.status.code == RunStatus::Code::ok);
+    const std::vector<double>& b = channel(r, "rmv_tank_bow");
+    const std::vector<double>& st = channel(r, "rmv_tank_stern");
+    const bool fixed = std::string(method) == "rk4";
+    const double tol = fixed ? 0.004 * 0.05 : 1e-9, slack = fixed ? 0.004 * 0.05 : 1e-12;
+    CHECK(*std::max_element(b.begin(), b.end()) <= 0.2 + slack);
+    CHECK(*std::min_element(st.begin(), st.end()) >= -slack);
+    CHECK(b.back() == Approx(0.2).margin(tol));
+    CHECK(st.back() == Approx(0.01).margin(tol));
   }
 }
 

@@ -9,6 +9,7 @@
 #include "towsim/config/load_guidance.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/config/read_parts.hpp"
+#include "towsim/model/tank_flow.hpp"
 #include "towsim/physics/hull_loads.hpp"
 #include "towsim/physics/lifting_surface.hpp"
 #include "towsim/physics/propulsion.hpp"
@@ -179,6 +180,7 @@ void read_tanks(Section& parent, std::vector<BallastTank>& tanks) {
         c.finish();
         t.schedule.push_back(cmd);
       }
+    t.flow = tank_flow(t);
     ts.finish();
     for (const BallastTank& o : tanks)
       if (o.name == t.name) parent.problem("tanks", "tank name '" + t.name + "' is used twice");

@@ -37,9 +37,13 @@ void add_docked_towfish(const Model& m, EndState& es, BodyOutputs& fish) {
 
 double tank_rate(const BallastTank& tank, double t, double volume) {
   double rate = 0.0;
-  for (const BallastTank::Command& c : tank.schedule)
-    if (t >= c.start && t < c.start + c.duration) rate += c.rate;
-  if ((volume >= tank.capacity && rate > 0.0) || (volume <= 0.0 && rate < 0.0)) return 0.0;
+  for (const BallastTank::Flow& f : tank.flow)
+    if (t >= f.start && t < f.end) rate = f.rate;
+  // The flow already stops where the tank fills or empties. This stops water that is past its bound
+  // anyway (a state not started from the tank's own initial water) from going further; the slack keeps a
+  // stage that reaches the bound at the flow's end, to rounding, from being cut a stage early.
+  const double slack = 1e-9 * tank.capacity;
+  if ((volume > tank.capacity + slack && rate > 0.0) || (volume < -slack && rate < 0.0)) return 0.0;
   return rate;
 }
 

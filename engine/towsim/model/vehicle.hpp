@@ -93,6 +93,12 @@ struct BallastTank {
     double start = 0.0, duration = 0.0, rate = 0.0;  ///< [s], [s], [m^3/s] (+ flood, - vent)
   };
   std::vector<Command> schedule;
+  /// The schedule's net flow, cut where the tank fills or empties (model/tank_flow.hpp): built with the
+  /// tank, and what the run's derivative follows.
+  struct Flow {
+    double start = 0.0, end = 0.0, rate = 0.0;  ///< [s], [s], [m^3/s]
+  };
+  std::vector<Flow> flow;
 };
 
 /// Collapsible fuel bags in a free-flooding space: a bag of volume V holds fuel (SG from config) and sea

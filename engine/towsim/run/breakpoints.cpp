@@ -9,9 +9,9 @@ std::vector<double> schedule_breakpoints(const Model& m) {
   if (m.top.type == CableEnd::Type::vehicle) {
     const Vehicle& v = m.top.vehicle;
     for (const BallastTank& tank : v.tanks)
-      for (const BallastTank::Command& c : tank.schedule) {
-        t.push_back(c.start);
-        t.push_back(c.start + c.duration);
+      for (const BallastTank::Flow& f : tank.flow) {
+        t.push_back(f.start);
+        t.push_back(f.end);
       }
     const Guidance& g = v.guidance;
     for (const HeadingStep& s : g.schedule) t.push_back(s.time);

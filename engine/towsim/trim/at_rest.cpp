@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <limits>
 
-#include "towsim/coupling/body_eval.hpp"
+#include "towsim/model/tank_flow.hpp"
 #include "towsim/physics/mass_properties.hpp"
 #include "towsim/trim/format.hpp"
 
@@ -24,19 +24,10 @@ AtRest at_rest(const Vehicle& v, double rho, const std::vector<double>& tanks, d
 std::vector<double> fullest_tanks(const Vehicle& v) {
   std::vector<double> out;
   for (const BallastTank& t : v.tanks) {
-    // Between consecutive command ends the rate is constant: step through them with the derivative's own
-    // rate (coupling/body_eval.hpp), clamping at empty and full as the run's mass properties do.
-    std::vector<double> times{0.0};
-    for (const BallastTank::Command& c : t.schedule) {
-      times.push_back(c.start);
-      times.push_back(c.start + c.duration);
-    }
-    std::sort(times.begin(), times.end());
-    double w = t.initial, most = w;
-    for (std::size_t i = 0; i + 1 < times.size(); ++i) {
-      w = std::clamp(w + tank_rate(t, times[i], w) * (times[i + 1] - times[i]), 0.0, t.capacity);
-      most = std::max(most, w);
-    }
+    // The water is linear over each interval of the flow the run follows (model/tank_flow.hpp), so its
+    // most is at the start or at an interval's end.
+    double most = t.initial;
+    for (const BallastTank::Flow& f : t.flow) most = std::max(most, tank_water(t, f.end));
     out.push_back(most);
   }
   return out;
