@@ -128,6 +128,11 @@ bool healthy(const Model& m, double t, const Eigen::VectorXd& x, double drift, R
       return lost("tow vehicle", "submerged: the mast's top " + number_text(top) +
                                      " m under water, beyond vehicle.limits.mast_top_depth_m " +
                                      number_text(v.mast_top_limit) + " (the engine breathes through the mast)");
+    // The bags empty while the shaft turns: the diesel stops, and the flight the run was asked for ends.
+    const BodySlots& B = m.layout.top;
+    if (v.fuel.volume > 0.0 && x[B.fuel] <= 0.0 && x[B.engine] > 0.0)
+      return lost("tow vehicle", "out of fuel: the bags are empty (vehicle.fuel.fill " + number_text(v.fuel.initial_fill) +
+                                     " of volume_m3 " + number_text(v.fuel.volume) + " at the start), and the engine stops");
   }
   if (m.layout.bottom.present()) {
     const BodyPose p = body_pose(x, m.layout.bottom.pose);
