@@ -40,4 +40,12 @@ targets:
   - {quantity: speed_level, sigma: 0.03}
   - {quantity: rpm_level, sigma: 0.01}
   - {quantity: rmv_depth_level, sigma: 0.03}
+# The level targets' acceptance bands: every published case within 5 % in tension and towfish speed and
+# 1.5 % in rpm. The least-squares optimum missed two of them by 0.2 and 0.4 % (case 6's tension, case 1's
+# speed), where values within one standard error of it keep all eight cases inside; the fit then takes the
+# least sum of squares that does (docs/calibration.md, "Acceptance bands").
+bands:
+  - {quantity: tension_top_level, within: 0.05}
+  - {quantity: speed_level, within: 0.05}
+  - {quantity: rpm_level, within: 0.015}
 optimizer: {max_evaluations: 100, xtol_rel: 2e-3}

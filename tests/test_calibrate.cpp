@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "support.hpp"
@@ -106,6 +107,81 @@ TEST_CASE("calibrate: the fit recovers the parameters that made the measurements
   const auto src = config::Source::from_file(d / "run.yaml");
   CHECK(src.root()["cable"]["loading"]["normal_drag_coeff"].as<double>() == Approx(f.x[0]).epsilon(1e-3));
   CHECK(src.file_of("cable.loading.normal_drag_coeff") == d / "fitted.yaml");
+}
+
+TEST_CASE("calibrate: with acceptance bands, the least sum of squares that keeps every case inside them",
+          "[calibrate]") {
+  // Measurements from the model at cable drag 0.45 and RMV drag 0.25, but case 1's tension 2 % higher: the
+  // least-squares optimum splits that between the two cases' tensions (and their speeds), with case 1 0.78 %
+  // low and case 2 0.95 % high (both drags move the two tensions nearly together, so their 1.7 % spread
+  // stays). A band of 0.9 % on the tension then asks for another point; the banded
+  // fit's cost can only be higher than the least-squares one (same objective, a smaller feasible set), it
+  // keeps both cases inside, and the report and the file say so. A band the optimum keeps changes nothing.
+  TempDir d("calibrate-bands");
+  const std::string header = "case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint,tension_level_trials_lb,vdt_speed_level_trials_mps\n";
+  const char* inputs[] = {"1,60,150,250,2200", "2,100,250,250,2437"};
+  std::string path = synthetic_setup(d, header + inputs[0] + ",1,1\n" + inputs[1] + ",1,1\n");
+  std::string rows;
+  {
+    const calibrate::CalibrationDef def = calibrate::load_calibration(path);
+    calibrate::Calibrator cal(def, d / "work", 0, false);
+    const auto r = cal.evaluate({0.45, 0.25}, cal.fit_cases());
+    char buf[128];
+    for (int c = 0; c < 2; ++c) {
+      std::snprintf(buf, sizeof buf, "%s,%.10g,%.10g\n", inputs[c], r[2 * c].towsim * (c == 0 ? 1.02 : 1.0), r[2 * c + 1].towsim);
+      rows += buf;
+    }
+  }
+  path = synthetic_setup(d, header + rows);
+  calibrate::CalibrationDef plain = calibrate::load_calibration(path);
+  calibrate::CalibrationDef banded = plain;
+  banded.bands = {{"tension_top_level", 0.009}};
+  calibrate::Calibrator cal_plain(plain, d / "work-plain", 0, false);
+  const calibrate::FitResult ls = cal_plain.fit(cal_plain.fit_cases(), {0.30, 0.45}, plain.max_evaluations, false);
+  std::vector<calibrate::BandValue> at_ls;
+  calibrate::Calibrator cal(banded, d / "work", 0, false);
+  cal.evaluate(ls.x, cal.fit_cases(), nullptr, &at_ls);
+  REQUIRE(at_ls.size() == 2);
+  INFO("least squares " << ls.x[0] << ", " << ls.x[1] << " (cost " << ls.cost << "): case 1 tension " << at_ls[0].deviation
+                        << ", case 2 " << at_ls[1].deviation);
+  REQUIRE(calibrate::worst_violation(at_ls) > 0.0);
+  const calibrate::FitResult f = cal.fit(cal.fit_cases(), {0.30, 0.45}, banded.max_evaluations);
+  INFO("banded " << f.x[0] << ", " << f.x[1] << " (cost " << f.cost << "): " << f.band_stop);
+  CHECK(f.bands_met);
+  REQUIRE(f.bands.size() == 2);
+  for (const auto& b : f.bands) CHECK(std::abs(b.deviation) <= 0.009);
+  CHECK(f.cost >= ls.cost * (1.0 - 1e-6));
+  CHECK(f.band_stop.find("the least squares within the bands") != std::string::npos);
+  std::ostringstream report;
+  calibrate::print_fit(report, banded, f);
+  CHECK_THAT(report.str(), Catch::Contains("tension_top_level        within 0.9 %: 2 of 2 cases inside"));
+  calibrate::write_calibration_file(d / "fitted.yaml", banded, f, "test");
+  std::ifstream in(d / "fitted.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK_THAT(text, Catch::Contains("# Acceptance bands: tension_top_level within 0.9 %;\n#   every case inside: "));
+  // A band wide enough for the optimum: the least-squares fit itself.
+  banded.bands = {{"tension_top_level", 0.05}};
+  calibrate::Calibrator cal_wide(banded, d / "work-wide", 0, false);
+  const calibrate::FitResult w = cal_wide.fit(cal_wide.fit_cases(), {0.30, 0.45}, banded.max_evaluations, false);
+  CHECK(w.x == ls.x);
+  CHECK(w.band_stop == "the least-squares optimum keeps every case in its bands");
+  // A definition's bands: quantity and width validated.
+  const std::string base = "name: b\nstudy: study.yaml\ntrials: {inputs: inputs.csv, measurements: measurements.csv}\n"
+                           "parameters:\n  - {key: cable.loading.normal_drag_coeff, initial: 0.3, lower: 0.1, upper: 0.8}\n"
+                           "targets:\n  - {quantity: tension_top_level, sigma: 0.01}\n";
+  const auto error_of = [&](const std::string& text) {
+    try {
+      calibrate::load_calibration(d.file("b.yaml", text));
+      return std::string("(accepted)");
+    } catch (const config::ConfigError& e) {
+      return std::string(e.what());
+    }
+  };
+  CHECK(error_of(base + "bands:\n  - {quantity: tension_top_level, within: 0.05}\n") == "(accepted)");
+  CHECK_THAT(error_of(base + "bands:\n  - {quantity: tension, within: 0.05}\n"), Catch::Contains("is not a Table 1 quantity"));
+  CHECK_THAT(error_of(base + "bands:\n  - {quantity: tension_top_level, within: 0}\n"), Catch::Contains("within"));
+  CHECK_THAT(error_of(base + "bands:\n  - {quantity: speed_level, within: 0.05}\n  - {quantity: speed_level, within: 0.1}\n"),
+             Catch::Contains("has a band twice"));
 }
 
 TEST_CASE("calibrate: a fixed setting is applied to every evaluation and written into the calibration file",

@@ -826,6 +826,22 @@ TEST_CASE("the coupled trim warns of planes at their deflection limit", "[vehicl
   CHECK(std::abs(b.vehicle.deflections[0]) == Approx(limit).epsilon(1e-9));
 }
 
+namespace {
+
+// The calibration the two trim tests below were measured with (configs/calibration/trials-1998.yaml of
+// 2026-12-24, before the fit kept the level targets' bands): the lengths on the far branch and the wing in
+// its integral limit's corner move with the fitted cable drag and ballast, and the tests pin the trim's
+// behaviour there, not the calibration.
+std::vector<std::string> calibrated_20261224(std::vector<std::string> sets) {
+  for (const char* s : {"vehicle.mass.fixed_mass_kg=4618", "cable.loading.normal_drag_coeff=0.6276",
+                        "vehicle.hull.axial_drag_coeff=0.2353", "vehicle.control.depth.kp=0.4017",
+                        "vehicle.propulsion.propeller.wageningen_b.pitch_ratio=1.033"})
+    sets.push_back(s);
+  return sets;
+}
+
+}  // namespace
+
 TEST_CASE("the coupled trim finds the steady flight past the bow planes' stall, where the mast carries the tow",
           "[vehicle][trim]") {
   // Default tow (100 m, 2 437 rpm) on shorter and shorter cable: the bow planes hold the depth until their
@@ -835,7 +851,7 @@ TEST_CASE("the coupled trim finds the steady flight past the bow planes' stall, 
   // names the towfish's reach, never "no steady flight" (until 2026-12-24 Newton stalled at the lift's
   // maximum for 137 to 140 m, where a run flown into that state settles at its limit, as below).
   for (int length = 134; length <= 146; ++length) {
-    const Model m = load("default.yaml", {"cable.length_m=" + std::to_string(length)});
+    const Model m = load("default.yaml", calibrated_20261224({"cable.length_m=" + std::to_string(length)}));
     INFO(length << " m of cable");
     try {
       const SteadyState s = trim(m);
@@ -897,7 +913,7 @@ TEST_CASE("a towfish loop whose integral cannot hold the trim command alone trim
   // 15 deg limit (physics/pid.hpp): there dI/dt = 0 only with a steady error, and the towfish settles 0.18 m
   // above its set point. Until 2026-12-24 the trim put it at the set point, and a run from it drifted 0.18 m
   // in 40 s and lifted the vehicle by 4 cm. Now the trim is where the run stays.
-  const Model m = load("default.yaml", {"cable.length_m=140", "vehicle.guidance.turn=null", "simulation.duration_s=120"});
+  const Model m = load("default.yaml", calibrated_20261224({"cable.length_m=140", "vehicle.guidance.turn=null", "simulation.duration_s=120"}));
   const SteadyState s = trim(m);
   INFO(s.warning);
   CHECK(s.warning.find("the towfish's depth loop holds its trim command of 14.") != std::string::npos);

@@ -84,6 +84,18 @@ CalibrationDef load_calibration_string(const std::string& text, const std::strin
     t.finish();
     d.targets.push_back(q);
   }
+  if (root.has("bands")) {
+    std::set<std::string> seen_bands;
+    for (Section b : root.list("bands")) {
+      AcceptanceBand q;
+      q.quantity = b.text("quantity");
+      q.within = b.number("within", Limits::positive());
+      if (!names.count(q.quantity)) b.problem("quantity", "is not a Table 1 quantity (see targets)");
+      if (!seen_bands.insert(q.quantity).second) b.problem("quantity", "has a band twice");
+      b.finish();
+      d.bands.push_back(q);
+    }
+  }
   if (auto o = root.optional_sub("optimizer")) {
     d.max_evaluations = static_cast<int>(o->integer("max_evaluations", d.max_evaluations, 1, 100000));
     d.xtol_rel = o->number("xtol_rel", d.xtol_rel, Limits::open(0, 1));

@@ -13,6 +13,8 @@
 //   targets:                                 # a Table 1 quantity and its weight 1 / sigma
 //     - {quantity: tension_top_level, sigma: 0.03}    # relative for magnitudes (3 %)
 //     - {quantity: rmv_roll_turn_extreme, sigma: 3}   # in deg for angles (the table's unit)
+//   bands:                                   # optional: acceptance bands the fit must keep every case in
+//     - {quantity: tension_top_level, within: 0.05}   # relative for magnitudes, in deg for angles
 //   optimizer: {max_evaluations: 60, xtol_rel: 1e-3, jacobian_step: 0.02}
 #pragma once
 #include <string>
@@ -36,6 +38,14 @@ struct Target {
   double sigma = 0;      ///< relative (magnitudes) or in the table's unit (angles)
 };
 
+/// An acceptance band: every fitted case's `quantity` within `within` of the trials' value (relative for
+/// magnitudes, in the table's unit for angles). With bands, the fit is the least-squares one if that keeps
+/// every case inside them; otherwise the least sum of squares that does (fit.hpp).
+struct AcceptanceBand {
+  std::string quantity;
+  double within = 0;
+};
+
 struct CalibrationDef {
   std::string name, file, text;
   std::string study_path, inputs_csv, measurements_csv;  ///< resolved paths
@@ -43,6 +53,7 @@ struct CalibrationDef {
   std::vector<Parameter> parameters;
   std::vector<FixedSetting> fixed;
   std::vector<Target> targets;
+  std::vector<AcceptanceBand> bands;
   int max_evaluations = 60;
   double xtol_rel = 1e-3;
   double jacobian_step = 0.02;    ///< central-difference step, as a fraction of each parameter's range

@@ -60,6 +60,52 @@ double objective(unsigned n, const double* u, double* grad, void* data) {
   }
 }
 
+// The banded fit's objective and constraints share each evaluation: COBYLA asks for both at one point.
+struct Banded {
+  Calibrator* cal;
+  const CalibrationDef* def;
+  const std::vector<int>* cases;
+  std::exception_ptr error;
+  std::vector<double> last_u;
+  double last_cost = 0;
+  std::vector<BandValue> last_bands;
+  double best = INFINITY;  ///< least cost of a point inside every band
+  std::vector<double> best_x;
+  void at(const double* u) {
+    const std::size_t p = def->parameters.size();
+    if (last_u.size() == p && std::equal(last_u.begin(), last_u.end(), u)) return;
+    const std::vector<double> x = unscale(*def, u);
+    last_cost = cost_of(cal->evaluate(x, *cases, nullptr, &last_bands));
+    last_u.assign(u, u + p);
+    if (worst_violation(last_bands) <= 0.0 && last_cost < best) {
+      best = last_cost;
+      best_x = x;
+    }
+  }
+};
+
+double banded_objective(unsigned, const double* u, double*, void* data) {
+  auto* o = static_cast<Banded*>(data);
+  try {
+    o->at(u);
+    return o->last_cost;
+  } catch (...) {
+    o->error = std::current_exception();
+    return HUGE_VAL;
+  }
+}
+
+void banded_constraints(unsigned m, double* g, unsigned, const double* u, double*, void* data) {
+  auto* o = static_cast<Banded*>(data);
+  try {
+    o->at(u);
+    for (unsigned i = 0; i < m; ++i) g[i] = o->last_bands[i].violation();
+  } catch (...) {
+    o->error = std::current_exception();
+    for (unsigned i = 0; i < m; ++i) g[i] = HUGE_VAL;
+  }
+}
+
 const char* stop_text(nlopt_result r) {
   switch (r) {
     case NLOPT_SUCCESS: return "converged";
@@ -75,6 +121,12 @@ const char* stop_text(nlopt_result r) {
 }
 
 }  // namespace
+
+double worst_violation(const std::vector<BandValue>& bands) {
+  double w = -INFINITY;
+  for (const BandValue& b : bands) w = std::max(w, b.violation());
+  return w;
+}
 
 double cost_of(const std::vector<Residual>& r) {
   double s = 0;
@@ -100,10 +152,13 @@ Calibrator::Calibrator(const CalibrationDef& def, std::string work_dir, int jobs
     if (study_row_[k] < 0)
       throw std::runtime_error(def.file + ": case " + std::to_string(trials_[k].number) + " is not in study " +
                                def.study_path);
-    for (const Target& t : def.targets) {
-      const study::TrialsQuantity& q = *study::find_trials_quantity(t.quantity);  // (validated by the loader)
+    std::vector<std::pair<std::string, std::string>> needed;  // (what, quantity)
+    for (const Target& t : def.targets) needed.emplace_back("target", t.quantity);
+    for (const AcceptanceBand& b : def.bands) needed.emplace_back("band", b.quantity);
+    for (const auto& [what, quantity] : needed) {
+      const study::TrialsQuantity& q = *study::find_trials_quantity(quantity);  // (validated by the loader)
       if (trials_[k].published.count(q.trials) == 0)
-        throw std::runtime_error(def.file + ": target " + t.quantity + ": case " + std::to_string(trials_[k].number) +
+        throw std::runtime_error(def.file + ": " + what + " " + quantity + ": case " + std::to_string(trials_[k].number) +
                                  " has no value in column '" + q.trials + "' of " + def.measurements_csv);
     }
     fit_cases_.push_back(trials_[k].number);
@@ -117,7 +172,7 @@ Calibrator::Calibrator(const CalibrationDef& def, std::string work_dir, int jobs
 }
 
 std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const std::vector<int>& cases,
-                                           std::vector<CaseCheck>* checks) {
+                                           std::vector<CaseCheck>* checks, std::vector<BandValue>* bands) {
   // The study restricted to `cases` (a list design: every factor keeps the levels of those rows).
   study::StudyDef s = study_;
   std::vector<std::size_t> ks;
@@ -148,6 +203,18 @@ std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const s
   ++evaluations_;
   std::vector<Residual> out;
   if (checks) checks->clear();
+  if (bands) bands->clear();
+  // The value of quantity q in case row i, in the table's unit, and whether it counts: a level value is the
+  // mean over the level window before the first turn, stored only when that window was flown whole, so it
+  // counts even if the case failed later in a turn; a turn extreme counts only from a case that ended ok.
+  auto value = [&](long i, const study::TrialsQuantity& q, bool& counts) {
+    const std::string status = i < 0 ? "missing" : r.status[static_cast<std::size_t>(i)];
+    const auto col = r.q.find(q.quantity);
+    const double v = i < 0 || col == r.q.end() ? NAN : col->second[static_cast<std::size_t>(i)] * q.scale;
+    const bool level = std::string(q.quantity).find("_level") != std::string::npos;
+    counts = std::isfinite(v) && (status == "ok" || level);
+    return v;
+  };
   for (std::size_t k : ks) {
     const long i = rows[k];
     if (checks) {
@@ -170,23 +237,31 @@ std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const s
       e.quantity = t.quantity;
       e.status = i < 0 ? "missing" : r.status[static_cast<std::size_t>(i)];
       e.trials = trials_[k].published.at(q.trials);
-      const auto col = r.q.find(q.quantity);
-      e.towsim = i < 0 || col == r.q.end() ? NAN : col->second[static_cast<std::size_t>(i)] * q.scale;
-      // A level value is the mean over the level window before the first turn, stored only when that
-      // window was flown whole: it counts even if the case failed later in a turn. A turn extreme counts
-      // only from a case that ended ok.
-      const bool level = std::string(q.quantity).find("_level") != std::string::npos;
-      if (!std::isfinite(e.towsim) || (e.status != "ok" && !level))
+      bool counts = false;
+      e.towsim = value(i, q, counts);
+      if (!counts)
         e.residual = def_.failed_residual;
       else
         e.residual = q.difference ? (e.towsim - e.trials) / t.sigma : (e.towsim / e.trials - 1.0) / t.sigma;
       out.push_back(e);
     }
+    if (bands)
+      for (const AcceptanceBand& b : def_.bands) {
+        const study::TrialsQuantity& q = *study::find_trials_quantity(b.quantity);
+        const double trials = trials_[k].published.at(q.trials);
+        bool counts = false;
+        const double v = value(i, q, counts);
+        BandValue bv{trials_[k].number, b.quantity, NAN, b.within};
+        if (counts) bv.deviation = q.difference ? v - trials : v / trials - 1.0;
+        bands->push_back(bv);
+      }
   }
   if (progress_) {
     std::cerr << "calibrate: evaluation " << evaluations_ << ":";
     for (std::size_t j = 0; j < x.size(); ++j) std::cerr << " " << def_.parameters[j].key << "=" << x[j];
-    std::cerr << "  cost " << cost_of(out) << "\n";
+    std::cerr << "  cost " << cost_of(out);
+    if (bands && !bands->empty()) std::cerr << "  worst band violation " << worst_violation(*bands);
+    std::cerr << "\n";
   }
   return out;
 }
@@ -235,7 +310,9 @@ FitResult Calibrator::fit(const std::vector<int>& cases, const std::vector<doubl
   if (o.error) std::rethrow_exception(o.error);
   f.stop = stop_text(res);
   f.x = o.best_x;  // the best evaluated point (BOBYQA returns it too; this also covers a stop by error)
-  f.after = evaluate(f.x, cases, &f.checks);
+  if (!def_.bands.empty()) fit_in_bands(cases, f.x, max_evaluations, f);
+  f.after = evaluate(f.x, cases, &f.checks, def_.bands.empty() ? nullptr : &f.bands);
+  f.bands_met = def_.bands.empty() || worst_violation(f.bands) <= 0.0;
   f.cost = cost_of(f.after);
   f.at_bound.resize(p);
   for (std::size_t j = 0; j < p; ++j) {
@@ -268,6 +345,43 @@ FitResult Calibrator::fit(const std::vector<int>& cases, const std::vector<doubl
   }
   f.evaluations = evaluations_ - evaluations_at_start;
   return f;
+}
+
+void Calibrator::fit_in_bands(const std::vector<int>& cases, std::vector<double>& x, int max_evaluations, FitResult& f) {
+  std::vector<BandValue> at_optimum;
+  evaluate(x, cases, nullptr, &at_optimum);
+  if (worst_violation(at_optimum) <= 0.0) {
+    f.band_stop = "the least-squares optimum keeps every case in its bands";
+    return;
+  }
+  const std::size_t p = def_.parameters.size(), m = at_optimum.size();
+  Banded o{this, &def_, &cases, nullptr, {}, 0, {}, INFINITY, {}};
+  std::vector<double> u(p), lb(p, 0.0), ub(p, 1.0), step(p), tol(m, 0.0);
+  for (std::size_t j = 0; j < p; ++j) {
+    const Parameter& q = def_.parameters[j];
+    u[j] = (x[j] - q.lower) / (q.upper - q.lower);
+    // From the optimum, small first moves: the bands are missed by a little where they are missed at all.
+    step[j] = std::max(1e-3, std::min(0.02, std::min(u[j], 1.0 - u[j]) * 0.5));
+  }
+  nlopt_opt opt = nlopt_create(NLOPT_LN_COBYLA, static_cast<unsigned>(p));
+  nlopt_set_lower_bounds(opt, lb.data());
+  nlopt_set_upper_bounds(opt, ub.data());
+  nlopt_set_min_objective(opt, banded_objective, &o);
+  nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(m), banded_constraints, &o, tol.data());
+  nlopt_set_xtol_rel(opt, def_.xtol_rel);
+  nlopt_set_maxeval(opt, std::max(1, max_evaluations));
+  nlopt_set_initial_step(opt, step.data());
+  double minf = 0;
+  const nlopt_result res = nlopt_optimize(opt, u.data(), &minf);
+  nlopt_destroy(opt);
+  if (o.error) std::rethrow_exception(o.error);
+  if (o.best_x.empty()) {
+    f.band_stop = std::string("no point inside every band found by COBYLA, ") + stop_text(res) +
+                  ": the least-squares optimum is kept";
+    return;
+  }
+  x = o.best_x;
+  f.band_stop = std::string("the least squares within the bands, by COBYLA from the least-squares optimum, ") + stop_text(res);
 }
 
 std::vector<LeaveOneOut> Calibrator::leave_one_out(const std::vector<double>& x, int max_evaluations) {

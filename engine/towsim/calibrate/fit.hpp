@@ -7,8 +7,15 @@
 // simulations) minimises the sum of squares over parameters scaled to [0, 1]. At the optimum a
 // central-difference Jacobian J gives the covariance s^2 (J^T J)^+ with s^2 = sum r^2 / (m - p), hence
 // the standard errors and the correlation of the parameters.
+//
+// Acceptance bands (CalibrationDef::bands): when the least-squares optimum leaves a fitted case outside a
+// band, NLopt's COBYLA (Powell's constrained linear-approximation method, no derivatives) minimises the
+// same sum of squares from there subject to every case and band, |deviation| <= within. The result is the
+// best point found that keeps every band; if none does, the least-squares optimum, marked as such. The
+// uncertainty is the same Jacobian's, at that point.
 #pragma once
 #include <Eigen/Core>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -33,12 +40,25 @@ struct CaseCheck {
   double depth_level = 0, depth_departure = 0;  ///< [m]; NaN where the case has no value
 };
 
+/// One case's deviation from the trials in one band's quantity: towsim / trials - 1 (magnitudes) or
+/// towsim - trials (angles); NaN where the case has no value (it failed before it).
+struct BandValue {
+  int case_number = 0;
+  std::string quantity;
+  double deviation = 0, within = 0;
+  /// |deviation| - within: <= 0 inside the band; a case without a value is 1 outside.
+  double violation() const { return std::isfinite(deviation) ? std::abs(deviation) - within : 1.0; }
+};
+
 struct FitResult {
   std::vector<double> initial, x, std_error;
   std::vector<bool> at_bound;     ///< the fitted value lies on (within 1e-6 of the range of) a bound
   Eigen::MatrixXd correlation;    ///< p x p (NaN where a parameter is not identified)
   std::vector<Residual> before, after;  ///< at the initial and the fitted values
   std::vector<CaseCheck> checks;        ///< at the fitted values, one per case
+  std::vector<BandValue> bands;         ///< at the fitted values, per case and band (empty without bands)
+  bool bands_met = true;                ///< every case inside every band at the fitted values
+  std::string band_stop;                ///< what the banded fit did (empty without bands)
   double cost_before = 0, cost = 0;     ///< sum of squared residuals
   int evaluations = 0;
   std::string stop;               ///< why the optimiser stopped
@@ -62,7 +82,7 @@ class Calibrator {
   /// Residuals (in case, then target order) at parameters `x` over trials cases `cases`; with `checks`,
   /// also each case's out-of-fit check.
   std::vector<Residual> evaluate(const std::vector<double>& x, const std::vector<int>& cases,
-                                 std::vector<CaseCheck>* checks = nullptr);
+                                 std::vector<CaseCheck>* checks = nullptr, std::vector<BandValue>* bands = nullptr);
   /// Fits the parameters to `cases` from `start` with at most `max_evaluations` evaluations (the Jacobian
   /// and its 2 p evaluations come on top when `uncertainty`).
   FitResult fit(const std::vector<int>& cases, const std::vector<double>& start, int max_evaluations,
@@ -82,7 +102,12 @@ class Calibrator {
   std::vector<int> fit_cases_;
   int evaluations_ = 0;
   Eigen::MatrixXd jacobian(const std::vector<double>& x, const std::vector<int>& cases, std::size_t m);
+  /// From the least-squares optimum `x`, the least sum of squares that keeps every case in the bands.
+  void fit_in_bands(const std::vector<int>& cases, std::vector<double>& x, int max_evaluations, FitResult& f);
 };
+
+/// The largest violation over `bands` (<= 0: all inside).
+double worst_violation(const std::vector<BandValue>& bands);
 
 /// Sum of squared residuals.
 double cost_of(const std::vector<Residual>& r);

@@ -57,6 +57,34 @@ void print_residuals(std::ostream& os, const CalibrationDef& def, const FitResul
   os << "\n";
 }
 
+// "within 5 %" for magnitudes, "within 2 deg" for angles (the table's unit).
+std::string band_text(const AcceptanceBand& b, double v) {
+  const study::TrialsQuantity& q = *study::find_trials_quantity(b.quantity);
+  return q.difference ? fmt("%.3g", v) + " " + q.unit : fmt("%.3g", 100.0 * v) + " %";
+}
+
+void print_bands(std::ostream& os, const CalibrationDef& def, const FitResult& f) {
+  if (def.bands.empty()) return;
+  os << "\nacceptance bands, at the fitted values: " << f.band_stop << "\n";
+  for (const AcceptanceBand& b : def.bands) {
+    int inside = 0, n = 0, tight = 0;
+    double margin = INFINITY;
+    std::string outside;
+    for (const BandValue& v : f.bands) {
+      if (v.quantity != b.quantity) continue;
+      ++n;
+      if (v.violation() <= 0.0) ++inside;
+      else outside += " " + std::to_string(v.case_number) + (std::isfinite(v.deviation) ? " (" + band_text(b, v.deviation) + ")" : " (no value)");
+      if (-v.violation() < margin) margin = -v.violation(), tight = v.case_number;
+    }
+    os << "  " << pad(b.quantity, 24) << " within " << band_text(b, b.within) << ": " << inside << " of " << n
+       << " cases inside";
+    if (n) os << "; least margin " << band_text(b, margin) << " (case " << tight << ")";
+    if (!outside.empty()) os << "; outside:" << outside;
+    os << "\n";
+  }
+}
+
 void print_checks(std::ostream& os, const FitResult& f) {
   if (f.checks.empty()) return;
   os << "\nout of the fit, at the fitted values: towfish depth in the turns (largest departure from its level depth;"
@@ -116,6 +144,7 @@ void print_fit(std::ostream& os, const CalibrationDef& def, const FitResult& f) 
     }
   }
   print_residuals(os, def, f);
+  print_bands(os, def, f);
   print_checks(os, f);
 }
 
@@ -149,7 +178,7 @@ void write_calibration_file(const std::string& path, const CalibrationDef& def, 
   YAML::Node root(YAML::NodeType::Map);
   for (const FixedSetting& x : def.fixed) put_nested(root, x.key, x.value);
   for (std::size_t j = 0; j < def.parameters.size(); ++j)
-    put_nested(root, def.parameters[j].key, fmt("%.4g", f.x[j]));  // (a plain scalar of four significant digits)
+    put_nested(root, def.parameters[j].key, fmt("%.6g", f.x[j]));  // (six significant digits: a fit held at a band's edge keeps it)
   YAML::Emitter e;
   e << root;
   const std::string tmp = path + ".tmp";
@@ -161,8 +190,14 @@ void write_calibration_file(const std::string& path, const CalibrationDef& def, 
     for (std::size_t i = 0; i < f.cases.size(); ++i) out << (i ? ", " : " ") << f.cases[i];
     out << " of " << def.measurements_csv << ";\n# sum of squared residuals " << fmt("%.4g", f.cost_before) << " -> "
         << fmt("%.4g", f.cost) << " over " << f.after.size() << " residuals (" << f.stop << ").\n";
+    if (!def.bands.empty()) {
+      out << "# Acceptance bands:";
+      for (std::size_t k = 0; k < def.bands.size(); ++k)
+        out << (k ? "," : "") << " " << def.bands[k].quantity << " within " << band_text(def.bands[k], def.bands[k].within);
+      out << ";\n#   " << (f.bands_met ? "every case inside: " : "NOT every case inside: ") << f.band_stop << ".\n";
+    }
     for (std::size_t j = 0; j < def.parameters.size(); ++j)
-      out << "#   " << def.parameters[j].key << " = " << fmt("%.4g", f.x[j]) << " +- " << fmt("%.2g", f.std_error[j])
+      out << "#   " << def.parameters[j].key << " = " << fmt("%.6g", f.x[j]) << " +- " << fmt("%.2g", f.std_error[j])
           << " (initial " << fmt("%.4g", f.initial[j]) << ", range " << fmt("%.4g", def.parameters[j].lower) << " to "
           << fmt("%.4g", def.parameters[j].upper) << (f.at_bound[j] ? ", AT BOUND" : "") << ")\n";
     for (const FixedSetting& x : def.fixed) out << "#   " << x.key << " = " << x.value << " (fixed, not fitted)\n";

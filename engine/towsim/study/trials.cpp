@@ -49,18 +49,18 @@ double number(const std::string& path, const std::string& cell) {
 }
 
 const TrialsQuantity kRows[] = {
-    {"1a engine rpm, level", "rpm_level", "rpm_level_trials", "rpm_level_simrms_ratio", true, false, 1.0, "rpm"},
+    {"1a engine rpm, level", "rpm_level", "rpm_level_trials", "rpm_level_simrms_ratio", true, false, 1.0, "rpm", 0.015},
     {"1a engine rpm, turn max", "rpm_turn_max", "rpm_turnmax_trials", "rpm_turnmax_simrms_ratio", true, false, 1.0, "rpm"},
-    {"1a RMV tow tension, level", "tension_top_level", "tension_level_trials_lb", "tension_level_simrms_ratio", true, false, kLbPerN, "lb"},
-    {"1a RMV tow tension, turn min", "tension_top_turn_min", "tension_turnmin_trials_lb", "tension_turnmin_simrms_ratio", true, false, kLbPerN, "lb"},
+    {"1a RMV tow tension, level", "tension_top_level", "tension_level_trials_lb", "tension_level_simrms_ratio", true, false, kLbPerN, "lb", 0.05},
+    {"1a RMV tow tension, turn min", "tension_top_turn_min", "tension_turnmin_trials_lb", "tension_turnmin_simrms_ratio", true, false, kLbPerN, "lb", 0.15},
     {"1b RMV depth, level", "rmv_depth_level", "rmv_depth_level_trials_m", "rmv_depth_level_simrms_ratio", true, false, 1.0, "m"},
     {"1b RMV depth, turn min", "rmv_depth_turn_min", "rmv_depth_turnmin_trials_m", "rmv_depth_turnmin_simrms_ratio", true, false, 1.0, "m"},
     {"1b RMV pitch, level", "rmv_pitch_level", "rmv_pitch_level_trials_deg", "rmv_pitch_level_simrms_deg", false, true, kDegPerRad, "deg"},
     {"1b RMV pitch, turn max", "rmv_pitch_turn_max", "rmv_pitch_turnmax_trials_deg", "rmv_pitch_turnmax_simrms_deg", false, true, kDegPerRad, "deg"},
     {"1c RMV roll, level", "rmv_roll_level", "rmv_roll_level_trials_deg", "rmv_roll_level_simrms_deg", false, true, kDegPerRad, "deg"},
-    {"1c RMV roll, turn extreme", "rmv_roll_turn_extreme", "rmv_roll_turnext_trials_deg", "rmv_roll_turnext_simrms_deg", false, true, kDegPerRad, "deg"},
-    {"1c towfish speed, level", "speed_level", "vdt_speed_level_trials_mps", "vdt_speed_level_simrms_ratio", true, false, 1.0, "m/s"},
-    {"1c towfish speed, turn min", "speed_turn_min", "vdt_speed_turnmin_trials_mps", "vdt_speed_turnmin_simrms_ratio", true, false, 1.0, "m/s"},
+    {"1c RMV roll, turn extreme", "rmv_roll_turn_extreme", "rmv_roll_turnext_trials_deg", "rmv_roll_turnext_simrms_deg", false, true, kDegPerRad, "deg", 5.0},
+    {"1c towfish speed, level", "speed_level", "vdt_speed_level_trials_mps", "vdt_speed_level_simrms_ratio", true, false, 1.0, "m/s", 0.05},
+    {"1c towfish speed, turn min", "speed_turn_min", "vdt_speed_turnmin_trials_mps", "vdt_speed_turnmin_simrms_ratio", true, false, 1.0, "m/s", 0.10},
 };
 
 std::size_t column_ending(const StudyResults& r, const std::vector<std::string>& names) {
@@ -170,7 +170,8 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
     }
     current = q.label;
     double err_t = 0, err_s = 0;
-    int n = 0;
+    int n = 0, in_t = 0, in_s = 0;
+    const auto within = [&](double cmp) { return q.difference ? std::abs(cmp) <= q.target : std::abs(cmp - 1.0) <= q.target; };
     // A value that rounds to zero at the printed 3 decimals prints as 0.000, not -0.000.
     const auto shown = [](double v) { return std::abs(v) < 5e-4 ? 0.0 : v; };
     for (std::size_t k = 0; k < trials.size(); ++k) {
@@ -195,11 +196,20 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
         err_t += std::abs(towsim - trial);
         err_s += std::abs(simrms - trial);
         ++n;
+        in_t += within(cmp);
+        in_s += within(cmp_s);
       }
     }
     std::snprintf(buf, sizeof buf, "%-30s      mean absolute error over %d published cases: towsim %.3f, SIMRMS %.3f %s\n",
                   "", n, n ? err_t / n : NAN, n ? err_s / n : NAN, q.unit);
     os << buf;
+    if (q.target > 0) {
+      char band[32];
+      std::snprintf(band, sizeof band, q.difference ? "%g %s" : "%g %%", q.difference ? q.target : 100.0 * q.target, q.unit);
+      std::snprintf(buf, sizeof buf, "%-30s      within the target (%s): towsim %d of %d, SIMRMS %d of %d cases\n", "", band,
+                    in_t, n, in_s, n);
+      os << buf;
+    }
   }
   os << "\nPower limited (largest fraction of the run with the rack saturated below the set point):";
   const auto pl = r.q.find("power_limited_fraction");

@@ -41,6 +41,9 @@ struct TrialsQuantity {
   bool difference;        ///< compare by difference (angles), else by ratio
   double scale;           ///< towsim SI value -> the table's unit
   const char* unit;       ///< the table's unit
+  /// The trials-reproduction target (issue 8): every published case within this of the trials, relative
+  /// for ratios, in the table's unit for differences; 0: none.
+  double target = 0;
 };
 
 /// The twelve quantities of Tables 1a-c, in the paper's order.
