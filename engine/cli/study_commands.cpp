@@ -141,8 +141,8 @@ int check_calibration_command(const std::string& file, const std::vector<std::st
       }
     }
   std::cout << file << ": ok (calibration " << c.name << ": " << c.parameters.size() << " parameters, valid at "
-            << "their initial values and bounds; " << c.fixed.size() << " fixed; " << c.targets.size()
-            << " targets; study " << c.study_path << ")\n";
+            << "their initial values and bounds; " << c.fixed.size() << " fixed; " << c.targets.size() << " targets; "
+            << c.bands.size() << " acceptance bands; study " << c.study_path << ")\n";
   return kOk;
 }
 
