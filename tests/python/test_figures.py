@@ -5,6 +5,7 @@ run file without a channel Fig. 3 needs is a clear error naming it (no traceback
 Usage: /usr/bin/python3 tests/python/test_figures.py TOWSIM_BINARY SOURCE_DIR WORK_DIR
 The study is trials cases 1 (published) and 2 (withheld) of the figure 8, cut to 160 s (into the first turn).
 """
+import math
 import os
 import shutil
 import struct
@@ -74,6 +75,26 @@ with open(os.path.join(drawn, "trials-comparison.csv")) as f:
     rows = f.read().splitlines()
 assert rows[0] == "quantity,label,table,compare,units,case,study_case,status,trials,towsim,simrms", rows[0]
 assert any(r.startswith('tension_top_level,"RMV tow tension, level",1a,ratio,N,1,0,ok,2655.58') for r in rows), rows[:3]
+
+# The targets that `towsim table` counts cases within (study/trials.cpp) are the ones the figure draws and
+# the consistency check tests (postprocess/trials_csv.py): each "within the target" line, under its
+# quantity's rows, names the same band.
+from trials_csv import TOLERANCE  # noqa: E402
+label_of = {}
+for row in rows[1:]:
+    quantity, label = row.split(",")[0], row.split('"')[1]
+    label_of[label] = quantity
+unit_of = {"relative": lambda w: f"{100 * w:g} %", "absolute": lambda w: f"{math.degrees(w):g} deg"}
+table = run(TOWSIM, "table", out, "--trials").stdout.splitlines()
+shown, last = {}, None
+for line in table:
+    for label, quantity in label_of.items():
+        if line.startswith(label + " ["):
+            last = quantity
+    if "within the target (" in line:
+        shown[last] = line.split("within the target (")[1].split(")")[0]
+expected = {q: unit_of[kind](width) for q, (kind, width) in TOLERANCE.items()}
+assert shown == expected, (shown, expected)
 
 # A run file, through the script directly, with the uncertainty bands of the hand-made percentile table.
 run_h5 = os.path.join(WORK, "case1.h5")
