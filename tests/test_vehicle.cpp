@@ -673,22 +673,27 @@ TEST_CASE("ballast: a tank commanded past full or empty stops there, and error-c
 TEST_CASE("fuel: a run whose bags empty while the engine runs ends out of fuel, when the burn says", "[vehicle][propulsion]") {
   // The default tow with 0.3 kg of fuel (fill 5e-4 of 0.75 m^3 at 800 kg/m^3), straight: the steady power P
   // burns it at sfc P, so the bags are empty at t = m / (sfc P), about 19 s at 226 kW and 0.25 kg/kWh.
-  // rk4 at 0.05 s: the run ends at the end of the step that empties them, within 1 % (the power varies
-  // less than that in straight, trimmed flight) plus that step.
-  const Model m = load("default.yaml", {"vehicle.fuel.fill=5e-4", "vehicle.guidance.turn=null", "simulation.duration_s=60",
-                                        "simulation.integrator=rk4", "simulation.step_s=0.05"});
-  const SteadyState ss = trim(m);
-  const Vehicle& v = m.top.vehicle;
-  const double fuel = v.fuel.initial_fill * v.fuel.volume * v.fuel.fuel_density;
-  const double t_empty = fuel / (v.propulsion.specific_fuel_consumption * ss.vehicle.power);
-  const RunResult r = run_simulation(m, ss.x);
-  INFO(r.status.str() << "; predicted empty at " << t_empty << " s");
-  REQUIRE(t_empty > 5.0);
-  REQUIRE(t_empty < 50.0);
-  CHECK(r.status.code == RunStatus::Code::lost_control);
-  CHECK(r.status.component == "tow vehicle");
-  CHECK(r.status.reason.find("out of fuel") != std::string::npos);
-  CHECK(r.status.time == Approx(t_empty).margin(0.01 * t_empty + 0.05));
+  // rk4 at 0.05 s ends at the end of the step that empties them; esdirk3 and dopri5 end their steps about
+  // there (the fuel left over the burn rate), where steady flight would let them take 5 s steps. Each
+  // within 1 % (the power varies less than that in straight, trimmed flight) plus 0.05 s.
+  for (const char* method : {"rk4", "esdirk3", "dopri5"}) {
+    std::vector<std::string> sets = {"vehicle.fuel.fill=5e-4", "vehicle.guidance.turn=null", "simulation.duration_s=60",
+                                     std::string("simulation.integrator=") + method};
+    if (std::string(method) == "rk4") sets.push_back("simulation.step_s=0.05");
+    const Model m = load("default.yaml", sets);
+    const SteadyState ss = trim(m);
+    const Vehicle& v = m.top.vehicle;
+    const double fuel = v.fuel.initial_fill * v.fuel.volume * v.fuel.fuel_density;
+    const double t_empty = fuel / (v.propulsion.specific_fuel_consumption * ss.vehicle.power);
+    const RunResult r = run_simulation(m, ss.x);
+    INFO(method << ": " << r.status.str() << "; predicted empty at " << t_empty << " s");
+    REQUIRE(t_empty > 5.0);
+    REQUIRE(t_empty < 50.0);
+    CHECK(r.status.code == RunStatus::Code::lost_control);
+    CHECK(r.status.component == "tow vehicle");
+    CHECK(r.status.reason.find("out of fuel") != std::string::npos);
+    CHECK(r.status.time == Approx(t_empty).margin(0.01 * t_empty + 0.05));
+  }
   // With the engine stopped and the bags empty, a vehicle at rest is not out of fuel: it floats.
   const Model a = alone(at_rest({"vehicle.fuel.fill=0", "simulation.duration_s=5"}));
   Eigen::VectorXd x;

@@ -246,6 +246,14 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     while (k_break < breaks.size() && breaks[k_break] <= now + eps) ++k_break;
     return k_break < breaks.size() ? breaks[k_break] : std::numeric_limits<double>::infinity();
   };
+  // Error-controlled steps also end about where the fuel runs out, where the run stops ("out of fuel",
+  // healthy above): the fuel left over the burn rate at the step's start, at least 1 ms, so that a burn that
+  // eases as the step goes cannot shrink the steps toward the crossing.
+  auto fuel_bound = [&]() -> double {
+    if (!m.layout.top.present() || m.top.vehicle.fuel.volume <= 0.0) return std::numeric_limits<double>::infinity();
+    const int k = m.layout.top.fuel;
+    return x[k] > 0.0 && f0[k] < 0.0 ? std::max(x[k] / -f0[k], 1e-3) : std::numeric_limits<double>::infinity();
+  };
   if (implicit) h = esdirk.initial_step(sys, t, x, f0, std::min(h_max, T));
   while (res.status.code == RunStatus::Code::ok && t < T - eps) {
     double h_step;
@@ -255,7 +263,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     if (implicit) {
       // The last step is stretched to end on T rather than leave a sliver (within 10 %), unless it ends on
       // a breakpoint.
-      double h_try = std::min({h, h_max, guidance_step_bound(m, t, x), t_break - t}), h_next = h_try;
+      double h_try = std::min({h, h_max, guidance_step_bound(m, t, x), t_break - t, fuel_bound()}), h_next = h_try;
       if (h_try >= (T - t) / 1.1 && t_break >= T) h_try = T - t;
       bool accepted = false;
       while (!(accepted = esdirk.try_step(sys, t, x_new, h_try, f0, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
@@ -271,7 +279,8 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
       ++sys.evaluations;
       if (h_try < T - t - eps || h_next < h) h = h_next;
     } else if (adaptive) {
-      double h_try = std::min({h, m.sim.max_step, T - t, guidance_step_bound(m, t, x), t_break - t}), h_next = h_try;
+      double h_try = std::min({h, m.sim.max_step, T - t, guidance_step_bound(m, t, x), t_break - t, fuel_bound()}),
+             h_next = h_try;
       bool accepted = false;
       while (!(accepted = dp.try_step(sys, t, x_new, h_try, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
         ++res.rejected;
