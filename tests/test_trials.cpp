@@ -60,6 +60,16 @@ TEST_CASE("trials tables: published cases matched by inputs, ratios and differen
   // Case 2 has no published data: towsim alone.
   CHECK_THAT(out, Catch::Contains("RMV tow tension, level [lb]       2           -     224.809           -           -           -"));
   CHECK_THAT(out, Catch::Contains("mean absolute error over 1 published cases: towsim 59.700, SIMRMS 75.819 lb"));
+  // The targets: case 1's tension at 1.100 and SIMRMS's at 0.873 are both outside 5 %, and the summary says
+  // so; the MAE is below SIMRMS's for the level tension and pitch (2.000 against 2.050), not for the level
+  // roll (0.450 against 0.450 as printed; towsim's -1e-9 rad makes it 6e-8 deg smaller), and no quantity
+  // without a towsim value counts.
+  CHECK_THAT(out, Catch::Contains("within the target (5 %): towsim 0 of 1, SIMRMS 0 of 1 cases"));
+  CHECK_THAT(out, Catch::Contains("Targets on the published cases (every case within the band):\n"
+                                  "  engine rpm, level                within 1.5 %    towsim 0 of 0, SIMRMS 0 of 0\n"
+                                  "  RMV tow tension, level           within 5 %      towsim 0 of 1, SIMRMS 0 of 1\n"));
+  CHECK_THAT(out, Catch::Contains("  RMV roll, turn extreme           within 5 deg    towsim 0 of 0, SIMRMS 0 of 0\n"));
+  CHECK_THAT(out, Catch::Contains("Mean absolute error below SIMRMS's: level 2 of 6 quantities, turn 0 of 6\n"));
   CHECK_THAT(out, Catch::Contains("case 1 0.25 LIMITED"));
   CHECK_THAT(out, Catch::Contains("case 2 0.00"));
   CHECK_THAT(out, Catch::Contains("case 3 - "));

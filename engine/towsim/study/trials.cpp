@@ -161,6 +161,8 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
   os << "Sea-trials comparison (Table 1 of Seto, Watt and Hopkin), study " << r.name << "\n"
      << "ratio = towsim / trials (difference towsim - trials for angles); SIMRMS as published\n";
   const char* current = "";
+  std::string targets;  // the summary of the targets, printed after the tables
+  int mae_level = 0, mae_turn = 0, n_level = 0, n_turn = 0;  // quantities whose towsim MAE is below SIMRMS's
   for (const TrialsQuantity& q : kRows) {
     if (std::string(q.label).substr(0, 2) != std::string(current).substr(0, 2)) {
       os << "\nTable " << std::string(q.label).substr(0, 2) << "\n";
@@ -203,14 +205,24 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
     std::snprintf(buf, sizeof buf, "%-30s      mean absolute error over %d published cases: towsim %.3f, SIMRMS %.3f %s\n",
                   "", n, n ? err_t / n : NAN, n ? err_s / n : NAN, q.unit);
     os << buf;
+    const bool level = std::string(q.quantity).find("_level") != std::string::npos;
+    (level ? n_level : n_turn) += 1;
+    // Below as printed (3 decimals): a difference the table cannot show does not count.
+    if (n && std::round(1e3 * err_t / n) < std::round(1e3 * err_s / n)) (level ? mae_level : mae_turn) += 1;
     if (q.target > 0) {
       char band[32];
       std::snprintf(band, sizeof band, q.difference ? "%g %s" : "%g %%", q.difference ? q.target : 100.0 * q.target, q.unit);
       std::snprintf(buf, sizeof buf, "%-30s      within the target (%s): towsim %d of %d, SIMRMS %d of %d cases\n", "", band,
                     in_t, n, in_s, n);
       os << buf;
+      std::snprintf(buf, sizeof buf, "\n  %-32s within %-8s towsim %d of %d, SIMRMS %d of %d", std::string(q.label).substr(3).c_str(),
+                    band, in_t, n, in_s, n);
+      targets += buf;
     }
   }
+  if (!targets.empty()) os << "\nTargets on the published cases (every case within the band):" << targets << "\n";
+  os << "Mean absolute error below SIMRMS's: level " << mae_level << " of " << n_level << " quantities, turn " << mae_turn
+     << " of " << n_turn << "\n";
   os << "\nPower limited (largest fraction of the run with the rack saturated below the set point):";
   const auto pl = r.q.find("power_limited_fraction");
   for (std::size_t k = 0; k < trials.size(); ++k) {
