@@ -159,6 +159,13 @@ TEST_CASE("calibrate: with acceptance bands, the least sum of squares that keeps
   std::ifstream in(d / "fitted.yaml");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK_THAT(text, Catch::Contains("# Acceptance bands: tension_top_level within 0.9 %;\n#   every case inside: "));
+  // Leave-one-out with the bands: each case refitted alone (its band kept) and the other predicted. The 2 %
+  // that one case's tension differs from the model's shows in the other's prediction, outside 0.9 %, and the
+  // report names both.
+  std::ostringstream loo;
+  calibrate::print_leave_one_out(loo, banded, f, cal.leave_one_out(f.x, banded.max_evaluations));
+  CHECK_THAT(loo.str(), Catch::Contains("left-out cases predicted inside every band: 0 of 2\n  case 1: tension_top_level -") &&
+                            Catch::Contains("\n  case 2: tension_top_level "));
   // A band wide enough for the optimum: the least-squares fit itself.
   banded.bands = {{"tension_top_level", 0.05}};
   calibrate::Calibrator cal_wide(banded, d / "work-wide", 0, false);

@@ -393,7 +393,7 @@ std::vector<LeaveOneOut> Calibrator::leave_one_out(const std::vector<double>& x,
     LeaveOneOut l;
     l.case_number = c;
     l.x = fit(rest, x, max_evaluations, false).x;
-    l.predicted = evaluate(l.x, {c});
+    l.predicted = evaluate(l.x, {c}, nullptr, def_.bands.empty() ? nullptr : &l.bands);
     out.push_back(l);
   }
   return out;

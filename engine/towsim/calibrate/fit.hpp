@@ -70,6 +70,7 @@ struct LeaveOneOut {
   int case_number = 0;
   std::vector<double> x;
   std::vector<Residual> predicted;
+  std::vector<BandValue> bands;  ///< the left-out case's deviations in the bands, as predicted (empty without bands)
 };
 
 class Calibrator {

@@ -57,11 +57,13 @@ void print_residuals(std::ostream& os, const CalibrationDef& def, const FitResul
   os << "\n";
 }
 
-// "within 5 %" for magnitudes, "within 2 deg" for angles (the table's unit).
-std::string band_text(const AcceptanceBand& b, double v) {
-  const study::TrialsQuantity& q = *study::find_trials_quantity(b.quantity);
+// "5 %" for magnitudes, "2 deg" for angles (the table's unit).
+std::string band_text_of(const std::string& quantity, double v) {
+  const study::TrialsQuantity& q = *study::find_trials_quantity(quantity);
   return q.difference ? fmt("%.3g", v) + " " + q.unit : fmt("%.3g", 100.0 * v) + " %";
 }
+
+std::string band_text(const AcceptanceBand& b, double v) { return band_text_of(b.quantity, v); }
 
 void print_bands(std::ostream& os, const CalibrationDef& def, const FitResult& f) {
   if (def.bands.empty()) return;
@@ -171,6 +173,21 @@ void print_leave_one_out(std::ostream& os, const CalibrationDef& def, const FitR
   }
   if (!loo.empty())
     os << pad("mean", 14) << fmt(" %10.2f", in_sum / loo.size()) << fmt(" %10.2f", out_sum / loo.size()) << "\n";
+  if (def.bands.empty() || loo.empty()) return;
+  // The bands' own over-fitting check: is a case that the fit did not see predicted inside them?
+  int inside = 0;
+  std::string outside;
+  for (const LeaveOneOut& l : loo) {
+    if (worst_violation(l.bands) <= 0.0) {
+      ++inside;
+      continue;
+    }
+    outside += "\n  case " + std::to_string(l.case_number) + ":";
+    for (const BandValue& v : l.bands)
+      if (v.violation() > 0.0)
+        outside += " " + v.quantity + " " + (std::isfinite(v.deviation) ? band_text_of(v.quantity, v.deviation) : "no value");
+  }
+  os << "left-out cases predicted inside every band: " << inside << " of " << loo.size() << outside << "\n";
 }
 
 void write_calibration_file(const std::string& path, const CalibrationDef& def, const FitResult& f,
