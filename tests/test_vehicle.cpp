@@ -558,6 +558,17 @@ MassProperties mass_at(const Model& m, const std::vector<double>& tanks, double 
   return vehicle_mass_properties(m.top.vehicle, m.env.rho, tanks.data(), fuel);
 }
 
+// A run of `m` (at rest) from the hydrostatic equilibrium of its initial tanks and fuel.
+RunResult run_from_rest(const Model& m) {
+  const Vehicle& v = m.top.vehicle;
+  std::vector<double> tanks;
+  for (const BallastTank& t : v.tanks) tanks.push_back(t.initial);
+  const Hydrostatic eq = hydrostatic_equilibrium(m, mass_at(m, tanks, v.fuel.initial_fill));
+  Eigen::VectorXd x;
+  start_at(m, x, eq.depth, eq.pitch, 0.0);
+  return run_simulation(m, x);
+}
+
 }  // namespace
 
 TEST_CASE("ballast: flooding the bow tank pitches the nose down to the hydrostatic equilibrium", "[vehicle][hydrostatics]") {
@@ -603,11 +614,7 @@ TEST_CASE("error-controlled steps end on the schedule's breakpoints: ballast tan
     s.push_back(std::string("simulation.integrator=") + method);
     const Model m = alone(at_rest(s));
     CHECK(schedule_breakpoints(m) == std::vector<double>{20.0, 40.0, 70.0, 80.0});
-    const Hydrostatic eq = hydrostatic_equilibrium(m, mass_at(m, {m.top.vehicle.tanks[0].initial, m.top.vehicle.tanks[1].initial},
-                                                              m.top.vehicle.fuel.initial_fill));
-    Eigen::VectorXd x;
-    start_at(m, x, eq.depth, eq.pitch, 0.0);
-    const RunResult r = run_simulation(m, x);
+    const RunResult r = run_from_rest(m);
     INFO(method << ": " << r.status.str());
     REQUIRE(r.status.code == RunStatus::Code::ok);
     const Vehicle& v = m.top.vehicle;
@@ -652,11 +659,7 @@ TEST_CASE("ballast: a tank commanded past full or empty stops there, and error-c
     s.push_back(std::string("simulation.integrator=") + method);
     if (std::string(method) == "rk4") s.push_back("simulation.step_s=0.05");
     const Model m = alone(at_rest(s));
-    const Hydrostatic eq = hydrostatic_equilibrium(m, mass_at(m, {m.top.vehicle.tanks[0].initial, m.top.vehicle.tanks[1].initial},
-                                                              m.top.vehicle.fuel.initial_fill));
-    Eigen::VectorXd x;
-    start_at(m, x, eq.depth, eq.pitch, 0.0);
-    const RunResult r = run_simulation(m, x);
+    const RunResult r = run_from_rest(m);
     INFO(method << ": " << r.status.str());
     REQUIRE(r.status.code == RunStatus::Code::ok);
     const std::vector<double>& b = channel(r, "rmv_tank_bow");
@@ -695,10 +698,7 @@ TEST_CASE("fuel: a run whose bags empty while the engine runs ends out of fuel, 
     CHECK(r.status.time == Approx(t_empty).margin(0.01 * t_empty + 0.05));
   }
   // With the engine stopped and the bags empty, a vehicle at rest is not out of fuel: it floats.
-  const Model a = alone(at_rest({"vehicle.fuel.fill=0", "simulation.duration_s=5"}));
-  Eigen::VectorXd x;
-  start_at(a, x, 3.0, 0.0, 0.0);
-  const RunResult rest = run_simulation(a, x);
+  const RunResult rest = run_from_rest(alone(at_rest({"vehicle.fuel.fill=0", "simulation.duration_s=5"})));
   INFO(rest.status.str());
   CHECK(rest.status.code == RunStatus::Code::ok);
 }

@@ -204,17 +204,6 @@ std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const s
   std::vector<Residual> out;
   if (checks) checks->clear();
   if (bands) bands->clear();
-  // The value of quantity q in case row i, in the table's unit, and whether it counts: a level value is the
-  // mean over the level window before the first turn, stored only when that window was flown whole, so it
-  // counts even if the case failed later in a turn; a turn extreme counts only from a case that ended ok.
-  auto value = [&](long i, const study::TrialsQuantity& q, bool& counts) {
-    const std::string status = i < 0 ? "missing" : r.status[static_cast<std::size_t>(i)];
-    const auto col = r.q.find(q.quantity);
-    const double v = i < 0 || col == r.q.end() ? NAN : col->second[static_cast<std::size_t>(i)] * q.scale;
-    const bool level = std::string(q.quantity).find("_level") != std::string::npos;
-    counts = std::isfinite(v) && (status == "ok" || level);
-    return v;
-  };
   for (std::size_t k : ks) {
     const long i = rows[k];
     if (checks) {
@@ -237,9 +226,9 @@ std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const s
       e.quantity = t.quantity;
       e.status = i < 0 ? "missing" : r.status[static_cast<std::size_t>(i)];
       e.trials = trials_[k].published.at(q.trials);
-      bool counts = false;
-      e.towsim = value(i, q, counts);
-      if (!counts)
+      // (NaN where the case has no value that counts: study::towsim_value)
+      e.towsim = study::towsim_value(r, q, i) * q.scale;
+      if (!std::isfinite(e.towsim))
         e.residual = def_.failed_residual;
       else
         e.residual = q.difference ? (e.towsim - e.trials) / t.sigma : (e.towsim / e.trials - 1.0) / t.sigma;
@@ -248,12 +237,8 @@ std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const s
     if (bands)
       for (const AcceptanceBand& b : def_.bands) {
         const study::TrialsQuantity& q = *study::find_trials_quantity(b.quantity);
-        const double trials = trials_[k].published.at(q.trials);
-        bool counts = false;
-        const double v = value(i, q, counts);
-        BandValue bv{trials_[k].number, b.quantity, NAN, b.within};
-        if (counts) bv.deviation = q.difference ? v - trials : v / trials - 1.0;
-        bands->push_back(bv);
+        const double trials = trials_[k].published.at(q.trials), v = study::towsim_value(r, q, i) * q.scale;
+        bands->push_back({trials_[k].number, b.quantity, q.difference ? v - trials : v / trials - 1.0, b.within});
       }
   }
   if (progress_) {
@@ -310,8 +295,14 @@ FitResult Calibrator::fit(const std::vector<int>& cases, const std::vector<doubl
   if (o.error) std::rethrow_exception(o.error);
   f.stop = stop_text(res);
   f.x = o.best_x;  // the best evaluated point (BOBYQA returns it too; this also covers a stop by error)
-  if (!def_.bands.empty()) fit_in_bands(cases, f.x, max_evaluations, f);
   f.after = evaluate(f.x, cases, &f.checks, def_.bands.empty() ? nullptr : &f.bands);
+  if (!def_.bands.empty()) {
+    if (worst_violation(f.bands) <= 0.0) {
+      f.band_stop = "the least-squares optimum keeps every case in its bands";
+    } else if (fit_in_bands(cases, f.x, max_evaluations, f.band_stop)) {
+      f.after = evaluate(f.x, cases, &f.checks, &f.bands);
+    }
+  }
   f.bands_met = def_.bands.empty() || worst_violation(f.bands) <= 0.0;
   f.cost = cost_of(f.after);
   f.at_bound.resize(p);
@@ -347,14 +338,9 @@ FitResult Calibrator::fit(const std::vector<int>& cases, const std::vector<doubl
   return f;
 }
 
-void Calibrator::fit_in_bands(const std::vector<int>& cases, std::vector<double>& x, int max_evaluations, FitResult& f) {
-  std::vector<BandValue> at_optimum;
-  evaluate(x, cases, nullptr, &at_optimum);
-  if (worst_violation(at_optimum) <= 0.0) {
-    f.band_stop = "the least-squares optimum keeps every case in its bands";
-    return;
-  }
-  const std::size_t p = def_.parameters.size(), m = at_optimum.size();
+bool Calibrator::fit_in_bands(const std::vector<int>& cases, std::vector<double>& x, int max_evaluations,
+                              std::string& stop) {
+  const std::size_t p = def_.parameters.size(), m = cases.size() * def_.bands.size();
   Banded o{this, &def_, &cases, nullptr, {}, 0, {}, INFINITY, {}};
   std::vector<double> u(p), lb(p, 0.0), ub(p, 1.0), step(p), tol(m, 0.0);
   for (std::size_t j = 0; j < p; ++j) {
@@ -376,12 +362,12 @@ void Calibrator::fit_in_bands(const std::vector<int>& cases, std::vector<double>
   nlopt_destroy(opt);
   if (o.error) std::rethrow_exception(o.error);
   if (o.best_x.empty()) {
-    f.band_stop = std::string("no point inside every band found by COBYLA, ") + stop_text(res) +
-                  ": the least-squares optimum is kept";
-    return;
+    stop = std::string("no point inside every band found by COBYLA, ") + stop_text(res) + ": the least-squares optimum is kept";
+    return false;
   }
   x = o.best_x;
-  f.band_stop = std::string("the least squares within the bands, by COBYLA from the least-squares optimum, ") + stop_text(res);
+  stop = std::string("the least squares within the bands, by COBYLA from the least-squares optimum, ") + stop_text(res);
+  return true;
 }
 
 std::vector<LeaveOneOut> Calibrator::leave_one_out(const std::vector<double>& x, int max_evaluations) {

@@ -103,8 +103,9 @@ class Calibrator {
   std::vector<int> fit_cases_;
   int evaluations_ = 0;
   Eigen::MatrixXd jacobian(const std::vector<double>& x, const std::vector<int>& cases, std::size_t m);
-  /// From the least-squares optimum `x`, the least sum of squares that keeps every case in the bands.
-  void fit_in_bands(const std::vector<int>& cases, std::vector<double>& x, int max_evaluations, FitResult& f);
+  /// From the least-squares optimum `x`, which leaves a case outside a band, the least sum of squares that
+  /// keeps every case in the bands: false (x kept) if COBYLA finds no such point; `stop` says which.
+  bool fit_in_bands(const std::vector<int>& cases, std::vector<double>& x, int max_evaluations, std::string& stop);
 };
 
 /// The largest violation over `bands` (<= 0: all inside).

@@ -57,13 +57,10 @@ void print_residuals(std::ostream& os, const CalibrationDef& def, const FitResul
   os << "\n";
 }
 
-// "5 %" for magnitudes, "2 deg" for angles (the table's unit).
-std::string band_text_of(const std::string& quantity, double v) {
-  const study::TrialsQuantity& q = *study::find_trials_quantity(quantity);
-  return q.difference ? fmt("%.3g", v) + " " + q.unit : fmt("%.3g", 100.0 * v) + " %";
+// A band's width or a deviation as the tables print it (study::band_text).
+std::string band_text(const std::string& quantity, double v) {
+  return study::band_text(*study::find_trials_quantity(quantity), v);
 }
-
-std::string band_text(const AcceptanceBand& b, double v) { return band_text_of(b.quantity, v); }
 
 void print_bands(std::ostream& os, const CalibrationDef& def, const FitResult& f) {
   if (def.bands.empty()) return;
@@ -76,12 +73,12 @@ void print_bands(std::ostream& os, const CalibrationDef& def, const FitResult& f
       if (v.quantity != b.quantity) continue;
       ++n;
       if (v.violation() <= 0.0) ++inside;
-      else outside += " " + std::to_string(v.case_number) + (std::isfinite(v.deviation) ? " (" + band_text(b, v.deviation) + ")" : " (no value)");
+      else outside += " " + std::to_string(v.case_number) + (std::isfinite(v.deviation) ? " (" + band_text(b.quantity, v.deviation) + ")" : " (no value)");
       if (-v.violation() < margin) margin = -v.violation(), tight = v.case_number;
     }
-    os << "  " << pad(b.quantity, 24) << " within " << band_text(b, b.within) << ": " << inside << " of " << n
+    os << "  " << pad(b.quantity, 24) << " within " << band_text(b.quantity, b.within) << ": " << inside << " of " << n
        << " cases inside";
-    if (n) os << "; least margin " << band_text(b, margin) << " (case " << tight << ")";
+    if (n) os << "; least margin " << band_text(b.quantity, margin) << " (case " << tight << ")";
     if (!outside.empty()) os << "; outside:" << outside;
     os << "\n";
   }
@@ -185,7 +182,7 @@ void print_leave_one_out(std::ostream& os, const CalibrationDef& def, const FitR
     outside += "\n  case " + std::to_string(l.case_number) + ":";
     for (const BandValue& v : l.bands)
       if (v.violation() > 0.0)
-        outside += " " + v.quantity + " " + (std::isfinite(v.deviation) ? band_text_of(v.quantity, v.deviation) : "no value");
+        outside += " " + v.quantity + " " + (std::isfinite(v.deviation) ? band_text(v.quantity, v.deviation) : "no value");
   }
   os << "left-out cases predicted inside every band: " << inside << " of " << loo.size() << outside << "\n";
 }
@@ -210,7 +207,7 @@ void write_calibration_file(const std::string& path, const CalibrationDef& def, 
     if (!def.bands.empty()) {
       out << "# Acceptance bands:";
       for (std::size_t k = 0; k < def.bands.size(); ++k)
-        out << (k ? "," : "") << " " << def.bands[k].quantity << " within " << band_text(def.bands[k], def.bands[k].within);
+        out << (k ? "," : "") << " " << def.bands[k].quantity << " within " << band_text(def.bands[k].quantity, def.bands[k].within);
       out << ";\n#   " << (f.bands_met ? "every case inside: " : "NOT every case inside: ") << f.band_stop << ".\n";
     }
     for (std::size_t j = 0; j < def.parameters.size(); ++j)

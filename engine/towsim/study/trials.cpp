@@ -81,16 +81,21 @@ std::string cell(double v) {
   return buf;
 }
 
-// towsim's value (SI) of quantity q in study row i, NaN where there is none. A level value (the mean over
-// the level window before the first turn, stored only when that window was flown whole) stands even when the
-// case failed later, in a turn; a turn extreme needs a case that ended ok.
+}  // namespace
+
+bool is_level(const TrialsQuantity& q) { return std::string(q.quantity).find("_level") != std::string::npos; }
+
 double towsim_value(const StudyResults& r, const TrialsQuantity& q, long i) {
-  const bool level = std::string(q.quantity).find("_level") != std::string::npos;
-  if (i < 0 || (r.status[i] != "ok" && !level) || !r.q.count(q.quantity)) return NAN;
+  if (i < 0 || (r.status[i] != "ok" && !is_level(q)) || !r.q.count(q.quantity)) return NAN;
   return r.q.at(q.quantity)[i];
 }
 
-}  // namespace
+std::string band_text(const TrialsQuantity& q, double v) {
+  char buf[48];
+  if (q.difference) std::snprintf(buf, sizeof buf, "%.3g %s", v, q.unit);
+  else std::snprintf(buf, sizeof buf, "%.3g %%", 100.0 * v);
+  return buf;
+}
 
 std::string si_units(const TrialsQuantity& q) {
   const std::string u = q.unit;
@@ -205,18 +210,17 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
     std::snprintf(buf, sizeof buf, "%-30s      mean absolute error over %d published cases: towsim %.3f, SIMRMS %.3f %s\n",
                   "", n, n ? err_t / n : NAN, n ? err_s / n : NAN, q.unit);
     os << buf;
-    const bool level = std::string(q.quantity).find("_level") != std::string::npos;
+    const bool level = is_level(q);
     (level ? n_level : n_turn) += 1;
     // Below as printed (3 decimals): a difference the table cannot show does not count.
     if (n && std::round(1e3 * err_t / n) < std::round(1e3 * err_s / n)) (level ? mae_level : mae_turn) += 1;
     if (q.target > 0) {
-      char band[32];
-      std::snprintf(band, sizeof band, q.difference ? "%g %s" : "%g %%", q.difference ? q.target : 100.0 * q.target, q.unit);
-      std::snprintf(buf, sizeof buf, "%-30s      within the target (%s): towsim %d of %d, SIMRMS %d of %d cases\n", "", band,
-                    in_t, n, in_s, n);
+      const std::string band = band_text(q, q.target);
+      std::snprintf(buf, sizeof buf, "%-30s      within the target (%s): towsim %d of %d, SIMRMS %d of %d cases\n", "",
+                    band.c_str(), in_t, n, in_s, n);
       os << buf;
       std::snprintf(buf, sizeof buf, "\n  %-32s within %-8s towsim %d of %d, SIMRMS %d of %d", std::string(q.label).substr(3).c_str(),
-                    band, in_t, n, in_s, n);
+                    band.c_str(), in_t, n, in_s, n);
       targets += buf;
     }
   }

@@ -55,6 +55,18 @@ const TrialsQuantity* find_trials_quantity(const std::string& name);
 /// The SI units of a quantity (the tables show lb and deg).
 std::string si_units(const TrialsQuantity& q);
 
+/// A level value (the mean over the level window before the first turn), not a turn extreme.
+bool is_level(const TrialsQuantity& q);
+
+/// towsim's value (SI) of quantity q in study row i, NaN where there is none. A level value (stored only
+/// when the level window was flown whole) stands even when the case failed later, in a turn; a turn extreme
+/// needs a case that ended ok.
+double towsim_value(const StudyResults& r, const TrialsQuantity& q, long i);
+
+/// A tolerance of q as the tables print it: "5 %" (relative, for ratios) or "5 deg" (in the table's unit,
+/// for differences).
+std::string band_text(const TrialsQuantity& q, double v);
+
 /// The row of a study's case table of each trials case, -1 where the table has no such case (as below).
 std::vector<long> match_trials_rows(const StudyDef& s, const CaseTable& t, const std::vector<TrialsCase>& trials);
 
