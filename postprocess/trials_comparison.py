@@ -4,7 +4,7 @@ value for every published case of the study, the 1:1 line and issue 8's toleranc
 
 Usage: /usr/bin/python3 postprocess/trials_comparison.py TRIALS.csv OUT.png [--title T]
 TRIALS.csv is `towsim table STUDY --trials --csv` (SI): quantity,label,table,compare,units,case,study_case,
-status,trials,towsim,simrms, one row per quantity and trials case, empty cells where there is no value.
+status,trials,towsim,simrms,target, one row per quantity and trials case, empty cells where there is no value.
 Cases without published trials values, and cases not in the study, are not plotted. SI inside; shown in
 the paper's units (lb, deg, m, m/s). Needs Debian's python3-numpy and python3-matplotlib.
 """
@@ -19,42 +19,45 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import csv_figure  # noqa: E402
-from trials_csv import TOLERANCE, number, read_rows  # noqa: E402
+from trials_csv import number, read_rows, targets  # noqa: E402
 from units import display  # noqa: E402
 
 def read(path):
-    """{quantity: {"label", "units", "rows": [(case, status, trials, towsim, simrms)]}} in file order, the
-    cases in the study only."""
+    """{quantity: {"label", "units", "target": (kind, half width) or None, "rows": [(case, status, trials,
+    towsim, simrms)]}} in file order, the cases in the study only."""
     out = {}
-    for r in read_rows(path):
-        q = out.setdefault(r["quantity"], {"label": r["label"], "units": r["units"], "rows": []})
+    rows = read_rows(path)
+    target = targets(rows)
+    for r in rows:
+        q = out.setdefault(r["quantity"], {"label": r["label"], "units": r["units"],
+                                           "target": target.get(r["quantity"]), "rows": []})
         if r["study_case"].strip():
             q["rows"].append((int(r["case"]), r["status"], number(r["trials"]), number(r["towsim"]),
                               number(r["simrms"])))
     return out
 
 
-def band(quantity, x):
-    """(low, high) of the tolerance band around the 1:1 line at trials values x (SI), or None."""
-    if quantity not in TOLERANCE:
+def band(target, x):
+    """(low, high) of the target band around the 1:1 line at trials values x (SI), or None."""
+    if target is None:
         return None
-    kind, width = TOLERANCE[quantity]
+    kind, width = target
     half = width * np.abs(x) if kind == "relative" else np.full_like(x, width)
     return x - half, x + half
 
 
-def band_text(quantity, scale, shown):
-    kind, width = TOLERANCE[quantity]
+def band_text(target, scale, shown):
+    kind, width = target
     return f"±{100 * width:g} %" if kind == "relative" else f"±{width * scale:g} {shown}"
 
 
-def inside(quantity, trials, predicted):
-    lo, hi = band(quantity, trials)
+def inside(target, trials, predicted):
+    lo, hi = band(target, trials)
     return int(np.sum((predicted >= lo) & (predicted <= hi)))
 
 
-def panel(ax, quantity, q):
-    shown, scale = display(q["units"], "paper")
+def panel(ax, q):
+    shown, scale, target = *display(q["units"], "paper"), q["target"]
     rows = [r for r in q["rows"] if np.isfinite(r[2])]
     cases = np.array([r[0] for r in rows])
     trials, towsim, simrms = (np.array([r[k] for r in rows]) * scale for k in (2, 3, 4))
@@ -67,11 +70,11 @@ def panel(ax, quantity, q):
     lo, hi = values.min(), values.max()
     pad = 0.08 * (hi - lo) if hi > lo else max(1.0, 0.05 * abs(hi))
     x = np.linspace(lo - pad, hi + pad, 50)
-    limits = band(quantity, x / scale)
+    limits = band(target, x / scale)
     if limits is not None:
         ax.fill_between(x, limits[0] * scale, limits[1] * scale, color="tab:green", alpha=0.15, lw=0,
-                        label=f"target {band_text(quantity, scale, shown)}")
-        title += f", target {band_text(quantity, scale, shown)}"
+                        label=f"target {band_text(target, scale, shown)}")
+        title += f", target {band_text(target, scale, shown)}"
     ax.plot(x, x, color="0.4", lw=0.8, ls="--", label="1:1")
     ok = np.isfinite(towsim)
     ax.plot(trials, simrms, "s", mfc="none", color="tab:orange", ms=6, label="SIMRMS")
@@ -80,8 +83,8 @@ def panel(ax, quantity, q):
         ax.annotate(str(c), (t, p), textcoords="offset points", xytext=(4, 3), fontsize=7, color="tab:blue")
     notes = []
     if limits is not None:
-        notes.append(f"in the band: towsim {inside(quantity, trials[ok] / scale, towsim[ok] / scale)}/{ok.sum()}, "
-                     f"SIMRMS {inside(quantity, trials / scale, simrms / scale)}/{len(trials)}")
+        notes.append(f"in the band: towsim {inside(target, trials[ok] / scale, towsim[ok] / scale)}/{ok.sum()}, "
+                     f"SIMRMS {inside(target, trials / scale, simrms / scale)}/{len(trials)}")
     failed = [f"{c} ({r[1]})" for c, r in zip(cases, rows) if not np.isfinite(r[3])]
     if failed:
         notes.append("no towsim value: case " + ", ".join(failed))
@@ -104,7 +107,7 @@ def draw(quantities, title):
     nrow = -(-len(names) // ncol)
     fig, axes = plt.subplots(nrow, ncol, figsize=(4.4 * ncol, 4.6 * nrow + 1.0), squeeze=False)
     for ax, name in zip(axes.flat, names):
-        panel(ax, name, quantities[name])
+        panel(ax, quantities[name])
     for ax in axes.flat[len(names):]:
         ax.set_visible(False)
     handles = {}

@@ -5,7 +5,7 @@ Usage: /usr/bin/python3 postprocess/trials_consistency.py VARIANT.csv [VARIANT.c
 Each VARIANT.csv is `towsim table STUDY --trials --csv` of one variant of the model (a --set of a
 parameter, a switch of a mechanism): the same trials cases, other predictions.
 
-For a target "every case within a tolerance" (TOLERANCE of trials_csv.py), two published cases i and
+For a target "every case within a tolerance" (the CSV's `target` column), two published cases i and
 j are both met only if towsim's predictions keep to the trials' difference within the two windows:
   absolute tolerance d:  p_i - p_j <= (t_i + d) - (t_j - d)
   relative tolerance e:  p_i / p_j <= t_i (1 + e) / (t_j (1 - e))   (magnitudes, all of one sign)
@@ -25,16 +25,22 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from trials_csv import TOLERANCE, number, read_rows  # noqa: E402
+from trials_csv import number, read_rows, targets  # noqa: E402
 from units import display  # noqa: E402
 
 
-def read_variant(path, units):
+def read_variant(path, units, tolerance):
     """{quantity: {case: (trials, towsim)}} for the published cases that the study ran and that ended ok;
-    each quantity's SI units go into `units`."""
+    each quantity's SI units go into `units`, and its target into `tolerance` (every variant must state the
+    same targets)."""
     out = {}
-    for r in read_rows(path):
-        if r["quantity"] not in TOLERANCE or not r["study_case"].strip() or r["status"] != "ok":
+    rows = read_rows(path)
+    stated = targets(rows)
+    if tolerance and stated != tolerance:
+        raise ValueError(f"{path}: its targets {stated} differ from the first variant's {tolerance}")
+    tolerance.update(stated)
+    for r in rows:
+        if r["quantity"] not in stated or not r["study_case"].strip() or r["status"] != "ok":
             continue
         units[r["quantity"]] = r["units"]
         trials, towsim = number(r["trials"]), number(r["towsim"])
@@ -66,10 +72,10 @@ def pair_margin(kind, bound, value):
     return value - bound if kind == "absolute" else value / bound - 1.0
 
 
-def out_of_reach(variants, quantity):
+def out_of_reach(variants, quantity, target):
     """[(i, j, trials_i, trials_j, bound, least margin over the variants, [p_i - p_j or p_i / p_j per
     variant])] for the ordered pairs that every variant breaks, and the cases common to all variants."""
-    kind, tol = TOLERANCE[quantity]
+    kind, tol = target
     tables = [v.get(quantity, {}) for v in variants]
     cases = sorted(set.intersection(*(set(t) for t in tables))) if tables else []
     pairs = []
@@ -93,10 +99,10 @@ def largest_compatible(cases, pairs):
     return []
 
 
-def report(variants, units, quantities, out=sys.stdout):
+def report(variants, units, tolerance, quantities, out=sys.stdout):
     for q in quantities:
-        kind, tol = TOLERANCE[q]
-        pairs, cases = out_of_reach(variants, q)
+        kind, tol = tolerance[q]
+        pairs, cases = out_of_reach(variants, q, tolerance[q])
         shown, scale = display(units.get(q, ""), "paper")
         if kind == "absolute":
             rule = f"within {tol * scale:g} {shown}: p_i - p_j <= (t_i - t_j) + {2 * tol * scale:g} {shown}"
@@ -121,16 +127,21 @@ def report(variants, units, quantities, out=sys.stdout):
 def main(argv):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("variants", nargs="+", help="`towsim table STUDY --trials --csv` of each variant")
-    ap.add_argument("--quantity", action="append", choices=sorted(TOLERANCE),
+    ap.add_argument("--quantity", action="append",
                     help="a quantity to check (default: every quantity with a per-case target)")
     a = ap.parse_args(argv)
     try:
-        units = {}
-        variants = [read_variant(p, units) for p in a.variants]
+        units, tolerance = {}, {}
+        variants = [read_variant(p, units, tolerance) for p in a.variants]
     except (OSError, ValueError, csv.Error) as e:
         print(f"trials_consistency: {e}", file=sys.stderr)
         return 1
-    report(variants, units, a.quantity or [q for q in TOLERANCE])
+    unknown = sorted(set(a.quantity or []) - set(tolerance))
+    if unknown:
+        print(f"trials_consistency: --quantity {', '.join(unknown)}: no per-case target in the CSV "
+              f"(the quantities with one: {', '.join(tolerance)})", file=sys.stderr)
+        return 2
+    report(variants, units, tolerance, a.quantity or list(tolerance))
     return 0
 
 

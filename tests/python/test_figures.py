@@ -73,13 +73,18 @@ for name in ("fig2-survey.png", "fig3-trials-case1.png", "fig3-trials-case2.png"
 assert not os.path.exists(os.path.join(drawn, "fig3-case0.png"))
 with open(os.path.join(drawn, "trials-comparison.csv")) as f:
     rows = f.read().splitlines()
-assert rows[0] == "quantity,label,table,compare,units,case,study_case,status,trials,towsim,simrms", rows[0]
+assert rows[0] == "quantity,label,table,compare,units,case,study_case,status,trials,towsim,simrms,target", rows[0]
 assert any(r.startswith('tension_top_level,"RMV tow tension, level",1a,ratio,N,1,0,ok,2655.58') for r in rows), rows[:3]
 
-# The targets that `towsim table` counts cases within (study/trials.cpp) are the ones the figure draws and
-# the consistency check tests (postprocess/trials_csv.py): each "within the target" line, under its
-# quantity's rows, names the same band.
-from trials_csv import TOLERANCE  # noqa: E402
+# The targets that `towsim table` counts cases within are the ones its CSV states (both from
+# study/trials.cpp), which the figure draws and the consistency check tests (trials_csv.targets): each
+# "within the target" line, under its quantity's rows, names the CSV's band, and they are issue 8's.
+import trials_csv  # noqa: E402
+TOLERANCE = trials_csv.targets(trials_csv.read_rows(os.path.join(drawn, "trials-comparison.csv")))
+assert TOLERANCE == {"tension_top_level": ("relative", 0.05), "rpm_level": ("relative", 0.015),
+                     "speed_level": ("relative", 0.05), "tension_top_turn_min": ("relative", 0.15),
+                     "speed_turn_min": ("relative", 0.10),
+                     "rmv_roll_turn_extreme": ("absolute", math.radians(5.0))}, TOLERANCE
 label_of = {}
 for row in rows[1:]:
     quantity, label = row.split(",")[0], row.split('"')[1]

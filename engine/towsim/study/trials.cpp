@@ -273,10 +273,12 @@ double towfish_depth_departure(const StudyResults& r, long i) {
 
 void write_trials_csv(const StudyResults& r, const std::vector<TrialsCase>& trials, UnitSystem u, std::ostream& os) {
   const std::vector<long> row_of = match_trials_rows(r, trials);
-  os << "quantity,label,table,compare,units,case,study_case,status,trials,towsim,simrms\n";
+  os << "quantity,label,table,compare,units,case,study_case,status,trials,towsim,simrms,target\n";
   for (const TrialsQuantity& q : kRows) {
     const DisplayUnit d = display(si_units(q), u);
     const std::string label = q.label;
+    // The target's half width: a fraction for a ratio, in the row's units for a difference; empty: none.
+    const std::string target = q.target <= 0 ? "" : q.difference ? cell(d.show(q.target / q.scale)) : cell(q.target);
     for (std::size_t k = 0; k < trials.size(); ++k) {
       const long i = row_of[k];
       const double towsim = towsim_value(r, q, i);
@@ -289,7 +291,7 @@ void write_trials_csv(const StudyResults& r, const std::vector<TrialsCase>& tria
       os << q.quantity << ",\"" << label.substr(3) << "\"," << label.substr(0, 2) << ","
          << (q.difference ? "difference" : "ratio") << "," << d.units << "," << trials[k].number << ","
          << (i < 0 ? "" : std::to_string(r.case_id[i])) << "," << (i < 0 ? "not_in_study" : r.status[i]) << ","
-         << cell(d.show(trial)) << "," << cell(d.show(towsim)) << "," << cell(d.show(simrms)) << "\n";
+         << cell(d.show(trial)) << "," << cell(d.show(towsim)) << "," << cell(d.show(simrms)) << "," << target << "\n";
     }
   }
 }

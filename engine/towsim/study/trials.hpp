@@ -96,8 +96,10 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
 /// quantity (towsim's), label, table (1a, 1b, 1c), compare (ratio or difference), units (`u`: SI as stored,
 /// or the trials system), case (the paper's number), study_case (the study's case id; empty when not in
 /// the study), status (the case's, or not_in_study), trials, towsim, simrms (SIMRMS's prediction as a
-/// value, from the published ratio where the paper gives one). A cell without a value (withheld
-/// measurements, a failed case, a case not in the study) is empty.
+/// value, from the published ratio where the paper gives one), target (issue 8's per-case target, the
+/// half width of its band: a fraction of the trials value for a ratio, in the row's units for a
+/// difference; empty for a quantity without one). A cell without a value (withheld measurements, a failed
+/// case, a case not in the study) is empty.
 void write_trials_csv(const StudyResults& r, const std::vector<TrialsCase>& trials, UnitSystem u, std::ostream& os);
 
 }  // namespace towsim::study
