@@ -140,6 +140,11 @@ grid = res["depth_level"].set_index(case=[DEPTH, RPM]).unstack("case")
 assert grid.shape == (2, 2) and abs(grid.sel({DEPTH: 60.0, RPM: 2300.0}).item() - 60.0) < 0.5
 assert np.isnan(grid.sel({DEPTH: 250.0, RPM: 2300.0}).item())
 assert abs(ext["depth_max"].sel(case=0).item() - hist["depth"].sel(case=0).max().item()) < 1e-9
+# The tow vehicle's speed and engine power are kept for envelope maps: history and extrema, in SI.
+assert hist["rmv_speed"].attrs["units"] == "m/s" and hist["rmv_power"].attrs["units"] == "W"
+assert hist["rmv_power"].attrs["long_name"] == "tow vehicle engine power"
+assert 3.0 < ext["rmv_speed_max"].sel(case=1).item() < 10.0 and ext["rmv_power_max"].sel(case=1).item() > 1e4
+assert abs(ext["rmv_power_max"].sel(case=1).item() - hist["rmv_power"].sel(case=1).max().item()) < 1e-9
 
 case = hist.where((hist[DEPTH] == 60.0) & (hist[RPM] == 2600.0), drop=True).squeeze("case")
 assert case["case"].item() == 1

@@ -27,7 +27,8 @@ const std::vector<Quantity>& summary_channels() {
   static const std::vector<Quantity> c = {{"tension_top", "N"}, {"tension_bottom", "N"}, {"depth", "m"},
                                           {"roll", "rad"},      {"pitch", "rad"},        {"speed_through_water", "m/s"},
                                           {"layback", "m"},     {"rmv_engine_rpm", "rpm"}, {"rmv_depth", "m"},
-                                          {"rmv_pitch", "rad"}, {"rmv_roll", "rad"},     {"rmv_power_limited", "1"}, {"phase", "1"}};
+                                          {"rmv_pitch", "rad"}, {"rmv_roll", "rad"},     {"rmv_speed", "m/s"},
+                                          {"rmv_power", "W"},   {"rmv_power_limited", "1"}, {"phase", "1"}};
   return c;
 }
 
