@@ -662,3 +662,51 @@ TEST_CASE("config: esdirk3 is the default integrator, and keys it would not use 
   CHECK(load_model_string(kSphereCase, kInline, {"simulation.integrator=null", "simulation.step_s=null"}).sim.method ==
         towsim::Simulation::Method::esdirk3);
 }
+
+// A required key missing from a section that includes a part file and is calibrated named the calibration
+// file (it had recorded itself as the section's origin) with the included file's line of the section. The
+// section's own file and the line of its key are what the user has to edit.
+TEST_CASE("config: regression: a missing key of an included, calibrated section names the wrong file and line",
+          "[config][regression]") {
+  TempDir dir;
+  fs::create_directories(dir.path / "cables");
+  const std::string part_text = "# a part\n# more comment\ndiameter_m: 0.02\nmass_kg_m: 1.12\nwet_weight_N_m: 8.89\n"
+                                "added_mass_kg_m: 0.24\nloading: {law: bare, normal_drag_coeff: 1.2, "
+                                "tangential_drag_coeff: 0.01}\n";
+  const std::string part = dir.write("cables/part.yaml", part_text);
+  const std::string cal_text = "# fitted\ncable:\n  loading:\n    normal_drag_coeff: -0.5\n";
+  const std::string main_text = R"(name: t
+calibration: cal.yaml
+end_body: {type: none}
+tow_point: {motion: straight, speed_m_s: 1.0}
+cable:
+  include: cables/part.yaml
+  links: 10
+simulation: {duration_s: 10}
+)";
+  const std::string main = dir.write("main.yaml", main_text);
+  SECTION("the missing key: the section's line in the including file; the calibrated value: its own file") {
+    const std::string cal = dir.write("cal.yaml", cal_text);
+    for (const std::vector<std::string>& sets : {std::vector<std::string>{}, {"simulation.duration_s=20"}}) {
+      const auto ps = problems_of_file(main, sets);
+      INFO(dump(ps));
+      REQUIRE(ps.size() == 2);
+      const Problem missing = at(ps, "cable.length_m");
+      CHECK(missing.file == main);
+      CHECK(missing.line == line_of(main_text, "cable:"));
+      CHECK_THAT(missing.message, Contains("required key is missing"));
+      check(ps, "cable.loading.normal_drag_coeff", cal, line_of(cal_text, "normal_drag_coeff"), "-0.5", "must be >= 0");
+    }
+  }
+  SECTION("a value the including file sets over the part names the including file and its line") {
+    dir.write("cal.yaml", "cable: {loading: {normal_drag_coeff: 0.5}}\n");
+    const std::string over = edit(main_text, "  links: 10\n", "  links: 10\n  length_m: 100\n  diameter_m: -1\n");
+    const std::string file = dir.write("over.yaml", over);
+    for (const std::vector<std::string>& sets : {std::vector<std::string>{}, {"simulation.duration_s=20"}}) {
+      const auto ps = problems_of_file(file, sets);
+      INFO(dump(ps));
+      REQUIRE(ps.size() == 1);
+      check(ps, "cable.diameter_m", file, line_of(over, "diameter_m"), "-1", "must be > 0");
+    }
+  }
+}

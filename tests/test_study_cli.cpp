@@ -109,6 +109,8 @@ TEST_CASE("failed cases are counted by status and listed, exit 9 when one failed
   for (const char* id : {"infeasible: case 4: ", "infeasible: case 5: ", "infeasible: case 6: ", "... and 1 more"})
     CHECK_THAT(r.out, Catch::Contains(id));
   CHECK_THAT(r.out, Catch::Contains("deeper than the tow point depth plus the cable scope"));
+  // The reason names the study file's line of the factor whose level it is, not "--set".
+  CHECK_THAT(r.out, Catch::Contains(study + ":6: key 'towfish.control.depth_setpoint_m' = '150': deeper than"));
   CHECK(fs::exists(out));  // what was computed is kept
   // The failures are reported again on resume (from the case files), and the exit code is configurable.
   const auto none = sh("study " + study + " -q --resume --fail-on none -o " + out);
@@ -127,6 +129,10 @@ TEST_CASE("failed cases are counted by status and listed, exit 9 when one failed
   CHECK(f.read_doubles("/histories/time").size() == 7);  // 3 s at 2 Hz; the study's own 6 s gives 13
   CHECK(H5File::open_read(out).read_doubles("/histories/time").size() == 13);
   CHECK(f.attr_strings("/", "command_line_set") == std::vector<std::string>{"simulation.duration_s=3"});
+  // A bad --set of a key that the study's `set` also holds is the command line's, not the study file's.
+  const auto bad_set = sh("study " + study + " --list --set simulation.duration_s=abc");
+  CHECK(bad_set.code == 2);
+  CHECK_THAT(bad_set.out, Catch::Contains("--set: key 'simulation.duration_s' = 'abc': must be a number"));
   const auto factor = sh("study " + study + " -q --set tow_point.speed_kn=9 -o " + (d / "x.h5"));
   CHECK(factor.code == 2);
   CHECK_THAT(factor.out, Catch::Contains("--set: key 'tow_point.speed_kn' = '9': is a factor of the study"));
@@ -373,6 +379,7 @@ TEST_CASE("towsim check validates a study case by case, and a calibration at its
   CHECK(ok.code == 0);
   CHECK_THAT(ok.out, Catch::Contains("ok (study g, design grid: 4 of 8 cases valid, 4 infeasible; estimate 8 cases"));
   CHECK_THAT(ok.out, Catch::Contains("case 4: ") && Catch::Contains("no cable shape can reach it"));
+  CHECK_THAT(ok.out, Catch::Contains("g.yaml:6: key 'towfish.control.depth_setpoint_m' = '150'"));
 
   // Each level is valid alone; one combination puts the anchor beyond the cable's reach.
   const std::string combo = "name: m\nbase: " + std::string(TOWSIM_CONFIG_DIR) + "/oracles/catenary.yaml\n" +

@@ -14,6 +14,7 @@
 #include "towsim/study/trials.hpp"
 #include "towsim/study/executor.hpp"
 #include "towsim/study/summaries.hpp"
+#include "towsim/study/validate.hpp"
 
 namespace towsim::cli {
 
@@ -78,7 +79,7 @@ std::optional<Model> study_case_model(const std::string& study_h5, long long id)
     study::add_command_line_set(s, study::command_line_set_of(f));
     const study::CaseTable t = study::expand(s);
     const config::Source base = config::Source::from_file(s.base_path);
-    return config::load_model(base.with_overrides(study::case_overrides(s, t, static_cast<std::size_t>(id))), false);
+    return study::load_case(base, s, t, static_cast<std::size_t>(id));
   } catch (const std::exception&) {
     return std::nullopt;
   }

@@ -66,7 +66,7 @@ int check_cases(const std::string& file, const ExpandedStudy& s, const config::S
   std::vector<std::string> errors, infeasible, sinking;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     try {
-      const Model m = config::load_model(base.with_overrides(study::case_overrides(s.def, t, r)), false);
+      const Model m = study::load_case(base, s.def, t, r);
       if (m.top.type == CableEnd::Type::vehicle) {
         const std::string shortfall = at_rest_report(m).shortfall();
         if (!shortfall.empty()) sinking.push_back("case " + std::to_string(t.case_id[r]) + ": " + shortfall);

@@ -54,9 +54,11 @@ Section Reader::root() { return Section(*this, source_.root(), ""); }
 
 void Reader::add(const std::string& key_path, const YAML::Node& at, const std::string& value,
                  const std::string& message, bool infeasible) {
-  const std::string file = source_.file_of(key_path);
-  int line = (file == "--set" || !at || at.Mark().is_null()) ? 0 : at.Mark().line + 1;
-  if (source_.marks_lost()) line = file == "--set" ? 0 : source_.line_of(key_path);
+  // A value's own mark is in the file that set it. A mapping's may not be (an included file's keys merge into
+  // it), nor are the marks of a copy with overrides: those take the line recorded with the key path's file.
+  const auto [file, recorded_line] = source_.origin(key_path);
+  const bool own_mark = at && !at.Mark().is_null() && !at.IsMap() && !source_.marks_lost();
+  const int line = file == "--set" ? 0 : own_mark ? at.Mark().line + 1 : recorded_line;
   problems_.push_back({file, line, key_path, value, message, infeasible});
 }
 
@@ -96,12 +98,8 @@ YAML::Node Section::get(const std::string& key) {
 }
 
 void Section::missing(const std::string& key, const std::string& what) {
-  // A block mapping may carry no mark of its own: point at its first key instead.
-  const YAML::Node& map = node_;
-  YAML::Node at;
-  at.reset(map);  // yaml-cpp: operator= would write into the referenced node; reset rebinds
-  if (map.IsMap() && map.Mark().is_null() && map.begin() != map.end()) at.reset(map.begin()->first);
-  reader_->add(key_path(key), at, "", "required key is missing (" + what + ")");
+  // (the line of the section's key in the file the section came from: Reader::add)
+  reader_->add(key_path(key), node_, "", "required key is missing (" + what + ")");
 }
 
 void Section::problem(const std::string& key, const std::string& message) {

@@ -130,27 +130,52 @@ void merge_into(YAML::Node base, const YAML::Node& over) {
   }
 }
 
-// Forgets the recorded files of every path below `path` (its value is being replaced).
-void forget_below(std::map<std::string, std::string>& file_of, const std::string& path) {
-  const std::string prefix = path + ".";
-  for (auto it = file_of.lower_bound(prefix); it != file_of.end() && it->first.rfind(prefix, 0) == 0;)
-    it = file_of.erase(it);
-}
+// Where each key path came from: the file that set it and the line of its key there (none: the key has no
+// mark, as a key made by a merge).
+struct Origins {
+  std::map<std::string, std::string>& file;
+  std::map<std::string, int>& line;
+  void set(const std::string& path, const std::string& f, const YAML::Node& key) {
+    file[path] = f;
+    if (key.Mark().is_null()) line.erase(path);
+    else line[path] = key.Mark().line + 1;
+  }
+  // Forgets the origins of every path below `path` (its value is being replaced).
+  void forget_below(const std::string& path) {
+    const std::string prefix = path + ".";
+    erase_below(file, prefix);
+    erase_below(line, prefix);
+  }
 
-// Records `file` as the source of every path below `path` in `node`.
-void record_files(const YAML::Node& node, const std::string& path, const std::string& file,
-                  std::map<std::string, std::string>& file_of) {
-  file_of[path] = file;
-  if (node.IsMap())
-    for (const auto& kv : node) record_files(kv.second, join_path(path, kv.first.as<std::string>()), file, file_of);
+ private:
+  template <class Map>
+  static void erase_below(Map& m, const std::string& prefix) {
+    for (auto it = m.lower_bound(prefix); it != m.end() && it->first.rfind(prefix, 0) == 0;) it = m.erase(it);
+  }
+};
+
+// merge_into, recording `file` as the origin of what `over` sets: each value it replaces or adds, not the
+// mappings it merges into (they keep the origin of the file that opened them).
+void merge_recorded(YAML::Node base, const YAML::Node& over, const std::string& path, const std::string& file,
+                    Origins& o) {
+  for (const auto& kv : over) {
+    const std::string key = kv.first.as<std::string>(), sub = join_path(path, key);
+    if (base[key] && base[key].IsMap() && kv.second.IsMap()) {
+      merge_recorded(base[key], kv.second, sub, file, o);
+      continue;
+    }
+    o.forget_below(sub);
+    o.set(sub, file, kv.first);
+    if (kv.second.IsNull()) base.remove(key);
+    else base[key] = kv.second;
+  }
 }
 
 // A file's root may name a calibration (`calibration: path.yaml`, relative to the file): a mapping of fitted
 // values (towsim calibrate writes it) merged over the file's own resolved keys, so that the calibrated values
 // win over the estimates the file includes, while a file that includes this one can still override them.
 // Only sections the file's configuration has are calibrated.
-void apply_calibration(YAML::Node root, const fs::path& dir, const std::string& file,
-                       std::map<std::string, std::string>& file_of) {
+void apply_calibration(YAML::Node root, const fs::path& dir, const std::string& file, Origins& origins) {
   const YAML::Node c = root["calibration"];
   if (!c) return;
   if (!c.IsScalar())
@@ -169,16 +194,15 @@ void apply_calibration(YAML::Node root, const fs::path& dir, const std::string& 
     const std::string key = kv.first.as<std::string>();
     if (!root[key]) continue;
     YAML::Node one(YAML::NodeType::Map);
-    one[key] = kv.second;
-    merge_into(root, one);
-    record_files(kv.second, key, cal_file, file_of);
+    one[kv.first] = kv.second;
+    merge_recorded(root, one, "", cal_file, origins);
   }
 }
 
 // Resolves `include:` keys below `node` (a file's own tree), recording the file of every path. Nodes
 // without includes are kept as they are, so that their line marks survive for error messages.
 YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir, const std::string& file,
-                   std::map<std::string, std::string>& file_of, int depth) {
+                   Origins& origins, int depth) {
   if (depth > 16) throw ConfigError({{file, node.Mark().line + 1, path, "", "includes nest deeper than 16"}});
   if (!node.IsMap()) return node;
   YAML::Node base;
@@ -190,7 +214,7 @@ YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir
     const fs::path inc_path = dir / inc.as<std::string>();
     const std::string inc_file = inc_path.lexically_normal().string();
     base = resolve(parse(read_config_file(inc_file, file, join_path(path, "include")), inc_file), path,
-                   inc_path.parent_path(), inc_file, file_of, depth + 1);
+                   inc_path.parent_path(), inc_file, origins, depth + 1);
     if (!base.IsMap())
       throw ConfigError({{file, inc.Mark().line + 1, join_path(path, "include"), inc.as<std::string>(),
                           "an included file must hold a mapping (" + inc_file + " does not)"}});
@@ -199,14 +223,14 @@ YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir
   for (const auto& kv : node) {
     const std::string key = kv.first.as<std::string>();
     const std::string sub = join_path(path, key);
-    if (!(has_base && base[key] && base[key].IsMap() && kv.second.IsMap())) forget_below(file_of, sub);
-    file_of[sub] = file;
-    YAML::Node child = resolve(kv.second, sub, dir, file, file_of, depth);
+    if (!(has_base && base[key] && base[key].IsMap() && kv.second.IsMap())) origins.forget_below(sub);
+    origins.set(sub, file, kv.first);
+    YAML::Node child = resolve(kv.second, sub, dir, file, origins, depth);
     if (!child.is(kv.second)) node[key] = child;  // reassigning an unchanged node would drop its marks
   }
   if (has_base) merge_into(base, node);
   YAML::Node out = has_base ? base : node;
-  if (path.empty()) apply_calibration(out, dir, file, file_of);
+  if (path.empty()) apply_calibration(out, dir, file, origins);
   return out;
 }
 
@@ -218,7 +242,8 @@ Source Source::from_string(const std::string& text, const std::string& name,
   s.name_ = name;
   s.file_of_path_[""] = name;
   const fs::path dir = fs::path(name).parent_path();
-  s.root_ = resolve(parse(text, name), "", dir, name, s.file_of_path_, 0);
+  Origins origins{s.file_of_path_, s.line_of_path_};
+  s.root_ = resolve(parse(text, name), "", dir, name, origins, 0);
   if (!s.root_.IsMap()) throw ConfigError({{name, 1, "(document)", "", "a configuration must be a mapping"}});
   s.record_lines(s.root_, "");
   for (const auto& o : overrides) s.apply_override(o);
@@ -229,13 +254,14 @@ void Source::record_lines(const YAML::Node& node, const std::string& path) {
   if (node.IsMap()) {
     for (const auto& kv : node) {
       const std::string sub = join_path(path, kv.first.as<std::string>());
-      if (!kv.first.Mark().is_null()) line_of_path_[sub] = kv.first.Mark().line + 1;
+      // (a key path whose file is recorded has the line of its key in that file, or none)
+      if (!kv.first.Mark().is_null() && !file_of_path_.count(sub)) line_of_path_.emplace(sub, kv.first.Mark().line + 1);
       record_lines(kv.second, sub);
     }
   } else if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size(); ++i) {
       const std::string sub = join_path(path, std::to_string(i));
-      if (!node[i].Mark().is_null()) line_of_path_[sub] = node[i].Mark().line + 1;
+      if (!node[i].Mark().is_null()) line_of_path_.emplace(sub, node[i].Mark().line + 1);
       record_lines(node[i], sub);
     }
   }
@@ -338,6 +364,16 @@ std::string Source::file_of(const std::string& key_path) const {
   while (true) {
     if (auto it = file_of_path_.find(p); it != file_of_path_.end()) return it->second;
     if (p.empty()) return name_;
+    const auto dot = p.rfind('.');
+    p = dot == std::string::npos ? "" : p.substr(0, dot);
+  }
+}
+
+std::pair<std::string, int> Source::origin(const std::string& key_path) const {
+  std::string p = key_path;
+  while (true) {
+    if (auto it = line_of_path_.find(p); it != line_of_path_.end()) return {file_of(key_path), it->second};
+    if (file_of_path_.count(p) || p.empty()) return {file_of(key_path), 0};
     const auto dot = p.rfind('.');
     p = dot == std::string::npos ? "" : p.substr(0, dot);
   }

@@ -6,6 +6,7 @@
 #pragma once
 #include <map>
 #include <string>
+#include <utility>
 #include <vector>
 #include <yaml-cpp/yaml.h>
 
@@ -37,6 +38,9 @@ class Source {
   // Nodes of a copy made by with_overrides carry no marks of their own (YAML::Clone drops them), so its
   // readers take the lines from here.
   int line_of(const std::string& key_path) const;
+  /// The file a key path came from (as file_of) and the line there of the key path or of its longest
+  /// prefix recorded in that file (0: none): file and line always belong together.
+  std::pair<std::string, int> origin(const std::string& key_path) const;
   bool marks_lost() const { return marks_lost_; }
 
  private:

@@ -31,6 +31,7 @@
 #include "towsim/study/progress.hpp"
 #include "towsim/study/results.hpp"
 #include "towsim/study/study_file.hpp"
+#include "towsim/study/validate.hpp"
 #include "towsim/trim/trim.hpp"
 
 namespace towsim::study {
@@ -99,8 +100,7 @@ CaseOutcome run_case(const config::Source& base, const std::string& digest, cons
   out.fingerprint = fingerprint_of(digest, s, overrides);
   try {
     const auto t0 = std::chrono::steady_clock::now();
-    const config::Source src = base.with_overrides(overrides);
-    const Model model = config::load_model(src, false);
+    const Model model = load_case(base, s, t, r);
     if (!allow_large) config::check_run_limits(config::estimate_run(model), {}, "case " + std::to_string(r));
     const auto t1 = std::chrono::steady_clock::now();
     out.load_seconds = std::chrono::duration<double>(t1 - t0).count();
@@ -308,7 +308,7 @@ StudyEstimate estimate_study(const StudyDef& s, const CaseTable& t, int shard, i
   for (std::size_t k = 0; k < n_sample; ++k) {
     const std::size_t r = rows[k * (rows.size() - 1) / std::max<std::size_t>(1, n_sample - 1)];
     try {
-      const Model m = config::load_model(base.with_overrides(case_overrides(s, t, r)), false);
+      const Model m = load_case(base, s, t, r);
       const config::RunEstimate re = config::estimate_run(m);
       if (!(re.steps <= e.worst.steps) || !(re.bytes <= e.worst.bytes) || sampled == 0) {
         e.worst = re;

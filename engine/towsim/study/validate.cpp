@@ -31,16 +31,10 @@ std::vector<config::Problem> own_problems(const config::Source& base, const std:
   return {};
 }
 
-// A problem from an override names "--set": point it at the study file's line of `key` instead (a key of
-// `towsim study --set` keeps "--set"); `what` says which factor level caused it.
-config::Problem in_study_file(const StudyDef& s, config::Problem p, const std::string& key, const std::string& what) {
+// The key's study-file line, the value's origin and the factor level that caused it.
+config::Problem located(const StudyDef& s, config::Problem p, const std::string& what) {
   if (!what.empty()) p.message = what + ": " + p.message;
-  const auto line = s.key_lines.find(key);
-  if (p.file == "--set" && line != s.key_lines.end()) {
-    p.file = s.file;
-    p.line = line->second;
-  }
-  return p;
+  return in_study_file(s, std::move(p));
 }
 
 }  // namespace
@@ -52,7 +46,7 @@ void validate_study(const StudyDef& s, const CaseTable& t) {
   std::vector<std::string> fixed = s.fixed;
   fixed.push_back("output.rate_hz=" + fmt(s.output_rate));
   const std::vector<config::Problem> at_base = own_problems(base, fixed);
-  for (const config::Problem& p : at_base) out.push_back(in_study_file(s, p, p.key, ""));
+  for (const config::Problem& p : at_base) out.push_back(located(s, p, ""));
   if (!out.empty()) throw config::ConfigError(out);
   // Each factor (and tie) at its lowest and highest value, the others at the base.
   std::set<std::string> seen;
@@ -68,11 +62,41 @@ void validate_study(const StudyDef& s, const CaseTable& t) {
       o.push_back(t.keys[c] + "=" + fmt(level));
       for (const config::Problem& p : own_problems(base, o))  // (a misspelt key once, not once per level)
         if (seen.insert(p.key + "\n" + p.message).second)
-          out.push_back(in_study_file(s, p, t.keys[c], "factor '" + t.keys[c] + "' at " + fmt(level)));
+          out.push_back(located(s, p, "factor '" + t.keys[c] + "' at " + fmt(level)));
       if (lo == hi) break;
     }
   }
   if (!out.empty()) throw config::ConfigError(out);
+}
+
+config::Problem in_study_file(const StudyDef& s, config::Problem p) {
+  if (p.file != "--set") return p;
+  std::set<std::string> command_line;
+  for (const std::string& o : s.command_line_set) command_line.insert(o.substr(0, o.find('=')));
+  for (std::string k = p.key; !k.empty(); k = k.rfind('.') == std::string::npos ? "" : k.substr(0, k.rfind('.'))) {
+    if (command_line.count(k)) return p;
+    if (const auto line = s.key_lines.find(k); line != s.key_lines.end()) {
+      p.file = s.file;
+      p.line = line->second;
+      return p;
+    }
+  }
+  return p;
+}
+
+Model load_case(const config::Source& base, const StudyDef& s, const CaseTable& t, std::size_t r) {
+  const auto locate = [&](const config::ConfigError& e) {
+    std::vector<config::Problem> out;
+    for (const config::Problem& p : e.problems()) out.push_back(in_study_file(s, p));
+    return out;
+  };
+  try {
+    return config::load_model(base.with_overrides(case_overrides(s, t, r)), false);
+  } catch (const config::CrossCheckError& e) {
+    throw config::CrossCheckError(locate(e));
+  } catch (const config::ConfigError& e) {
+    throw config::ConfigError(locate(e));
+  }
 }
 
 }  // namespace towsim::study
