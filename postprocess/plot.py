@@ -11,6 +11,7 @@ file gives the panel of case K, or of every case overlaid. Needs Debian's python
 import argparse
 import os
 import sys
+import textwrap
 
 import h5py
 import matplotlib
@@ -39,6 +40,18 @@ def channels_of(group, spec):
         names = sorted(n for n in group if n.startswith(spec) or n.startswith("rmv_" + spec))
         return [(n, n.replace("rmv_deflection_", "vehicle ").replace("deflection_", "towfish ")) for n in names]
     return [(n, label) for n, label in spec if n in group]
+
+
+def short_key(key, keys):
+    """The shortest dotted suffix of a factor key that no other key ends with (fill -> fuel.fill, tanks.0.fill)."""
+    parts = key.split(".")
+    for n in range(1, len(parts) + 1):
+        tail = ".".join(parts[-n:])
+        if parts[-n].isdigit():
+            continue  # a list index alone names nothing
+        if not any(k != key and (k == tail or k.endswith("." + tail)) for k in keys):
+            return tail
+    return key
 
 
 def turn_spans(time, group, turn_start):
@@ -142,8 +155,8 @@ def plot_study(f, a):
     name = f.attrs["study"]
     if a.case is not None:
         row = ids.index(a.case)
-        factors = ", ".join(f"{k.split('.')[-1]} = {f['factors'][k][row]:g}" for k in keys)
-        title = f"study {name}, case {a.case} ({factors}): {status[row]}"
+        factors = ", ".join(f"{short_key(k, keys)} = {f['factors'][k][row]:g}" for k in keys)
+        title = "\n".join(textwrap.wrap(f"study {name}, case {a.case} ({factors}): {status[row]}", 100))
         if status[row] != "ok":
             title += f"\n{reason[row][:140]}"
         rows = [row]
@@ -168,7 +181,9 @@ def plot_study(f, a):
     failure = None
     if a.case is not None and status[rows[0]] != "ok":
         failure = f["results/failure_time"][rows[0]] or None
-    spans = turn_spans(time, {}, a.turn_start)
+    # The turn from the cases' phase channel; shaded only where every plotted case turns at the same times.
+    per_case = [turn_spans(time, {"phase": h["phase"][row]} if "phase" in h else {}, a.turn_start) for row in rows]
+    spans = per_case[0] if per_case and all(s == per_case[0] for s in per_case) else []
     save(history_panel(title, time, series, spans, a.units, failure), a.out, f)
 
 

@@ -52,4 +52,40 @@ axes = fig.axes
 assert len(axes) == 2 and axes[0].get_ylabel() == "cable tension\n[lbf]" and axes[1].get_ylabel() == "depth\n[m]"
 assert len(axes[0].patches) == 1 and axes[1].yaxis_inverted()
 assert "shaded: turn" in axes[-1].get_xlabel()
+# A study case's panel: the turn from that case's phase channel, and factor keys that share their last
+# part told apart in the title. Cases that turn at different times together: no shading.
+import argparse  # noqa: E402
+import os  # noqa: E402
+import tempfile  # noqa: E402
+
+import h5py  # noqa: E402
+
+keys = ["vehicle.fuel.fill", "vehicle.tanks.0.fill", "cable.length_m"]
+assert [plot.short_key(k, keys) for k in keys] == ["fuel.fill", "tanks.0.fill", "length_m"]
+with tempfile.TemporaryDirectory() as work:
+    path = os.path.join(work, "study.h5")
+    with h5py.File(path, "w") as f:
+        f.attrs["study"] = "s"
+        f["factor_keys"] = np.array(keys, dtype=object).astype("S")
+        for k, v in zip(keys, ([0.1, 0.9], [0.2, 0.8], [160.0, 250.0])):
+            f[f"factors/{k}"] = np.array(v)
+        f["results/status"] = np.array([b"ok", b"ok"])
+        f["results/reason"] = np.array([b"", b""])
+        f["results/failure_time"] = np.array([np.nan, np.nan])
+        f["histories/time"] = time
+        f["histories/case"] = np.array([0, 1])
+        f["histories/tension_top"] = np.vstack([np.sin(time / 10), np.cos(time / 10)])
+        f["histories/phase"] = np.vstack([np.where((time >= 30) & (time <= 70), 1, 0),
+                                          np.where((time >= 20) & (time <= 50), 1, 0)])
+    drawn = []
+    plot.save = lambda fig, out, f: drawn.append(fig)
+    with h5py.File(path, "r") as f:
+        for case in (1, None):
+            plot.plot_study(f, argparse.Namespace(case=case, turn_start=None, units="si", out="x.png"))
+    one, both = drawn
+    shaded = [(p.get_xy()[:, 0].min(), p.get_xy()[:, 0].max()) for p in one.axes[0].patches]
+    assert shaded == [(20.0, 50.0)], shaded
+    title = one.texts[0].get_text() if one.texts else one._suptitle.get_text()
+    assert "fuel.fill = 0.9" in title and "tanks.0.fill = 0.8" in title, title
+    assert not both.axes[0].patches  # the two cases turn at different times
 print("ok")
