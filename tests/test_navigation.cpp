@@ -265,10 +265,25 @@ TEST_CASE("per-phase summary equals a hand computation on a synthetic history", 
   CHECK(value("depth_turn_min") == Approx(100.0 - 5.9));
   CHECK(value("roll_turn_max_abs") == Approx(0.3));
   CHECK(std::isnan(value("rpm_level")));  // no vehicle
-  // A straight run that failed has no level values.
+  // A straight run has level values over its last 10 s (t >= 69 - 10) and no turn values: it never turned (the whole
+  // run's extremes are the channels' extrema).
   for (auto& c : h.columns[1]) c = 0.0;
+  const CaseSummary straight = summarize(m, r);
+  const auto of = [](const CaseSummary& cs, const std::string& name) {
+    for (std::size_t q = 0; q < summary_quantities().size(); ++q)
+      if (summary_quantities()[q].name == name) return cs.values[q];
+    return -1.0;
+  };
+  CHECK(of(straight, "tension_top_level") == Approx(1000.0 + 64.0));  // samples 59..69 (t >= 69 - 10)
+  for (const char* q : {"tension_top_turn_min", "tension_top_turn_max", "depth_turn_max", "roll_turn_max_abs"}) {
+    INFO(q);
+    CHECK(std::isnan(of(straight, q)));
+  }
+  // A straight run that failed has no level values either.
   r.status.code = RunStatus::Code::diverged;
-  CHECK(std::isnan(summarize(m, r).values[0]));
+  const CaseSummary failed = summarize(m, r);
+  CHECK(std::isnan(failed.values[0]));
+  CHECK(std::isnan(of(failed, "tension_top_turn_min")));
 }
 
 TEST_CASE("figure 8: loops of less than a circle join on the crossing leg, which crosses the leg's line halfway",

@@ -50,7 +50,8 @@ CaseSummary summarize(const Model& m, const RunResult& r) {
   };
   // Windows from the samples' phases: level flight over the level window before the first turn (the end
   // of the run without one; none for a run that failed before its first turn), the turn over the turn and
-  // transition samples from the first turn on (the whole run without a turn).
+  // transition samples from the first turn on (none in a run that never turned: its turn values are NaN; the
+  // whole run's extremes are the channels' extrema).
   const std::vector<double>& phase = col("phase");
   std::size_t first_turn = t.size();
   for (std::size_t i = 0; i < t.size() && first_turn == t.size(); ++i)
@@ -61,7 +62,7 @@ CaseSummary summarize(const Model& m, const RunResult& r) {
   for (std::size_t i = 0; i < t.size(); ++i) {
     if (i < first_turn && phase[i] == static_cast<double>(Phase::level) && t[i] >= t_ref - m.phases.level_window - 1e-9)
       level.push_back(i);
-    if (!turned || (i >= first_turn && phase[i] != static_cast<double>(Phase::level))) turn.push_back(i);
+    if (turned && i >= first_turn && phase[i] != static_cast<double>(Phase::level)) turn.push_back(i);
   }
   if (!turned && r.status.code != RunStatus::Code::ok) level.clear();
   auto at_level = [&](const char* n) {
