@@ -157,3 +157,18 @@ TEST_CASE("the trials data files: comments and CRLF are read, bad files are name
   write("case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint\n1,20,fifty,250,1895\n");
   fails(inputs, "'fifty' is not a number");
 }
+
+// A study over the trials factors at other levels (the default study) has no trials case: the tables and
+// the CSV say so instead of printing a table of nothing.
+TEST_CASE("trials tables of a study with none of the trials cases are an error that says why", "[trials]") {
+  const auto trials = shipped_trials();
+  StudyResults r = two_case_study("ok");
+  r.factors[0] = {60, 100};  // towfish depths of no trials case at these scopes
+  std::ostringstream os;
+  CHECK_THROWS_WITH(print_trials_tables(r, trials, os),
+                    Catch::Contains("study t has none of the 12 trials cases") &&
+                        Catch::Contains("data/trials-table1-inputs.csv"));
+  CHECK_THROWS_WITH(write_trials_csv(r, trials, UnitSystem::si, os), Catch::Contains("has none of the 12 trials cases"));
+  r.factors[0] = {60, 20};  // one of them is trials case 1: a table with that case
+  CHECK_NOTHROW(write_trials_csv(r, trials, UnitSystem::si, os));
+}

@@ -135,6 +135,10 @@ std::vector<long> match_trials_rows(const StudyResults& r, const std::vector<Tri
       if (r.factors[cd][i] == trials[k].depth && r.factors[cs][i] == trials[k].scope &&
           r.factors[ct][i] == trials[k].turn_diameter && r.factors[cr][i] == trials[k].rpm)
         row_of[k] = static_cast<long>(i);
+  if (std::all_of(row_of.begin(), row_of.end(), [](long i) { return i < 0; }))
+    throw std::runtime_error("study " + r.name + " has none of the " + std::to_string(trials.size()) +
+                             " trials cases: no case has the towfish depth, cable scope, turn diameter and rpm set "
+                             "point of a row of the trials inputs (data/trials-table1-inputs.csv)");
   return row_of;
 }
 
