@@ -316,6 +316,17 @@ simulation: {duration_s: 10}
     check(ps, "towfish.wing.stall_angle_deg", kInline, line_of(text, "95"), "95", "must be in (0, 90)");
     check(ps, "cable.links", kInline, 1, "0", "must be in [1, 100000]");
   }
+  SECTION("set points above the surface: a towfish in the air, a tow vehicle's hull through the surface") {
+    const std::string cfg = kConfigDir + "/default.yaml";
+    const auto fish = problems_of_file(cfg, {"towfish.control.depth_setpoint_m=-10"});
+    INFO(dump(fish));
+    check(fish, "towfish.control.depth_setpoint_m", "--set", 0, "-10", "must be > 0");
+    const auto hull = problems_of_file(cfg, {"vehicle.control.depth_setpoint_m=0.3"});
+    INFO(dump(hull));
+    REQUIRE(hull.size() == 1);
+    check(hull, "vehicle.control.depth_setpoint_m", "--set", 0, "0.3", "must be at least the hull's radius (0.5 m)");
+    CHECK_NOTHROW(load_model_file(cfg, {"vehicle.control.depth_setpoint_m=0.5"}));
+  }
 }
 
 TEST_CASE("config: invalid choices", "[config]") {

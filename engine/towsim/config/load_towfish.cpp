@@ -74,7 +74,7 @@ void read_towfish(Section s, Towfish& f, const Environment& env) {
   // Autopilot
   Section c = s.sub("control");
   f.control.enabled = c.boolean("enabled", true);
-  f.control.depth_setpoint = c.number("depth_setpoint_m", Limits::any());
+  f.control.depth_setpoint = c.number("depth_setpoint_m", Limits::positive());  // below the surface
   f.control.pitch_setpoint = c.number("pitch_setpoint_deg", 0.0, Limits::closed(-45.0, 45.0)) * kDeg;
   f.control.roll_setpoint = c.number("roll_setpoint_deg", 0.0, Limits::closed(-45.0, 45.0)) * kDeg;
   f.control.depth = read_pid(c.sub("depth"));

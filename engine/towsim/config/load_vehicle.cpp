@@ -9,6 +9,7 @@
 #include "towsim/config/load_guidance.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/config/read_parts.hpp"
+#include "towsim/model/number_text.hpp"
 #include "towsim/model/tank_flow.hpp"
 #include "towsim/physics/hull_loads.hpp"
 #include "towsim/physics/lifting_surface.hpp"
@@ -245,7 +246,12 @@ void read_vehicle(Section s, Vehicle& v, const Environment& env) {
 
   Section c = s.sub("control");
   v.control_enabled = c.boolean("enabled", true);
-  v.depth_setpoint = c.number("depth_setpoint_m", Limits::any());
+  v.depth_setpoint = c.number("depth_setpoint_m", Limits::positive());
+  // The hull's buoyancy is that of the whole hull: a set point that lifts it through the surface is outside
+  // what the model represents.
+  if (v.depth_setpoint > 0.0 && v.depth_setpoint < 0.5 * v.hull.diameter)
+    c.problem("depth_setpoint_m", "must be at least the hull's radius (" + number_text(0.5 * v.hull.diameter) +
+                                      " m): the hull would break the surface, which the model does not represent");
   v.pitch_setpoint = c.number("pitch_setpoint_deg", 0.0, Limits::closed(-30.0, 30.0)) * kDeg;
   v.roll_setpoint = c.number("roll_setpoint_deg", 0.0, Limits::closed(-30.0, 30.0)) * kDeg;
   v.loops.assign(kChannels, Pid{});

@@ -280,7 +280,8 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
     if (ma * mb > 0.0) {
       ss.unreachable = "no equilibrium: depth set point " + fmt(z_ref) + " m cannot be reached at " +
                        fmt(m.tow.speed) + " m/s with " + fmt(m.cable.scope(), 1) + " m of cable; the wing reaches " +
-                       fmt(std::min(za, zb)) + " to " + fmt(std::max(za, zb)) +
+                       (std::min(za, zb) < 0.0 ? std::string("the surface") : fmt(std::min(za, zb)) + " m") + " to " +
+                       fmt(std::max(za, zb)) +
                        " m with the fins balancing pitch (wing " + fmt(lo * 180.0 / kPi, 1) + " to " +
                        fmt(hi * 180.0 / kPi, 1) + " deg" +
                        (loop_bound ? ", what its depth loop, without a proportional term, can give)" : ")");
