@@ -1,11 +1,22 @@
 # Script mode (cmake -DSOURCE_DIR=... -DOUT=... -P write_git_commit.cmake), run at every build: writes OUT,
-# the header that defines TOWSIM_GIT_COMMIT, from the source tree's commit, and only when the commit changed,
+# the header that defines TOWSIM_GIT_COMMIT, from the source tree's commit (marked dirty with a digest of
+# uncommitted changes), and only when that changed,
 # so that a build after a new commit records it (a value taken at configure time went stale) and a build
 # without one recompiles nothing.
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${SOURCE_DIR}
                 OUTPUT_VARIABLE commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT commit)
   set(commit "unknown")
+else()
+  # A build of a tree with uncommitted changes is not the commit's: it is marked dirty, with a digest of the
+  # changes, so that two such builds differ (a study's resume takes the build into each case's fingerprint).
+  execute_process(COMMAND git diff HEAD WORKING_DIRECTORY ${SOURCE_DIR}
+                  OUTPUT_VARIABLE diff ERROR_QUIET)
+  if(diff)
+    string(SHA1 digest "${diff}")
+    string(SUBSTRING "${digest}" 0 8 digest)
+    set(commit "${commit}-dirty-${digest}")
+  endif()
 endif()
 set(text "// Generated at build time by cmake/write_git_commit.cmake.\n#pragma once\n#define TOWSIM_GIT_COMMIT \"${commit}\"\n")
 set(old "")

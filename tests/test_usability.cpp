@@ -2,6 +2,7 @@
 // file), --help on standard output with exit 0 for every command and towsim-mpi, progress lines off a
 // terminal, and `towsim plot` for runs, study cases and envelope maps.
 #include <catch2/catch.hpp>
+#include <cstdlib>
 
 #include <cstdio>
 #include <filesystem>
@@ -72,9 +73,19 @@ TEST_CASE("the commit a build records is the source tree's HEAD at build time, n
     CHECK(std::string(TOWSIM_GIT_COMMIT) == "unknown");  // a source tree without git
     return;
   }
-  INFO("the build records " << TOWSIM_GIT_COMMIT << ", the source tree is at " << head
-                             << ": build again after a commit (cmake --build) before testing");
-  CHECK(std::string(TOWSIM_GIT_COMMIT) == head);
+  // A tree with uncommitted changes builds "<commit>-dirty-<digest of git diff HEAD>": two such builds differ.
+  const bool dirty =
+      std::system(("git -C '" + std::string(TOWSIM_SOURCE_DIR) + "' diff --quiet HEAD 2>/dev/null").c_str()) != 0;
+  INFO("the build records " << TOWSIM_GIT_COMMIT << ", the source tree is at " << head << (dirty ? " with changes" : "")
+                             << ": build again after a commit or an edit (cmake --build) before testing");
+  const std::string commit = TOWSIM_GIT_COMMIT;
+  if (!dirty) {
+    CHECK(commit == head);
+    return;
+  }
+  REQUIRE(commit.size() == head.size() + 15);
+  CHECK(commit.substr(0, head.size() + 7) == head + "-dirty-");
+  CHECK(commit.find_first_not_of("0123456789abcdef", head.size() + 7) == std::string::npos);
 }
 
 TEST_CASE("towsim --help prints to standard output and exits 0 for every command and towsim-mpi", "[cli][help]") {
