@@ -9,9 +9,10 @@ namespace {
 // Wall time of one step, per cable link and per 6-DOF body (tow vehicle, towfish), and the typical step
 // of the error-controlled methods, by method: a rough guide for messages, not a promise. Fitted
 // 2026-12-18 on `towsim run` of configs/default.yaml, prescribed.yaml, bench/turn-1000m.yaml,
-// figure8.yaml and survey.yaml (release build, 2-core development machine); the estimates came within
-// 0.3x to 1.4x of the measured times (docs/exit-codes.md, "Size estimates"). ROS2 has RK4's costs: its
-// two evaluations and drag solve cost about RK4's four.
+// figure8.yaml and survey.yaml (release build, 2-core development machine); esdirk3's costs refitted
+// 2026-12-25 on the same runs (its steps had become 2.5 times cheaper), which it estimates within 0.5x to
+// 1.5x (docs/exit-codes.md, "Size estimates"). ROS2 has RK4's costs: its two evaluations and drag solve
+// cost about RK4's four.
 struct StepCost {
   double per_link, per_body;  ///< [s] per step
   double typical_step;        ///< [s] error-controlled steps with a body (0: fixed step)
@@ -19,7 +20,7 @@ struct StepCost {
 };
 StepCost step_cost(Simulation::Method method) {
   switch (method) {
-    case Simulation::Method::esdirk3: return {2.4e-6, 2.0e-4, 1.4, 0.0};
+    case Simulation::Method::esdirk3: return {1.0e-6, 8.4e-5, 1.4, 0.0};
     case Simulation::Method::dopri5: return {4.2e-7, 1.0e-5, 0.06, 0.08};
     case Simulation::Method::rk4:
     case Simulation::Method::ros2: break;
