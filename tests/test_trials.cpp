@@ -58,6 +58,13 @@ TEST_CASE("trials tables: published cases matched by inputs, ratios and differen
   CHECK_THAT(out, Catch::Contains("RMV pitch, level [deg]            1      -0.620       1.380       2.000       1.430       2.050"));
   CHECK_THAT(out, Catch::Contains("RMV roll, level [deg]             1      -0.450       0.000       0.450       0.000       0.450"));
   CHECK_THAT(out, !Catch::Contains("-0.000"));
+  // Each block's header names its comparison: Table 1b's depth rows are ratios, its pitch rows differences.
+  const std::string ratio_head = "quantity                       case      trials      towsim       ratio      SIMRMS SIMRMS ratio\n";
+  const std::string diff_head = "quantity                       case      trials      towsim  difference      SIMRMS SIMRMS diff\n";
+  CHECK(out.find("Table 1b\n" + ratio_head + "RMV depth, level") != std::string::npos);
+  CHECK(out.find(diff_head + "RMV pitch, level") != std::string::npos);
+  CHECK(out.find("Table 1c\n" + diff_head + "RMV roll, level") != std::string::npos);
+  CHECK(out.find(ratio_head + "towfish speed, level") != std::string::npos);
   // Case 2 has no published data: towsim alone.
   CHECK_THAT(out, Catch::Contains("RMV tow tension, level [lb]       2           -     224.809           -           -           -"));
   CHECK_THAT(out, Catch::Contains("mean absolute error over 1 published cases: towsim 59.700, SIMRMS 75.819 lb"));

@@ -172,12 +172,17 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
   const char* current = "";
   std::string targets;  // the summary of the targets, printed after the tables
   int mae_level = 0, mae_turn = 0, n_level = 0, n_turn = 0;  // quantities whose towsim MAE is below SIMRMS's
+  bool header_difference = false;
   for (const TrialsQuantity& q : kRows) {
-    if (std::string(q.label).substr(0, 2) != std::string(current).substr(0, 2)) {
-      os << "\nTable " << std::string(q.label).substr(0, 2) << "\n";
+    const bool new_table = std::string(q.label).substr(0, 2) != std::string(current).substr(0, 2);
+    if (new_table) os << "\nTable " << std::string(q.label).substr(0, 2) << "\n";
+    // The header names the comparison: again where a table goes from ratios to differences (1b, 1c).
+    if (new_table || q.difference != header_difference) {
+      if (!new_table) os << "\n";
       std::snprintf(buf, sizeof buf, "%-30s %4s %11s %11s %11s %11s %11s\n", "quantity", "case", "trials", "towsim",
                     q.difference ? "difference" : "ratio", "SIMRMS", q.difference ? "SIMRMS diff" : "SIMRMS ratio");
       os << buf;
+      header_difference = q.difference;
     }
     current = q.label;
     double err_t = 0, err_s = 0;
