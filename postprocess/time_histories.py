@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """The paper's Fig. 3 for one case: RMV tow tension, engine rpm, RMV depth, pitch, roll and heading, towfish
 depth, pitch, roll and speed through the water against time, waypoint crossings '+' on the time axes, the
-turns shaded, and the RMV flight path (north up) with its waypoints.
+turns shaded, and the RMV flight path (north up) with its waypoints (if it flies a waypoint mode).
 
 Usage: /usr/bin/python3 postprocess/time_histories.py RUN.h5 OUT.png [--title T]
-RUN is a run file (towsim run) of a tow vehicle in a waypoint mode. Every channel is read by name and
+RUN is a run file (towsim run) of a tow vehicle (in any guidance mode). Every channel is read by name and
 checked for its units; a missing one is an error that names it. A study file keeps only the summary
 channels (no heading, position or waypoints): `towsim figures` re-runs a study's cases (towsim case,
 towsim run) for them.
@@ -77,11 +77,12 @@ def read_run(path):
         if "events" in f:
             kind = f["events/kind"].asstr()[:]
             crossings = f["events/time"][:][kind == "waypoint"]
-        if "waypoints" not in f:
-            raise MissingData(f"{path}: no /waypoints group (the run flies no waypoint mode)")
-        w = f["waypoints"]
-        waypoints = (_channel(w, f"{path}:/waypoints", "x", "waypoint north", "m"),
-                     _channel(w, f"{path}:/waypoints", "y", "waypoint east", "m"))
+        # A run that flies no waypoint mode (the one-turn maneuver, heading or rudder guidance) has none.
+        waypoints = (np.array([]), np.array([]))
+        if "waypoints" in f:
+            w = f["waypoints"]
+            waypoints = (_channel(w, f"{path}:/waypoints", "x", "waypoint north", "m"),
+                         _channel(w, f"{path}:/waypoints", "y", "waypoint east", "m"))
         status = f.attrs.get("status", "ok")
         title = f"Fig. 3: {f.attrs.get('title', os.path.basename(path))}: {status}"
     return CaseData(title, time, channels, crossings, waypoints)
@@ -129,7 +130,8 @@ def draw(case, title=None):
     path = fig.add_subplot(right_grid[1])
     north, east = case.channels["rmv_x"], case.channels["rmv_y"]
     path.plot(east, north, lw=1, color="tab:blue", label="RMV")
-    path.plot(case.waypoints[1], case.waypoints[0], "+", color="k", ms=5, mew=0.7, label="waypoint")
+    if len(case.waypoints[0]):
+        path.plot(case.waypoints[1], case.waypoints[0], "+", color="k", ms=5, mew=0.7, label="waypoint")
     path.plot(east[:1], north[:1], "o", color="tab:red", ms=4, label="start")
     path.set_aspect("equal", adjustable="datalim")
     path.set_xlabel("east [m]", fontsize=8)
@@ -138,7 +140,8 @@ def draw(case, title=None):
     path.tick_params(labelsize=7)
     path.grid(alpha=0.3)
     path.legend(fontsize=7, loc="best")
-    fig.suptitle(f"{title or case.title}\nRMV waypoint crossings '+' on the time axes; shaded: turns", fontsize=10)
+    key = "RMV waypoint crossings '+' on the time axes; shaded: turns" if len(case.crossings) else "shaded: turns"
+    fig.suptitle(f"{title or case.title}\n{key}", fontsize=10)
     fig.subplots_adjust(left=0.08, right=0.97, top=0.93, bottom=0.05)
     return fig
 

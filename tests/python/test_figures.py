@@ -130,6 +130,13 @@ with h5py.File(broken, "a") as f:
 r = run(TOWSIM, "figures", broken, "-o", os.path.join(WORK, "broken"), ok=False)
 assert r.returncode != 0, r.stdout
 assert "no channel 'rmv_yaw' (RMV heading)" in r.stderr and "Traceback" not in r.stderr, r.stderr
+# A run without a waypoint mode (the default's one turn): Fig. 3 without waypoints, not an error.
+straight = os.path.join(WORK, "no-waypoints.h5")
+shutil.copy(run_h5, straight)
+with h5py.File(straight, "a") as f:
+    del f["waypoints"]
+run(TOWSIM, "figures", straight, "-o", os.path.join(WORK, "no-waypoints"))
+check_png(os.path.join(WORK, "no-waypoints", "fig3-no-waypoints.png"))
 r = run(TOWSIM, "figures", out, "--case", "9", "-o", os.path.join(WORK, "none"), ok=False)
 assert r.returncode == 2 and "case 9 is not in" in r.stderr, (r.returncode, r.stderr)
 print("ok")
