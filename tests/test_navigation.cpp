@@ -428,6 +428,9 @@ TEST_CASE("towsim preview and towsim summary", "[navigation][cli]") {
   CHECK(s.code == 0);
   CHECK_THAT(s.out, Catch::Contains("tension_top_level"));
   CHECK_THAT(s.out, Catch::Contains("turn_start       turn 2"));
+  // Step counts print as integers, and no value prints as -0.0000.
+  CHECK_THAT(s.out, Catch::Matches("[\\s\\S]*steps_accepted +[0-9]+ 1\n[\\s\\S]*"));
+  CHECK_THAT(s.out, !Catch::Contains("-0.0000") && !Catch::Contains(".0000 1\n  steps_rejected"));
   const auto j = towsim::test::towsim_cli("summary --json " + (d / "f8.h5").string());
   CHECK_THAT(j.out, Catch::Contains("\"kind\": \"turn_end\""));
   CHECK(towsim::test::towsim_cli("preview " + std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml -o " + (d / "x.csv").string()).code == 1);
