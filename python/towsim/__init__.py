@@ -118,7 +118,15 @@ def open_run(path):
 
 def open_study(path, group="results"):
     """One group of a study file as an xarray.Dataset: "results", "extrema", "histories", "factors" or "/"
-    (the case coordinate, roles, the study text). Factor values are coordinates on `case`."""
+    (the case coordinate, roles, the study text). Factor values are coordinates on `case`. A file that is
+    not a study file, or a group it lacks, is a ValueError that says which."""
+    with h5py.File(path, "r") as f:
+        if "study" not in f.attrs:
+            kind = "a run file (towsim.open_run reads it)" if "history" in f else "not a study file"
+            raise ValueError(f"{path}: {kind}: it has no study groups")
+        if group not in ("/", "") and group.strip("/") not in f:
+            have = ", ".join(g for g in f if isinstance(f[g], h5py.Group))
+            raise ValueError(f"{path}: no group '{group}' (the file has {have})")
     return xr.open_dataset(path, group=group, engine="h5netcdf").load()
 
 

@@ -107,6 +107,14 @@ assert (table["status"] == "ok").all()
 pd.testing.assert_frame_equal(table.drop(columns="wall_time"), ref.drop(columns="wall_time"))
 hist = towsim.open_study(os.path.join(WORK, "pkg-py.h5"), "histories")
 assert hist["tension_top"].dims == ("case", "time") and DEPTH in hist.coords
+assert float(towsim.open_study(os.path.join(WORK, "pkg-py.h5"), "/")["case"].size) == 4
+for path, group, says in ((run_h5, "results", "a run file (towsim.open_run reads it)"),
+                          (os.path.join(WORK, "pkg-py.h5"), "bogus", "no group 'bogus'")):
+    try:
+        towsim.open_study(path, group)
+        raise AssertionError(f"no error for {path} {group}")
+    except ValueError as e:
+        assert says in str(e), e
 try:
     towsim.study(study.replace("pkg.yaml", "nope.yaml"))
     raise AssertionError("no error for a missing study file")
