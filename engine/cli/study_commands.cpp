@@ -194,7 +194,7 @@ int study_command(const StudyArgs& a) {
               << ")\n";
   std::cout << def.name << ": " << r.cases << " cases (" << r.skipped << " already done, " << r.ran << " run, "
             << r.failures.size() << " failed) in " << r.wall_seconds << " s wall; " << r.case_seconds
-            << " s of simulation\n";
+            << " s of computing summed over the cases run\n";
   if (r.complete) std::cout << "wrote " << o.output << "\n";
   else if (a.fail_fast && r.failed > 0)
     std::cout << "stopped at the first failed case (--fail-fast); --resume runs the rest\n";

@@ -73,8 +73,8 @@ std::vector<Band> run_uncertainty(const UncertaintyOptions& o) {
 void print_bands(std::ostream& os, const std::vector<Band>& bands) {
   os << "Prediction bands over the unlogged state (5, 50 and 95th percentiles; trials value inside the band?)\n";
   char buf[256];
-  std::snprintf(buf, sizeof buf, "%-24s %4s %8s %10s %10s %10s %10s  %s\n", "quantity", "case", "samples", "p5", "p50",
-                "p95", "trials", "inside");
+  std::snprintf(buf, sizeof buf, "%-24s %4s %8s %10s %10s %10s %10s  %-6s  %s\n", "quantity", "case", "samples", "p5",
+                "p50", "p95", "trials", "inside", "units");
   os << buf;
   int inside = 0, published = 0;
   for (const Band& b : bands) {
@@ -84,8 +84,12 @@ void print_bands(std::ostream& os, const std::vector<Band>& bands) {
     const bool in = has && b.trials >= b.p5 && b.trials <= b.p95;
     published += has;
     inside += in;
-    std::snprintf(buf, sizeof buf, "%-24s %4d %8d %10.3f %10.3f %10.3f %10s  %s   [%s]\n", b.quantity.c_str(), b.case_number,
-                  b.samples, b.p5 * s, b.p50 * s, b.p95 * s, has ? std::to_string(b.trials * s).substr(0, 9).c_str() : "-",
+    // At the printed 3 decimals a value that rounds to zero prints as 0.000, not -0.000.
+    const auto shown = [](double v) { return std::abs(v) < 5e-4 ? 0.0 : v; };
+    char trial[32] = "-";
+    if (has) std::snprintf(trial, sizeof trial, "%.3f", shown(b.trials * s));
+    std::snprintf(buf, sizeof buf, "%-24s %4d %8d %10.3f %10.3f %10.3f %10s  %-6s  %s\n", b.quantity.c_str(),
+                  b.case_number, b.samples, shown(b.p5 * s), shown(b.p50 * s), shown(b.p95 * s), trial,
                   has ? (in ? "yes" : "no") : "-", q.unit);
     os << buf;
   }
