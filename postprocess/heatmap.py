@@ -9,6 +9,7 @@ one spike does not wash out the map. Needs Debian's python3-numpy and python3-ma
 """
 import argparse
 import csv
+import textwrap
 
 import matplotlib
 
@@ -85,7 +86,9 @@ def draw(data, title, xlabel, ylabel, zlabel, limited=()):
     ax.set_ylabel(ylabel)
     clipped = "" if extend == "neither" else f"; colours clipped to [{lo:.4g}, {hi:.4g}]"
     boxed = "; white box: power limited" if limited else ""
-    ax.set_title(title + f"\nhatched: failed cases, by status{boxed}{clipped}", fontsize=9)
+    # Wrapped to the figure: a reduction over many factors names them all.
+    wrapped = "\n".join(textwrap.wrap(title, 90))
+    ax.set_title(wrapped + f"\nhatched: failed cases, by status{boxed}{clipped}", fontsize=9)
     fig.tight_layout()
     return fig
 
