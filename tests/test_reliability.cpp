@@ -83,14 +83,15 @@ struct Child {
 };
 
 // Runs towsim with `args` in a child process whose files may not grow beyond `fsize_limit` bytes
-// (0: no limit), SIGXFSZ ignored so that a write past the limit fails with EFBIG as on a full disk.
+// (0: no limit). towsim ignores SIGXFSZ itself (the child leaves it at its default), so that a write past
+// the limit fails with EFBIG as on a full disk instead of killing it.
 Child run_towsim(const std::vector<std::string>& args, const std::string& log, rlim_t fsize_limit = 0) {
   const pid_t pid = fork();
   REQUIRE(pid >= 0);
   if (pid == 0) {
     if (!std::freopen(log.c_str(), "w", stdout) || dup2(fileno(stdout), 2) < 0) _exit(126);
     if (fsize_limit > 0) {
-      signal(SIGXFSZ, SIG_IGN);
+      signal(SIGXFSZ, SIG_DFL);
       const rlimit lim{fsize_limit, fsize_limit};
       if (setrlimit(RLIMIT_FSIZE, &lim) != 0) _exit(125);
     }
@@ -207,6 +208,14 @@ TEST_CASE("a second writer of the same output fails at once, naming the holder",
   waitpid(pid, nullptr, 0);
   CHECK(fs::exists(towsim::io::OutputLock::lock_path(out)));
   CHECK_NOTHROW(run_study(load_study(study), options(out)));
+  // A lock file that cannot be created is an output that cannot be written (exit 6), not a lock another
+  // towsim holds (exit 8): the folder is a file here.
+  const std::string file = d / "not-a-folder";
+  std::ofstream(file) << "x";
+  CHECK_THROWS_AS(towsim::io::OutputLock::acquire(file + "/out.h5", "t"), towsim::io::WriteError);
+  const Child w = run_towsim({"study", study, "-q", "-o", "/proc/towsim-out.h5"}, d / "log-proc");
+  CHECK(w.code == 6);
+  CHECK_THAT(w.log, Catch::Contains("output not written: cannot create the lock file"));
 }
 
 TEST_CASE("a full disk stops a study with exit 6 and --resume finishes it unchanged", "[study][disk][reliability]") {

@@ -111,6 +111,15 @@ TEST_CASE("Sobol indices reject failed cases and tables that are not Saltelli de
   CHECK_THROWS_WITH(sobol_indices(t, std::vector<double>(good.begin(), good.end() - 1)),
                     Contains("63 outputs for 64 cases"));
   CHECK_THROWS_WITH(sobol_indices(t, std::vector<double>(64, 1.0)), Contains("zero variance"));
+  // A constant output with rounding noise (a speed the factors do not move) is refused, not analysed; a
+  // small but real variation (1e-6 of the mean) is analysed.
+  std::vector<double> noisy(64), small(64);
+  for (std::size_t k = 0; k < 64; ++k) {
+    noisy[k] = 5.1 + 4e-13 * std::sin(1.7 * static_cast<double>(k));
+    small[k] = 5.1 * (1.0 + 1e-6 * good[k] / good[0]);
+  }
+  CHECK_THROWS_WITH(sobol_indices(t, noisy), Contains("the outputs vary only by rounding"));
+  CHECK_NOTHROW(sobol_indices(t, small));
   CHECK_THROWS_WITH(sobol_indices(t, good, {10, 1.5, 0}), Contains("level"));
 
   const CaseTable grid = full_grid({{"a", {1, 2, 3, 4}, {}}, {"b", {1, 2}, {}}});

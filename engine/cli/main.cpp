@@ -2,6 +2,7 @@
 // documented exit codes (docs/exit-codes.md). The commands are in run_commands.cpp, study_commands.cpp
 // and result_commands.cpp.
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <iostream>
 #include <new>
 
@@ -23,6 +24,9 @@ using namespace towsim::cli;
 constexpr long long kMaxCaseId = static_cast<long long>(towsim::study::kMaxStudyCases) - 1;
 
 int main(int argc, char** argv) {
+  // A write past the file size limit (ulimit -f) then fails with EFBIG, as on a full disk, and the output is
+  // reported not written (exit 6) instead of the process dying of SIGXFSZ without a word.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{"towsim: coupled tow vehicle, cable and towfish simulation"};
   app.require_subcommand(1);
   app.option_defaults()->disable_flag_override();  // a flag takes no value: --allow-large=3 is an error

@@ -11,6 +11,7 @@
 #include <mpi.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <atomic>
 #include <chrono>
 #include <filesystem>
@@ -138,6 +139,7 @@ void work(const StudyDef& s, const CaseTable& t, const std::string& dir) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::signal(SIGXFSZ, SIG_IGN);  // past ulimit -f a write fails (exit 6), as in towsim
   int provided = 0;
   MPI_Init_thread(&argc, &argv, MPI_THREAD_FUNNELED, &provided);
   int rank = 0, size = 1;

@@ -11,6 +11,7 @@
 #include <sstream>
 #include <utility>
 
+#include "towsim/io/h5_file.hpp"
 #include "towsim/io/run_output.hpp"
 
 namespace towsim::io {
@@ -32,9 +33,11 @@ OutputLock OutputLock::acquire(const std::string& output, const std::string& wha
   // names a new file, or none): only a lock on the file the path names counts.
   for (int attempt = 0; attempt < 100; ++attempt) {
     const int fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    // Failing to create the lock file is failing to write the output (permission, no such directory, a
+    // read-only file system): WriteError (exit 6), not LockError (exit 8, another towsim holds it).
     if (fd < 0) {
       const int err = errno;
-      throw LockError("cannot create the lock file '" + path + "': " + std::strerror(err));
+      throw WriteError("cannot create the lock file '" + path + "': " + std::strerror(err));
     }
     if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
       const int err = errno;

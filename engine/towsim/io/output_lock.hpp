@@ -17,7 +17,8 @@ class LockError : public std::runtime_error {
 
 class OutputLock {
  public:
-  /// Takes the lock on `output` at once or throws LockError naming the holder. `what` is recorded in
+  /// Takes the lock on `output` at once or throws LockError naming the holder (WriteError when the lock
+  /// file cannot be created: the output cannot be written there). `what` is recorded in
   /// the lock file (the command).
   static OutputLock acquire(const std::string& output, const std::string& what);
   static std::string lock_path(const std::string& output) { return output + ".lock"; }

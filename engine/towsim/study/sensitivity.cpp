@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
+#include <string>
 
 #include "towsim/study/rng.hpp"
 
@@ -139,6 +141,15 @@ SobolIndices sobol_indices(const CaseTable& design, std::span<const double> y,
     throw std::invalid_argument(
         "sobol_indices: the A and B outputs are all equal (zero variance); "
         "sensitivity indices are undefined");
+  // An output that the factors do not move varies only by rounding (a constant speed of the prescribed
+  // tow point: a standard deviation of 4e-13 on 5.1 m/s); indices of that noise would mean nothing.
+  const double sd = std::sqrt(point.variance);
+  if (sd <= 1e-10 * std::abs(point.mean)) {
+    char buf[96];
+    std::snprintf(buf, sizeof buf, "%.3g around a mean of %.6g", sd, point.mean);
+    throw std::invalid_argument(std::string("sobol_indices: the outputs vary only by rounding (standard deviation ") +
+                                buf + "): the factors do not move this output, and its indices are undefined");
+  }
 
   // Bootstrap: the estimators on resampled base rows, resample b from its own stream.
   std::vector<std::vector<double>> first_boot(d), total_boot(d);
