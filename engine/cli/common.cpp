@@ -96,14 +96,6 @@ void check_output(const std::string& path, const std::string& option) {
     throw UsageError(option + ": '" + path + "' exists and is not a regular file; give a file name");
 }
 
-void make_parent(const std::string& path) {
-  std::error_code ec;
-  if (const auto dir = fs::path(path).parent_path(); !dir.empty()) {
-    fs::create_directories(dir, ec);
-    if (ec) throw io::WriteError("cannot create the folder " + dir.string() + ": " + ec.message());
-  }
-}
-
 void remove_quietly(const std::string& path) {
   std::error_code ec;
   fs::remove(path, ec);

@@ -6,6 +6,8 @@
 #include <string>
 #include <utility>
 
+#include "towsim/io/h5_file.hpp"
+
 namespace towsim::cli {
 
 // Exit codes (docs/exit-codes.md; tests/test_hostile_inputs.cpp runs each one).
@@ -44,8 +46,8 @@ std::pair<std::string, double> parse_assignment(const std::string& text, const s
 
 /// An output file name given with -o: not empty, not a directory, not an existing device, FIFO or socket.
 void check_output(const std::string& path, const std::string& option);
-/// Creates the folder of an output file.
-void make_parent(const std::string& path);
+/// Creates the folder of an output file (io::make_parent_folder).
+inline void make_parent(const std::string& path) { io::make_parent_folder(path); }
 void remove_quietly(const std::string& path);
 /// Removes the scratch folders `<temp>/<prefix><pid>` whose process no longer runs (a command killed with
 /// kill -9 cannot remove its own); a live process's folder, or one that another user owns, is left.

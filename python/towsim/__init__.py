@@ -38,7 +38,12 @@ def _overrides(set):
                 return "[" + ", ".join(text(x) for x in v) + "]"
             return str(v)
         return [f"{k}={text(v)}" for k, v in set.items()]
-    return [str(s) for s in set]
+    if isinstance(set, str):
+        return [set]  # one "key=value", not its characters
+    try:
+        return [str(s) for s in set]
+    except TypeError:
+        raise TypeError(f"set: a dict {{key: value}} or a list of \"key=value\", not {type(set).__name__}") from None
 
 
 def run(config, set=None, allow_large=False, threads=1):
@@ -106,21 +111,33 @@ def study(study_file, output=None, jobs=0, set=None, resume=False, progress=Fals
 def open_run(path):
     """A run file: a Dataset per group ("history" on time, "shapes" on (time, joint), "summary", "events",
     and "waypoints" where the file has them), each with the file's attributes."""
-    with h5py.File(path, "r") as f:
+    with _h5(path) as f:
+        if "study" in f.attrs:
+            raise ValueError(f"{path}: a study file (towsim.open_study or towsim.study_table reads it), not a run file")
         groups = [g for g in f if isinstance(f[g], h5py.Group)]
+    with xr.open_dataset(path, engine="h5netcdf") as root:
+        attrs = dict(root.attrs)
     out = {}
     for g in groups:
-        ds = xr.open_dataset(path, group=g, engine="h5netcdf")
-        ds.attrs.update(xr.open_dataset(path, engine="h5netcdf").attrs)
-        out[g] = ds.load()
+        with xr.open_dataset(path, group=g, engine="h5netcdf") as ds:
+            out[g] = ds.load()
+        out[g].attrs.update(attrs)
     return out
+
+
+def _h5(path):
+    """An HDF5 file opened to read, or an OSError that names it."""
+    try:
+        return h5py.File(path, "r")
+    except OSError as e:
+        raise OSError(f"{path}: cannot open as an HDF5 file written by towsim ({e})") from None
 
 
 def open_study(path, group="results"):
     """One group of a study file as an xarray.Dataset: "results", "extrema", "histories", "factors" or "/"
     (the case coordinate, roles, the study text). Factor values are coordinates on `case`. A file that is
     not a study file, or a group it lacks, is a ValueError that says which."""
-    with h5py.File(path, "r") as f:
+    with _h5(path) as f:
         if "study" not in f.attrs:
             kind = "a run file (towsim.open_run reads it)" if "history" in f else "not a study file"
             raise ValueError(f"{path}: {kind}: it has no study groups")

@@ -6,6 +6,7 @@ Usage: PYTHONPATH=build/python /usr/bin/python3 tests/python/test_package.py TOW
 """
 import json
 import os
+import shutil
 import subprocess
 import sys
 
@@ -120,4 +121,24 @@ try:
     raise AssertionError("no error for a missing study file")
 except ValueError as e:
     assert "nope.yaml" in str(e), e
+# A study file is not a run file (and the reverse, above); a YAML file is not an HDF5 file, and says which.
+for call, path, says in ((towsim.open_run, os.path.join(WORK, "pkg-py.h5"), "a study file"),
+                         (towsim.study_table, DEFAULT, DEFAULT)):
+    try:
+        call(path)
+        raise AssertionError(f"no error for {call.__name__}({path})")
+    except (ValueError, OSError) as e:
+        assert says in str(e), e
+# `set` as one "key=value" string is that override; a number is a TypeError that says what set takes.
+assert towsim.trim(DEFAULT, set="cable.length_m=200")["tension_top_N"] == towsim.trim(
+    DEFAULT, set={"cable.length_m": 200})["tension_top_N"]
+try:
+    towsim.trim(DEFAULT, set=5)
+    raise AssertionError("no error for set=5")
+except TypeError as e:
+    assert "a dict {key: value} or a list" in str(e), e
+# The default output's folder, or any other, is made as towsim study makes it.
+nested = os.path.join(WORK, "made", "here", "pkg.h5")
+shutil.rmtree(os.path.join(WORK, "made"), ignore_errors=True)
+assert len(towsim.study(study, output=nested, jobs=2)) == 4 and os.path.exists(nested)
 print("ok:", towsim.__version__)

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <mutex>
 #include <set>
@@ -653,6 +654,14 @@ void H5File::close_checked() {
   if (rc < 0) {
     const std::string detail = hdf5_detail();
     throw WriteError("cannot write '" + path_ + "' (closing the file failed: " + detail + ")");
+  }
+}
+
+void make_parent_folder(const std::string& path) {
+  std::error_code ec;
+  if (const auto dir = std::filesystem::path(path).parent_path(); !dir.empty()) {
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw WriteError("cannot create the folder " + dir.string() + ": " + ec.message());
   }
 }
 

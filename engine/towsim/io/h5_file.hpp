@@ -29,6 +29,10 @@ class WriteError : public std::runtime_error {
 // the partial file is removed and WriteError names the file and the system's reason.
 void write_file_checked(const std::string& path, const void* bytes, std::size_t size);
 
+/// Creates the folders above an output file `path` (none for a bare file name), or WriteError naming the
+/// folder that cannot be made.
+void make_parent_folder(const std::string& path);
+
 // An open HDF5 file. Object paths are absolute ("/a/b"); a missing leading '/' is accepted and
 // means the same, and "/" is the root group. Closing is weak: objects still open elsewhere (such
 // as a live RowAppender) keep the underlying file open until they are closed too.
