@@ -731,3 +731,17 @@ TEST_CASE("the Newton weights measure each 3-vector against its length and every
   const int east = L.joint(L.free_joints / 2) + 4;
   CHECK(std::abs(x[east]) < 1e-3 * mag[east]);
 }
+
+// The last step is stretched to end on the run's end rather than leave a sliver, but never past max_step_s:
+// case 26 of the default study (its last accepted step was 5.28 s where max_step_s is 5).
+TEST_CASE("esdirk3's last step ends the run without passing max_step_s", "[implicit]") {
+  const Model m = load("default.yaml", {"simulation.duration_s=200", "vehicle.guidance.turn.start_s=30",
+                                        "output.rate_hz=2", "cable.length_m=160",
+                                        "towfish.control.depth_setpoint_m=100", "vehicle.guidance.turn.diameter_m=400",
+                                        "vehicle.propulsion.governor.rpm_setpoint=2300", "vehicle.fuel.fill=0.9",
+                                        "vehicle.tanks.0.fill=0.2"});
+  const RunResult r = run_simulation(m, initial_state(m));
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  CHECK(r.stats.max_step <= m.sim.max_step);
+  CHECK(r.history.columns[0].back() == Approx(200.0).margin(1e-9));
+}

@@ -262,9 +262,9 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     sys.end_on_breakpoint(t_break);
     if (implicit) {
       // The last step is stretched to end on T rather than leave a sliver (within 10 %), unless it ends on
-      // a breakpoint.
+      // a breakpoint or would pass the largest step.
       double h_try = std::min({h, h_max, guidance_step_bound(m, t, x), t_break - t, fuel_bound()}), h_next = h_try;
-      if (h_try >= (T - t) / 1.1 && t_break >= T) h_try = T - t;
+      if (h_try >= (T - t) / 1.1 && t_break >= T && T - t <= h_max) h_try = T - t;
       bool accepted = false;
       while (!(accepted = esdirk.try_step(sys, t, x_new, h_try, f0, h_next)) && h_next >= 1e-10 * std::max(1.0, t)) {
         x_new = x;
