@@ -149,7 +149,7 @@ TEST_CASE("hostile command lines: every subcommand refuses what it cannot do, wi
       {"plot " + f.not_h5, 1, "file signature not found"},
       {"plot " + f.run + " --bogus", 2, extra},
       // merge
-      {"merge " + (f.d / "m.h5") + " " + (f.d / "nosuch.h5"), 2, "shards: File does not exist"},
+      {"merge " + (f.d / "m.h5") + " " + (f.d / "nosuch.h5"), 1, "shard " + (f.d / "nosuch.h5") + " does not exist"},
       {"merge " + (f.d / "m.h5") + " " + f.run, 1, "is a run file (towsim run), not a study file: 'towsim merge'"},
       {"merge " + (f.d / "m.h5") + " " + f.list + " " + f.grid, 1, "belongs to a different study"},
       {"merge " + (f.d / "m.h5"), 2, "shards is required"},

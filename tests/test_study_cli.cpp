@@ -144,6 +144,16 @@ TEST_CASE("failed cases are counted by status and listed, exit 9 when one failed
   REQUIRE(sh("merge " + (d / "m.h5") + " " + (d / "part1.h5") + " " + (d / "part2.h5")).code == 0);
   CHECK(same_bits(H5File::open_read(d / "m.h5").read_doubles("/histories/tension_top"),
                   f.read_doubles("/histories/tension_top")));
+  // A shard given twice, and a shard killed before its file was written (its case folder only), are named.
+  const auto twice = sh("merge " + (d / "m2.h5") + " " + (d / "part1.h5") + " " + (d / "part1.h5"));
+  CHECK(twice.code == 1);
+  CHECK_THAT(twice.out, Catch::Contains("part1.h5 is given more than once"));
+  fs::rename(d / "part2.h5", d / "killed.h5");
+  fs::rename(d / "part2.h5.d", d / "part3.h5.d");
+  const auto killed = sh("merge " + (d / "m3.h5") + " " + (d / "part1.h5") + " " + (d / "part3.h5"));
+  CHECK(killed.code == 1);
+  CHECK_THAT(killed.out, Catch::Contains("shard " + (d / "part3.h5") + " did not finish") &&
+                             Catch::Contains("with --resume"));
 
   // towsim case: the resolved configuration of case 3, which towsim run reproduces to the bit.
   const auto cas = towsim::test::towsim_cli("case " + (d / "s.h5") + " 3", 30, false);

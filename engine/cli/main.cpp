@@ -108,8 +108,7 @@ int main(int argc, char** argv) {
   auto* merge = app.add_subcommand("merge", "Join the shard outputs of one study into one file");
   merge->add_option("output", out, "Merged study HDF5 file")->required();
   merge->add_option("shards", shard_files, "Shard output files (their .d case directories must exist)")
-      ->required()
-      ->check(CLI::ExistingFile);
+      ->required();
 
   long long case_id = -1;
   auto* cas = app.add_subcommand("case", "Print a study case's resolved configuration (YAML, to re-run with towsim run)");

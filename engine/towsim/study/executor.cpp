@@ -510,6 +510,13 @@ void merge_shards(const std::vector<std::string>& shard_outputs, const std::stri
   std::string text, study_file;
   std::vector<std::string> sets;
   for (const auto& p : shard_outputs) {
+    if (std::count(shard_outputs.begin(), shard_outputs.end(), p) > 1)
+      throw std::runtime_error("merge: " + p + " is given more than once");
+    if (!fs::exists(p))
+      throw std::runtime_error(fs::is_directory(case_dir(p))
+                                   ? "merge: shard " + p + " did not finish (" + case_dir(p) +
+                                         " holds the cases it ran): run its towsim study again with --resume, then merge"
+                                   : "merge: shard " + p + " does not exist");
     require_study_file(p, "merge");
     const io::H5File f = io::H5File::open_read(p);
     const std::string this_text = f.read_strings("/study_text").at(0);
