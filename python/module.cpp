@@ -5,6 +5,10 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <atomic>
+#include <chrono>
+#include <future>
+
 #include "towsim/config/error.hpp"
 #include "towsim/config/estimate.hpp"
 #include "towsim/config/load_model.hpp"
@@ -141,11 +145,25 @@ py::dict study(const std::string& file, const std::string& output, int jobs, con
   o.progress = progress;
   o.allow_large = allow_large;
   o.command = "towsim.study(" + file + ")";
-  towsim::study::ExecReport r;
+  // The study runs on its own thread; this one wakes every 0.1 s to let Python see a signal (Ctrl-C). On
+  // one, no more cases start, the running ones finish and are kept (resume=True goes on from them), and the
+  // KeyboardInterrupt is raised here.
+  std::atomic<bool> cancel{false};
+  o.cancel = &cancel;
+  std::future<towsim::study::ExecReport> done = std::async(std::launch::async, [&] { return towsim::study::run_study(s, o); });
+  bool interrupted = false;
   {
     py::gil_scoped_release release;
-    r = towsim::study::run_study(s, o);
+    while (done.wait_for(std::chrono::milliseconds(100)) != std::future_status::ready) {
+      py::gil_scoped_acquire acquire;
+      if (!interrupted && PyErr_CheckSignals() != 0) {
+        interrupted = true;
+        cancel = true;
+      }
+    }
   }
+  towsim::study::ExecReport r = done.get();  // (rethrows the study's error)
+  if (interrupted) throw py::error_already_set();
   py::list failures;
   for (const auto& f : r.failures) failures.append(py::make_tuple(f.id, f.status, f.reason));
   py::dict out;

@@ -141,4 +141,34 @@ except TypeError as e:
 nested = os.path.join(WORK, "made", "here", "pkg.h5")
 shutil.rmtree(os.path.join(WORK, "made"), ignore_errors=True)
 assert len(towsim.study(study, output=nested, jobs=2)) == 4 and os.path.exists(nested)
+# Ctrl-C stops a study: no more cases start, the finished ones are kept, no study file is assembled, and
+# resume=True goes on from them to the same table as an uninterrupted run's case count.
+import signal  # noqa: E402
+import threading  # noqa: E402
+import time  # noqa: E402
+
+mc = os.path.join(os.path.dirname(DEFAULT), "..", "studies", "monte-carlo.yaml")
+stopped = os.path.join(WORK, "interrupted", "mc.h5")
+shutil.rmtree(os.path.dirname(stopped), ignore_errors=True)
+
+
+def interrupt_after_some_cases():
+    deadline = time.time() + 60
+    while time.time() < deadline:
+        if os.path.isdir(stopped + ".d") and len(os.listdir(stopped + ".d")) >= 4:
+            os.kill(os.getpid(), signal.SIGINT)
+            return
+        time.sleep(0.01)
+
+
+threading.Thread(target=interrupt_after_some_cases, daemon=True).start()
+try:
+    towsim.study(mc, output=stopped, jobs=2)
+    raise AssertionError("the study was not interrupted")
+except KeyboardInterrupt:
+    pass
+kept = len(os.listdir(stopped + ".d"))
+assert not os.path.exists(stopped) and kept >= 4, kept
+resumed = towsim.study(mc, output=stopped, jobs=2, resume=True)
+assert len(resumed) == 200 and (resumed["status"] == "ok").all(), len(resumed)
 print("ok:", towsim.__version__)

@@ -451,7 +451,7 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
         tbb::blocked_range<std::size_t>(0, pending.size(), 1),
         [&](const tbb::blocked_range<std::size_t>& range) {
           for (std::size_t k = range.begin(); k != range.end(); ++k) {
-            if (stop.load()) return;
+            if (stop.load() || (o.cancel && o.cancel->load())) return;
             const std::uint64_t id = pending[k];
             try {
               const CaseOutcome c = run_case(base, digest, s, t, static_cast<std::size_t>(id), o.allow_large);

@@ -12,6 +12,7 @@
 // temporary file and a rename). Results do not depend on the number of threads or the order of execution:
 // every dataset but the wall times is bit-identical for -j 1 and -j N.
 #pragma once
+#include <atomic>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,9 @@ struct ExecOptions {
   bool progress = true;
   std::string command;     ///< recorded in the lock file (default: "towsim study FILE")
   bool allow_large = false;  ///< run cases beyond config::RunLimits (otherwise recorded as errors)
+  /// Set from another thread to start no more cases (the Python binding's Ctrl-C): the cases running
+  /// finish and are kept, as after a kill, and the study file is not assembled.
+  const std::atomic<bool>* cancel = nullptr;
 };
 
 /// A case's status and why (a failure unless the status is ok).
