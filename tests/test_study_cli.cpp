@@ -272,6 +272,14 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
   char expect[200];
   std::snprintf(expect, sizeof expect, "lbf) = %.4f (%zu of 4 cases; 95 %% interval [%.4f, %.4f])", above / 4.0, above, lo, hi);
   CHECK_THAT(s.out, Catch::Contains(expect));
+  // Counts print as integers (n: 4 cases), the smallest step in significant digits, and no -0.00; a
+  // threshold on a quantity no case has (no tow vehicle: no rpm) is refused before anything prints.
+  CHECK_THAT(s.out, Catch::Matches("[\\s\\S]*\nsteps_rejected +1 +4 +[0-9.]+ [\\s\\S]*"));
+  CHECK_THAT(s.out, !Catch::Contains(" -0.00 ") && !Catch::Contains("\nstep_min                 s        4     0.00 "));
+  CHECK(towsim::test::towsim_cli("table " + out + " --stats --exceed rpm_level=100", 30, false).out.empty());
+  const auto no_rpm = sh("table " + out + " --stats --exceed rpm_level=100");
+  CHECK(no_rpm.code == 2);
+  CHECK_THAT(no_rpm.out, Catch::Contains("--exceed rpm_level: no successful case has a value of it"));
 
   // The envelope in the same units; a third factor that varies within the cells needs --reduce.
   const std::string x = " --x towfish.control.depth_setpoint_m --y tow_point.speed_kn --z tension_top_level";

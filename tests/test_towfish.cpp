@@ -224,7 +224,7 @@ TEST_CASE("trim reports a depth set point it cannot reach", "[towfish][trim]") {
     const std::string msg = e.what();
     CHECK(msg.find("240.00 m cannot be reached") != std::string::npos);
     // From the surface (full up-lift would hold it above the water, which the model does not represent).
-    CHECK(msg.find("the wing reaches the surface to 136.90 m") != std::string::npos);
+    CHECK(msg.find("the wing holds the towfish between the surface and 136.90 m") != std::string::npos);
   }
   // A stall angle past which the fins saturate at full wing: trim searches only the balanced wing range.
   const Model stall = load("prescribed.yaml", {"towfish.wing.stall_angle_deg=14.5"});

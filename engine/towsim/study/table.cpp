@@ -16,9 +16,26 @@ namespace {
 
 std::string format(double v, int decimals) {
   if (!std::isfinite(v)) return "-";
+  if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0.0;  // rounds to zero: 0.00, not -0.00
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
   return buf;
+}
+
+// A quantity's value as a table shows it: step counts as integers, the integrator's step sizes in
+// significant digits (a smallest step of 0.001 s is not 0.00), the rest at `decimals`.
+std::string format_quantity(const std::string& name, double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  if (name == "steps_accepted" || name == "steps_rejected" || name == "newton_failures") {
+    std::snprintf(buf, sizeof buf, "%.*f", decimals > 2 ? 1 : 0, v);
+    return buf;
+  }
+  if (name == "step_min" || name == "step_max") {
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+    return buf;
+  }
+  return format(v, decimals);
 }
 
 std::string full(double v) {
@@ -158,7 +175,7 @@ void print_table(const StudyResults& r, const std::vector<std::string>& quantiti
   for (const auto& name : quantities) {
     const DisplayUnit d = display(r.units.at(name), u);
     Column q{label(name), "[" + d.units + "]", {}, false};
-    for (double v : r.q.at(name)) q.cells.push_back(format(d.show(v), d.decimals));
+    for (double v : r.q.at(name)) q.cells.push_back(format_quantity(name, d.show(v), d.decimals));
     cols.push_back(q);
   }
   print_columns(cols, n, os);
@@ -197,6 +214,10 @@ std::pair<double, double> wilson_interval(std::size_t k, std::size_t n) {
 
 void print_statistics(const StudyResults& r, const std::vector<Threshold>& thresholds, UnitSystem u,
                       std::ostream& os) {
+  for (const Threshold& th : thresholds)
+    if (ok_values(r, r.quantity(th.quantity)).empty())
+      throw QueryError("--exceed " + th.quantity + ": no successful case has a value of it (a quantity of a part "
+                       "this study's model lacks, or of a turn it never flew)");
   std::size_t ok = 0;
   for (const auto& s : r.status) ok += s == "ok";
   os << "Statistics of study " << r.name << " (" << r.design << ") over the " << ok << " successful of " << r.cases()
@@ -216,11 +237,11 @@ void print_statistics(const StudyResults& r, const std::vector<Threshold>& thres
     for (double a : x) ss += (a - mean) * (a - mean);
     const double sd = x.size() > 1 ? std::sqrt(ss / static_cast<double>(x.size() - 1)) : NAN;
     const int dec = d.decimals + 1;
-    const std::vector<std::string> cells = {name, d.units, std::to_string(x.size()), format(mean, dec), format(sd, dec),
-                                            format(percentile(x, 5), dec), format(percentile(x, 50), dec),
-                                            format(percentile(x, 95), dec),
-                                            format(*std::min_element(x.begin(), x.end()), dec),
-                                            format(*std::max_element(x.begin(), x.end()), dec)};
+    const auto f = [&](double v) { return format_quantity(name, v, dec); };
+    const std::vector<std::string> cells = {name, d.units, std::to_string(x.size()), f(mean), f(sd),
+                                            f(percentile(x, 5)), f(percentile(x, 50)), f(percentile(x, 95)),
+                                            f(*std::min_element(x.begin(), x.end())),
+                                            f(*std::max_element(x.begin(), x.end()))};
     for (std::size_t k = 0; k < cols.size(); ++k) cols[k].cells.push_back(cells[k]);
     ++rows;
   }

@@ -279,8 +279,8 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
     double wing = 0.0;
     if (ma * mb > 0.0) {
       ss.unreachable = "no equilibrium: depth set point " + fmt(z_ref) + " m cannot be reached at " +
-                       fmt(m.tow.speed) + " m/s with " + fmt(m.cable.scope(), 1) + " m of cable; the wing reaches " +
-                       (std::min(za, zb) < 0.0 ? std::string("the surface") : fmt(std::min(za, zb)) + " m") + " to " +
+                       fmt(m.tow.speed) + " m/s with " + fmt(m.cable.scope(), 1) + " m of cable; the wing holds the towfish between " +
+                       (std::min(za, zb) < 0.0 ? std::string("the surface") : fmt(std::min(za, zb)) + " m") + " and " +
                        fmt(std::max(za, zb)) +
                        " m with the fins balancing pitch (wing " + fmt(lo * 180.0 / kPi, 1) + " to " +
                        fmt(hi * 180.0 / kPi, 1) + " deg" +
