@@ -123,7 +123,8 @@ TEST_CASE("study files expand into a stable case table with tied factors", "[stu
   const auto o = case_overrides(s, t, 3);
   CHECK(o.back() == "cable.length_m=200");
   CHECK(key_units("cable.length_m") == "m");
-  CHECK(key_units("tow_point.speed_kn") == "kn");
+  CHECK(key_units("tow_point.speed_kn") == "knot");  // UDUNITS' name, which CF tools read
+  CHECK(key_units("towfish.wing.lift_slope_per_rad") == "1/rad");
   CHECK(key_units("cable.loading.normal_drag_coeff") == "1");
   CHECK(key_units("vehicle.propulsion.governor.rpm_setpoint") == "rpm");  // the unit is the key's name
   // A range by step and by count.

@@ -242,7 +242,8 @@ std::vector<std::string> case_overrides(const StudyDef& s, const CaseTable& t, s
 
 std::string key_units(const std::string& key) {
   static const std::vector<std::pair<std::string, std::string>> suffix = {
-      {"_m_s", "m/s"}, {"_kn", "kn"},     {"_deg_s", "deg/s"}, {"_deg", "deg"}, {"_kg_m3", "kg/m^3"},
+      {"_m_s", "m/s"}, {"_kn", "knot"},   {"_deg_s", "deg/s"}, {"_deg", "deg"}, {"_kg_m3", "kg/m^3"},
+      {"_per_rad", "1/rad"},
       {"_kg_m2", "kg m^2"}, {"_kg_m", "kg/m"}, {"_N_m", "N/m"}, {"_kg", "kg"}, {"_m2", "m^2"}, {"_m3", "m^3"},
       {"_hz", "Hz"}, {"_N", "N"}, {"_s", "s"}, {"_m", "m"}, {".rpm_setpoint", "rpm"}};
   for (const auto& [suf, u] : suffix)
