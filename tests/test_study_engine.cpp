@@ -367,6 +367,49 @@ TEST_CASE("a study killed at random moments resumes to the uninterrupted result"
   CHECK(ids == std::vector<long long>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
 }
 
+TEST_CASE("a study stopped by Ctrl-C says where its cases are, ends as SIGINT ends it, and resumes",
+          "[study][engine][resume]") {
+  const fs::path d = temp_dir("sigint");
+  const std::string study =
+      write_study(d, "design: grid\nfactors:\n  - {key: towfish.control.depth_setpoint_m, values: [50, 60, 70, 80]}\n"
+                     "  - {key: tow_point.speed_kn, values: [8, 9, 10]}\n", "60");
+  const std::string ref = (d / "ref.h5").string(), out = (d / "out.h5").string(), log = (d / "log").string();
+  REQUIRE(run_study(load_study(study), options(ref, 2)).complete);
+  const pid_t pid = fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    if (!std::freopen(log.c_str(), "w", stderr)) _exit(126);
+    execl(TOWSIM_BINARY, TOWSIM_BINARY, "study", study.c_str(), "-j", "1", "-q", "-o", out.c_str(),
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  int st = 0;
+  bool ended = false;
+  while (!ended && ledger_cases(case_dir(out)) < 1) {
+    ended = waitpid(pid, &st, WNOHANG) == pid;
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  if (!ended) {
+    kill(pid, SIGINT);
+    waitpid(pid, &st, 0);
+  }
+  std::ifstream in(log);
+  const std::string said((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  INFO(said);
+  if (ended) WARN("the study ended before the signal; nothing to check");
+  if (!ended) {
+    CHECK(WIFSIGNALED(st));
+    CHECK(WTERMSIG(st) == SIGINT);  // a shell sees 130
+    CHECK_THAT(said, Catch::Contains("interrupted; the finished cases are kept in " + out +
+                                     ".d: the same command with --resume goes on from them"));
+    CHECK(!fs::exists(out));
+  }
+  ExecOptions o = options(out, 2);
+  o.resume = true;
+  REQUIRE(run_study(load_study(study), o).complete);
+  require_same_results(ref, out);
+}
+
 TEST_CASE("the envelope draws the power-limited region of a coupled study", "[study][engine][vehicle]") {
   // DOLPHIN Mk 2's engine gives 261 kW from 2700 rpm: a 3200 rpm set point is beyond the power curve
   // (the rack saturates from the trim on), 2300 rpm is well inside it.

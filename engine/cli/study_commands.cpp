@@ -1,5 +1,8 @@
 // towsim study, merge and case.
+#include <unistd.h>
+
 #include <algorithm>
+#include <csignal>
 #include <iostream>
 #include <set>
 #include <sstream>
@@ -146,6 +149,28 @@ int check_calibration_command(const std::string& file, const std::vector<std::st
   return kOk;
 }
 
+namespace {
+// What a study stopped by Ctrl-C or a kill -TERM says before it ends as the signal ends it (exit 130 or
+// 143): where its finished cases are and how to go on. Written by an async-signal-safe write(2).
+char interrupted_note[2048];
+std::size_t interrupted_note_size = 0;
+
+extern "C" void on_interrupt(int sig) {
+  [[maybe_unused]] const ssize_t n = ::write(2, interrupted_note, interrupted_note_size);
+  std::signal(sig, SIG_DFL);
+  std::raise(sig);
+}
+
+void say_on_interrupt(const std::string& name, const std::string& output) {
+  const std::string note = "\n" + name + ": interrupted; the finished cases are kept in " + output +
+                           ".d: the same command with --resume goes on from them\n";
+  interrupted_note_size = std::min(note.size(), sizeof interrupted_note);
+  std::copy_n(note.data(), interrupted_note_size, interrupted_note);
+  std::signal(SIGINT, on_interrupt);
+  std::signal(SIGTERM, on_interrupt);
+}
+}  // namespace
+
 int study_command(const StudyArgs& a) {
   require_kind(a.file, DefinitionKind::study);
   const auto [k, n] = parse_shard(a.shard);
@@ -183,7 +208,10 @@ int study_command(const StudyArgs& a) {
   if (!a.allow_large) study::check_study_limits(est, {}, a.jobs);
   if (est.wall_seconds(a.jobs) > 60.0) std::cerr << def.name << ": estimate " << est.str(a.jobs) << "\n";
   make_parent(o.output);
+  say_on_interrupt(def.name, o.output);
   const study::ExecReport r = study::run_study(def, o);
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
   if (!r.stale.empty())
     std::cerr << "resume: " << r.stale.size() << " finished case" << (r.stale.size() == 1 ? " was" : "s were")
               << " made by a different configuration (the study, its base or the program changed) and ran again: "
