@@ -31,7 +31,8 @@ std::vector<config::Problem> own_problems(const config::Source& base, const std:
   return {};
 }
 
-// The key's study-file line, the value's origin and the factor level that caused it.
+// A problem of the study's overrides located in the study file (in_study_file), with `what`, the factor
+// level that caused it, before its message.
 config::Problem located(const StudyDef& s, config::Problem p, const std::string& what) {
   if (!what.empty()) p.message = what + ": " + p.message;
   return in_study_file(s, std::move(p));
