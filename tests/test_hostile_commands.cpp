@@ -89,7 +89,6 @@ TEST_CASE("hostile command lines: every subcommand refuses what it cannot do, wi
       {"table " + f.list + " --quantities nosuch", 2, "no quantity 'nosuch' in " + f.list + " (quantities:"},
       {"table " + f.list + " --quantities " + tension + ",,", 2, "no quantity '' in"},
       {"table " + f.list + " --units furlong", 2, "--units: furlong not in {si,trials}"},
-      {"table " + f.list + " --csv --stats", 2, "--csv and --stats: choose one"},
       {"table " + f.run, 1, "is a run file (towsim run), not a study file"},
       {"table " + f.not_h5, 1, "file signature not found"},
       {"table " + f.list + " --trials", 1, "has no factor towfish.control.depth_setpoint_m"},

@@ -276,6 +276,34 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
   // threshold on a quantity no case has (no tow vehicle: no rpm) is refused before anything prints.
   CHECK_THAT(s.out, Catch::Matches("[\\s\\S]*\nsteps_rejected +1 +4 +[0-9.]+ [\\s\\S]*"));
   CHECK_THAT(s.out, !Catch::Contains(" -0.00 ") && !Catch::Contains("\nstep_min                 s        4     0.00 "));
+  // The same statistics as CSV, full precision: the row of the thresholded quantity carries P and its interval.
+  const auto sc = towsim::test::towsim_cli("table " + out + " --units trials --stats --csv --exceed " + ex, 30, false);
+  REQUIRE(sc.code == 0);
+  const auto crows = lines_of(sc.out);
+  CHECK(crows[0] == "quantity,units,n,mean,sd,p5,p50,p95,min,max,threshold,p_exceed,above,p_exceed_low95,p_exceed_high95");
+  bool thresholded = false, plain = false;
+  for (const auto& l : crows) {
+    const auto v = csv_fields(l);
+    if (v[0] == "tension_top_level") {
+      thresholded = true;
+      CHECK(v[1] == "lbf");
+      CHECK(std::stod(v[3]) == Approx(mean).epsilon(1e-12));
+      CHECK(std::stod(v[4]) == Approx(sd).epsilon(1e-9));
+      CHECK(std::stod(v[10]) == Approx(threshold));
+      CHECK(std::stoul(v[12]) == above);
+      CHECK(std::stod(v[11]) == Approx(above / 4.0));
+      CHECK(std::stod(v[13]) == Approx(lo).epsilon(1e-12));
+      CHECK(std::stod(v[14]) == Approx(hi).epsilon(1e-12));
+    }
+    if (v[0] == "depth_level") {
+      plain = true;
+      CHECK(v.size() == 14);  // (csv_fields drops the last, empty cell)
+      CHECK(l.size() > 5);
+      CHECK(l.substr(l.size() - 5) == ",,,,,");
+    }
+  }
+  CHECK(thresholded);
+  CHECK(plain);
   CHECK(towsim::test::towsim_cli("table " + out + " --stats --exceed rpm_level=100", 30, false).out.empty());
   const auto no_rpm = sh("table " + out + " --stats --exceed rpm_level=100");
   CHECK(no_rpm.code == 2);

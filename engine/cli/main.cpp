@@ -121,7 +121,7 @@ int main(int argc, char** argv) {
   table->add_option("--units", ta.units, units_help)->check(CLI::IsMember({"si", "trials"}));
   auto* table_quantities =
       table->add_option("--quantities", ta.quantities, "Columns: 'all' or a comma-separated list (default: Table 1)");
-  table->add_flag("--csv", ta.csv, "Comma-separated values of the same columns, full precision (with --trials: one row per quantity and trials case)");
+  table->add_flag("--csv", ta.csv, "Comma-separated values of the same columns, full precision (with --trials: one row per quantity and trials case; with --stats: one per quantity and --exceed threshold)");
   table->add_flag("--trials", ta.trials, "Tables 1a-c against the sea trials (data/trials-table1-*.csv); the default for the table1 study");
   table->add_flag("--stats", ta.stats, "Mean, standard deviation, percentiles over the cases (Monte Carlo studies)");
   table->add_option("--exceed", ta.thresholds,

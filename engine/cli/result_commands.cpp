@@ -94,11 +94,12 @@ int table_command(const TableArgs& a) {
     th.push_back({q, v});
   }
   if (!th.empty() && !a.stats) throw UsageError("--exceed needs --stats");
-  if (a.stats && a.csv) throw UsageError("--csv and --stats: choose one (--csv prints the table's columns)");
+
   const study::UnitSystem u = units_of(a.units);
   const auto r = study::read_study_results(a.file, "table");
   if (a.stats) {
-    study::print_statistics(r, th, u, std::cout);
+    if (a.csv) study::print_statistics_csv(r, th, u, std::cout);
+    else study::print_statistics(r, th, u, std::cout);
     return kOk;
   }
   if (a.trials || (r.name == "table1" && !a.csv && !a.quantities_given)) {

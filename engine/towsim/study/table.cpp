@@ -7,6 +7,7 @@
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 #include "towsim/study/sensitivity.hpp"
 
@@ -36,6 +37,14 @@ std::string format_quantity(const std::string& name, double v, int decimals) {
     return buf;
   }
   return format(v, decimals);
+}
+
+// A CSV cell: full precision, empty for no value.
+std::string csv_number(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
 }
 
 std::string full(double v) {
@@ -212,12 +221,65 @@ std::pair<double, double> wilson_interval(std::size_t k, std::size_t n) {
   return {std::max(0.0, centre - half), std::min(1.0, centre + half)};
 }
 
-void print_statistics(const StudyResults& r, const std::vector<Threshold>& thresholds, UnitSystem u,
-                      std::ostream& os) {
+namespace {
+
+// The statistics of one quantity over the successful cases, in the display units; n = 0 when it has none.
+struct QuantityStatistics {
+  std::string units;
+  std::size_t n = 0;
+  double mean = NAN, sd = NAN, p5 = NAN, p50 = NAN, p95 = NAN, min = NAN, max = NAN;
+};
+
+QuantityStatistics statistics_of(const StudyResults& r, const std::string& name, UnitSystem u) {
+  const DisplayUnit d = display(r.units.at(name), u);
+  QuantityStatistics st;
+  st.units = d.units;
+  std::vector<double> x = ok_values(r, r.q.at(name));
+  st.n = x.size();
+  if (x.empty()) return st;
+  for (double& a : x) a = d.show(a);
+  double mean = 0.0, ss = 0.0;
+  for (double a : x) mean += a / static_cast<double>(x.size());
+  for (double a : x) ss += (a - mean) * (a - mean);
+  st.mean = mean;
+  st.sd = x.size() > 1 ? std::sqrt(ss / static_cast<double>(x.size() - 1)) : NAN;
+  st.p5 = percentile(x, 5);
+  st.p50 = percentile(x, 50);
+  st.p95 = percentile(x, 95);
+  st.min = *std::min_element(x.begin(), x.end());
+  st.max = *std::max_element(x.begin(), x.end());
+  return st;
+}
+
+// P(quantity > threshold) over the successful cases, with its Wilson interval.
+struct Exceedance {
+  std::size_t above = 0, n = 0;
+  double p = NAN, lo = NAN, hi = NAN;
+};
+
+Exceedance exceedance_of(const StudyResults& r, const Threshold& th, UnitSystem u) {
+  const std::vector<double> x = ok_values(r, r.quantity(th.quantity));
+  const DisplayUnit d = display(r.units.at(th.quantity), u);
+  Exceedance e;
+  e.n = x.size();
+  e.above = static_cast<std::size_t>(std::count_if(x.begin(), x.end(), [&](double a) { return d.show(a) > th.value; }));
+  e.p = x.empty() ? NAN : double(e.above) / double(x.size());
+  std::tie(e.lo, e.hi) = wilson_interval(e.above, e.n);
+  return e;
+}
+
+void check_thresholds(const StudyResults& r, const std::vector<Threshold>& thresholds) {
   for (const Threshold& th : thresholds)
     if (ok_values(r, r.quantity(th.quantity)).empty())
       throw QueryError("--exceed " + th.quantity + ": no successful case has a value of it (a quantity of a part "
                        "this study's model lacks, or of a turn it never flew)");
+}
+
+}  // namespace
+
+void print_statistics(const StudyResults& r, const std::vector<Threshold>& thresholds, UnitSystem u,
+                      std::ostream& os) {
+  check_thresholds(r, thresholds);
   std::size_t ok = 0;
   for (const auto& s : r.status) ok += s == "ok";
   os << "Statistics of study " << r.name << " (" << r.design << ") over the " << ok << " successful of " << r.cases()
@@ -227,37 +289,48 @@ void print_statistics(const StudyResults& r, const std::vector<Threshold>& thres
                            {"p50", "", {}, false},    {"p95", "", {}, false},  {"min", "", {}, false},
                            {"max", "", {}, false}};
   std::size_t rows = 0;
-  for (const auto& [name, v] : r.q) {
-    const DisplayUnit d = display(r.units.at(name), u);
-    std::vector<double> x = ok_values(r, v);
-    if (x.empty()) continue;
-    for (double& a : x) a = d.show(a);
-    double mean = 0.0, ss = 0.0;
-    for (double a : x) mean += a / static_cast<double>(x.size());
-    for (double a : x) ss += (a - mean) * (a - mean);
-    const double sd = x.size() > 1 ? std::sqrt(ss / static_cast<double>(x.size() - 1)) : NAN;
-    const int dec = d.decimals + 1;
+  for (const auto& entry : r.q) {
+    const std::string& name = entry.first;
+    const QuantityStatistics st = statistics_of(r, name, u);
+    if (st.n == 0) continue;
+    const int dec = display(r.units.at(name), u).decimals + 1;
     const auto f = [&](double v) { return format_quantity(name, v, dec); };
-    const std::vector<std::string> cells = {name, d.units, std::to_string(x.size()), f(mean), f(sd),
-                                            f(percentile(x, 5)), f(percentile(x, 50)), f(percentile(x, 95)),
-                                            f(*std::min_element(x.begin(), x.end())),
-                                            f(*std::max_element(x.begin(), x.end()))};
+    const std::vector<std::string> cells = {name,      st.units,  std::to_string(st.n), f(st.mean), f(st.sd),
+                                            f(st.p5),  f(st.p50), f(st.p95),            f(st.min),  f(st.max)};
     for (std::size_t k = 0; k < cols.size(); ++k) cols[k].cells.push_back(cells[k]);
     ++rows;
   }
   print_columns(cols, rows, os);
   for (const Threshold& th : thresholds) {
-    const std::vector<double> x = ok_values(r, r.quantity(th.quantity));
-    const DisplayUnit d = display(r.units.at(th.quantity), u);
-    const std::size_t above = static_cast<std::size_t>(std::count_if(x.begin(), x.end(), [&](double a) {
-      return d.show(a) > th.value;
-    }));
-    const auto [lo, hi] = wilson_interval(above, x.size());
+    const Exceedance e = exceedance_of(r, th, u);
     char buf[320];
     std::snprintf(buf, sizeof buf, "P(%s > %g %s) = %.4f (%zu of %zu cases; 95 %% interval [%.4f, %.4f])\n",
-                  th.quantity.c_str(), th.value, d.units.c_str(), x.empty() ? NAN : double(above) / double(x.size()),
-                  above, x.size(), lo, hi);
+                  th.quantity.c_str(), th.value, display(r.units.at(th.quantity), u).units.c_str(), e.p, e.above, e.n,
+                  e.lo, e.hi);
     os << buf;
+  }
+}
+
+void print_statistics_csv(const StudyResults& r, const std::vector<Threshold>& thresholds, UnitSystem u,
+                          std::ostream& os) {
+  check_thresholds(r, thresholds);
+  os << "quantity,units,n,mean,sd,p5,p50,p95,min,max,threshold,p_exceed,above,p_exceed_low95,p_exceed_high95\n";
+  for (const auto& entry : r.q) {
+    const std::string& name = entry.first;
+    const QuantityStatistics st = statistics_of(r, name, u);
+    if (st.n == 0) continue;
+    const std::string head = name + "," + st.units + "," + std::to_string(st.n) + "," + csv_number(st.mean) + "," +
+                             csv_number(st.sd) + "," + csv_number(st.p5) + "," + csv_number(st.p50) + "," +
+                             csv_number(st.p95) + "," + csv_number(st.min) + "," + csv_number(st.max);
+    bool any = false;
+    for (const Threshold& th : thresholds) {
+      if (th.quantity != name) continue;
+      const Exceedance e = exceedance_of(r, th, u);
+      os << head << "," << csv_number(th.value) << "," << csv_number(e.p) << "," << e.above << "," << csv_number(e.lo)
+         << "," << csv_number(e.hi) << "\n";
+      any = true;
+    }
+    if (!any) os << head << ",,,,,\n";
   }
 }
 

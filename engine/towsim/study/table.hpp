@@ -36,4 +36,10 @@ std::pair<double, double> wilson_interval(std::size_t k, std::size_t n);
 void print_statistics(const StudyResults& r, const std::vector<Threshold>& thresholds, UnitSystem u,
                       std::ostream& os);
 
+/// The same statistics as CSV, full precision in the units `u`: quantity,units,n,mean,sd,p5,p50,p95,min,
+/// max,threshold,p_exceed,above,p_exceed_low95,p_exceed_high95; a quantity has one row per --exceed
+/// threshold given for it (the exceedance cells empty when none).
+void print_statistics_csv(const StudyResults& r, const std::vector<Threshold>& thresholds, UnitSystem u,
+                          std::ostream& os);
+
 }  // namespace towsim::study
