@@ -74,7 +74,7 @@ def draw(data, title, xlabel, ylabel, zlabel, limited=()):
             continue
         if s != "empty":
             ax.add_patch(plt.Rectangle((ix - 0.5, iy - 0.5), 1, 1, fill=False, hatch="xx", edgecolor="red", lw=0.5))
-        label = "no case" if s == "empty" else s.replace("_", " ")
+        label = "no case" if s == "empty" else s.replace("_", "\n")  # "lost\ncontrol": fits a narrow cell
         ax.text(ix, iy, label, ha="center", va="center", fontsize=7, color="red" if s != "empty" else "#555555")
     for x, y in limited:
         ix, iy = xs.index(x), ys.index(y)
@@ -88,7 +88,9 @@ def draw(data, title, xlabel, ylabel, zlabel, limited=()):
     boxed = "; white box: power limited" if limited else ""
     # Wrapped to the figure: a reduction over many factors names them all.
     wrapped = "\n".join(textwrap.wrap(title, 90))
-    ax.set_title(wrapped + f"\nhatched: failed cases, by status{boxed}{clipped}", fontsize=9)
+    failed = any(s not in ("ok", "empty") for s in state.values())
+    key = ("hatched: failed cases, by status" if failed else "no case failed") + boxed + clipped
+    ax.set_title(wrapped + "\n" + key, fontsize=9)
     fig.tight_layout()
     return fig
 

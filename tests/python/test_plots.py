@@ -29,7 +29,10 @@ lo, hi = ax.collections[0].get_clim()
 assert hi < 200, (lo, hi)  # the spike (1e6) is clipped, the other cells span 100..108
 assert "colours clipped" in ax.get_title()
 labels = {t.get_text() for t in ax.texts}
-assert {"lost control", "error"} <= labels, labels
+assert {"lost\ncontrol", "error"} <= labels, labels
+assert "hatched: failed cases, by status" in ax.get_title()
+clean = heatmap.draw([(float(x), 0.0, 1.0 + x, "ok") for x in range(3)], "t", "x", "y", "z")
+assert clean.axes[0].get_title().endswith("\nno case failed"), clean.axes[0].get_title()
 assert heatmap.robust_limits(np.array([1.0, 2.0, np.nan])) == (1.0, 2.0)
 
 # The run panel: the turn is shaded where the samples are in the turn phase (a transition after it is not),
