@@ -22,7 +22,7 @@ struct Blocks {
 };
 
 Blocks split(const CaseTable& design, std::span<const double> y) {
-  const std::string name = "sobol_indices";
+  const std::string name = "Sobol indices";
   const std::size_t d = design.keys.size();
   const std::size_t rows = design.rows.size();
   if (d == 0 || rows == 0 || rows % (d + 2) != 0 || design.role.size() != rows)
@@ -130,7 +130,7 @@ void reject_nan(const std::string& name, std::span<const double> values) {
 SobolIndices sobol_indices(const CaseTable& design, std::span<const double> y,
                            const SensitivityOptions& options) {
   if (!(options.level > 0.0 && options.level < 1.0))
-    throw std::invalid_argument("sobol_indices: confidence level must be in (0, 1)");
+    throw std::invalid_argument("Sobol indices: confidence level must be in (0, 1)");
   const Blocks blocks = split(design, y);
   const std::size_t n = blocks.n, d = blocks.ab.size();
 
@@ -139,7 +139,7 @@ SobolIndices sobol_indices(const CaseTable& design, std::span<const double> y,
   const Estimate point = estimate(blocks, identity);
   if (!(point.variance > 0.0))
     throw std::invalid_argument(
-        "sobol_indices: the A and B outputs are all equal (zero variance); "
+        "Sobol indices: the A and B outputs are all equal (zero variance); "
         "sensitivity indices are undefined");
   // An output that the factors do not move varies only by rounding (a constant speed of the prescribed
   // tow point: a standard deviation of 4e-13 on 5.1 m/s); indices of that noise would mean nothing.
@@ -147,7 +147,7 @@ SobolIndices sobol_indices(const CaseTable& design, std::span<const double> y,
   if (sd <= 1e-10 * std::abs(point.mean)) {
     char buf[96];
     std::snprintf(buf, sizeof buf, "%.3g around a mean of %.6g", sd, point.mean);
-    throw std::invalid_argument(std::string("sobol_indices: the outputs vary only by rounding (standard deviation ") +
+    throw std::invalid_argument(std::string("Sobol indices: the outputs vary only by rounding (standard deviation ") +
                                 buf + "): the factors do not move this output, and its indices are undefined");
   }
 
