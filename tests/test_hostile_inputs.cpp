@@ -142,7 +142,8 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
       // yaml-cpp 0.7's LoadAll never returns on a token that no document consumes (found by the fuzzer).
       {"comma.yaml", ",", 2, "comma.yaml:1: key '(document)': YAML syntax error: a ',' or other token"},
       {"tagcomma.yaml", "!!str ,\n", 2, "YAML syntax error: a ',' or other token that belongs inside"},
-      {"binary.yaml", std::string("\0\1\2binary\xff\xfe", 11), 2, "a configuration must be a mapping"},
+      {"binary.yaml", std::string("\0\1\2binary\xff\xfe", 11), 2, "a binary file (it holds NUL bytes), not a YAML configuration"},
+      {"output.yaml", std::string("\x89HDF\r\n\x1a\n\0\0", 10), 2, "an HDF5 file (a towsim output?), not a YAML configuration"},
       {"empty.yaml", "", 2, "empty.yaml:1: key '(document)': a configuration must be a mapping"},
       {"yaml2.yaml", "%YAML 2.0\n---\ninclude: " + kCfg + "\n", 2, "YAML syntax error: YAML major version too large"},
       {"mergekey.yaml", "include: " + kCfg + "\nbase: &b {links: 3}\ncable:\n  <<: *b\n", 2, "key 'cable.<<' = '(mapping)': unknown key"},

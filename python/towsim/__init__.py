@@ -101,6 +101,8 @@ def study(study_file, output=None, jobs=0, set=None, resume=False, progress=Fals
     """Run a study as `towsim study` does (validated first; a bad key is a ValueError naming the study file's
     line) and return its case table joined with the results (study_table). `output` defaults to
     results/<study name>.h5; failed cases are in the table with their status and reason."""
+    if int(jobs) < 0:
+        raise ValueError(f"jobs={jobs}: the threads to run cases on, 0 for all cores (as towsim study -j)")
     r = _towsim.study(str(study_file), "" if output is None else str(output), int(jobs), _overrides(set),
                       bool(resume), bool(progress), bool(allow_large))
     if not r["complete"]:

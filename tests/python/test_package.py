@@ -137,6 +137,11 @@ try:
     raise AssertionError("no error for set=5")
 except TypeError as e:
     assert "a dict {key: value} or a list" in str(e), e
+try:
+    towsim.study(study, jobs=-1)
+    raise AssertionError("no error for jobs=-1")
+except ValueError as e:
+    assert "jobs=-1" in str(e), e
 # The default output's folder, or any other, is made as towsim study makes it.
 nested = os.path.join(WORK, "made", "here", "pkg.h5")
 shutil.rmtree(os.path.join(WORK, "made"), ignore_errors=True)

@@ -107,6 +107,11 @@ YAML::Node parse(const std::string& text, const std::string& name) {
 std::string read_config_file(const std::string& path, const std::string& referrer, const std::string& key) {
   io::BoundedFile f = io::read_bounded_file(path, kMaxConfigBytes, "configuration file");
   if (!f.problem.empty()) throw ConfigError({{referrer, 0, key, path, f.problem}});
+  // A binary file is not a configuration: say what it is rather than report YAML syntax in it.
+  if (f.text.rfind("\x89HDF\r\n\x1a\n", 0) == 0)
+    throw ConfigError({{path, 0, "(document)", "", "an HDF5 file (a towsim output?), not a YAML configuration"}});
+  if (f.text.find('\0') != std::string::npos)
+    throw ConfigError({{path, 0, "(document)", "", "a binary file (it holds NUL bytes), not a YAML configuration"}});
   return std::move(f.text);
 }
 
