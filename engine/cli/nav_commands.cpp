@@ -12,6 +12,7 @@
 #include "towsim/io/h5_file.hpp"
 #include "towsim/nav/patterns.hpp"
 #include "towsim/run/summary.hpp"
+#include "towsim/study/units.hpp"
 
 namespace towsim::cli {
 
@@ -98,15 +99,8 @@ int summary_command(const std::string& run_h5, bool json) {
   for (const auto& [s, v] : q) {
     const bool angle = s.units == "rad";
     const double shown = angle ? v * 180.0 / 3.14159265358979323846 : v;
-    // Counts as integers; a value that rounds to zero at 4 decimals as 0 (no -0.0000) unless it is a
-    // small nonzero step, which keeps 4 significant digits.
-    const bool count = s.name == "steps_accepted" || s.name == "steps_rejected" || s.name == "newton_failures";
-    char text[40];
-    if (count && std::isfinite(shown)) std::snprintf(text, sizeof text, "%.0f", shown);
-    else if (std::isfinite(shown) && shown != 0.0 && std::abs(shown) < 0.01 && s.units == "s")
-      std::snprintf(text, sizeof text, "%.4g", shown);
-    else std::snprintf(text, sizeof text, "%.4f", std::abs(shown) < 5e-5 ? 0.0 : shown);
-    std::printf("  %-26s %14s %s\n", s.name.c_str(), text, angle ? "deg" : s.units.c_str());
+    const std::string text = std::isfinite(shown) ? study::format_quantity(s.name, shown, 4) : "nan";
+    std::printf("  %-26s %14s %s\n", s.name.c_str(), text.c_str(), angle ? "deg" : s.units.c_str());
   }
   std::size_t waypoints = 0;
   for (const std::string& k : ek) waypoints += k == "waypoint";

@@ -15,38 +15,6 @@ namespace towsim::study {
 
 namespace {
 
-std::string format(double v, int decimals) {
-  if (!std::isfinite(v)) return "-";
-  if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0.0;  // rounds to zero: 0.00, not -0.00
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
-  return buf;
-}
-
-// A quantity's value as a table shows it: step counts as integers, the integrator's step sizes in
-// significant digits (a smallest step of 0.001 s is not 0.00), the rest at `decimals`.
-std::string format_quantity(const std::string& name, double v, int decimals) {
-  if (!std::isfinite(v)) return "-";
-  char buf[64];
-  if (name == "steps_accepted" || name == "steps_rejected" || name == "newton_failures") {
-    std::snprintf(buf, sizeof buf, "%.*f", decimals > 2 ? 1 : 0, v);
-    return buf;
-  }
-  if (name == "step_min" || name == "step_max") {
-    std::snprintf(buf, sizeof buf, "%.3g", v);
-    return buf;
-  }
-  return format(v, decimals);
-}
-
-// A CSV cell: full precision, empty for no value.
-std::string csv_number(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 std::string full(double v) {
   char buf[40];
   std::snprintf(buf, sizeof buf, "%.17g", v);

@@ -73,14 +73,6 @@ std::size_t column_ending(const StudyResults& r, const std::vector<std::string>&
 }
 
 
-// A CSV cell: empty for a value there is none of (withheld, failed, not in the study), else full precision.
-std::string cell(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
 }  // namespace
 
 bool is_level(const TrialsQuantity& q) { return std::string(q.quantity).find("_level") != std::string::npos; }
@@ -287,7 +279,7 @@ void write_trials_csv(const StudyResults& r, const std::vector<TrialsCase>& tria
     const DisplayUnit d = display(si_units(q), u);
     const std::string label = q.label;
     // The target's half width: a fraction for a ratio, in the row's units for a difference; empty: none.
-    const std::string target = q.target <= 0 ? "" : q.difference ? cell(d.show(q.target / q.scale)) : cell(q.target);
+    const std::string target = q.target <= 0 ? "" : q.difference ? csv_number(d.show(q.target / q.scale)) : csv_number(q.target);
     for (std::size_t k = 0; k < trials.size(); ++k) {
       const long i = row_of[k];
       const double towsim = towsim_value(r, q, i);
@@ -300,7 +292,7 @@ void write_trials_csv(const StudyResults& r, const std::vector<TrialsCase>& tria
       os << q.quantity << ",\"" << label.substr(3) << "\"," << label.substr(0, 2) << ","
          << (q.difference ? "difference" : "ratio") << "," << d.units << "," << trials[k].number << ","
          << (i < 0 ? "" : std::to_string(r.case_id[i])) << "," << (i < 0 ? "not_in_study" : r.status[i]) << ","
-         << cell(d.show(trial)) << "," << cell(d.show(towsim)) << "," << cell(d.show(simrms)) << "," << target << "\n";
+         << csv_number(d.show(trial)) << "," << csv_number(d.show(towsim)) << "," << csv_number(d.show(simrms)) << "," << target << "\n";
     }
   }
 }

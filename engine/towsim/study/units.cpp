@@ -1,5 +1,7 @@
 #include "towsim/study/units.hpp"
 
+#include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 namespace towsim::study {
@@ -35,6 +37,33 @@ DisplayUnit display(const std::string& si, UnitSystem u) {
   if (si == "s") return {"s", 1.0, 1};
   if (si == "1") return {"1", 1.0, 3};
   return {si, 1.0, 3};
+}
+
+std::string format_fixed(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  if (std::abs(v) < 0.5 * std::pow(10.0, -decimals)) v = 0.0;
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string format_quantity(const std::string& name, double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  if (name == "steps_accepted" || name == "steps_rejected" || name == "newton_failures")
+    std::snprintf(buf, sizeof buf, "%.*f", v == std::round(v) ? 0 : 1, v);
+  else if (name == "step_min" || name == "step_max")
+    std::snprintf(buf, sizeof buf, "%.3g", v);
+  else
+    return format_fixed(v, decimals);
+  return buf;
+}
+
+std::string csv_number(double v) {
+  if (!std::isfinite(v)) return "";
+  char buf[40];
+  std::snprintf(buf, sizeof buf, "%.17g", v);
+  return buf;
 }
 
 }  // namespace towsim::study

@@ -26,4 +26,12 @@ struct DisplayUnit {
 /// How a value stored in `si_units` is shown in the system `u`.
 DisplayUnit display(const std::string& si_units, UnitSystem u);
 
+/// A shown value at `decimals` ("-" for none); one that rounds to zero prints without a sign (0.00).
+std::string format_fixed(double v, int decimals);
+/// A summary quantity's value as tables show it: step counts as integers (a mean of them to 1 decimal),
+/// the integrator's step sizes in 3 significant digits (0.001 s, not 0.00), the rest as format_fixed.
+std::string format_quantity(const std::string& name, double v, int decimals);
+/// A CSV cell: full precision (17 significant digits), empty for no value.
+std::string csv_number(double v);
+
 }  // namespace towsim::study
