@@ -290,7 +290,12 @@ TEST_CASE("a failing case is recorded with its reason and the study goes on", "[
   CHECK_THAT(res.reason[2], Catch::Contains("cannot be reached"));
   CHECK_THAT(res.reason[3], Catch::Contains("deeper than the tow point depth plus the cable scope"));
   const auto f = towsim::io::H5File::open_read((d / "f.h5").string());
-  CHECK(f.read_doubles("/results/failure_time")[1] > 0.0);
+  // Only the run that failed in flight has a failure time; an ok or infeasible case has none (NaN, not 0 s).
+  const auto failure_time = f.read_doubles("/results/failure_time");
+  CHECK(std::isnan(failure_time[0]));
+  CHECK(failure_time[1] > 0.0);
+  CHECK(std::isnan(failure_time[2]));
+  CHECK(std::isnan(failure_time[3]));
   // Histories: the diverged run's row ends in NaN, the successful one's does not; infeasible has none.
   std::vector<std::size_t> dims;
   const auto depth = f.read_doubles("/histories/depth", &dims);

@@ -6,6 +6,7 @@
 // straight tow; NaN for a straight run that failed); "turn" values are extremes over the turn and
 // transition samples from the first turn on (the whole run for a straight tow).
 #pragma once
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,7 +27,7 @@ const std::vector<Quantity>& summary_channels();
 struct CaseSummary {
   std::string status = "ok";  ///< ok | diverged | lost_control | infeasible | error
   std::string reason;
-  double failure_time = 0.0;  ///< [s], 0 unless diverged
+  double failure_time = std::numeric_limits<double>::quiet_NaN();  ///< [s] simulated; NaN unless the run failed
   std::vector<double> values;   ///< summary_quantities(), NaN where not available
   std::vector<double> extrema;  ///< per summary channel: min, t_min, max, t_max
 };
