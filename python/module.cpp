@@ -139,6 +139,8 @@ py::dict study(const std::string& file, const std::string& output, int jobs, con
   if (!allow_large) towsim::study::check_study_limits(towsim::study::estimate_study(s, t), {}, jobs);
   towsim::study::ExecOptions o;
   o.output = output.empty() ? "results/" + s.name + ".h5" : output;
+  if (const std::string problem = towsim::io::output_file_problem(o.output); !problem.empty())
+    throw py::value_error("output: " + problem);  // as towsim study -o refuses it (exit 2)
   towsim::io::make_parent_folder(o.output);  // as towsim study does
   o.jobs = jobs;
   o.resume = resume;

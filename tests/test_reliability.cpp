@@ -178,6 +178,29 @@ TEST_CASE("truncated, empty and foreign case files are re-run by resume", "[stud
   require_same(ref, out);
 }
 
+TEST_CASE("a deleted case file is named by resume (the ledger recorded it), a never-run case is not", "[study][resume][reliability]") {
+  TempDir d("lost");
+  const StudyDef s = load_study(write_study(d, grid("50, 60")));
+  const std::string out = d / "out.h5";
+  REQUIRE(run_study(s, options(out)).complete);
+  const std::string dir = case_dir(out);
+  fs::remove(dir + "/case_00000002.h5");
+  const ExecReport r = run_study(s, options(out, true));
+  REQUIRE(r.complete);
+  CHECK(r.lost == std::vector<std::uint64_t>{2});
+  CHECK(r.ran == 1);
+  // A fresh start (no ledger of case 2) runs it without calling it lost.
+  fs::remove_all(dir);
+  const ExecReport fresh = run_study(s, options(out, true));
+  CHECK(fresh.lost.empty());
+  CHECK(fresh.ran == 4);
+  // The command line says which.
+  fs::remove(dir + "/case_00000001.h5");
+  const Child c = run_towsim({"study", s.file, "-q", "--resume", "-o", out}, d / "log");
+  CHECK(c.code == 0);
+  CHECK_THAT(c.log, Catch::Contains("1 finished case has no case file any more") && Catch::Contains("ran again: 1"));
+}
+
 TEST_CASE("a second writer of the same output fails at once, naming the holder", "[study][lock][reliability]") {
   TempDir d("lock");
   const std::string study = write_study(d, grid("50"));

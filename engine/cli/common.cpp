@@ -86,14 +86,7 @@ std::pair<std::string, double> parse_assignment(const std::string& t, const std:
 }
 
 void check_output(const std::string& path, const std::string& option) {
-  if (path.empty()) throw UsageError(option + ": the output file name is empty");
-  if (path.back() == '/' || fs::is_directory(path))
-    throw UsageError(option + ": '" + path + "' is a directory; give a file name");
-  // A device, FIFO or socket would be replaced by the finished file (outputs are renamed into place).
-  std::error_code ec;
-  const fs::file_status st = fs::symlink_status(path, ec);
-  if (fs::exists(st) && !fs::is_regular_file(st) && !fs::is_symlink(st))
-    throw UsageError(option + ": '" + path + "' exists and is not a regular file; give a file name");
+  if (const std::string problem = io::output_file_problem(path); !problem.empty()) throw UsageError(option + ": " + problem);
 }
 
 void remove_quietly(const std::string& path) {

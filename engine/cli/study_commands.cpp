@@ -216,6 +216,10 @@ int study_command(const StudyArgs& a) {
     std::cerr << "resume: " << r.stale.size() << " finished case" << (r.stale.size() == 1 ? " was" : "s were")
               << " made by a different configuration (the study, its base or the program changed) and ran again: "
               << list_ids(r.stale) << "\n";
+  if (!r.lost.empty())
+    std::cerr << "resume: " << r.lost.size() << " finished case" << (r.lost.size() == 1 ? " has" : "s have")
+              << " no case file any more (written by an earlier run, since deleted) and ran again: " << list_ids(r.lost)
+              << "\n";
   if (!r.invalid.empty())
     std::cerr << "resume: " << r.invalid.size() << " case file" << (r.invalid.size() == 1 ? " was" : "s were")
               << " unreadable or incomplete and ran again: " << list_ids(r.invalid) << " (" << r.invalid_reasons[0]

@@ -142,6 +142,20 @@ try:
     raise AssertionError("no error for jobs=-1")
 except ValueError as e:
     assert "jobs=-1" in str(e), e
+# A FIFO (or a device: /dev/null) named as the output is refused, as towsim study -o refuses it; it was
+# replaced by the study file. The FIFO stays a FIFO.
+fifo = os.path.join(WORK, "pkg-fifo")
+if os.path.lexists(fifo):
+    os.remove(fifo)
+os.mkfifo(fifo)
+try:
+    towsim.study(study, output=fifo, jobs=1)
+    raise AssertionError("no error for a FIFO as the output")
+except ValueError as e:
+    assert "exists and is not a regular file" in str(e), e
+import stat  # noqa: E402
+assert stat.S_ISFIFO(os.lstat(fifo).st_mode) and not os.path.exists(fifo + ".d")
+os.remove(fifo)
 # The default output's folder, or any other, is made as towsim study makes it.
 nested = os.path.join(WORK, "made", "here", "pkg.h5")
 shutil.rmtree(os.path.join(WORK, "made"), ignore_errors=True)

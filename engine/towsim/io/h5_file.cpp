@@ -665,6 +665,16 @@ void make_parent_folder(const std::string& path) {
   }
 }
 
+std::string output_file_problem(const std::string& path) {
+  if (path.empty()) return "the output file name is empty";
+  std::error_code ec;
+  if (path.back() == '/' || std::filesystem::is_directory(path, ec)) return "'" + path + "' is a directory; give a file name";
+  const std::filesystem::file_status st = std::filesystem::symlink_status(path, ec);
+  if (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st) && !std::filesystem::is_symlink(st))
+    return "'" + path + "' exists and is not a regular file; give a file name";
+  return "";
+}
+
 void write_file_checked(const std::string& path, const void* bytes, std::size_t size) {
   const auto fail = [&](const std::string& what, int err) {
     ::unlink(path.c_str());

@@ -33,6 +33,10 @@ void write_file_checked(const std::string& path, const void* bytes, std::size_t 
 /// folder that cannot be made.
 void make_parent_folder(const std::string& path);
 
+/// What is wrong with `path` as the name of an output file, or "" if nothing: empty, a folder, or an
+/// existing device, FIFO or socket, which the finished file would replace (outputs are renamed into place).
+std::string output_file_problem(const std::string& path);
+
 // An open HDF5 file. Object paths are absolute ("/a/b"); a missing leading '/' is accepted and
 // means the same, and "/" is the root group. Closing is weak: objects still open elsewhere (such
 // as a live RowAppender) keep the underlying file open until they are closed too.

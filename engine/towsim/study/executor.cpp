@@ -16,6 +16,7 @@
 #include <fstream>
 #include <iostream>
 #include <mutex>
+#include <set>
 #include <sstream>
 #include <thread>
 
@@ -373,6 +374,22 @@ void prepare_case_dir(const std::string& dir, bool resume) {
     if (e.path().extension() == ".tmp") fs::remove(e.path());
 }
 
+// The cases that the ledger of earlier runs into `dir` records as written (a missing or unreadable ledger
+// records none).
+std::set<std::uint64_t> ledger_written(const std::string& dir) {
+  std::set<std::uint64_t> out;
+  std::ifstream in((fs::path(dir) / "ledger.txt").string());
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream ls(line);
+    std::uint64_t id = 0;
+    std::string status, fingerprint;
+    if (ls >> id >> status >> fingerprint) out.insert(id);
+  }
+  return out;
+}
+
 std::string ledger_header(const StudyDef& s, bool resume) {
   return "# " + io::utc_now() + " pid " + std::to_string(getpid()) + " " + program_id() + " study " + s.file +
          " fingerprint " + study_fingerprint(s) + (resume ? " (resume)" : "") + "\n";
@@ -389,6 +406,10 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   const config::Source base = config::Source::from_file(s.base_path);
   const std::string digest = base_digest(base);
   const std::string dir = case_dir(o.output);
+  // Checked here as well as by each front end (towsim study, towsim.study): a device named as the output
+  // would be replaced by the study file.
+  if (const std::string problem = io::output_file_problem(o.output); !problem.empty())
+    throw io::WriteError("study output: " + problem);
   // One writer per output: a second process fails here, before it touches anything.
   const io::OutputLock lock = io::OutputLock::acquire(o.output, o.command.empty() ? "towsim study " + s.file : o.command);
   prepare_case_dir(dir, o.resume);
@@ -400,9 +421,12 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
     if (static_cast<int>(t.case_id[r] % o.shards) == o.shard - 1) mine.push_back(t.case_id[r]);
   // A finished case is kept only when its file reads back whole and was made by the same configuration
   // (fingerprint); any other file is removed and its case runs again.
+  const std::set<std::uint64_t> written = o.resume ? ledger_written(dir) : std::set<std::uint64_t>{};
   for (std::uint64_t id : mine) {
     const std::string path = case_file(dir, id);
     if (!fs::exists(path)) {  // (the fingerprint costs a configuration: only for files to check)
+      // Written by an earlier run and gone since (deleted, or lost with a disk): named, as a stale file is.
+      if (written.count(id)) rep.lost.push_back(id);
       pending.push_back(id);
       continue;
     }

@@ -61,6 +61,7 @@ struct ExecReport {
   std::string fingerprint;  ///< of the study (program, study text, resolved base configuration)
   std::vector<std::uint64_t> stale;    ///< resume: case files made by another configuration, run again
   std::vector<std::uint64_t> invalid;  ///< resume: case files unreadable or incomplete, run again
+  std::vector<std::uint64_t> lost;     ///< resume: cases the ledger records as written whose files are gone, run again
   std::vector<std::string> invalid_reasons;
   std::vector<CaseFailure> failures;   ///< every case of the run (or shard) not ok, by id (resumed ones too)
 };
