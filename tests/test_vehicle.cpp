@@ -487,6 +487,39 @@ TEST_CASE("docked: the towfish carried on the vehicle is one rigid body, and a v
   CHECK(ss.vehicle.power == Approx(sd.vehicle.power).epsilon(5e-3));
 }
 
+TEST_CASE("the towfish channels of a docked towfish are the vehicle's at its tow point, and NaN for a vehicle alone",
+          "[vehicle][limit][output]") {
+  // Docked: the towfish rides at the vehicle's tow point with the vehicle's axes, so its depth is the
+  // vehicle's plus the rotated offset p = r_tow,vehicle - r_tow,towfish, its speed the vehicle's at that point
+  // (p is within 1 m of the origin and the yaw rate 0 in straight flight: within 1e-9 of the vehicle's), its
+  // roll and pitch the vehicle's. Before, all of them were 0 and the layback was the distance run.
+  const Model d = load("default.yaml", {"end_body.type=docked", "vehicle.guidance.turn=null", "simulation.duration_s=5"});
+  const RunResult r = run_simulation(d, trim(d).x);
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  const Eigen::Vector3d p = d.top.vehicle.tow_point_b - d.bottom.towfish.tow_point_b;
+  const auto &depth = channel(r, "depth"), &rmv_depth = channel(r, "rmv_depth"), &pitch = channel(r, "pitch");
+  const auto &speed = channel(r, "speed_through_water"), &rmv_speed = channel(r, "rmv_speed");
+  const auto &roll = channel(r, "roll"), &rmv_roll = channel(r, "rmv_roll"), &rmv_pitch = channel(r, "rmv_pitch");
+  const auto& layback = channel(r, "layback");
+  for (std::size_t i = 0; i < depth.size(); ++i) {
+    const double th = rmv_pitch[i], ph = rmv_roll[i];
+    CHECK(depth[i] == Approx(rmv_depth[i] - std::sin(th) * p.x() + std::cos(th) * std::sin(ph) * p.y() +
+                             std::cos(th) * std::cos(ph) * p.z()).margin(1e-9));
+    CHECK(speed[i] == Approx(rmv_speed[i]).epsilon(1e-6));
+    CHECK(roll[i] == rmv_roll[i]);
+    CHECK(pitch[i] == rmv_pitch[i]);
+    CHECK(layback[i] < 1.0);
+  }
+  // The vehicle alone tows nothing: no towfish depth, speed, attitude or layback (NaN), and no tension.
+  const Model alone = load("default.yaml", {"end_body=null", "cable=null", "towfish=null", "vehicle.guidance.turn=null",
+                                            "simulation.duration_s=5"});
+  const RunResult a = run_simulation(alone, trim(alone).x);
+  REQUIRE(a.status.code == RunStatus::Code::ok);
+  for (const char* n : {"depth", "speed_through_water", "roll", "pitch", "layback", "end_x"})
+    for (double v : channel(a, n)) CHECK(std::isnan(v));
+  for (double v : channel(a, "tension_top")) CHECK(v == 0.0);
+}
+
 TEST_CASE("a towfish that rolls over is lost_control in the run and in the run file, not ok or diverged",
           "[vehicle][status]") {
   // The default turn rolls the towfish 0.93 deg at most: a limit of 0.5 deg is crossed in the turn.

@@ -1,6 +1,8 @@
 #include "towsim/run/recorder.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 #include <utility>
 
 #include "towsim/coupling/derivative.hpp"
@@ -25,6 +27,32 @@ Recorder::Recorder(const Model& m, TimeHistory& h, SharedLoop* loop)
     : m_(m), h_(h), phases_(m.phases), s_(m), xdot_(m.layout.size), x_(m.layout.size) {
   const bool fish = m.layout.bottom.present();
   const bool veh = m.top.type == CableEnd::Type::vehicle;
+  // Where the towfish channels come from: the towfish's own body; a docked towfish, carried at the
+  // vehicle's tow point with its axes; the cable's last joint (no end body, or a sphere); or nothing at all
+  // (a vehicle alone, untowed: NaN, not the zeros of an end that is not there).
+  enum class End { fish, docked, joint, none };
+  const End end = fish ? End::fish : m.docked ? End::docked : m.cable.link_length.empty() ? End::none : End::joint;
+  const Eigen::Vector3d dock_b = m.docked ? Eigen::Vector3d(m.top.vehicle.tow_point_b - m.bottom.towfish.tow_point_b)
+                                          : Eigen::Vector3d::Zero();
+  const auto end_r = [end, dock_b](const Sample& q) -> Eigen::Vector3d {
+    switch (end) {
+      case End::fish: return q.s.bottom.pose.r_o;
+      case End::docked: return q.s.top.pose.r_o + q.s.top.pose.R * dock_b;
+      case End::joint: return q.s.bottom.r;
+      case End::none: break;
+    }
+    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  };
+  const auto end_v = [end, dock_b](const Sample& q) -> Eigen::Vector3d {
+    const BodyPose& top = q.s.top.pose;
+    switch (end) {
+      case End::fish: return q.s.bottom.pose.R * q.s.bottom.pose.nu.head<3>();
+      case End::docked: return top.R * (top.nu.head<3>() + top.nu.tail<3>().cross(dock_b));
+      case End::joint: return q.s.bottom.v;
+      case End::none: break;
+    }
+    return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+  };
   add("time", "s", [](const Sample& q) { return q.t; });
   add("phase", "1", [](const Sample& q) { return static_cast<double>(q.phase); });
   add("turn", "1", [](const Sample& q) { return static_cast<double>(q.turn); });
@@ -33,20 +61,17 @@ Recorder::Recorder(const Model& m, TimeHistory& h, SharedLoop* loop)
   for (int i = 0; i < 3; ++i)
     add(std::string("tow_") + "xyz"[i], "m", [i](const Sample& q) { return q.s.top.r[i]; });
   for (int i = 0; i < 3; ++i)
-    add(std::string("end_") + "xyz"[i], "m", [i, fish](const Sample& q) { return fish ? q.s.bottom.pose.r_o[i] : q.s.bottom.r[i]; });
-  add("depth", "m", [fish](const Sample& q) { return fish ? q.s.bottom.pose.r_o.z() : q.s.bottom.r.z(); });
-  add("layback", "m", [fish](const Sample& q) {
-    Eigen::Vector3d d = (fish ? q.s.bottom.pose.r_o : q.s.bottom.r) - q.s.top.r;
+    add(std::string("end_") + "xyz"[i], "m", [i, end_r](const Sample& q) { return end_r(q)[i]; });
+  add("depth", "m", [end_r](const Sample& q) { return end_r(q).z(); });
+  add("layback", "m", [end_r](const Sample& q) {
+    Eigen::Vector3d d = end_r(q) - q.s.top.r;
     d.z() = 0.0;
     return d.norm();
   });
   for (int i = 0; i < 3; ++i)
     add(std::string(i == 0 ? "roll" : i == 1 ? "pitch" : "yaw"), "rad",
         [i](const Sample& q) { return q.fish_euler[i]; });
-  add("speed_through_water", "m/s", [fish](const Sample& q) {
-    const Eigen::Vector3d v = fish ? Eigen::Vector3d(q.s.bottom.pose.R * q.s.bottom.pose.nu.head<3>()) : q.s.bottom.v;
-    return (v - q.m.env.current_n).norm();
-  });
+  add("speed_through_water", "m/s", [end_v](const Sample& q) { return (end_v(q) - q.m.env.current_n).norm(); });
   if (fish)
     for (int i = 0; i < m.layout.bottom.surfaces; ++i) {
       const std::string& n = m.bottom.towfish.surfaces[i].name;
@@ -117,9 +142,15 @@ void Recorder::compute(const OutputSpan& span, bool assist) {
     const double drift = link_drift(m_, t, x_);
     const Phase phase = phases_.phase(t, turn_state(m_, t, x_));  // in time order: the tracker has a memory
     calc_derivative(m_, t, x_, s_, xdot_);
-    const Sample q{m_, t, x_, s_, drift, phase, phase == Phase::level ? 0 : phases_.turn_number(),
-                   m_.layout.bottom.present() ? euler_zyx(s_.bottom.pose.R) : none,
-                   m_.top.type == CableEnd::Type::vehicle ? euler_zyx(s_.top.pose.R) : none};
+    // The towfish's attitude: its own, the vehicle's when docked (axes aligned), none without a towfish
+    // (0 at a cable's last joint or sphere, which has no attitude to record; NaN for a vehicle alone).
+    const bool veh = m_.top.type == CableEnd::Type::vehicle;
+    const Eigen::Vector3d fish_euler = m_.layout.bottom.present() ? euler_zyx(s_.bottom.pose.R)
+                                       : m_.docked                ? euler_zyx(s_.top.pose.R)
+                                       : m_.cable.link_length.empty() ? Eigen::Vector3d::Constant(NAN)
+                                                                      : none;
+    const Sample q{m_, t, x_, s_, drift, phase, phase == Phase::level ? 0 : phases_.turn_number(), fish_euler,
+                   veh ? euler_zyx(s_.top.pose.R) : none};
     for (std::size_t c = 0; c < fn_.size(); ++c) h_.columns[c][base + i] = fn_[c](q);
   }
 }
