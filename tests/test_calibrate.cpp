@@ -109,6 +109,38 @@ TEST_CASE("calibrate: the fit recovers the parameters that made the measurements
   CHECK(src.file_of("cable.loading.normal_drag_coeff") == d / "fitted.yaml");
 }
 
+TEST_CASE("calibrate: standard errors are s^2 (J^T J)^-1 whatever the parameters' scales, and none in an unseen direction",
+          "[calibrate]") {
+  // A linear model r = J x with columns of a governor gain (range 2e-4) beside a ballast mass (range 700
+  // kg), derivatives 1e5 and 1e-2 per unit: J^T J's singular values spread over 14 decades. The closed form
+  // s^2 (J^T J)^-1 of this well-posed 3 x 2 problem, by Cramer's rule, is the oracle; it must hold to
+  // 1e-9 relative (double precision on a condition number of 10 in the scaled parameters).
+  Eigen::MatrixXd J(3, 2);
+  J << 1.0e5, 0.01, 2.0e5, -0.02, -1.0e5, 0.03;
+  const double cost = 2.0, s2 = cost / (3 - 2);
+  const double a = J.col(0).squaredNorm(), b = J.col(0).dot(J.col(1)), c = J.col(1).squaredNorm(), det = a * c - b * b;
+  const auto cov = calibrate::parameter_covariance(J, {2e-4, 700.0}, cost);
+  CHECK(cov.std_error[0] == Approx(std::sqrt(s2 * c / det)).epsilon(1e-9));
+  CHECK(cov.std_error[1] == Approx(std::sqrt(s2 * a / det)).epsilon(1e-9));
+  CHECK(cov.correlation(0, 1) == Approx(-b / std::sqrt(a * c)).epsilon(1e-9));
+  CHECK(cov.correlation(1, 0) == Approx(cov.correlation(0, 1)));
+  // The residuals do not see the third parameter: it has no standard error, and the first two keep theirs.
+  // (A fourth residual that sees nothing keeps m - p = 1, so s^2 and J^T J of the first two are as above.)
+  Eigen::MatrixXd J3 = Eigen::MatrixXd::Zero(4, 3);
+  J3.topLeftCorner(3, 2) = J;
+  const auto cov3 = calibrate::parameter_covariance(J3, {2e-4, 700.0, 1.0}, cost);
+  CHECK(cov3.std_error[0] == Approx(cov.std_error[0]).epsilon(1e-9));
+  CHECK(cov3.std_error[1] == Approx(cov.std_error[1]).epsilon(1e-9));
+  CHECK(std::isnan(cov3.std_error[2]));
+  CHECK(std::isnan(cov3.correlation(0, 2)));
+  // Two parameters that only act together (equal columns in the scaled units) are not identified apart.
+  Eigen::MatrixXd Jd(3, 2);
+  Jd << 1.0, 2.0, 2.0, 4.0, 3.0, 6.0;
+  const auto covd = calibrate::parameter_covariance(Jd, {2.0, 1.0}, cost);
+  CHECK(std::isnan(covd.std_error[0]));
+  CHECK(std::isnan(covd.std_error[1]));
+}
+
 TEST_CASE("calibrate: with acceptance bands, the least sum of squares that keeps every case inside them",
           "[calibrate]") {
   // Measurements from the model at cable drag 0.45 and RMV drag 0.25, but case 1's tension 2 % higher: the

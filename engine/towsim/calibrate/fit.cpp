@@ -77,7 +77,7 @@ struct Banded {
     const std::vector<double> x = unscale(*def, u);
     last_cost = cost_of(cal->evaluate(x, *cases, nullptr, &last_bands));
     last_u.assign(u, u + p);
-    if (worst_violation(last_bands) <= 0.0 && last_cost < best) {
+    if (worst_violation(last_bands, kBandSafety) <= 0.0 && last_cost < best) {
       best = last_cost;
       best_x = x;
     }
@@ -99,7 +99,7 @@ void banded_constraints(unsigned m, double* g, unsigned, const double* u, double
   auto* o = static_cast<Banded*>(data);
   try {
     o->at(u);
-    for (unsigned i = 0; i < m; ++i) g[i] = o->last_bands[i].violation();
+    for (unsigned i = 0; i < m; ++i) g[i] = o->last_bands[i].violation() + kBandSafety * o->last_bands[i].within;
   } catch (...) {
     o->error = std::current_exception();
     for (unsigned i = 0; i < m; ++i) g[i] = HUGE_VAL;
@@ -122,9 +122,9 @@ const char* stop_text(nlopt_result r) {
 
 }  // namespace
 
-double worst_violation(const std::vector<BandValue>& bands) {
+double worst_violation(const std::vector<BandValue>& bands, double safety) {
   double w = -INFINITY;
-  for (const BandValue& b : bands) w = std::max(w, b.violation());
+  for (const BandValue& b : bands) w = std::max(w, b.violation() + safety * b.within);
   return w;
 }
 
@@ -251,6 +251,49 @@ std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const s
   return out;
 }
 
+std::vector<double> parameter_ranges(const CalibrationDef& d) {
+  std::vector<double> r;
+  for (const Parameter& q : d.parameters) r.push_back(q.upper - q.lower);
+  return r;
+}
+
+ParameterCovariance parameter_covariance(const Eigen::MatrixXd& J, const std::vector<double>& ranges, double cost) {
+  const Eigen::Index m = J.rows(), p = J.cols();
+  Eigen::VectorXd range(p);
+  for (Eigen::Index j = 0; j < p; ++j) range(j) = ranges[static_cast<std::size_t>(j)];
+  // The SVD of J over the parameters as scaled to [0, 1], whose columns are comparable, not of J^T J in
+  // the parameters' own units: with a gain of range 1e-4 beside a mass of range 700 kg, J^T J's singular
+  // values spread over 14 decades, and a cut relative to the largest dropped the mass's direction, giving
+  // it a standard error of 5e-5 kg (towsim calibrate, 2026-12-25) instead of tens of kg.
+  const Eigen::MatrixXd Ju = J * range.asDiagonal();
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(Ju, Eigen::ComputeFullV);
+  const Eigen::VectorXd sv = svd.singularValues();
+  const Eigen::MatrixXd& V = svd.matrixV();
+  const double cut = 1e-8 * (sv.size() ? sv(0) : 0.0);
+  const double s2 = m > p ? cost / static_cast<double>(m - p) : 1.0;
+  Eigen::MatrixXd cov_u = Eigen::MatrixXd::Zero(p, p);
+  std::vector<bool> identified(static_cast<std::size_t>(p), true);
+  for (Eigen::Index k = 0; k < p; ++k) {
+    const bool kept = k < sv.size() && sv(k) > cut;
+    if (kept) cov_u += (s2 / (sv(k) * sv(k))) * V.col(k) * V.col(k).transpose();
+    // A direction the residuals do not see leaves every parameter in it without a standard error (a
+    // pseudo-inverse would give it none of the variance, as if it were known exactly).
+    for (Eigen::Index j = 0; j < p && !kept; ++j)
+      if (std::abs(V(j, k)) > 1e-6) identified[static_cast<std::size_t>(j)] = false;
+  }
+  ParameterCovariance c;
+  c.std_error.assign(static_cast<std::size_t>(p), NAN);
+  c.correlation = Eigen::MatrixXd::Constant(p, p, NAN);
+  for (Eigen::Index j = 0; j < p; ++j)
+    if (identified[static_cast<std::size_t>(j)] && cov_u(j, j) > 0)
+      c.std_error[static_cast<std::size_t>(j)] = range(j) * std::sqrt(cov_u(j, j));
+  for (Eigen::Index a = 0; a < p; ++a)
+    for (Eigen::Index b = 0; b < p; ++b)
+      if (std::isfinite(c.std_error[static_cast<std::size_t>(a)]) && std::isfinite(c.std_error[static_cast<std::size_t>(b)]))
+        c.correlation(a, b) = cov_u(a, b) / std::sqrt(cov_u(a, a) * cov_u(b, b));
+  return c;
+}
+
 Eigen::MatrixXd Calibrator::jacobian(const std::vector<double>& x, const std::vector<int>& cases, std::size_t m) {
   const std::size_t p = x.size();
   Eigen::MatrixXd J(m, p);
@@ -297,7 +340,7 @@ FitResult Calibrator::fit(const std::vector<int>& cases, const std::vector<doubl
   f.x = o.best_x;  // the best evaluated point (BOBYQA returns it too; this also covers a stop by error)
   f.after = evaluate(f.x, cases, &f.checks, def_.bands.empty() ? nullptr : &f.bands);
   if (!def_.bands.empty()) {
-    if (worst_violation(f.bands) <= 0.0) {
+    if (worst_violation(f.bands, kBandSafety) <= 0.0) {
       f.band_stop = "the least-squares optimum keeps every case in its bands";
     } else if (fit_in_bands(cases, f.x, max_evaluations, f.band_stop)) {
       f.after = evaluate(f.x, cases, &f.checks, &f.bands);
@@ -316,23 +359,9 @@ FitResult Calibrator::fit(const std::vector<int>& cases, const std::vector<doubl
   if (uncertainty) {
     const std::size_t m = f.after.size();
     const Eigen::MatrixXd J = jacobian(f.x, cases, m);
-    const Eigen::MatrixXd JtJ = J.transpose() * J;
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(JtJ, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    const Eigen::VectorXd sv = svd.singularValues();
-    Eigen::VectorXd inv = Eigen::VectorXd::Zero(static_cast<Eigen::Index>(p));
-    const double cut = 1e-10 * (sv.size() ? sv(0) : 0.0);
-    for (Eigen::Index k = 0; k < sv.size(); ++k) inv(k) = sv(k) > cut ? 1.0 / sv(k) : 0.0;
-    const double s2 = m > p ? f.cost / static_cast<double>(m - p) : 1.0;
-    const Eigen::MatrixXd cov = s2 * svd.matrixV() * inv.asDiagonal() * svd.matrixU().transpose();
-    for (std::size_t j = 0; j < p; ++j) {
-      const double var = cov(static_cast<Eigen::Index>(j), static_cast<Eigen::Index>(j));
-      // A parameter the residuals do not depend on (a zero Jacobian column) is not identified.
-      f.std_error[j] = J.col(static_cast<Eigen::Index>(j)).norm() > 0 && var > 0 ? std::sqrt(var) : NAN;
-    }
-    for (std::size_t a = 0; a < p; ++a)
-      for (std::size_t b = 0; b < p; ++b)
-        f.correlation(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) =
-            cov(static_cast<Eigen::Index>(a), static_cast<Eigen::Index>(b)) / (f.std_error[a] * f.std_error[b]);
+    const ParameterCovariance c = parameter_covariance(J, parameter_ranges(def_), f.cost);
+    f.std_error = c.std_error;
+    f.correlation = c.correlation;
   }
   f.evaluations = evaluations_ - evaluations_at_start;
   return f;

@@ -73,6 +73,18 @@ struct LeaveOneOut {
   std::vector<BandValue> bands;  ///< the left-out case's deviations in the bands, as predicted (empty without bands)
 };
 
+/// Standard errors and correlation of fitted parameters from the Jacobian of the residuals J [m x p] in
+/// the parameters' units, at a fit of sum of squares `cost`: the covariance s^2 (J^T J)^-1 with
+/// s^2 = cost / (m - p), computed over the parameters scaled by their `ranges` (upper - lower). A
+/// parameter in a direction the residuals do not see (singular value below 1e-8 of the largest) has no
+/// standard error (NaN), nor correlations.
+struct ParameterCovariance {
+  std::vector<double> std_error;
+  Eigen::MatrixXd correlation;
+};
+ParameterCovariance parameter_covariance(const Eigen::MatrixXd& J, const std::vector<double>& ranges, double cost);
+std::vector<double> parameter_ranges(const CalibrationDef& d);
+
 class Calibrator {
  public:
   /// Work files go to `work_dir` (removed and made again); `jobs` as for towsim study.
@@ -108,8 +120,14 @@ class Calibrator {
   bool fit_in_bands(const std::vector<int>& cases, std::vector<double>& x, int max_evaluations, std::string& stop);
 };
 
-/// The largest violation over `bands` (<= 0: all inside).
-double worst_violation(const std::vector<BandValue>& bands);
+/// The largest violation over `bands` (<= 0: all inside), each band narrowed by `safety` of its width.
+double worst_violation(const std::vector<BandValue>& bands, double safety = 0.0);
+
+/// How far inside its bands (as a fraction of each band's width) the banded fit keeps every case: the
+/// least sum of squares within the bands lies on an edge, and the calibration file's six significant
+/// digits move a case by up to about 1e-6 of its value, which put case 1's level towfish speed at 1.050002
+/// with a 5 % band (2026-12-25). 1e-4 of a 5 % band is 5e-6.
+constexpr double kBandSafety = 1e-4;
 
 /// Sum of squared residuals.
 double cost_of(const std::vector<Residual>& r);
