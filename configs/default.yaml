@@ -3,8 +3,8 @@
 # cable; a steady tow, then one 250 m diameter turn to starboard. The prescribed tow point (the infinitely
 # large tow vehicle) stays a choice: configs/prescribed.yaml. The parameters fitted to the sea trials
 # (cable drag, RMV drag, propeller pitch ratio, depth-loop gain and ballast, with the depth loop's integral
-# off) come from the calibration file; without that line the estimates of the part files apply
-# (docs/calibration.md).
+# off, and the rpm governor's integral) come from the calibration file; without that line the estimates of
+# the part files apply (docs/calibration.md).
 name: default-coupled-turn
 calibration: calibration/trials-1998.yaml
 top_end: {type: vehicle}

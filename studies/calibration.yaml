@@ -25,6 +25,12 @@ parameters:
   # (mass at the fixed CG; the trials' ballast was set by hand and not logged) where it floats under none.
   - {key: vehicle.control.depth.kp, initial: 0.4, lower: 0.05, upper: 2.0}
   - {key: vehicle.mass.fixed_mass_kg, initial: 4650, lower: 4300, upper: 5000}
+  # The rpm governor's integral gain. The trials' engine ran faster in the turns than its set point, by 7
+  # to 122 rpm, as the tow load fell (all but the power-limited case 10), and held the set point in level
+  # flight: an integral slow beside the turn's minute-long load change, as a governor with droop whose
+  # speed an operator trims by hand would be. The estimate's integral time (kp / ki = 1 s) held the set point
+  # within 2 rpm through every turn. Pinned by the turn-maximum rpm alone (below); kp stays at its estimate.
+  - {key: vehicle.propulsion.governor.ki_per_rpm_s, initial: 0.00005, lower: 0.000001, upper: 0.0002}
 # Settings the fit is made with and that the calibration file carries: the depth loop without integral,
 # and the equivalent screw of the contra-rotating pair with the pair's blade area. Two rotors of the
 # estimate's B4-70 hold about 1.4 times the disc's area in blades; the B-series ends at 1.05. Fitted free,
@@ -32,14 +38,17 @@ parameters:
 fixed:
   - {key: vehicle.control.depth.ki, value: 0}
   - {key: vehicle.propulsion.propeller.wageningen_b.area_ratio, value: 1.05}
-# Level flight only: the steady tow is what these parameters set. The turn extremes (minimum tension and
-# towfish speed, RMV roll) are left out of the fit and checked as predictions (docs/calibration.md).
-# sigma: the trials scatter of a level value (about 3 % in tension, speed and RMV depth, 1 % in rpm).
+# Level flight, which the first five parameters set, and the turn-maximum rpm, which only the governor's
+# integral sets (the level rpm is its set point at any integral). The other turn extremes (minimum tension
+# and towfish speed, RMV depth, pitch and roll) are left out of the fit and checked as predictions
+# (docs/calibration.md). sigma: the trials scatter of a level value (about 3 % in tension, speed and RMV
+# depth, 1 % in rpm), and 1 % for the turn-maximum rpm.
 targets:
   - {quantity: tension_top_level, sigma: 0.03}
   - {quantity: speed_level, sigma: 0.03}
   - {quantity: rpm_level, sigma: 0.01}
   - {quantity: rmv_depth_level, sigma: 0.03}
+  - {quantity: rpm_turn_max, sigma: 0.01}
 # The level targets' acceptance bands: every published case within 5 % in tension and towfish speed and
 # 1.5 % in rpm. The least-squares optimum missed two of them by 0.2 and 0.4 % (case 6's tension, case 1's
 # speed), where values within one standard error of it keep all eight cases inside; the fit then takes the
@@ -48,4 +57,5 @@ bands:
   - {quantity: tension_top_level, within: 0.05}
   - {quantity: speed_level, within: 0.05}
   - {quantity: rpm_level, within: 0.015}
-optimizer: {max_evaluations: 100, xtol_rel: 2e-3}
+# Six parameters: BOBYQA stops short at 100 evaluations (the same fit, but not converged).
+optimizer: {max_evaluations: 200, xtol_rel: 2e-3}

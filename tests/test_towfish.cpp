@@ -223,8 +223,22 @@ TEST_CASE("trim reports a depth set point it cannot reach", "[towfish][trim]") {
   } catch (const TrimError& e) {
     const std::string msg = e.what();
     CHECK(msg.find("240.00 m cannot be reached") != std::string::npos);
-    // From the surface (full up-lift would hold it above the water, which the model does not represent).
-    CHECK(msg.find("the wing holds the towfish between the surface and 136.90 m") != std::string::npos);
+    // From the surface (full up-lift would hold it above the water, which the model does not represent)
+    // to the reach it names, which is the reach: 3 m shallower is held, 1 m deeper cannot be trimmed, and a
+    // set point just past it that trims (the loop's rounded corner leaves a steady error) stays above it.
+    const std::string says = "the wing holds the towfish between the surface and ";
+    const std::size_t at = msg.find(says);
+    REQUIRE(at != std::string::npos);
+    const double reach = std::stod(msg.substr(at + says.size()));
+    CHECK(reach > 100.0);
+    CHECK(reach < 240.0);
+    const auto with_depth = [&](double z) { return load("prescribed.yaml", {"towfish.control.depth_setpoint_m=" + std::to_string(z)}); };
+    CHECK(trim(with_depth(reach - 3.0)).depth == Approx(reach - 3.0).margin(0.05));
+    CHECK_THROWS_AS(trim(with_depth(reach + 1.0)), TrimError);
+    try {
+      CHECK(trim(with_depth(reach + 0.1)).depth <= reach + 0.01);
+    } catch (const TrimError&) {
+    }
   }
   // A stall angle past which the fins saturate at full wing: trim searches only the balanced wing range.
   const Model stall = load("prescribed.yaml", {"towfish.wing.stall_angle_deg=14.5"});

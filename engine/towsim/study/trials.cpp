@@ -228,6 +228,10 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
   if (!targets.empty()) os << "\nTargets on the published cases (every case within the band):" << targets << "\n";
   os << "Mean absolute error below SIMRMS's: level " << mae_level << " of " << n_level << " quantities, turn " << mae_turn
      << " of " << n_turn << "\n";
+  // What the errors measure: some columns are held by a controller, others may be fitted to these cases.
+  os << "  (level rpm, RMV pitch and RMV roll are held at their set points by the governor and the attitude loops:\n"
+        "   their errors measure the set points against what the trials flew, not a prediction; a calibrated\n"
+        "   base fits some quantities to these same cases, which `towsim calibrate` names, with its leave-one-out)\n";
   os << "\nPower limited (largest fraction of the run with the rack saturated below the set point):";
   const auto pl = r.q.find("power_limited_fraction");
   for (std::size_t k = 0; k < trials.size(); ++k) {
