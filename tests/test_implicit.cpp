@@ -634,7 +634,8 @@ TEST_CASE("esdirk3's kept Jacobian follows each stage's heading on a long couple
 // 1e-4 s (50 times the old collapse's).
 TEST_CASE("esdirk3 keeps its steps where the towfish's fins sit at their stops and rate limits", "[implicit][actuator]") {
   for (const char* drag : {"", "cable.loading.normal_drag_coeff=0.60", "cable.loading.normal_drag_coeff=0.66"}) {
-    std::vector<std::string> sets{"tow_point.speed_kn=16", "tow_point.turn.diameter_m=50", "simulation.duration_s=120"};
+    std::vector<std::string> sets{"tow_point.speed_kn=16", "tow_point.turn.diameter_m=50", "simulation.duration_s=120",
+                                  "towfish.control.gain_schedule=null"};
     if (*drag) sets.push_back(drag);
     const Model m = load("prescribed.yaml", sets);
     const RunResult r = run_simulation(m, initial_state(m));

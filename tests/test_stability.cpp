@@ -9,6 +9,7 @@
 #include "towsim/coupling/derivative.hpp"
 #include "towsim/coupling/scratch.hpp"
 #include "towsim/model/number_text.hpp"
+#include "towsim/physics/towfish_control.hpp"
 #include "towsim/run/run.hpp"
 #include "towsim/run/summary.hpp"
 #include "towsim/run/stability.hpp"
@@ -20,9 +21,11 @@ using towsim::test::load;
 
 namespace {
 
-// The Aurora behind a prescribed tow point in a straight tow: its fin loops are stable at 10 kn and
-// unstable from 12 kn (the fins' lift grows as U^2 and no gain is scheduled with speed).
+// The Aurora behind a prescribed tow point in a straight tow, its fin loops without their gain schedule:
+// stable at 10 kn and unstable from 12 kn (the fins' lift grows as U^2). These tests use that instability
+// as their oracle; the shipped, scheduled loops are stable at any speed (the test below).
 Model straight_tow(double speed_kn, std::vector<std::string> more = {}) {
+  more.push_back("towfish.control.gain_schedule=null");
   more.push_back("tow_point.motion=straight");
   more.push_back("tow_point.speed_kn=" + std::to_string(speed_kn));
   return load("prescribed.yaml", more);
@@ -178,6 +181,34 @@ TEST_CASE("the shipped default runs start from stable trims", "[stability]") {
   }
 }
 
+TEST_CASE("the fin loops' gain schedule keeps the towfish stable at any tow speed, and is 1 up to its speed",
+          "[stability][control]") {
+  // The factor: 1 up to the schedule speed (max_factor 1: never above the gains' design values), then
+  // (u0 / u)^2 (the fins' moment per unit of error held at its value at u0), continuous through u0.
+  const Model shipped = load("prescribed.yaml");
+  const TowfishControl& c = shipped.bottom.towfish.control;
+  REQUIRE(c.schedule_speed == Approx(5.14));
+  for (double u : {0.5, 3.0, 5.0}) CHECK(fin_gain_factor(c, u) == 1.0);
+  for (double u : {6.0, 8.0, 12.0}) CHECK(fin_gain_factor(c, u) == Approx(std::pow(5.14 / u, 2)).epsilon(1e-12));
+  CHECK(std::abs(fin_gain_factor(c, 5.14 * (1 + 1e-9)) - fin_gain_factor(c, 5.14 * (1 - 1e-9))) < 1e-6);
+  // The linear analysis of the trimmed straight tow (oracle of the test above: the unscheduled loops are
+  // unstable from 12 kn, a roll limit cycle of 12 deg peak to peak at 14.4 kn): with the schedule, no mode
+  // grows from 8 to 24 kn, and each trim is an equilibrium of the scheduled loops (|x_dot| of the towfish's
+  // velocity block below 1e-6 of the speed, as for any trim).
+  for (double kn : {8.0, 12.0, 14.4, 16.0, 20.0, 24.0}) {
+    const Model m = load("prescribed.yaml", {"tow_point.motion=straight", "tow_point.speed_kn=" + std::to_string(kn)});
+    const Eigen::VectorXd x0 = initial_state(m);
+    const StabilityReport r = linear_stability(m, 0.0, x0);
+    INFO(kn << " kn: " << r.text());
+    CHECK(r.computed);
+    CHECK(r.unstable.empty());
+    Scratch s(m);
+    Eigen::VectorXd xd(m.layout.size);
+    calc_derivative(m, 0.0, x0, s, xd);
+    CHECK(xd.segment<6>(m.layout.bottom.pose + 7).norm() < 1e-6 * kn * 0.5144);
+  }
+}
+
 // A cable between point ends is not analysed (no control loop to grow; a long bare cable under RK4 would
 // build a Newton matrix only for this): the report says why, its growth rate is NaN, and a run keeps its
 // step bound.
@@ -212,7 +243,7 @@ TEST_CASE("towsim check names an unstable trim and counts the steps that resolve
   // 8 773 steps): it now trims, finds the mode and counts duration_s / the resolving step (about 0.07 s).
   // The expected step and count come from the same analysis run here, so that a recalibration, which moves
   // the mode's growth rate, does not move the test.
-  const Model m = load("prescribed.yaml", {"tow_point.speed_kn=16", "tow_point.turn.diameter_m=50"});
+  const Model m = load("prescribed.yaml", {"tow_point.speed_kn=16", "tow_point.turn.diameter_m=50", "towfish.control.gain_schedule=null"});
   const StabilityReport rep = linear_stability(m, 0.0, initial_state(m));
   REQUIRE(!rep.unstable.empty());
   const double h = rep.step_bound(m.sim.max_step);
@@ -222,7 +253,8 @@ TEST_CASE("towsim check names an unstable trim and counts the steps that resolve
   char held[32];
   std::snprintf(held, sizeof held, "estimate %.3g steps", m.sim.duration / h);
   const auto r = towsim::test::towsim_cli(std::string("check ") + TOWSIM_CONFIG_DIR +
-                                          "/prescribed.yaml --set tow_point.speed_kn=16 --set tow_point.turn.diameter_m=50");
+                                          "/prescribed.yaml --set tow_point.speed_kn=16 --set tow_point.turn.diameter_m=50"
+                                          " --set towfish.control.gain_schedule=null");
   INFO(r.out);
   CHECK(r.code == 0);
   CHECK_THAT(r.out, Catch::Contains("initial state: unstable mode in towfish") &&

@@ -56,3 +56,6 @@ control:
   pitch: {kp: 2.0, ki: 0.5, kd: 0.5, integrator_limit_deg: 20}
   roll: {kp: 1.5, ki: 0.3, kd: 0.5, integrator_limit_deg: 20}
   yaw: {kp: 2.0, kd: 0.5}
+  # The fin loops' gains are for 10 kn; above it their P and D terms scale with (5.14 m/s / u)^2
+  # (aurora.md, "Gain schedule"): unscheduled, the roll loop rang in a limit cycle from about 7 m/s.
+  gain_schedule: {speed_m_s: 5.14, max_factor: 1}

@@ -81,6 +81,12 @@ void read_towfish(Section s, Towfish& f, const Environment& env) {
   f.control.pitch = read_pid(c.sub("pitch"));
   f.control.roll = read_pid(c.sub("roll"));
   f.control.yaw = c.has("yaw") ? read_pid(c.sub("yaw")) : Pid{};
+  if (c.has("gain_schedule")) {
+    Section g = c.sub("gain_schedule");
+    f.control.schedule_speed = g.number("speed_m_s", Limits::positive());
+    f.control.schedule_max = g.number("max_factor", 4.0, Limits::closed(1.0, 100.0));
+    g.finish();
+  }
   c.finish();
   s.finish();
 

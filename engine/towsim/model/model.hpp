@@ -51,6 +51,12 @@ struct TowfishControl {
   Pid roll;   ///< -> tail fins, roll channel
   Pid yaw;    ///< sideslip hold -> tail fins, yaw channel (kp on beta, kd on r)
   bool enabled = true;
+  /// Gain schedule of the fin loops (pitch, roll, yaw): their proportional and derivative terms scaled by
+  /// (schedule_speed / u)^2, u the speed through the water, with the factor's top corner rounded at
+  /// schedule_max (pid.hpp, soft_limit), so that a fin's moment per unit of error stays what it is at
+  /// schedule_speed. 0: no schedule. The integrals and the depth loop are not scheduled.
+  double schedule_speed = 0.0;  ///< [m/s]
+  double schedule_max = 4.0;
 };
 
 /// Rigid towfish (Aurora class). Body origin at the centre of buoyancy.

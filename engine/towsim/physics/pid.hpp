@@ -49,6 +49,15 @@ inline double soft_limit_inverse(double y, double limit) {
   return limit + w - 2.0 * std::sqrt(w * std::max(0.0, limit - y));
 }
 
+/// The loop with its proportional and derivative gains scaled by `factor` (a gain schedule; the integral
+/// and its limit unchanged).
+inline Pid scheduled(const Pid& k, double factor) {
+  Pid s = k;
+  s.kp *= factor;
+  s.kd *= factor;
+  return s;
+}
+
 /// The integral term within the loop's limit.
 inline double held_term(const Pid& k, double term) { return soft_limit(term, k.integrator_limit); }
 

@@ -19,16 +19,26 @@ ControlMeasurement measure_towfish(const Towfish&, const Eigen::Vector3d& r_n, c
   m.pitch = euler.y();
   m.sideslip = std::atan2(v_r.y(), std::max(std::abs(v_r.x()), 1e-6));
   m.rates = nu.tail<3>();
+  m.speed = v_r.norm();
   return m;
+}
+
+double fin_gain_factor(const TowfishControl& c, double u) {
+  if (!(c.schedule_speed > 0.0)) return 1.0;
+  // (u0 / u)^2 grows without bound as the towfish stops; its corner at the cap is rounded (continuous slope
+  // for the implicit steps' Newton iteration), and a speed below 1 mm/s counts as that.
+  const double r = c.schedule_speed / std::max(u, 1e-3);
+  return soft_limit(r * r, c.schedule_max);
 }
 
 
 ControlOutput towfish_control(const TowfishControl& c, const ControlMeasurement& m, const double* I) {
   ControlOutput out;
+  const double g = fin_gain_factor(c, m.speed);
   out.wing = pid_loop(c.depth, c.depth_setpoint - m.depth, m.depth_rate, I[0], out.d_integral[0]);
-  out.channel[1] = pid_loop(c.pitch, c.pitch_setpoint - m.pitch, m.rates.y(), I[1], out.d_integral[1]);
-  out.channel[0] = pid_loop(c.roll, c.roll_setpoint - m.roll, m.rates.x(), I[2], out.d_integral[2]);
-  out.channel[2] = pid_loop(c.yaw, m.sideslip, m.rates.z(), I[3], out.d_integral[3]);
+  out.channel[1] = pid_loop(scheduled(c.pitch, g), c.pitch_setpoint - m.pitch, m.rates.y(), I[1], out.d_integral[1]);
+  out.channel[0] = pid_loop(scheduled(c.roll, g), c.roll_setpoint - m.roll, m.rates.x(), I[2], out.d_integral[2]);
+  out.channel[2] = pid_loop(scheduled(c.yaw, g), m.sideslip, m.rates.z(), I[3], out.d_integral[3]);
   if (!c.enabled) {
     out.wing = c.depth.feed_forward;
     out.channel = Eigen::Vector3d(c.roll.feed_forward, c.pitch.feed_forward, c.yaw.feed_forward);

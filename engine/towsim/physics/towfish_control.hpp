@@ -14,6 +14,7 @@ struct ControlMeasurement {
   double depth, depth_rate;        ///< NED z of the origin [m], dz/dt [m/s]
   double roll, pitch, sideslip;    ///< [rad]
   Eigen::Vector3d rates;           ///< p, q, r [rad/s]
+  double speed;                    ///< through the water [m/s]
 };
 
 struct ControlOutput {
@@ -26,5 +27,8 @@ ControlMeasurement measure_towfish(const Towfish& f, const Eigen::Vector3d& r_n,
                                    const Vec6& nu, const Eigen::Vector3d& current_n);
 
 ControlOutput towfish_control(const TowfishControl& c, const ControlMeasurement& m, const double* integrals);
+
+/// The fin loops' gain factor at speed u through the water (TowfishControl::schedule_speed; 1 without one).
+double fin_gain_factor(const TowfishControl& c, double u);
 
 }  // namespace towsim

@@ -10,6 +10,7 @@
 #include "towsim/trim/format.hpp"
 #include "towsim/trim/hold_warning.hpp"
 #include "towsim/physics/tow_point.hpp"
+#include "towsim/physics/towfish_control.hpp"
 #include "towsim/physics/towfish_loads.hpp"
 
 namespace towsim {
@@ -146,8 +147,13 @@ struct FishTrim {
 // error a loop leaves when its integral cannot hold the command alone (no integral, or within its limit's
 // rounded corner; physics/pid.hpp), so that the trim is an equilibrium of the dynamics there too.
 double steady_depth(const Towfish& f, double wing) { return held_at(f.control.depth_setpoint, f.control.depth, wing); }
-double steady_pitch(const Towfish& f, double pitch_cmd) {
-  return held_at(f.control.pitch_setpoint, f.control.pitch, pitch_cmd);
+// The pitch loop as it acts in the steady tow: its gains scheduled at the towfish's speed through the water.
+Pid trim_pitch_loop(const Model& m, const Plane& p) {
+  const TowfishControl& c = m.bottom.towfish.control;
+  return scheduled(c.pitch, fin_gain_factor(c, (p.V - m.env.current_n).norm()));
+}
+double steady_pitch(const Towfish& f, const Pid& pitch_loop, double pitch_cmd) {
+  return held_at(f.control.pitch_setpoint, pitch_loop, pitch_cmd);
 }
 
 FishTrim fish_loads(const Model& m, const Plane& p, double wing, double pitch_cmd) {
@@ -155,7 +161,8 @@ FishTrim fish_loads(const Model& m, const Plane& p, double wing, double pitch_cm
   FishTrim ft;
   const double heading = std::atan2(-p.trail.y(), -p.trail.x());
   const double yaw = (m.env.current_n - p.V).head<2>().norm() > 1e-9 ? heading : m.tow.heading;
-  ft.R = quat_from_euler(f.control.roll_setpoint, steady_pitch(f, pitch_cmd), yaw).toRotationMatrix();
+  const double pitch = steady_pitch(f, trim_pitch_loop(m, p), pitch_cmd);
+  ft.R = quat_from_euler(f.control.roll_setpoint, pitch, yaw).toRotationMatrix();
   ft.nu.setZero();
   ft.nu.head<3>() = ft.R.transpose() * p.V;
   ft.defl.assign(f.surfaces.size(), 0.0);
@@ -299,10 +306,11 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
     place_joints(m, cab.e, r0, p.V, ss.x);
     place_towfish(m, ft.R, r0 + cab.end_offset, ft.nu, ft.defl, ss.x);
     const int c = m.layout.bottom.control;
-    const double depth = steady_depth(f, wing), pitch = steady_pitch(f, pitch_cmd);
+    const Pid pitch_loop = trim_pitch_loop(m, p);
+    const double depth = steady_depth(f, wing), pitch = steady_pitch(f, pitch_loop, pitch_cmd);
     ss.x[c + 0] = integral_for(f.control.depth, wing, ss.warning, "depth",
                                "depth " + fmt(depth) + " m (set point " + fmt(z_ref) + ")");
-    ss.x[c + 1] = integral_for(f.control.pitch, pitch_cmd, ss.warning, "pitch",
+    ss.x[c + 1] = integral_for(pitch_loop, pitch_cmd, ss.warning, "pitch",
                                "pitch " + fmt(pitch * 180.0 / kPi) + " deg (set point " +
                                    fmt(f.control.pitch_setpoint * 180.0 / kPi) + ")");
     ss.wing = wing;
