@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <tuple>
@@ -518,6 +519,32 @@ TEST_CASE("the towfish channels of a docked towfish are the vehicle's at its tow
   for (const char* n : {"depth", "speed_through_water", "roll", "pitch", "layback", "end_x"})
     for (double v : channel(a, n)) CHECK(std::isnan(v));
   for (double v : channel(a, "tension_top")) CHECK(v == 0.0);
+}
+
+TEST_CASE("the smallest link tension is recorded signed, and a cable in compression is warned of", "[vehicle][output]") {
+  // Oracle: the channel at t = 0 is the smallest of the link tensions of the derivative at the trim.
+  const Model m = load("default.yaml", {"vehicle.guidance.turn=null", "simulation.duration_s=2"});
+  const Eigen::VectorXd x0 = trim(m).x;
+  Scratch s(m);
+  Eigen::VectorXd xd(m.layout.size);
+  calc_derivative(m, 0.0, x0, s, xd);
+  const double lowest = *std::min_element(s.tension.begin(), s.tension.begin() + m.layout.links);
+  const RunResult r = run_simulation(m, x0);
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  const auto& c = channel(r, "tension_link_min");
+  CHECK(c.front() == Approx(lowest).epsilon(1e-9));
+  CHECK(c.front() > 0.0);  // a steady tow: every link in tension
+  // The default tow on a 100 m circle: the towfish nearly stops as it cuts inside, the cable's weight and
+  // inertia push its lower links, and the rigid links carry compression (-1 084 N at 118.5 s, measured
+  // 2026-12-25) where a real cable would go slack. `towsim run` says so.
+  const auto cli = towsim::test::towsim_cli(std::string("run ") + TOWSIM_CONFIG_DIR +
+                                            "/default.yaml --set vehicle.guidance.turn.diameter_m=100 -o " +
+                                            (std::filesystem::temp_directory_path() / "towsim-compression.h5").string());
+  INFO(cli.out);
+  CHECK_THAT(cli.out, Catch::Contains("warning: the cable went into compression (smallest link tension -"));
+  const auto calm = towsim::test::towsim_cli(std::string("run ") + TOWSIM_CONFIG_DIR + "/default.yaml -o " +
+                                             (std::filesystem::temp_directory_path() / "towsim-no-compression.h5").string());
+  CHECK_THAT(calm.out, !Catch::Contains("went into compression"));
 }
 
 TEST_CASE("a towfish that rolls over is lost_control in the run and in the run file, not ok or diverged",

@@ -180,6 +180,16 @@ int run_command(const RunArgs& a) {
                                                      : std::string("; not resolved (simulation.resolve_unstable_modes: false)"));
     std::cout << "\n";
   }
+  // A rigid link in compression: where a real cable would go slack, the model is outside its validity.
+  if (const int k = r.history.column("tension_link_min"); k >= 0) {
+    const std::vector<double>& c = r.history.columns[static_cast<std::size_t>(k)];
+    std::size_t at = c.size();
+    for (std::size_t i = 0; i < c.size(); ++i)
+      if (c[i] < 0.0 && (at == c.size() || c[i] < c[at])) at = i;  // (NaN compares false: skipped)
+    if (at < c.size())
+      std::cout << "warning: the cable went into compression (smallest link tension " << number_text(c[at]) << " N at t = "
+                << number_text(r.history.columns[0][at]) << " s): a real cable goes slack there, which the rigid links do not model\n";
+  }
   std::cout << "wrote " << out << "\n";
   return r.status.code == RunStatus::Code::ok ? kOk : kDiverged;
 }

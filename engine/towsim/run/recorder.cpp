@@ -58,6 +58,12 @@ Recorder::Recorder(const Model& m, TimeHistory& h, SharedLoop* loop)
   add("turn", "1", [](const Sample& q) { return static_cast<double>(q.turn); });
   add("tension_top", "N", [](const Sample& q) { return q.s.tow_force_n.norm(); });
   add("tension_bottom", "N", [](const Sample& q) { return q.s.end_force_n.norm(); });
+  // The smallest link tension, signed: the rigid links carry compression, which a real cable cannot (it
+  // goes slack). Negative values mark where the model leaves its validity. NaN without links.
+  add("tension_link_min", "N", [](const Sample& q) {
+    const int n = q.m.layout.links;
+    return n > 0 ? *std::min_element(q.s.tension.begin(), q.s.tension.begin() + n) : std::numeric_limits<double>::quiet_NaN();
+  });
   for (int i = 0; i < 3; ++i)
     add(std::string("tow_") + "xyz"[i], "m", [i](const Sample& q) { return q.s.top.r[i]; });
   for (int i = 0; i < 3; ++i)

@@ -28,7 +28,8 @@ const std::vector<Quantity>& summary_channels() {
                                           {"roll", "rad"},      {"pitch", "rad"},        {"speed_through_water", "m/s"},
                                           {"layback", "m"},     {"rmv_engine_rpm", "rpm"}, {"rmv_depth", "m"},
                                           {"rmv_pitch", "rad"}, {"rmv_roll", "rad"},     {"rmv_speed", "m/s"},
-                                          {"rmv_power", "W"},   {"rmv_power_limited", "1"}, {"phase", "1"}};
+                                          {"rmv_power", "W"},   {"rmv_power_limited", "1"}, {"phase", "1"},
+                                          {"tension_link_min", "N"}};
   return c;
 }
 
