@@ -326,6 +326,13 @@ simulation: {duration_s: 10}
     REQUIRE(hull.size() == 1);
     check(hull, "vehicle.control.depth_setpoint_m", "--set", 0, "0.3", "must be at least the hull's radius (0.5 m)");
     CHECK_NOTHROW(load_model_file(cfg, {"vehicle.control.depth_setpoint_m=0.5"}));
+    // The towfish's top fin (centre 0.37 m above its origin) would break the surface at 0.3 m.
+    const std::string shallow = kConfigDir + "/prescribed.yaml";
+    const auto fin = problems_of_file(shallow, {"towfish.control.depth_setpoint_m=0.3", "cable.length_m=20", "cable.links=10"});
+    INFO(dump(fin));
+    REQUIRE(fin.size() == 1);
+    check(fin, "towfish.control.depth_setpoint_m", "--set", 0, "0.3", "must be at least the height of fin_top's centre above the origin (0.37 m)");
+    CHECK_NOTHROW(load_model_file(shallow, {"towfish.control.depth_setpoint_m=0.5", "cable.length_m=20", "cable.links=10"}));
   }
 }
 

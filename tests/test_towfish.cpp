@@ -240,6 +240,14 @@ TEST_CASE("trim reports a depth set point it cannot reach", "[towfish][trim]") {
     } catch (const TrimError&) {
     }
   }
+  // A tow point at rest in still water: no flow for the wing and fins, which the message says (it said that
+  // the fins could not balance pitch).
+  try {
+    (void)trim(load("prescribed.yaml", {"tow_point.motion=straight", "tow_point.turn=null", "tow_point.speed_kn=0"}));
+    FAIL("trim found a steady tow at rest");
+  } catch (const TrimError& e) {
+    CHECK_THAT(e.what(), Catch::Contains("does not move through the water"));
+  }
   // A stall angle past which the fins saturate at full wing: trim searches only the balanced wing range.
   const Model stall = load("prescribed.yaml", {"towfish.wing.stall_angle_deg=14.5"});
   CHECK(trim(stall).depth == Approx(100.0).margin(1e-6));

@@ -4,6 +4,7 @@
 
 #include "towsim/config/load_model.hpp"
 #include "towsim/config/read_parts.hpp"
+#include "towsim/model/number_text.hpp"
 #include "towsim/physics/rigid_body.hpp"
 
 namespace towsim::config {
@@ -75,6 +76,17 @@ void read_towfish(Section s, Towfish& f, const Environment& env) {
   Section c = s.sub("control");
   f.control.enabled = c.boolean("enabled", true);
   f.control.depth_setpoint = c.number("depth_setpoint_m", Limits::positive());  // below the surface
+  // The towfish has no free surface either: its hull and its surfaces' centres stay under water.
+  double reach_up = 0.5 * f.hull.diameter;
+  std::string highest = "the hull's radius";
+  for (const LiftingSurface& ls : f.surfaces)
+    if (-ls.position_b.z() > reach_up) {
+      reach_up = -ls.position_b.z();
+      highest = "the height of " + ls.name + "'s centre above the origin";
+    }
+  if (f.control.depth_setpoint > 0.0 && f.control.depth_setpoint < reach_up)
+    c.problem("depth_setpoint_m", "must be at least " + highest + " (" + number_text(reach_up) +
+                                      " m): the towfish would break the surface, which the model does not represent");
   f.control.pitch_setpoint = c.number("pitch_setpoint_deg", 0.0, Limits::closed(-45.0, 45.0)) * kDeg;
   f.control.roll_setpoint = c.number("roll_setpoint_deg", 0.0, Limits::closed(-45.0, 45.0)) * kDeg;
   f.control.depth = read_pid(c.sub("depth"));

@@ -230,6 +230,11 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
 
   if (m.bottom.type == CableEnd::Type::towfish) {
     const Towfish& f = m.bottom.towfish;
+    // Without flow the wing and fins give no force: there is no steady tow to find, and the fins' search
+    // below would only say that they cannot balance pitch.
+    if ((p.V - m.env.current_n).norm() < 1e-6)
+      throw TrimError("no steady tow: the tow point does not move through the water, so the towfish's wing and fins have no "
+                      "flow to hold its depth and pitch (give the tow point a speed, or start from initial.shape: straight)");
     const double wing_lim = f.surfaces[0].actuator.deflection_limit;
     const double pitch_lim = fin_pitch_limit(f);
     // The commands within the surfaces' limits that the loops can give in steady flight (all, with a
