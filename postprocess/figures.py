@@ -189,6 +189,8 @@ def draw_all(a):
     """Draws every figure; returns the list of failures (empty when all were drawn or skipped)."""
     os.makedirs(a.out, exist_ok=True)
     program = towsim_program(a.towsim)
+    # Each PNG names the towsim that made its data (the workers below are forked after this).
+    SOFTWARE["Software"] = f"{towsim(program, '--version').strip()} postprocess/figures.py"
     failures = []
 
     def attempt(what, fn, *args):

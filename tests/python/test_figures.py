@@ -71,6 +71,13 @@ r = run(TOWSIM, "figures", out, "-o", drawn)
 for name in ("fig2-survey.png", "fig3-trials-case1.png", "fig3-trials-case2.png", "trials-comparison.png"):
     check_png(os.path.join(drawn, name))
 assert not os.path.exists(os.path.join(drawn, "fig3-case0.png"))
+# Each PNG names the towsim that made it (its version and commit) and the drawing script.
+from PIL import Image  # noqa: E402
+
+version = subprocess.run([TOWSIM, "--version"], capture_output=True, text=True).stdout.strip()
+for name in ("fig2-survey.png", "fig3-trials-case1.png", "trials-comparison.png"):
+    software = Image.open(os.path.join(drawn, name)).text.get("Software", "")
+    assert software == f"{version} postprocess/figures.py", (name, software)
 with open(os.path.join(drawn, "trials-comparison.csv")) as f:
     rows = f.read().splitlines()
 assert rows[0] == "quantity,label,table,compare,units,case,study_case,status,trials,towsim,simrms,target", rows[0]
