@@ -209,6 +209,21 @@ TEST_CASE("the fin loops' gain schedule keeps the towfish stable at any tow spee
   }
 }
 
+TEST_CASE("a Ritz pair that the equations do not satisfy is no mode: fine cables trim stable", "[stability]") {
+  // The coupled default on 2 000 and 3 000 links (0.125 and 0.083 m): the Arnoldi iteration on the Newton
+  // matrix found converged Ritz pairs of 3 to 6 1/s in the cable's lower joints, which no run grew (a
+  // dopri5 run on 2 000 links through the turn matches 50 links to 4 digits). Checked against J v of the
+  // equations themselves their residual |J v - lambda v| / |lambda v| is 1.2 to 2.3; a real mode's is 1e-4
+  // (the unscheduled 12 to 16 kn towfish modes, still reported: the test above).
+  for (int links : {2000, 3000}) {
+    const Model m = load("default.yaml", {"cable.links=" + std::to_string(links)});
+    const StabilityReport r = linear_stability(m, 0.0, initial_state(m));
+    INFO(links << " links: " << r.text());
+    CHECK(r.computed);
+    CHECK(r.unstable.empty());
+  }
+}
+
 // A cable between point ends is not analysed (no control loop to grow; a long bare cable under RK4 would
 // build a Newton matrix only for this): the report says why, its growth rate is NaN, and a run keeps its
 // step bound.

@@ -6,6 +6,7 @@
 #include <limits>
 #include <sstream>
 
+#include "towsim/coupling/derivative.hpp"
 #include "towsim/coupling/newton_matrix.hpp"
 #include "towsim/coupling/scratch.hpp"
 #include "towsim/model/number_text.hpp"
@@ -103,6 +104,19 @@ StabilityReport linear_stability(const Model& m, double t, const Eigen::VectorXd
     return rep;
   }
   rep.computed = true;
+  // J u by central differences of the equations themselves: each candidate mode is checked against the
+  // dynamics, not only against the Newton matrix that found it (the Ritz test below measures how well a
+  // Ritz pair solves the Newton matrix's problem, and on fine cables that matrix's solve is accurate to
+  // fewer digits than the residual shows: modes of 6 1/s on 2 000 links that no run grew).
+  Eigen::VectorXd f_plus(n), f_minus(n);
+  const auto jacobian_times = [&](const Eigen::VectorXd& u) -> Eigen::VectorXd {
+    const double un = u.norm();
+    if (!(un > 0.0)) return Eigen::VectorXd::Zero(n);
+    const double eps = 1e-7 * std::max(1.0, x.norm()) / un;
+    calc_derivative(m, t, x + eps * u, s, f_plus);
+    calc_derivative(m, t, x - eps * u, s, f_minus);
+    return (f_plus - f_minus) / (2.0 * eps);
+  };
   const double beta = steps < k || steps == n ? 0.0 : H(steps, steps - 1);
   for (int i = 0; i < steps; ++i) {
     const std::complex<double> mu = es.eigenvalues()[i];
@@ -113,6 +127,9 @@ StabilityReport linear_stability(const Model& m, double t, const Eigen::VectorXd
     if (residual > o.tolerance * std::abs(mu)) continue;
     if (lambda.real() <= o.threshold || lambda.imag() < 0.0) continue;  // one of each conjugate pair
     const Eigen::VectorXcd shape = V.leftCols(steps).cast<std::complex<double>>() * y;
+    const Eigen::VectorXcd Jv = jacobian_times(shape.real()).cast<std::complex<double>>() +
+                                std::complex<double>(0.0, 1.0) * jacobian_times(shape.imag()).cast<std::complex<double>>();
+    if ((Jv - lambda * shape).norm() > o.dynamics_tolerance * std::abs(lambda) * shape.norm()) continue;
     Eigen::Index big = 0;
     shape.cwiseAbs().maxCoeff(&big);
     rep.unstable.push_back({lambda, state_component(m, static_cast<int>(big))});

@@ -47,6 +47,7 @@ struct StabilityOptions {
   int krylov = 40;             ///< Arnoldi vectors
   double threshold = 0.01;     ///< Re lambda [1/s] below which a mode is not reported (e-folding in 100 s)
   double tolerance = 1e-3;     ///< Ritz residual, relative to |mu|, for a Ritz value to count as converged
+  double dynamics_tolerance = 0.05;  ///< |J v - lambda v| / (|lambda| |v|) of the equations, for a mode to count
 };
 
 /// Whether a run analyses its initial state: only with a body (a tow vehicle or a towfish), whose control
