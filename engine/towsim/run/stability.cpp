@@ -105,9 +105,9 @@ StabilityReport linear_stability(const Model& m, double t, const Eigen::VectorXd
   }
   rep.computed = true;
   // J u by central differences of the equations themselves: each candidate mode is checked against the
-  // dynamics, not only against the Newton matrix that found it (the Ritz test below measures how well a
-  // Ritz pair solves the Newton matrix's problem, and on fine cables that matrix's solve is accurate to
-  // fewer digits than the residual shows: modes of 6 1/s on 2 000 links that no run grew).
+  // dynamics, not only against the Newton matrix that found it. The Ritz test below says how well a pair
+  // solves the Newton matrix's problem; on fine cables it passed pairs that are no modes of the equations
+  // (3 to 6 1/s on 2 000 links, which no run grew; why that matrix gives them is not yet known).
   Eigen::VectorXd f_plus(n), f_minus(n);
   const auto jacobian_times = [&](const Eigen::VectorXd& u) -> Eigen::VectorXd {
     const double un = u.norm();
