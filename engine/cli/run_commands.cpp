@@ -11,6 +11,7 @@
 #include "common.hpp"
 #include "towsim/config/estimate.hpp"
 #include "towsim/config/load_model.hpp"
+#include "towsim/run/summary.hpp"
 #include "towsim/io/h5_file.hpp"
 #include "towsim/io/run_output.hpp"
 #include "towsim/model/number_text.hpp"
@@ -181,15 +182,13 @@ int run_command(const RunArgs& a) {
     std::cout << "\n";
   }
   // A rigid link in compression: where a real cable would go slack, the model is outside its validity.
-  if (const int k = r.history.column("tension_link_min"); k >= 0) {
-    const std::vector<double>& c = r.history.columns[static_cast<std::size_t>(k)];
-    std::size_t at = c.size();
-    for (std::size_t i = 0; i < c.size(); ++i)
-      if (c[i] < 0.0 && (at == c.size() || c[i] < c[at])) at = i;  // (NaN compares false: skipped)
-    if (at < c.size())
-      std::cout << "warning: the cable went into compression (smallest link tension " << number_text(c[at]) << " N at t = "
-                << number_text(r.history.columns[0][at]) << " s): a real cable goes slack there, which the rigid links do not model\n";
-  }
+  // (The summary's extrema of the channel: min and the time of it.)
+  const auto& channels = summary_channels();
+  const std::size_t k = static_cast<std::size_t>(
+      std::find_if(channels.begin(), channels.end(), [](const Quantity& q) { return q.name == "tension_link_min"; }) - channels.begin());
+  if (const CaseSummary sum = summarize(model, r); k < channels.size() && sum.extrema[4 * k] < 0.0)
+    std::cout << "warning: the cable went into compression (smallest link tension " << number_text(sum.extrema[4 * k])
+              << " N at t = " << number_text(sum.extrema[4 * k + 1]) << " s): a real cable goes slack there, which the rigid links do not model\n";
   std::cout << "wrote " << out << "\n";
   return r.status.code == RunStatus::Code::ok ? kOk : kDiverged;
 }

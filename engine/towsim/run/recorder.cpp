@@ -20,7 +20,7 @@ struct Sample {
   double drift;
   Phase phase;
   int turn;  ///< the turn a turn or transition sample belongs to (1, 2, ...), 0 in level flight
-  Eigen::Vector3d fish_euler, rmv_euler;  ///< roll, pitch, yaw of the towfish and the tow vehicle [rad], 0 if absent
+  Eigen::Vector3d rmv_euler;  ///< roll, pitch, yaw of the tow vehicle [rad], 0 if absent
 };
 
 Recorder::Recorder(const Model& m, TimeHistory& h, SharedLoop* loop)
@@ -74,9 +74,18 @@ Recorder::Recorder(const Model& m, TimeHistory& h, SharedLoop* loop)
     d.z() = 0.0;
     return d.norm();
   });
+  // Attitude: the towfish's own, the vehicle's when docked (axes aligned), 0 at a cable's last joint or
+  // sphere (no attitude to record), NaN for a vehicle alone.
   for (int i = 0; i < 3; ++i)
-    add(std::string(i == 0 ? "roll" : i == 1 ? "pitch" : "yaw"), "rad",
-        [i](const Sample& q) { return q.fish_euler[i]; });
+    add(std::string(i == 0 ? "roll" : i == 1 ? "pitch" : "yaw"), "rad", [i, end](const Sample& q) {
+      switch (end) {
+        case End::fish: return euler_zyx(q.s.bottom.pose.R)[i];
+        case End::docked: return q.rmv_euler[i];
+        case End::joint: return 0.0;
+        case End::none: break;
+      }
+      return std::numeric_limits<double>::quiet_NaN();
+    });
   add("speed_through_water", "m/s", [end_v](const Sample& q) { return (end_v(q) - q.m.env.current_n).norm(); });
   if (fish)
     for (int i = 0; i < m.layout.bottom.surfaces; ++i) {
@@ -148,15 +157,8 @@ void Recorder::compute(const OutputSpan& span, bool assist) {
     const double drift = link_drift(m_, t, x_);
     const Phase phase = phases_.phase(t, turn_state(m_, t, x_));  // in time order: the tracker has a memory
     calc_derivative(m_, t, x_, s_, xdot_);
-    // The towfish's attitude: its own, the vehicle's when docked (axes aligned), none without a towfish
-    // (0 at a cable's last joint or sphere, which has no attitude to record; NaN for a vehicle alone).
-    const bool veh = m_.top.type == CableEnd::Type::vehicle;
-    const Eigen::Vector3d fish_euler = m_.layout.bottom.present() ? euler_zyx(s_.bottom.pose.R)
-                                       : m_.docked                ? euler_zyx(s_.top.pose.R)
-                                       : m_.cable.link_length.empty() ? Eigen::Vector3d::Constant(NAN)
-                                                                      : none;
-    const Sample q{m_, t, x_, s_, drift, phase, phase == Phase::level ? 0 : phases_.turn_number(), fish_euler,
-                   veh ? euler_zyx(s_.top.pose.R) : none};
+    const Sample q{m_, t, x_, s_, drift, phase, phase == Phase::level ? 0 : phases_.turn_number(),
+                   m_.top.type == CableEnd::Type::vehicle ? euler_zyx(s_.top.pose.R) : none};
     for (std::size_t c = 0; c < fn_.size(); ++c) h_.columns[c][base + i] = fn_[c](q);
   }
 }
