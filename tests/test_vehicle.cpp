@@ -558,6 +558,36 @@ TEST_CASE("a towfish that rolls over is lost_control in the run and in the run f
   CHECK(r.status.time < m.sim.duration);
 }
 
+
+TEST_CASE("a towfish that loses its depth in a turn is lost_control, and one still descending to it is not",
+          "[vehicle][status]") {
+  // 400 m of cable at 40 m on a 250 m turn: the towfish spirals inside the circle, slows and sinks to 89 m
+  // by t = 220 s with the limit off (measured), so it leaves the 10 m band well inside the run.
+  const std::vector<std::string> s = {"towfish.control.depth_setpoint_m=40", "cable.length_m=400", "cable.links=80",
+                                      "tow_point.turn.start_s=30", "simulation.duration_s=220"};
+  const Model m = load("prescribed.yaml", s);
+  REQUIRE(m.sim.towfish_depth_error == 10.0);
+  const RunResult r = run_simulation(m, trim(m).x);
+  CHECK(r.status.code == RunStatus::Code::lost_control);
+  CHECK(r.status.component == "towfish");
+  CHECK_THAT(r.status.reason, Catch::Contains("lost its depth") && Catch::Contains("below its set point 40 m") &&
+                                  Catch::Contains("limits.towfish_depth_error_m 10"));
+  CHECK(r.status.time > 30.0);
+  CHECK(r.status.time < m.sim.duration);
+  // The same tow with the band wider than the fall: the whole run, ok.
+  auto wide = s;
+  wide.push_back("limits.towfish_depth_error_m=1000");
+  const Model mw = load("prescribed.yaml", wide);
+  CHECK(run_simulation(mw, trim(mw).x).status.code == RunStatus::Code::ok);
+  // A straight start 163 m below the set point rises towards it for the whole run without reaching the
+  // band (105 m at its shallowest, measured): not a loss, since the towfish never held its depth.
+  auto straight = s;
+  straight.insert(straight.end(), {"initial.shape=straight", "initial.angle_deg=30"});
+  const Model ms = load("prescribed.yaml", straight);
+  const RunResult rs = run_simulation(ms, initial_state(ms));
+  INFO(rs.status.str());
+  CHECK(rs.status.code == RunStatus::Code::ok);
+}
 namespace {
 
 // Settings of a vehicle at rest in still water: engine stopped, autopilot off, no turn.

@@ -167,6 +167,7 @@ void read_limits(std::optional<Section> s, Simulation& sim) {
   if (!s) return;
   sim.towfish_roll_limit = s->number("towfish_roll_deg", 60.0, Limits::open(0.0, 180.0)) * kDeg;
   sim.towfish_min_speed = s->number("towfish_min_speed_m_s", 0.3, Limits::non_negative());
+  sim.towfish_depth_error = s->number("towfish_depth_error_m", 10.0, Limits::positive());
   s->finish();
 }
 

@@ -135,6 +135,9 @@ struct Simulation {
   double shape_interval = 10.0;  ///< cable shape snapshots every [s]
   double towfish_roll_limit = 60.0 * 3.14159265358979323846 / 180.0;  ///< loss of control beyond this towfish roll [rad]
   double towfish_min_speed = 0.3;      ///< loss of control below this towfish speed through water [m/s]
+  /// Loss of control when a towed towfish under depth control, once within this of its depth set point,
+  /// strays further from it (its wing cannot hold it) [m]
+  double towfish_depth_error = 10.0;
 };
 
 struct Model {

@@ -83,7 +83,14 @@ Eigen::Vector3d joint_velocity_top(const Model& m, double t, const Eigen::Vector
   return p.R * p.nu.head<3>();
 }
 
-bool healthy(const Model& m, double t, const Eigen::VectorXd& x, double drift, RunStatus& st) {
+// What the checks remember between steps.
+struct Watch {
+  /// The towfish has been within limits.towfish_depth_error_m of its set point: from then on, leaving that
+  /// band is a loss of depth control. Before, it is still on its way there (a straight or arc start).
+  bool towfish_depth_reached = false;
+};
+
+bool healthy(const Model& m, double t, const Eigen::VectorXd& x, double drift, Watch& watch, RunStatus& st) {
   if (!x.allFinite())
     for (int i = 0; i < x.size(); ++i)
       if (!std::isfinite(x[i])) {
@@ -144,6 +151,17 @@ bool healthy(const Model& m, double t, const Eigen::VectorXd& x, double drift, R
     if (m.env.fluid_loads && towed(m) && speed < m.sim.towfish_min_speed)
       return lost("towfish", "speed through water " + number_text(speed) + " m/s below limits.towfish_min_speed_m_s " +
                                  number_text(m.sim.towfish_min_speed));
+    const TowfishControl& c = m.bottom.towfish.control;
+    if (m.env.fluid_loads && towed(m) && c.enabled && c.depth_setpoint > 0.0) {
+      const double error = p.r_o.z() - c.depth_setpoint;
+      if (std::abs(error) <= m.sim.towfish_depth_error)
+        watch.towfish_depth_reached = true;
+      else if (watch.towfish_depth_reached)
+        return lost("towfish", "lost its depth: " + number_text(p.r_o.z()) + " m, " + number_text(std::abs(error)) +
+                                   " m " + (error > 0.0 ? "below" : "above") + " its set point " +
+                                   number_text(c.depth_setpoint) + " m, beyond limits.towfish_depth_error_m " +
+                                   number_text(m.sim.towfish_depth_error));
+    }
   }
   return true;
 }
@@ -225,7 +243,8 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   x_new = x;
   f1 = f0;
   res.max_drift = link_drift(m, t, x);
-  if (healthy(m, t, x, res.max_drift, res.status)) emit(t, 0.0);
+  Watch watch;
+  if (healthy(m, t, x, res.max_drift, watch, res.status)) emit(t, 0.0);
   StepObserver observer(m, t, x);
   Rk4 rk4(n);
   Ros2 ros2(n, m.sim.jacobian_refresh);
@@ -307,7 +326,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     const double t_new = (T - t - h_step <= eps) ? T : t + h_step;
     const double drift = link_drift(m, t_new, x_new);
     res.max_drift = std::max(res.max_drift, drift);
-    if (!healthy(m, t_new, x_new, drift, res.status)) {
+    if (!healthy(m, t_new, x_new, drift, watch, res.status)) {
       // A loss of control is a state the solution reached (a roll past its limit, a towfish that stopped):
       // the step is as accurate as the others, so its output times are recorded, up to the loss. A
       // diverged step's states are not a solution, and are not.
