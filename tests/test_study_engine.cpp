@@ -372,7 +372,7 @@ TEST_CASE("a study killed at random moments resumes to the uninterrupted result"
   CHECK(ids == std::vector<long long>{0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11});
 }
 
-TEST_CASE("a study stopped by Ctrl-C says where its cases are, ends as SIGINT ends it, and resumes",
+TEST_CASE("a study stopped by Ctrl-C says where its cases are, ends as SIGINT ends it, leaves no lock file, and resumes",
           "[study][engine][resume]") {
   const fs::path d = temp_dir("sigint");
   const std::string study =
@@ -408,6 +408,7 @@ TEST_CASE("a study stopped by Ctrl-C says where its cases are, ends as SIGINT en
     CHECK_THAT(said, Catch::Contains("interrupted; the finished cases are kept in " + out +
                                      ".d: the same command with --resume goes on from them"));
     CHECK(!fs::exists(out));
+    CHECK(!fs::exists(out + ".lock"));  // released as a normal end releases it
   }
   ExecOptions o = options(out, 2);
   o.resume = true;

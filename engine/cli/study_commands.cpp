@@ -14,6 +14,7 @@
 #include "towsim/config/load_model.hpp"
 #include "towsim/config/source.hpp"
 #include "towsim/io/h5_file.hpp"
+#include "towsim/io/output_lock.hpp"
 #include "towsim/study/executor.hpp"
 #include "towsim/study/failures.hpp"
 #include "towsim/study/results.hpp"
@@ -157,6 +158,7 @@ std::size_t interrupted_note_size = 0;
 
 extern "C" void on_interrupt(int sig) {
   [[maybe_unused]] const ssize_t n = ::write(2, interrupted_note, interrupted_note_size);
+  towsim::io::OutputLock::release_for_signal();
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }

@@ -188,6 +188,7 @@ except KeyboardInterrupt:
     pass
 kept = len(os.listdir(stopped + ".d"))
 assert not os.path.exists(stopped) and kept >= 4, kept
+assert not os.path.exists(stopped + ".lock"), "the interrupted study left its lock file"
 resumed = towsim.study(mc, output=stopped, jobs=2, resume=True)
 assert len(resumed) == 200 and (resumed["status"] == "ok").all(), len(resumed)
 print("ok:", towsim.__version__)

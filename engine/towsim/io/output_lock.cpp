@@ -6,6 +6,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <csignal>
 #include <cstring>
 #include <fstream>
 #include <sstream>
@@ -17,6 +18,11 @@
 namespace towsim::io {
 
 namespace {
+// The path of the lock this process holds, for release_for_signal: a fixed buffer, so that a handler
+// reads no object a signal might have interrupted in mid-change (held is set after the path is written).
+char held_path[4096];
+volatile std::sig_atomic_t held = 0;
+
 std::string read_holder(const std::string& path) {
   std::ifstream in(path);
   std::stringstream ss;
@@ -56,6 +62,10 @@ OutputLock OutputLock::acquire(const std::string& output, const std::string& wha
       if (::ftruncate(fd, 0) == 0) {
         [[maybe_unused]] const ssize_t n = ::pwrite(fd, who.data(), who.size(), 0);
       }
+      if (path.size() < sizeof held_path) {
+        std::memcpy(held_path, path.c_str(), path.size() + 1);
+        held = 1;
+      }
       return OutputLock(path, fd);
     }
     ::close(fd);
@@ -68,8 +78,13 @@ OutputLock::OutputLock(OutputLock&& other) noexcept
 
 OutputLock::~OutputLock() {
   if (fd_ < 0) return;
+  held = 0;
   ::unlink(path_.c_str());  // while still held: a waiting process then retries on a new file
   ::close(fd_);
+}
+
+void OutputLock::release_for_signal() noexcept {
+  if (held) ::unlink(held_path);  // still held until the process ends, as in the destructor
 }
 
 }  // namespace towsim::io

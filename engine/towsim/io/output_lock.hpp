@@ -2,7 +2,7 @@
 // never write the same output. The lock is flock() on OUTPUT.lock: the kernel drops it when its holder
 // ends in any way (kill -9 included), so a stale lock file never blocks a later run. The file holds the
 // holder's pid, host, start time and command for the message a second process gets; it is removed when
-// the holder lets go normally.
+// the holder lets go normally, or is ended by a signal whose handler calls release_for_signal.
 #pragma once
 #include <stdexcept>
 #include <string>
@@ -28,6 +28,10 @@ class OutputLock {
   OutputLock(const OutputLock&) = delete;
   OutputLock& operator=(const OutputLock&) = delete;
   ~OutputLock();
+
+  /// For a signal handler about to end the process: removes the lock file of the lock this process holds
+  /// (none: nothing), as a normal release would. Async-signal-safe (unlink(2) of a path kept aside).
+  static void release_for_signal() noexcept;
 
  private:
   OutputLock(std::string path, int fd) : path_(std::move(path)), fd_(fd) {}
