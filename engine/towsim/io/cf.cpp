@@ -48,7 +48,7 @@ const std::map<std::string, std::string>& channel_names() {
       {"rmv_waypoint", "tow vehicle active waypoint (the line from waypoint k - 1 to k)"},
       {"rmv_cross_track", "tow vehicle distance to starboard of the active waypoint line"},
       {"rmv_mass", "tow vehicle mass"},
-      {"rmv_bg", "tow vehicle centre of gravity below the body origin"},
+      {"rmv_bg", "tow vehicle centre of gravity below the body origin, the hull's centre of buoyancy (the mast's buoyancy apart)"},
       {"rmv_fuel_fill", "tow vehicle fuel bag fill fraction"},
   };
   return m;
