@@ -272,6 +272,10 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
   char expect[200];
   std::snprintf(expect, sizeof expect, "lbf) = %.4f (%zu of 4 cases; 95 %% interval [%.4f, %.4f])", above / 4.0, above, lo, hi);
   CHECK_THAT(s.out, Catch::Contains(expect));
+  // The 4 infeasible cases have no value: over all 8 the probability lies between above / 8 and (above + 4) / 8.
+  std::snprintf(expect, sizeof expect, "; 4 of 8 cases failed and are not counted: over all 8, between %.4f (none of "
+                "them above) and %.4f (all)\n", above / 8.0, (above + 4) / 8.0);
+  CHECK_THAT(s.out, Catch::Contains(expect));
   // Counts print as integers (n: 4 cases), the smallest step in significant digits, and no -0.00; a
   // threshold on a quantity no case has (no tow vehicle: no rpm) is refused before anything prints.
   CHECK_THAT(s.out, Catch::Matches("[\\s\\S]*\nsteps_rejected +1 +4 +[0-9.]+ [\\s\\S]*"));
@@ -280,7 +284,8 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
   const auto sc = towsim::test::towsim_cli("table " + out + " --units trials --stats --csv --exceed " + ex, 30, false);
   REQUIRE(sc.code == 0);
   const auto crows = lines_of(sc.out);
-  CHECK(crows[0] == "quantity,units,n,mean,sd,p5,p50,p95,min,max,threshold,p_exceed,above,p_exceed_low95,p_exceed_high95");
+  CHECK(crows[0] == "quantity,units,n,mean,sd,p5,p50,p95,min,max,threshold,p_exceed,above,p_exceed_low95,p_exceed_high95,"
+                    "failed,p_exceed_all_min,p_exceed_all_max");
   bool thresholded = false, plain = false;
   for (const auto& l : crows) {
     const auto v = csv_fields(l);
@@ -294,12 +299,16 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
       CHECK(std::stod(v[11]) == Approx(above / 4.0));
       CHECK(std::stod(v[13]) == Approx(lo).epsilon(1e-12));
       CHECK(std::stod(v[14]) == Approx(hi).epsilon(1e-12));
+      CHECK(v[15] == "4");
+      CHECK(std::stod(v[16]) == Approx(above / 8.0).epsilon(1e-15));
+      CHECK(std::stod(v[17]) == Approx((above + 4) / 8.0).epsilon(1e-15));
     }
     if (v[0] == "depth_level") {
       plain = true;
-      CHECK(v.size() == 14);  // (csv_fields drops the last, empty cell)
-      CHECK(l.size() > 5);
-      CHECK(l.substr(l.size() - 5) == ",,,,,");
+      CHECK(v.size() == 17);  // (csv_fields drops the last, empty cell)
+      CHECK(v[15] == "4");
+      CHECK(l.size() > 8);
+      CHECK(l.substr(l.size() - 9) == ",,,,,,4,,");
     }
   }
   CHECK(thresholded);

@@ -71,19 +71,44 @@ TEST_CASE("trials tables: published cases matched by inputs, ratios and differen
   // The targets: case 1's tension at 1.100 and SIMRMS's at 0.873 are both outside 5 %, and the summary says
   // so; the MAE is below SIMRMS's for the level tension and pitch (2.000 against 2.050), not for the level
   // roll (0.450 against 0.450 as printed; towsim's -1e-9 rad makes it 6e-8 deg smaller), and no quantity
-  // without a towsim value counts.
-  CHECK_THAT(out, Catch::Contains("within the target (5 %): towsim 0 of 1, SIMRMS 0 of 1 cases"));
+  // without a towsim value counts. A published case in the study without a towsim value (here: none given)
+  // is a miss, named, while SIMRMS is counted on it; the cases not in the study are not compared.
+  CHECK_THAT(out, Catch::Contains("within the target (5 %): towsim 0 of 1, SIMRMS 0 of 1 cases\n"));
   CHECK_THAT(out, Catch::Contains("Targets on the published cases (every case within the band):\n"
-                                  "  engine rpm, level                within 1.5 %    towsim 0 of 0, SIMRMS 0 of 0\n"
+                                  "  engine rpm, level                within 1.5 %    towsim 0 of 1, SIMRMS 1 of 1; "
+                                  "no towsim value in case 1 (ok)\n"
                                   "  RMV tow tension, level           within 5 %      towsim 0 of 1, SIMRMS 0 of 1\n"));
-  CHECK_THAT(out, Catch::Contains("  RMV roll, turn extreme           within 5 deg    towsim 0 of 0, SIMRMS 0 of 0\n"));
-  CHECK_THAT(out, Catch::Contains("Mean absolute error below SIMRMS's: level 2 of 6 quantities, turn 0 of 6\n"));
+  CHECK_THAT(out, Catch::Contains("  RMV roll, turn extreme           within 5 deg    towsim 0 of 1, SIMRMS 1 of 1; "
+                                  "no towsim value in case 1 (ok)\n"));
+  CHECK_THAT(out, Catch::Contains("mean absolute error: towsim - over 0 of 1 published cases, SIMRMS 5.670 over all 1 "
+                                  "rpm; no towsim value in case 1 (ok)\n"));
+  CHECK_THAT(out, Catch::Contains("Mean absolute error below SIMRMS's: level 2 of 6 quantities, turn 0 of 6 (a quantity "
+                                  "with published cases that have no towsim value does not count)\n"));
   CHECK_THAT(out, Catch::Contains("case 1 0.25 LIMITED"));
   CHECK_THAT(out, Catch::Contains("case 2 0.00"));
   CHECK_THAT(out, Catch::Contains("case 3 - "));
   CHECK_THAT(out, Catch::Contains("Towfish depth in the turns (largest departure from its level depth, m and %; the paper "
                                   "has SIMRMS within 2.3 % of the trials): case 1 0.4 (2.0 %); case 2 1.2 (3.0 %) BEYOND "
                                   "2.3 %; case 3 - (not in the study)"));
+}
+
+TEST_CASE("trials tables: a published case that failed is a miss of towsim's target, SIMRMS still counted on it",
+          "[trials]") {
+  // Before, a failed case left both counts: towsim 1 of 1 and SIMRMS 0 of 1 over the cases towsim had.
+  const auto trials = shipped_trials();
+  StudyResults r = two_case_study("lost_control");
+  r.q["tension_top_turn_min"] = {900.0, NAN};  // case 1 lost control before its turn minimum
+  r.q["tension_top_level"] = {1000.0, 597.0 * 4.4482216152605};  // case 1 level: exact
+  std::ostringstream os;
+  print_trials_tables(r, trials, os);
+  const std::string out = os.str();
+  INFO(out);
+  // Case 1: trials 547 lb turn minimum, SIMRMS 0.945 of it (inside 15 %).
+  CHECK_THAT(out, Catch::Contains("  RMV tow tension, turn min        within 15 %     towsim 0 of 1, SIMRMS 1 of 1; "
+                                  "no towsim value in case 1 (lost_control)\n"));
+  CHECK_THAT(out, Catch::Contains("  RMV tow tension, level           within 5 %      towsim 1 of 1, SIMRMS 0 of 1\n"));
+  CHECK_THAT(out, Catch::Contains("mean absolute error: towsim - over 0 of 1 published cases, SIMRMS 30.085 over all 1 lb; "
+                                  "no towsim value in case 1 (lost_control)\n"));
 }
 
 TEST_CASE("trials CSV: one row per quantity and case, SI values, empty cells where there is no value", "[trials]") {

@@ -79,7 +79,8 @@ void print_columns(const std::vector<Column>& cols, std::size_t rows, std::ostre
     os << out << "\n";
   };
   line([](const Column& c) { return c.head; });
-  line([](const Column& c) { return c.units; });
+  if (std::any_of(cols.begin(), cols.end(), [](const Column& c) { return !c.units.empty(); }))
+    line([](const Column& c) { return c.units; });
   for (std::size_t i = 0; i < rows; ++i) line([i](const Column& c) { return c.cells[i]; });
 }
 
@@ -216,13 +217,21 @@ QuantityStatistics statistics_of(const StudyResults& r, const std::string& name,
   st.p95 = percentile(x, 95);
   st.min = *std::min_element(x.begin(), x.end());
   st.max = *std::max_element(x.begin(), x.end());
+  if (st.min == st.max) st.sd = x.size() > 1 ? 0.0 : NAN;  // equal values: no rounding residue of the mean
+  if (st.min == st.max) st.mean = st.min;
   return st;
 }
 
-// P(quantity > threshold) over the successful cases, with its Wilson interval.
+// The cases that ended other than ok: they have no values for the statistics.
+std::size_t failed_cases(const StudyResults& r) {
+  return static_cast<std::size_t>(std::count_if(r.status.begin(), r.status.end(), [](const std::string& s) { return s != "ok"; }));
+}
+
+// P(quantity > threshold) over the successful cases, with its Wilson interval; and over all cases, the
+// range the failed ones (no value) leave it in: none of them above, or all.
 struct Exceedance {
-  std::size_t above = 0, n = 0;
-  double p = NAN, lo = NAN, hi = NAN;
+  std::size_t above = 0, n = 0, failed = 0;
+  double p = NAN, lo = NAN, hi = NAN, all_min = NAN, all_max = NAN;
 };
 
 Exceedance exceedance_of(const StudyResults& r, const Threshold& th, UnitSystem u) {
@@ -233,6 +242,10 @@ Exceedance exceedance_of(const StudyResults& r, const Threshold& th, UnitSystem 
   e.above = static_cast<std::size_t>(std::count_if(x.begin(), x.end(), [&](double a) { return d.show(a) > th.value; }));
   e.p = x.empty() ? NAN : double(e.above) / double(x.size());
   std::tie(e.lo, e.hi) = wilson_interval(e.above, e.n);
+  e.failed = failed_cases(r);
+  const double all = static_cast<double>(r.cases());
+  e.all_min = double(e.above) / all;
+  e.all_max = double(e.above + e.failed) / all;
   return e;
 }
 
@@ -271,18 +284,27 @@ void print_statistics(const StudyResults& r, const std::vector<Threshold>& thres
   print_columns(cols, rows, os);
   for (const Threshold& th : thresholds) {
     const Exceedance e = exceedance_of(r, th, u);
-    char buf[320];
-    std::snprintf(buf, sizeof buf, "P(%s > %g %s) = %.4f (%zu of %zu cases; 95 %% interval [%.4f, %.4f])\n",
+    char buf[640];
+    std::snprintf(buf, sizeof buf, "P(%s > %g %s) = %.4f (%zu of %zu cases; 95 %% interval [%.4f, %.4f])",
                   th.quantity.c_str(), th.value, display(r.units.at(th.quantity), u).units.c_str(), e.p, e.above, e.n,
                   e.lo, e.hi);
     os << buf;
+    // A risk over the successful cases alone reads too well when many failed: say what they leave open.
+    if (e.failed > 0) {
+      std::snprintf(buf, sizeof buf, "; %zu of %zu cases failed and are not counted: over all %zu, between %.4f (none of "
+                    "them above) and %.4f (all)", e.failed, r.cases(), r.cases(), e.all_min, e.all_max);
+      os << buf;
+    }
+    os << "\n";
   }
 }
 
 void print_statistics_csv(const StudyResults& r, const std::vector<Threshold>& thresholds, UnitSystem u,
                           std::ostream& os) {
   check_thresholds(r, thresholds);
-  os << "quantity,units,n,mean,sd,p5,p50,p95,min,max,threshold,p_exceed,above,p_exceed_low95,p_exceed_high95\n";
+  os << "quantity,units,n,mean,sd,p5,p50,p95,min,max,threshold,p_exceed,above,p_exceed_low95,p_exceed_high95,failed,"
+        "p_exceed_all_min,p_exceed_all_max\n";
+  const std::string failed = std::to_string(failed_cases(r));
   for (const auto& entry : r.q) {
     const std::string& name = entry.first;
     const QuantityStatistics st = statistics_of(r, name, u);
@@ -295,10 +317,10 @@ void print_statistics_csv(const StudyResults& r, const std::vector<Threshold>& t
       if (th.quantity != name) continue;
       const Exceedance e = exceedance_of(r, th, u);
       os << head << "," << csv_number(th.value) << "," << csv_number(e.p) << "," << e.above << "," << csv_number(e.lo)
-         << "," << csv_number(e.hi) << "\n";
+         << "," << csv_number(e.hi) << "," << failed << "," << csv_number(e.all_min) << "," << csv_number(e.all_max) << "\n";
       any = true;
     }
-    if (!any) os << head << ",,,,,\n";
+    if (!any) os << head << ",,,,,," << failed << ",,\n";
   }
 }
 

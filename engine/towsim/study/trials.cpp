@@ -156,14 +156,34 @@ std::vector<TrialsCase> read_trials(const std::string& inputs_csv, const std::st
   return out;
 }
 
+namespace {
+std::string fixed3(double v) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%.3f", v);
+  return b;
+}
+
+// "case 6 (lost_control)", "cases 6, 7 and 9 (lost_control)", "case 6 (lost_control), case 7 (diverged)".
+std::string case_list(const std::vector<std::pair<int, std::string>>& cases) {
+  const bool one_reason = std::all_of(cases.begin(), cases.end(), [&](const auto& c) { return c.second == cases[0].second; });
+  std::string s;
+  for (std::size_t j = 0; j < cases.size(); ++j) {
+    const std::string sep = j == 0 ? "" : !one_reason ? ", " : j + 1 == cases.size() ? " and " : ", ";
+    s += sep + (one_reason ? "" : "case ") + std::to_string(cases[j].first) + (one_reason ? "" : " (" + cases[j].second + ")");
+  }
+  return one_reason ? (cases.size() > 1 ? "cases " : "case ") + s + " (" + cases[0].second + ")" : s;
+}
+}  // namespace
+
 void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& trials, std::ostream& os) {
   const std::vector<long> row_of = match_trials_rows(r, trials);
-  char buf[256];
+  char buf[1024];
   os << "Sea-trials comparison (Table 1 of Seto, Watt and Hopkin), study " << r.name << "\n"
      << "ratio = towsim / trials (difference towsim - trials for angles); SIMRMS as published\n";
   const char* current = "";
   std::string targets;  // the summary of the targets, printed after the tables
   int mae_level = 0, mae_turn = 0, n_level = 0, n_turn = 0;  // quantities whose towsim MAE is below SIMRMS's
+  bool any_missing = false;
   bool header_difference = false;
   for (const TrialsQuantity& q : kRows) {
     const bool new_table = std::string(q.label).substr(0, 2) != std::string(current).substr(0, 2);
@@ -177,8 +197,11 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
       header_difference = q.difference;
     }
     current = q.label;
+    // SIMRMS's figures are over every published case in the study; towsim's error over those that have a
+    // value, and a published case without one (it failed first) is a miss of the target, named.
     double err_t = 0, err_s = 0;
-    int n = 0, in_t = 0, in_s = 0;
+    int n = 0, n_t = 0, in_t = 0, in_s = 0;
+    std::vector<std::pair<int, std::string>> missing;  // published cases without a towsim value, and why
     const auto within = [&](double cmp) { return q.difference ? std::abs(cmp) <= q.target : std::abs(cmp - 1.0) <= q.target; };
     // A value that rounds to zero at the printed 3 decimals prints as 0.000, not -0.000.
     const auto shown = [](double v) { return std::abs(v) < 5e-4 ? 0.0 : v; };
@@ -200,34 +223,46 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
       std::snprintf(buf, sizeof buf, "%-30s %4d %11.3f %11.3f %11.3f %11.3f %11.3f%s\n", label.c_str(), trials[k].number,
                     trial, shown(towsim), shown(cmp), shown(simrms), shown(cmp_s), i >= 0 && r.status[i] != "ok" ? ("  (" + r.status[i] + ")").c_str() : "");
       os << buf;
-      if (!std::isnan(towsim)) {
-        err_t += std::abs(towsim - trial);
-        err_s += std::abs(simrms - trial);
-        ++n;
-        in_t += within(cmp);
-        in_s += within(cmp_s);
+      if (i < 0) continue;  // a study of some of the cases is compared on those
+      ++n;
+      err_s += std::abs(simrms - trial);
+      in_s += within(cmp_s);
+      if (std::isnan(towsim)) {
+        missing.emplace_back(trials[k].number, r.status[i]);
+        continue;
       }
+      err_t += std::abs(towsim - trial);
+      ++n_t;
+      in_t += within(cmp);
     }
-    std::snprintf(buf, sizeof buf, "%-30s      mean absolute error over %d published cases: towsim %.3f, SIMRMS %.3f %s\n",
-                  "", n, n ? err_t / n : NAN, n ? err_s / n : NAN, q.unit);
+    any_missing = any_missing || n_t < n;
+    const std::string without = missing.empty() ? "" : "; no towsim value in " + case_list(missing);
+    if (n_t < n)
+      std::snprintf(buf, sizeof buf, "%-30s      mean absolute error: towsim %s over %d of %d published cases, SIMRMS %.3f over all %d %s%s\n",
+                    "", n_t ? fixed3(err_t / n_t).c_str() : "-", n_t, n, n ? err_s / n : NAN, n, q.unit, without.c_str());
+    else
+      std::snprintf(buf, sizeof buf, "%-30s      mean absolute error over %d published cases: towsim %.3f, SIMRMS %.3f %s\n",
+                    "", n, n ? err_t / n : NAN, n ? err_s / n : NAN, q.unit);
     os << buf;
     const bool level = is_level(q);
     (level ? n_level : n_turn) += 1;
-    // Below as printed (3 decimals): a difference the table cannot show does not count.
-    if (n && std::round(1e3 * err_t / n) < std::round(1e3 * err_s / n)) (level ? mae_level : mae_turn) += 1;
+    // Below as printed (3 decimals): a difference the table cannot show does not count, nor an error over
+    // fewer cases than SIMRMS's.
+    if (n && n_t == n && std::round(1e3 * err_t / n) < std::round(1e3 * err_s / n)) (level ? mae_level : mae_turn) += 1;
     if (q.target > 0) {
       const std::string band = band_text(q, q.target);
-      std::snprintf(buf, sizeof buf, "%-30s      within the target (%s): towsim %d of %d, SIMRMS %d of %d cases\n", "",
-                    band.c_str(), in_t, n, in_s, n);
+      std::snprintf(buf, sizeof buf, "%-30s      within the target (%s): towsim %d of %d, SIMRMS %d of %d cases%s\n", "",
+                    band.c_str(), in_t, n, in_s, n, without.c_str());
       os << buf;
-      std::snprintf(buf, sizeof buf, "\n  %-32s within %-8s towsim %d of %d, SIMRMS %d of %d", std::string(q.label).substr(3).c_str(),
-                    band.c_str(), in_t, n, in_s, n);
+      std::snprintf(buf, sizeof buf, "\n  %-32s within %-8s towsim %d of %d, SIMRMS %d of %d%s", std::string(q.label).substr(3).c_str(),
+                    band.c_str(), in_t, n, in_s, n, without.c_str());
       targets += buf;
     }
   }
   if (!targets.empty()) os << "\nTargets on the published cases (every case within the band):" << targets << "\n";
   os << "Mean absolute error below SIMRMS's: level " << mae_level << " of " << n_level << " quantities, turn " << mae_turn
-     << " of " << n_turn << "\n";
+     << " of " << n_turn << (any_missing ? " (a quantity with published cases that have no towsim value does not count)" : "")
+     << "\n";
   // What the errors measure: some columns are held by a controller, others may be fitted to these cases.
   os << "  (level rpm, RMV pitch and RMV roll are held at their set points by the governor and the attitude loops:\n"
         "   their errors measure the set points against what the trials flew, not a prediction; a calibrated\n"
