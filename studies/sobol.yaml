@@ -7,7 +7,8 @@ design: saltelli
 samples: 128
 seed: 7
 factors:
-  - {key: cable.loading.normal_drag_coeff, distribution: {type: uniform, low: 0.15, high: 0.3}}
+  # The faired cable's drag within two standard errors of its calibrated value (configs/calibration/trials-1998.yaml)
+  - {key: cable.loading.normal_drag_coeff, distribution: {type: uniform, low: 0.59, high: 0.686}}
   - {key: towfish.mass_kg, distribution: {type: uniform, low: 500, high: 560}}
   - {key: towfish.wing.lift_slope_per_rad, distribution: {type: uniform, low: 4.0, high: 5.0}}
 output: {rate_hz: 1}

@@ -461,3 +461,37 @@ TEST_CASE("towsim check validates a study case by case, and a calibration at its
   CHECK(cal_bad.code == 2);
   CHECK_THAT(cal_bad.out, Catch::Contains("parameter cable.diameter_m at its bound -0.01 gives an invalid configuration"));
 }
+
+TEST_CASE("a study that moves a calibrated value out of reach is warned, naming the key, its line and the calibration",
+          "[study][cli][check]") {
+  // prescribed.yaml takes C_n = 0.638 from configs/calibration/trials-1998.yaml.
+  TempDir d("calibrated-keys");
+  const std::string head = "name: k\nbase: " + kCfg + "\nset: {simulation.duration_s: 5}\ndesign: monte_carlo\nsamples: 2\nfactors:\n";
+  const auto away = sh("check " + d.file("a.yaml", head + "  - {key: cable.loading.normal_drag_coeff, "
+                                                         "distribution: {type: normal, mean: 0.2, sd: 0.03}}\n"));
+  INFO(away.out);
+  CHECK(away.code == 0);
+  CHECK_THAT(away.out, Catch::Contains("a.yaml:7: warning: factor cable.loading.normal_drag_coeff, the central 95 % of its "
+                                       "distribution 0.1412 to 0.2588, leaves its calibrated value 0.638415 (") &&
+                           Catch::Contains("trials-1998.yaml) out of reach"));
+  // Around the calibrated value, an estimate the calibration does not set, or a --set given on purpose: no word.
+  const auto around = sh("check " + d.file("b.yaml", head + "  - {key: cable.loading.normal_drag_coeff, "
+                                                           "distribution: {type: normal, mean: 0.638, sd: 0.024}}\n"));
+  CHECK_THAT(around.out, !Catch::Contains("warning: factor"));
+  const auto estimate = sh("check " + d.file("c.yaml", head + "  - {key: towfish.mass_kg, values: [500, 520]}\n"));
+  CHECK_THAT(estimate.out, !Catch::Contains("warning: factor"));
+  const auto cli = sh("check " + d.file("b.yaml", head + "  - {key: towfish.mass_kg, values: [500, 520]}\n") +
+                      " --set cable.loading.normal_drag_coeff=0.3");
+  CHECK_THAT(cli.out, !Catch::Contains("leaves its calibrated value"));
+  // A study's own set that replaces it.
+  const auto set = sh("check " + d.file("e.yaml", "name: k\nbase: " + kCfg + "\nset: {simulation.duration_s: 5, "
+                                                  "cable.loading.normal_drag_coeff: 0.3}\ndesign: list\nfactors:\n"
+                                                  "  - {key: towfish.mass_kg, values: [500, 520]}\n"));
+  CHECK_THAT(set.out, Catch::Contains("e.yaml:3: warning: set cable.loading.normal_drag_coeff=0.3 leaves its calibrated value 0.638415"));
+  // The shipped studies keep the calibration.
+  for (const char* s : {"monte-carlo", "sobol", "table1", "default", "envelope", "table1-uncertainty"}) {
+    const auto shipped = sh("check " + std::string(TOWSIM_SOURCE_DIR) + "/studies/" + s + ".yaml", 120);
+    INFO(s);
+    CHECK_THAT(shipped.out, !Catch::Contains("leaves its calibrated value"));
+  }
+}

@@ -2,6 +2,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdlib>
 #include <csignal>
 #include <iostream>
 #include <set>
@@ -62,11 +64,87 @@ ExpandedStudy expanded_study(const std::string& file, const std::vector<std::str
   return s;
 }
 
+std::string short_number(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.4g", v);
+  return b;
+}
+
+// A whole string as a finite number.
+bool parse_number(const std::string& text, double& out) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return end == text.c_str() + text.size() && std::isfinite(out);
+}
+
+// The value of a key path ("vehicle.tanks.0.fill") in a resolved configuration, as YAML text ("" if absent).
+std::string value_text(const YAML::Node& root, const std::string& key_path) {
+  YAML::Node n = YAML::Clone(root);
+  std::stringstream parts(key_path);
+  for (std::string part; std::getline(parts, part, '.');) {
+    if (n.IsSequence()) {
+      const bool index = !part.empty() && std::all_of(part.begin(), part.end(), [](char c) { return c >= '0' && c <= '9'; });
+      if (!index || std::stoul(part) >= n.size()) return "";
+      n = n[std::stoul(part)];
+    } else if (n.IsMap() && n[part]) {
+      n = n[part];
+    } else {
+      return "";
+    }
+  }
+  return n.IsScalar() ? n.Scalar() : "";
+}
+
+// A study that moves a calibrated value away from where the calibration put it, said once per key: a factor
+// whose levels (or central 95 % of its distribution) do not reach the calibrated value, or a study `set`
+// that replaces it with another; a study written before a calibration otherwise silently undoes it. A
+// `--set` on the command line is taken as meant.
+void warn_calibrated_keys(const std::string& file, const study::StudyDef& def, const config::Source& base) {
+  const auto where = [&](const std::string& key) {
+    const auto line = def.key_lines.find(key);
+    return line != def.key_lines.end() ? file + ":" + std::to_string(line->second) : file;
+  };
+  const auto say = [&](const std::string& key, const std::string& cal, const std::string& calibrated, const std::string& what) {
+    std::cerr << where(key) << ": warning: " << what << " leaves its calibrated value " << calibrated << " (" << cal
+              << ") out of reach: the calibration is undone in its cases (docs/calibration.md)\n";
+  };
+  for (const study::Factor& f : def.factors) {
+    const std::string cal = base.calibrated_by(f.key), calibrated = value_text(base.root(), f.key);
+    double c = 0.0;
+    if (cal.empty() || !parse_number(calibrated, c)) continue;
+    double lo = 0.0, hi = 0.0;
+    std::string what;
+    if (f.dist) {
+      lo = f.dist->quantile(0.025);
+      hi = f.dist->quantile(0.975);
+      what = "factor " + f.key + ", the central 95 % of its distribution " + short_number(lo) + " to " + short_number(hi) + ",";
+    } else if (!f.levels.empty()) {
+      lo = *std::min_element(f.levels.begin(), f.levels.end());
+      hi = *std::max_element(f.levels.begin(), f.levels.end());
+      what = "factor " + f.key + ", levels " + short_number(lo) + " to " + short_number(hi) + ",";
+    } else {
+      continue;
+    }
+    if (c < lo || c > hi) say(f.key, cal, calibrated, what);
+  }
+  const std::size_t from_file = def.fixed.size() - def.command_line_set.size();
+  for (std::size_t i = 0; i < from_file; ++i) {
+    const std::string& kv = def.fixed[i];
+    const std::string key = kv.substr(0, kv.find('=')), value = kv.substr(kv.find('=') + 1);
+    const std::string cal = base.calibrated_by(key), calibrated = value_text(base.root(), key);
+    double a = 0.0, b = 0.0;
+    if (cal.empty() || !parse_number(calibrated, a) || !parse_number(value, b) || std::abs(a - b) <= 1e-9 * std::abs(a)) continue;
+    say(key, cal, calibrated, "set " + key + "=" + value);
+  }
+}
+
 // Every case's configuration built as the study would build it on `base`; the bad ones listed.
 int check_cases(const std::string& file, const ExpandedStudy& s, const config::Source& base, bool allow_large) {
   const study::CaseTable& t = s.table;
   const study::StudyEstimate est = study::estimate_study(s.def, t, 1, 1);
   if (!allow_large) study::check_study_limits(est, {}, 0);
+  warn_calibrated_keys(file, s.def, base);
   std::vector<std::string> errors, infeasible, sinking;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     try {
@@ -209,6 +287,7 @@ int study_command(const StudyArgs& a) {
   const study::StudyEstimate est = study::estimate_study(def, t, k, n);
   if (!a.allow_large) study::check_study_limits(est, {}, a.jobs);
   if (est.wall_seconds(a.jobs) > 60.0) std::cerr << def.name << ": estimate " << est.str(a.jobs) << "\n";
+  warn_calibrated_keys(a.file, def, config::Source::from_file(def.base_path));
   make_parent(o.output);
   say_on_interrupt(def.name, o.output);
   const study::ExecReport r = study::run_study(def, o);

@@ -140,6 +140,7 @@ void merge_into(YAML::Node base, const YAML::Node& over) {
 struct Origins {
   std::map<std::string, std::string>& file;
   std::map<std::string, int>& line;
+  std::set<std::string>& calibrations;  ///< the calibration files applied
   void set(const std::string& path, const std::string& f, const YAML::Node& key) {
     file[path] = f;
     if (key.Mark().is_null()) line.erase(path);
@@ -193,6 +194,7 @@ void apply_calibration(YAML::Node root, const fs::path& dir, const std::string& 
     throw ConfigError({{cal_file, 1, values["include"] ? "include" : "calibration", "",
                         "a calibration file holds values only (no include or calibration keys)"}});
   root.remove("calibration");
+  origins.calibrations.insert(cal_file);
   // A section the configuration does not have is not created: one calibration of the whole system also
   // serves a configuration without some of its parts (the prescribed tow point has no tow vehicle).
   for (const auto& kv : values) {
@@ -247,7 +249,7 @@ Source Source::from_string(const std::string& text, const std::string& name,
   s.name_ = name;
   s.file_of_path_[""] = name;
   const fs::path dir = fs::path(name).parent_path();
-  Origins origins{s.file_of_path_, s.line_of_path_};
+  Origins origins{s.file_of_path_, s.line_of_path_, s.calibration_files_};
   s.root_ = resolve(parse(text, name), "", dir, name, origins, 0);
   if (!s.root_.IsMap()) throw ConfigError({{name, 1, "(document)", "", "a configuration must be a mapping"}});
   s.record_lines(s.root_, "");
@@ -372,6 +374,11 @@ std::string Source::file_of(const std::string& key_path) const {
     const auto dot = p.rfind('.');
     p = dot == std::string::npos ? "" : p.substr(0, dot);
   }
+}
+
+std::string Source::calibrated_by(const std::string& key_path) const {
+  const std::string f = file_of(key_path);
+  return calibration_files_.count(f) ? f : "";
 }
 
 std::pair<std::string, int> Source::origin(const std::string& key_path) const {

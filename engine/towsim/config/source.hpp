@@ -5,6 +5,7 @@
 // base; the mapping's own keys override it (mappings merge recursively, anything else replaces).
 #pragma once
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
@@ -42,12 +43,16 @@ class Source {
   /// prefix recorded in that file (0: none): file and line always belong together.
   std::pair<std::string, int> origin(const std::string& key_path) const;
   bool marks_lost() const { return marks_lost_; }
+  /// The calibration file (`calibration:`) that gave a key path its value, or "" when none did (the value
+  /// is an estimate, or a file or override after the calibration replaced it).
+  std::string calibrated_by(const std::string& key_path) const;
 
  private:
   YAML::Node root_;
   std::string name_;
   std::map<std::string, std::string> file_of_path_;
   std::map<std::string, int> line_of_path_;
+  std::set<std::string> calibration_files_;
   bool marks_lost_ = false;
   void apply_override(const std::string& assignment);
   void record_lines(const YAML::Node& node, const std::string& path);
