@@ -240,7 +240,7 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
       CHECK(v[4] == "infeasible");
     }
   }
-  const auto kn = csv_fields(rows[1])[10];
+  const auto kn = csv_fields(rows[1])[11];
   CHECK(std::stod(kn) == Approx(f.read_doubles("/results/speed_level")[0] * 3600 / 1852).epsilon(1e-15));
 
   // --stats in the same units: mean and standard deviation of the successful cases, P(T > V) with its interval.

@@ -99,7 +99,7 @@ bool any_finite(const std::vector<double>& v) {
 
 std::vector<std::string> table1_quantities(const StudyResults& r) {
   std::vector<std::string> q = {"tension_top_level", "tension_top_turn_min", "tension_top_turn_max",
-                                "depth_level",       "depth_turn_max",       "speed_level",
+                                "depth_level",       "depth_turn_min",       "depth_turn_max",       "speed_level",
                                 "speed_turn_min",    "roll_turn_max_abs",    "pitch_turn_max_abs"};
   const auto rpm = r.q.find("rpm_level");
   if (rpm != r.q.end() && any_finite(rpm->second))
