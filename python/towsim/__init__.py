@@ -12,6 +12,9 @@ Everything is in SI as the engine computes it (N, m, m/s, rad); each variable ca
 writes the same study file as `towsim study`. Needs Debian's python3-numpy, python3-xarray,
 python3-h5netcdf and python3-pandas (/usr/bin/python3).
 """
+import contextlib
+import os
+
 import h5py
 import numpy as np
 import xarray as xr
@@ -46,6 +49,18 @@ def _overrides(set):
         raise TypeError(f"set: a dict {{key: value}} or a list of \"key=value\", not {type(set).__name__}") from None
 
 
+@contextlib.contextmanager
+def _python_names():
+    """The engine's messages name command-line options; here they name this module's arguments."""
+    try:
+        yield
+    except ValueError as e:
+        text = str(e)
+        if "--allow-large" not in text:
+            raise
+        raise ValueError(text.replace("pass --allow-large", "pass allow_large=True")) from None
+
+
 def run(config, set=None, allow_large=False, threads=1):
     """Simulate `config` (a YAML file) with overrides `set`; an xarray.Dataset of the time histories.
 
@@ -55,10 +70,14 @@ def run(config, set=None, allow_large=False, threads=1):
     diverged, lost_control), status_reason, status_component, status_time_s, steps, wall_s,
     initial_stability and unstable_growth_rate_per_s (the trim's unstable modes, as in a run file), config
     (the resolved YAML), source (version). A run that fails keeps what it computed (see `status`). `threads`:
-    threads inside this run: the output samples on one, esdirk3's Jacobian shared out over all (the results do not
-    depend on it).
+    threads inside this run: the output samples on one, esdirk3's Jacobian shared out over all, 0 for all cores
+    (as towsim run -j; the results do not depend on it).
     """
-    r = _towsim.run(str(config), _overrides(set), allow_large, int(threads))
+    threads = int(threads)
+    if threads < 0:
+        raise ValueError(f"threads={threads}: the threads inside this run, 0 for all cores (as towsim run -j)")
+    with _python_names():
+        r = _towsim.run(str(config), _overrides(set), allow_large, threads or (os.cpu_count() or 1))
     data = {name: ("time", values, {"units": units, "long_name": long})
             for name, (values, units, long) in r["channels"].items()}
     shapes = r["shapes"]
@@ -103,8 +122,9 @@ def study(study_file, output=None, jobs=0, set=None, resume=False, progress=Fals
     results/<study name>.h5; failed cases are in the table with their status and reason."""
     if int(jobs) < 0:
         raise ValueError(f"jobs={jobs}: the threads to run cases on, 0 for all cores (as towsim study -j)")
-    r = _towsim.study(str(study_file), "" if output is None else str(output), int(jobs), _overrides(set),
-                      bool(resume), bool(progress), bool(allow_large))
+    with _python_names():
+        r = _towsim.study(str(study_file), "" if output is None else str(output), int(jobs), _overrides(set),
+                          bool(resume), bool(progress), bool(allow_large))
     if not r["complete"]:
         raise RuntimeError(f"the study {study_file} did not complete: {r}")
     return study_table(r["output"])

@@ -50,16 +50,25 @@ assert ds.attrs["config"] == xr.open_dataset(run_h5, engine="h5netcdf")["config"
 rf = xr.open_dataset(run_h5, engine="h5netcdf")
 assert ds.attrs["initial_stability"] == rf.attrs["initial_stability"], (ds.attrs["initial_stability"], rf.attrs["initial_stability"])
 assert ds.attrs["unstable_growth_rate_per_s"] == rf.attrs["unstable_growth_rate_per_s"]
-# esdirk3's Jacobian on two threads: the same histories to the bit; a thread count below 1 is a ValueError.
+# esdirk3's Jacobian on two threads, or on all cores (0, as towsim run -j 0): the same histories to the bit;
+# a negative thread count is a ValueError.
 implicit = {"simulation.duration_s": 30.0, "simulation.integrator": "esdirk3"}
 one, two = towsim.run(DEFAULT, set=implicit), towsim.run(DEFAULT, set=implicit, threads=2)
+every = towsim.run(DEFAULT, set=implicit, threads=0)
 for name in ("tension_top", "depth", "rmv_roll"):
     assert np.array_equal(one[name].values, two[name].values), name
+    assert np.array_equal(one[name].values, every[name].values), name
 try:
-    towsim.run(DEFAULT, set=implicit, threads=0)
-    raise AssertionError("no error for threads=0")
+    towsim.run(DEFAULT, set=implicit, threads=-1)
+    raise AssertionError("no error for threads=-1")
 except ValueError as e:
     assert "threads" in str(e), e
+# A run beyond the size limits names this module's argument, not the command line's option.
+try:
+    towsim.run(DEFAULT, set={"simulation.duration_s": 1e7, "simulation.integrator": "rk4", "simulation.step_s": 0.01})
+    raise AssertionError("no error for a run beyond the limits")
+except ValueError as e:
+    assert "pass allow_large=True" in str(e) and "--allow-large" not in str(e), e
 # Overrides in Python types; a bad key is a ValueError naming it.
 assert towsim.run(DEFAULT, set={"simulation.duration_s": 1, "vehicle.guidance.turn": None}).sizes["time"] == 11
 try:
