@@ -282,7 +282,10 @@ int study_command(const StudyArgs& a) {
   o.allow_large = a.allow_large;
   o.shard = k;
   o.shards = n;
-  o.command = "towsim study " + a.file;
+  o.command = "towsim study " + a.file + (a.jobs ? " -j " + std::to_string(a.jobs) : "") +
+              (a.out_given ? " -o " + a.out : "") + (a.shard != "1/1" ? " --shard " + a.shard : "") +
+              (a.resume ? " --resume" : "");
+  for (const std::string& kv : a.sets) o.command += " --set " + kv;
   // The study's size before it starts: refused beyond the limits, and announced when it is long.
   const study::StudyEstimate est = study::estimate_study(def, t, k, n);
   if (!a.allow_large) study::check_study_limits(est, {}, a.jobs);
