@@ -108,6 +108,7 @@ def plot_run(f, a):
     status = f.attrs["status"]
     failure = f.attrs["status_time_s"] if status != "ok" else None
     title = f"{f.attrs['title']}: {status}" + (f" at {failure:g} s ({f.attrs['status_reason']})" if failure else "")
+    title = "\n".join(textwrap.wrap(title, 100))
     save(history_panel(title, time, series, spans, a.units, failure), a.out, f)
     if "shapes" in f:
         save(shape_figure(f["shapes"], f.attrs["title"], a.time), a.out.replace(".png", "") + "-shape.png", f)
