@@ -33,11 +33,16 @@ def robust_limits(values):
 
 
 def read_csv(path):
-    """(x name, y name, z name, [(x, y, value, state)]) of an envelope CSV."""
+    """(x name, y name, z name, [(x, y, value, state, failed of cases)]) of an envelope CSV; the last is ""
+    where the CSV has no counts or the cell's cases all failed or all succeeded."""
     with open(path, newline="") as f:
         rows = list(csv.reader(f))
     xname, yname, zname = rows[0][:3]
-    return xname, yname, zname, [(float(r[0]), float(r[1]), float(r[2]), r[3]) for r in rows[1:]]
+    counted = len(rows[0]) >= 7
+
+    def share(r):
+        return f"{r[6]} of {r[5]}" if counted and 0 < int(r[6]) < int(r[5]) else ""
+    return xname, yname, zname, [(float(r[0]), float(r[1]), float(r[2]), r[3], share(r)) for r in rows[1:]]
 
 
 def read_power_limited(path):
@@ -50,14 +55,16 @@ def read_power_limited(path):
 
 
 def draw(data, title, xlabel, ylabel, zlabel, limited=()):
-    """The heat map of [(x, y, value, state)] as a matplotlib figure; the cells in `limited` outlined."""
+    """The heat map of [(x, y, value, state[, "k of n" failed])] as a matplotlib figure; the cells in `limited`
+    outlined."""
     xs = sorted({d[0] for d in data})
     ys = sorted({d[1] for d in data})
     z = np.full((len(ys), len(xs)), np.nan)
-    state = {}
-    for x, y, v, s in data:
+    state, share = {}, {}
+    for x, y, v, s, *part in data:  # part: ["k of n"] where some of the cell's cases failed, or nothing
         z[ys.index(y), xs.index(x)] = v
         state[(xs.index(x), ys.index(y))] = s
+        share[(xs.index(x), ys.index(y))] = part[0] if part else ""
     lo, hi = robust_limits(z)
     finite = z[np.isfinite(z)]
     below = finite.size > 0 and finite.min() < lo
@@ -75,6 +82,8 @@ def draw(data, title, xlabel, ylabel, zlabel, limited=()):
         if s != "empty":
             ax.add_patch(plt.Rectangle((ix - 0.5, iy - 0.5), 1, 1, fill=False, hatch="xx", edgecolor="red", lw=0.5))
         label = "no case" if s == "empty" else s.replace("_", "\n")  # "lost\ncontrol": fits a narrow cell
+        if share[(ix, iy)]:  # some of the cell's cases succeeded: its value is theirs
+            label += "\n" + share[(ix, iy)]
         ax.text(ix, iy, label, ha="center", va="center", fontsize=7, color="red" if s != "empty" else "#555555")
     for x, y in limited:
         ix, iy = xs.index(x), ys.index(y)
@@ -89,7 +98,7 @@ def draw(data, title, xlabel, ylabel, zlabel, limited=()):
     # Wrapped to the figure: a reduction over many factors names them all.
     wrapped = "\n".join(textwrap.wrap(title, 90))
     failed = any(s not in ("ok", "empty") for s in state.values())
-    key = ("hatched: failed cases, by status" if failed else "no case failed") + boxed + clipped
+    key = ("hatched: failed cases, by status (k of n: the value is the other cases')" if failed else "no case failed") + boxed + clipped
     ax.set_title(wrapped + "\n" + key, fontsize=9)
     fig.tight_layout()
     return fig

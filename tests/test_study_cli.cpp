@@ -328,9 +328,12 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
   REQUIRE(e.code == 0);
   const auto erows = lines_of(e.out);
   CHECK(erows[0] == "towfish.control.depth_setpoint_m,tow_point.speed_kn,max_tension_top_level_lbf,state,"
-                    "power_limited_fraction");
+                    "power_limited_fraction,cases,failed");
   CHECK(std::stod(csv_fields(erows[1])[2]) == Approx(std::max(ok_lbf[0], ok_lbf[1])).epsilon(1e-15));
+  CHECK(csv_fields(erows[1])[5] == "2");  // two masses per cell
+  CHECK(csv_fields(erows[1])[6] == "0");
   CHECK(csv_fields(erows[2])[3] == "infeasible");  // depth 150 m at 8 kn
+  CHECK(csv_fields(erows[2])[6] == "2");
   // --png without -o: the PNG only (no CSV on standard output, no CSV left beside it).
   const auto png = sh("envelope " + out + x + " --reduce max --png " + (d / "map.png"));
   REQUIRE(png.code == 0);

@@ -441,5 +441,5 @@ TEST_CASE("the envelope draws the power-limited region of a coupled study", "[st
   std::ostringstream csv;
   write_envelope_csv(e, csv);
   CHECK_THAT(csv.str(), Catch::StartsWith("vehicle.propulsion.governor.rpm_setpoint,towfish.control.depth_setpoint_m,"
-                                          "max_rpm_level_rpm,state,power_limited_fraction\n"));
+                                          "max_rpm_level_rpm,state,power_limited_fraction,cases,failed\n"));
 }

@@ -19,6 +19,7 @@ data = [(float(x), float(y), 100.0 + x + y, "ok") for x in range(5) for y in ran
 data[7] = (1.0, 2.0, 1e6, "ok")
 data[12] = (2.0, 2.0, float("nan"), "lost_control")
 data[13] = (2.0, 3.0, float("nan"), "error")
+data[14] = (2.0, 4.0, 104.0, "lost_control", "3 of 9")  # a cell where some cases succeeded
 fig = heatmap.draw(data, "max of tension_top_turn_max over tow_point.speed_kn [N], study envelope",
                    "towfish.control.depth_setpoint_m [m]", "cable.length_m [m]", "tension_top_turn_max [N]")
 ax, cbar = fig.axes[0], fig.axes[1]
@@ -29,7 +30,7 @@ lo, hi = ax.collections[0].get_clim()
 assert hi < 200, (lo, hi)  # the spike (1e6) is clipped, the other cells span 100..108
 assert "colours clipped" in ax.get_title()
 labels = {t.get_text() for t in ax.texts}
-assert {"lost\ncontrol", "error"} <= labels, labels
+assert {"lost\ncontrol", "error", "lost\ncontrol\n3 of 9"} <= labels, labels
 assert "hatched: failed cases, by status" in ax.get_title()
 clean = heatmap.draw([(float(x), 0.0, 1.0 + x, "ok") for x in range(3)], "t", "x", "y", "z")
 assert clean.axes[0].get_title().endswith("\nno case failed"), clean.axes[0].get_title()

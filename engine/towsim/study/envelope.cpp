@@ -86,12 +86,16 @@ Envelope envelope(const StudyResults& r, const std::string& x, const std::string
   e.value.assign(e.ys.size(), std::vector<double>(e.xs.size(), NAN));
   e.state.assign(e.ys.size(), std::vector<std::string>(e.xs.size(), "empty"));
   e.power_limited.assign(e.ys.size(), std::vector<double>(e.xs.size(), NAN));
+  e.cases.assign(e.ys.size(), std::vector<std::size_t>(e.xs.size(), 0));
+  e.failed = e.cases;
   const auto pl = r.q.find("power_limited_fraction");  // absent from files of older versions
   const std::vector<double> P = pl != r.q.end() ? pl->second : std::vector<double>(r.cases(), NAN);
   for (std::size_t i = 0; i < r.cases(); ++i) {
     std::string& st = e.state[index_of(e.ys, Y[i])][index_of(e.xs, X[i])];
     double& v = e.value[index_of(e.ys, Y[i])][index_of(e.xs, X[i])];
+    ++e.cases[index_of(e.ys, Y[i])][index_of(e.xs, X[i])];
     if (r.status[i] != "ok") {
+      ++e.failed[index_of(e.ys, Y[i])][index_of(e.xs, X[i])];
       if (st == "empty" || st == "ok" || severity(r.status[i]) > severity(st)) st = r.status[i];
       continue;
     }
@@ -107,12 +111,12 @@ Envelope envelope(const StudyResults& r, const std::string& x, const std::string
 void write_envelope_csv(const Envelope& e, std::ostream& os) {
   const std::string suffix = e.z_units.suffix();
   os << e.x << "," << e.y << "," << (e.reduce.empty() ? "" : e.reduce + "_") << e.z << (suffix.empty() ? "" : "_" + suffix)
-     << ",state,power_limited_fraction\n";
-  char buf[128];
+     << ",state,power_limited_fraction,cases,failed\n";
+  char buf[160];
   for (std::size_t iy = 0; iy < e.ys.size(); ++iy)
     for (std::size_t ix = 0; ix < e.xs.size(); ++ix) {
-      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%s,%.17g\n", e.xs[ix], e.ys[iy], e.value[iy][ix],
-                    e.state[iy][ix].c_str(), e.power_limited[iy][ix]);
+      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%s,%.17g,%zu,%zu\n", e.xs[ix], e.ys[iy], e.value[iy][ix],
+                    e.state[iy][ix].c_str(), e.power_limited[iy][ix], e.cases[iy][ix], e.failed[iy][ix]);
       os << buf;
     }
 }

@@ -20,7 +20,8 @@ struct Envelope {
   std::vector<std::string> reduced_over;        ///< the factors that vary within a cell
   std::vector<double> xs, ys;
   std::vector<std::vector<double>> value;       ///< value[iy][ix] in z_units, NaN where no successful case
-  std::vector<std::vector<std::string>> state;  ///< "ok", a failure status, or "empty"
+  std::vector<std::vector<std::string>> state;  ///< "ok", a failure status (the most severe), or "empty"
+  std::vector<std::vector<std::size_t>> cases, failed;  ///< cases in each cell, and those not ok
   /// The power-limited region: each cell's largest power_limited_fraction [-] over its successful cases
   /// (> 0: the engine ran out of power); NaN without a tow vehicle.
   std::vector<std::vector<double>> power_limited;
