@@ -470,10 +470,13 @@ TEST_CASE("a run that loses control records on two threads all that it records o
   CHECK(r2.history.samples() == r1.history.samples());
   CHECK(r1.history.columns == r2.history.columns);
   const auto& t = r1.history.columns[r1.history.column("time")];
-  // The output times of the step that lost control are recorded too, up to the loss: the last sample is
-  // within one output interval (0.02 s) of it, where the step is longer than a second.
-  CHECK(t.back() <= r1.status.time);
-  CHECK(t.back() > r1.status.time - 0.02 - 1e-9);
+  // The output times of the step that lost control are recorded too, up to the loss, and then the state
+  // that lost control at the time the status names: the towfish's roll past its limit.
+  CHECK(t.back() == r1.status.time);
+  CHECK(t[t.size() - 2] < r1.status.time);
+  CHECK(t[t.size() - 2] > r1.status.time - 0.02 - 1e-9);
+  const auto& roll = r1.history.columns[r1.history.column("roll")];
+  CHECK(std::abs(roll.back()) > m.sim.towfish_roll_limit);
 }
 
 // towsim run -j: the threads are the run's own; the file's histories do not depend on them.

@@ -328,9 +328,17 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     res.max_drift = std::max(res.max_drift, drift);
     if (!healthy(m, t_new, x_new, drift, watch, res.status)) {
       // A loss of control is a state the solution reached (a roll past its limit, a towfish that stopped):
-      // the step is as accurate as the others, so its output times are recorded, up to the loss. A
-      // diverged step's states are not a solution, and are not.
-      if (res.status.code == RunStatus::Code::lost_control) emit(t, t_new - t);
+      // the step is as accurate as the others, so its output times are recorded, up to the loss, and the
+      // loss. A diverged step's states are not a solution, and are not.
+      if (res.status.code == RunStatus::Code::lost_control) {
+        emit(t, t_new - t);
+        // And the state that lost control, at the time the status names, off the output grid unless it
+        // fell on it: the history, its extrema and plots then show the loss itself (a depth past its limit).
+        if (times.empty() || times.back() < t_new - eps) {
+          times.assign(1, t_new);
+          rec.record({t, t_new - t, x, f0, x_new, f1, times});
+        }
+      }
       break;
     }
     emit(t, t_new - t);

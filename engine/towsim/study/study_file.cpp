@@ -20,6 +20,12 @@ namespace fs = std::filesystem;
 
 namespace {
 
+// Whether t is an output time k / rate (to rounding).
+bool on_grid(double t, double rate) {
+  const double k = t * rate;
+  return std::abs(k - std::round(k)) <= 1e-9 * std::max(1.0, k);
+}
+
 // Opens a case file for assembly; an unreadable one is removed and reported.
 io::H5File open_case(const std::string& path) {
   try {
@@ -124,8 +130,14 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
       if (f.exists("/history") && f.shape("/history")[1] > samples) {
         std::vector<std::size_t> dims;
         const auto h = f.read_doubles("/history", &dims);
-        samples = dims[1];
-        time_axis.assign(h.begin(), h.begin() + static_cast<long>(samples));
+        // A run that lost control ends on the state that lost it, off the output grid: not a time of the
+        // study's axis (the grid's times are k / rate).
+        std::size_t n_grid = dims[1];
+        if (f.attr_string("/", "status") != "ok" && n_grid > 1 && !on_grid(h[n_grid - 1], s.output_rate)) --n_grid;
+        if (n_grid > samples) {
+          samples = n_grid;
+          time_axis.assign(h.begin(), h.begin() + static_cast<long>(samples));
+        }
       }
       if (!varying && samples > 0 && f.attr_string("/", "status") == "ok") break;
     }
@@ -161,8 +173,11 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
     for (std::size_t c = 0; c < hist.size(); ++c) {
       std::fill(row.begin(), row.end(), NAN);
       if (!h.empty()) {
+        // The case's samples at the axis's times (a lost run's last sample, off the grid, is in its case
+        // file and its extrema, not here).
         const auto first = h.begin() + static_cast<long>((c + 1) * dims[1]);
-        std::copy(first, first + static_cast<long>(std::min(dims[1], samples)), row.begin());
+        for (std::size_t k = 0; k < std::min(dims[1], samples); ++k)
+          if (std::abs(h[k] - time_axis[k]) <= 1e-9 * std::max(1.0, std::abs(time_axis[k]))) row[k] = first[static_cast<long>(k)];
       }
       hist[c].append(row.data());
     }
