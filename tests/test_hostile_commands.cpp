@@ -176,7 +176,11 @@ TEST_CASE("hostile command lines: every subcommand refuses what it cannot do, wi
       // (std::filesystem's own text, "cannot create directories: Invalid argument []", exit 1)
       {"uncertainty " + kStudies + "/table1-uncertainty.yaml --cases " + kStudies + "/table1.yaml -o ''", 2,
        "-o: the output folder name is empty"},
-      {"uncertainty " + kStudies + "/table1.yaml --cases " + kStudies + "/table1.yaml", 1, "design list is not sampled"},
+      {"uncertainty " + kStudies + "/table1.yaml --cases " + kStudies + "/table1.yaml", 2, "design list is not sampled"},
+      {"uncertainty " + kStudies + "/table1-uncertainty.yaml --cases " + kStudies + "/table1.yaml --quantities bogus", 2,
+       "bogus is not a Table 1 quantity"},
+      {"uncertainty " + kStudies + "/table1-uncertainty.yaml --cases " + kStudies + "/table1-uncertainty.yaml", 2,
+       "the trials cases must be a list study"},
       {"uncertainty " + kStudies + "/table1-uncertainty.yaml --cases " + kStudies + "/table1.yaml --bogus", 2, extra},
       {"uncertainty " + kStudies + "/table1-uncertainty.yaml", 2, "--cases is required"},
       {"figures " + f.run + " --case 0", 2, "--case picks cases of a study file"},

@@ -16,15 +16,15 @@ namespace towsim::calibrate {
 
 std::vector<Band> run_uncertainty(const UncertaintyOptions& o) {
   const study::StudyDef cases = study::load_study(o.cases_study);
-  if (cases.design != "list") throw std::runtime_error(o.cases_study + ": the trials cases must be a list study");
+  if (cases.design != "list") throw study::QueryError(o.cases_study + ": the trials cases must be a list study");
   const study::StudyDef sampled = study::load_study(o.sampled_study);
   if (sampled.samples == 0)
-    throw std::runtime_error(o.sampled_study + ": design " + sampled.design + " is not sampled (monte_carlo, latin_hypercube, sobol)");
+    throw study::QueryError(o.sampled_study + ": design " + sampled.design + " is not sampled (monte_carlo, latin_hypercube, sobol)");
   if (sampled.base_path != cases.base_path)
-    throw std::runtime_error(o.sampled_study + ": its base " + sampled.base_path + " is not the trials study's " +
+    throw study::QueryError(o.sampled_study + ": its base " + sampled.base_path + " is not the trials study's " +
                              cases.base_path);
   for (const std::string& name : o.quantities)
-    if (!study::find_trials_quantity(name)) throw std::runtime_error("uncertainty: " + name + " is not a Table 1 quantity");
+    if (!study::find_trials_quantity(name)) throw study::QueryError("uncertainty: " + name + " is not a Table 1 quantity");
   const auto trials = study::read_trials(o.inputs_csv, o.measurements_csv);
   const study::CaseTable table = study::expand(cases);
   const std::vector<long> row_of = study::match_trials_rows(cases, table, trials);  // by the inputs
