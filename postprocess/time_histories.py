@@ -89,9 +89,23 @@ def read_run(path):
 
 
 def heading(yaw):
-    """Heading from north [rad], continuous through the turns, starting in [0, 2 pi)."""
-    h = np.unwrap(yaw)
-    return h - 2 * np.pi * np.floor(h[0] / (2 * np.pi)) if len(h) else h
+    """Heading from north [rad] in [-pi, pi) (east positive, west negative: a leg near north stays by 0
+    instead of flickering between 0 and 2 pi), NaN at each wrap through south so that no line crosses the
+    axis there."""
+    h = np.mod(np.asarray(yaw, dtype=float) + np.pi, 2 * np.pi) - np.pi
+    if len(h) > 1:
+        h[1:][np.abs(np.diff(h)) > np.pi] = np.nan
+    return h
+
+
+# At most this many waypoint marks on an axis: a pattern of waypoints every 10 m has hundreds, which drawn
+# each would make a solid bar of the time axis.
+MAX_MARKS = 40
+
+
+def thinned(n):
+    """The stride that keeps at most MAX_MARKS of n marks."""
+    return max(1, int(np.ceil(n / MAX_MARKS)))
 
 
 def _axis(ax, case, name, what, units, spans):
@@ -100,7 +114,8 @@ def _axis(ax, case, name, what, units, spans):
     ax.plot(case.time, values * scale, lw=1, color="tab:blue")
     for a, b in spans:
         ax.axvspan(a, b, color="#f2d7a6", alpha=0.5, lw=0)
-    ax.plot(case.crossings, np.full(len(case.crossings), 0.04), "+", color="k", ms=3, mew=0.5,
+    marks = case.crossings[::thinned(len(case.crossings))]
+    ax.plot(marks, np.full(len(marks), 0.04), "+", color="k", ms=3, mew=0.5,
             transform=ax.get_xaxis_transform(), clip_on=False)
     if units == "m" and "depth" in name:
         ax.invert_yaxis()
@@ -131,7 +146,9 @@ def draw(case, title=None):
     north, east = case.channels["rmv_x"], case.channels["rmv_y"]
     path.plot(east, north, lw=1, color="tab:blue", label="RMV")
     if len(case.waypoints[0]):
-        path.plot(case.waypoints[1], case.waypoints[0], "+", color="k", ms=5, mew=0.7, label="waypoint")
+        k = thinned(len(case.waypoints[0]))
+        label = "waypoint" if k == 1 else f"every {k}th of {len(case.waypoints[0])} waypoints"
+        path.plot(case.waypoints[1][::k], case.waypoints[0][::k], "+", color="k", ms=5, mew=0.7, label=label)
     path.plot(east[:1], north[:1], "o", color="tab:red", ms=4, label="start")
     path.set_aspect("equal", adjustable="datalim")
     path.set_xlabel("east [m]", fontsize=8)
@@ -140,7 +157,9 @@ def draw(case, title=None):
     path.tick_params(labelsize=7)
     path.grid(alpha=0.3)
     path.legend(fontsize=7, loc="best")
-    key = "RMV waypoint crossings '+' on the time axes; shaded: turns" if len(case.crossings) else "shaded: turns"
+    k = thinned(len(case.crossings))
+    every = "" if k == 1 else f" (every {k}th of {len(case.crossings)})"
+    key = f"RMV waypoint crossings '+' on the time axes{every}; shaded: turns" if len(case.crossings) else "shaded: turns"
     fig.suptitle(f"{title or case.title}\n{key}", fontsize=10)
     fig.subplots_adjust(left=0.08, right=0.97, top=0.93, bottom=0.05)
     return fig

@@ -168,7 +168,8 @@ int plot_command(const PlotArgs& a) {
     if (a.case_id >= 0) {
       const auto ids = f.read_ints("/case");
       if (std::find(ids.begin(), ids.end(), a.case_id) == ids.end())
-        throw UsageError("case " + std::to_string(a.case_id) + " is not in " + a.file);
+        throw UsageError("case " + std::to_string(a.case_id) + " is not in " + a.file + " (study case ids " +
+                         std::to_string(ids.front()) + " to " + std::to_string(ids.back()) + ")");
       args.insert(args.end(), {"--case", std::to_string(a.case_id)});
       if (const auto m = study_case_model(a.file, a.case_id)) args.insert(args.end(), {"--turn-start", json_number(turn_start(*m))});
     }
@@ -206,7 +207,9 @@ int figures_command(const FiguresArgs& a) {
     const auto ids = f.read_ints("/case");
     for (long long k : a.cases)
       if (std::find(ids.begin(), ids.end(), k) == ids.end())
-        throw UsageError("case " + std::to_string(k) + " is not in " + a.file);
+        throw UsageError("case " + std::to_string(k) + " is not in " + a.file + " (study case ids " +
+                         std::to_string(ids.front()) + " to " + std::to_string(ids.back()) +
+                         (f.attr_string("/", "study") == "table1" ? "; id k is trials case k + 1)" : ")"));
   }
   std::vector<std::string> args{a.file, "-o", a.out, "--towsim", self.string(), "--survey",
                                 std::string(TOWSIM_SOURCE_DIR) + "/configs/survey.yaml"};
