@@ -52,36 +52,42 @@ TEST_CASE("trials tables: published cases matched by inputs, ratios and differen
   print_trials_tables(r, trials, os);
   const std::string out = os.str();
   INFO(out);
-  // Case 1: trials 597 lb, towsim 656.7 (ratio 1.100), SIMRMS 0.873 x 597 = 521.181.
-  CHECK_THAT(out, Catch::Contains("RMV tow tension, level [lb]       1     597.000     656.700       1.100     521.181       0.873"));
-  // Pitch by difference: towsim - trials = 2.000; SIMRMS published as a value, 1.43 deg.
-  CHECK_THAT(out, Catch::Contains("RMV pitch, level [deg]            1      -0.620       1.380       2.000       1.430       2.050"));
-  CHECK_THAT(out, Catch::Contains("RMV roll, level [deg]             1      -0.450       0.000       0.450       0.000       0.450"));
-  CHECK_THAT(out, !Catch::Contains("-0.000"));
-  // Each block's header names its comparison: Table 1b's depth rows are ratios, its pitch rows differences.
-  const std::string ratio_head = "quantity                       case      trials      towsim       ratio      SIMRMS SIMRMS ratio\n";
-  const std::string diff_head = "quantity                       case      trials      towsim  difference      SIMRMS SIMRMS diff\n";
-  CHECK(out.find("Table 1b\n" + ratio_head + "RMV depth, level") != std::string::npos);
-  CHECK(out.find(diff_head + "RMV pitch, level") != std::string::npos);
-  CHECK(out.find("Table 1c\n" + diff_head + "RMV roll, level") != std::string::npos);
-  CHECK(out.find(ratio_head + "towfish speed, level") != std::string::npos);
-  // Case 2 has no published data: towsim alone.
-  CHECK_THAT(out, Catch::Contains("RMV tow tension, level [lb]       2           -     224.809           -           -           -"));
-  CHECK_THAT(out, Catch::Contains("mean absolute error over 1 published cases: towsim 59.700, SIMRMS 75.819 lb"));
+  // One row per case, as the paper's tables: the inputs, then per quantity trials, towsim, ratio or
+  // difference, and SIMRMS as published. Case 1: trials 597 lb, towsim 656.7 (ratio 1.100), SIMRMS 0.873.
+  CHECK_THAT(out, Catch::Contains("\n   1     20     50    250    1895 "));
+  CHECK_THAT(out, Catch::Contains("     597      657   1.100    0.873"));
+  // Pitch by difference: towsim - trials = 2.00; SIMRMS published as a value, 1.43 deg.
+  CHECK_THAT(out, Catch::Contains("   -0.62     1.38    2.00     1.43"));
+  CHECK_THAT(out, Catch::Contains("   -0.45     0.00    0.45     0.00"));
+  CHECK_THAT(out, !Catch::Contains("-0.00"));
+  // Each table's header names its quantities and comparisons: Table 1b's depths are ratios, its pitches
+  // differences with SIMRMS's own value.
+  const auto b = out.find("Table 1b\n"), c = out.find("Table 1c\n");
+  REQUIRE(b != std::string::npos);
+  REQUIRE(c != std::string::npos);
+  const std::string t1b = out.substr(b, c - b);
+  CHECK_THAT(t1b, Catch::Contains("RMV depth, level [m]") && Catch::Contains("RMV pitch, turn max [deg]") &&
+                      Catch::Contains("case  depth  scope   turn rpm set     trials   towsim   ratio SIMRMS r") &&
+                      Catch::Contains("trials   towsim    diff   SIMRMS"));
+  // Case 2 has no published data: towsim alone (224.8 lb).
+  CHECK_THAT(out, Catch::Contains("\n   2     40    100    250    1837 "));
+  CHECK_THAT(out, Catch::Contains("       -      225       -        -"));
+  // Under each quantity its MAE, towsim's beside SIMRMS's (59.700 and 75.819 lb), and the target's counts.
+  CHECK_THAT(out, Catch::Contains("  59.700           75.819"));
+  CHECK_THAT(out, Catch::Contains("     5 %   0 of 1           0 of 1"));
   // The targets: case 1's tension at 1.100 and SIMRMS's at 0.873 are both outside 5 %, and the summary says
   // so; the MAE is below SIMRMS's for the level tension and pitch (2.000 against 2.050), not for the level
   // roll (0.450 against 0.450 as printed; towsim's -1e-9 rad makes it 6e-8 deg smaller), and no quantity
   // without a towsim value counts. A published case in the study without a towsim value (here: none given)
   // is a miss, named, while SIMRMS is counted on it; the cases not in the study are not compared.
-  CHECK_THAT(out, Catch::Contains("within the target (5 %): towsim 0 of 1, SIMRMS 0 of 1 cases\n"));
+  CHECK_THAT(out, Catch::Contains("  engine rpm, level: towsim's error over 0 of 1 published cases, SIMRMS's over all 1; "
+                                  "no towsim value in case 1 (ok)\n"));
   CHECK_THAT(out, Catch::Contains("Targets on the published cases (every case within the band):\n"
                                   "  engine rpm, level                within 1.5 %    towsim 0 of 1, SIMRMS 1 of 1; "
                                   "no towsim value in case 1 (ok)\n"
                                   "  RMV tow tension, level           within 5 %      towsim 0 of 1, SIMRMS 0 of 1\n"));
   CHECK_THAT(out, Catch::Contains("  RMV roll, turn extreme           within 5 deg    towsim 0 of 1, SIMRMS 1 of 1; "
                                   "no towsim value in case 1 (ok)\n"));
-  CHECK_THAT(out, Catch::Contains("mean absolute error: towsim - over 0 of 1 published cases, SIMRMS 5.670 over all 1 "
-                                  "rpm; no towsim value in case 1 (ok)\n"));
   CHECK_THAT(out, Catch::Contains("Mean absolute error below SIMRMS's: level 2 of 6 quantities, turn 0 of 6 (a quantity "
                                   "with published cases that have no towsim value does not count)\n"));
   CHECK_THAT(out, Catch::Contains("case 1 0.25 LIMITED"));
@@ -107,8 +113,8 @@ TEST_CASE("trials tables: a published case that failed is a miss of towsim's tar
   CHECK_THAT(out, Catch::Contains("  RMV tow tension, turn min        within 15 %     towsim 0 of 1, SIMRMS 1 of 1; "
                                   "no towsim value in case 1 (lost_control)\n"));
   CHECK_THAT(out, Catch::Contains("  RMV tow tension, level           within 5 %      towsim 1 of 1, SIMRMS 0 of 1\n"));
-  CHECK_THAT(out, Catch::Contains("mean absolute error: towsim - over 0 of 1 published cases, SIMRMS 30.085 over all 1 lb; "
-                                  "no towsim value in case 1 (lost_control)\n"));
+  CHECK_THAT(out, Catch::Contains("  RMV tow tension, turn min: towsim's error over 0 of 1 published cases, SIMRMS's over "
+                                  "all 1; no towsim value in case 1 (lost_control)\n"));
 }
 
 TEST_CASE("trials CSV: one row per quantity and case, SI values, empty cells where there is no value", "[trials]") {

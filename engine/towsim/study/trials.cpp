@@ -175,89 +175,165 @@ std::string case_list(const std::vector<std::pair<int, std::string>>& cases) {
 }
 }  // namespace
 
+namespace {
+
+// One quantity of one table over the trials cases: each case's figures and the quantity's summary.
+struct QuantityColumn {
+  const TrialsQuantity* q = nullptr;
+  std::vector<double> trial, towsim, cmp, simrms;  // per trials case; simrms as published (ratio, or deg)
+  std::vector<bool> published;
+  // SIMRMS's figures are over every published case in the study; towsim's error over those that have a
+  // value, and a published case without one (it failed first) is a miss of the target, named.
+  double err_t = 0, err_s = 0;
+  int n = 0, n_t = 0, in_t = 0, in_s = 0;
+  std::vector<std::pair<int, std::string>> missing;  // published cases without a towsim value, and why
+};
+
+QuantityColumn quantity_column(const StudyResults& r, const TrialsQuantity& q, const std::vector<TrialsCase>& trials,
+                               const std::vector<long>& row_of) {
+  QuantityColumn c;
+  c.q = &q;
+  const auto within = [&](double cmp) { return q.difference ? std::abs(cmp) <= q.target : std::abs(cmp - 1.0) <= q.target; };
+  for (std::size_t k = 0; k < trials.size(); ++k) {
+    const long i = row_of[k];
+    const double towsim = towsim_value(r, q, i) * q.scale;
+    const auto tv = trials[k].published.find(q.trials);
+    const bool published = tv != trials[k].published.end();
+    const double trial = published ? tv->second : NAN, sv = published_or_nan(trials[k], q.simrms);
+    const double simrms = q.simrms_is_ratio ? sv * trial : sv;
+    c.published.push_back(published);
+    c.trial.push_back(trial);
+    c.towsim.push_back(towsim);
+    c.cmp.push_back(q.difference ? towsim - trial : towsim / trial);
+    c.simrms.push_back(sv);
+    if (!published || i < 0) continue;  // a study of some of the cases is compared on those
+    ++c.n;
+    c.err_s += std::abs(simrms - trial);
+    c.in_s += within(q.difference ? simrms - trial : simrms / trial);
+    if (std::isnan(towsim)) {
+      c.missing.emplace_back(trials[k].number, r.status[i]);
+      continue;
+    }
+    c.err_t += std::abs(towsim - trial);
+    ++c.n_t;
+    c.in_t += within(c.cmp.back());
+  }
+  return c;
+}
+
+// A value in a cell of `width` at `decimals`; "-" for none; a value that rounds to zero shows no sign.
+std::string cell(double v, int decimals, int width) {
+  char b[64];
+  if (std::isnan(v)) std::snprintf(b, sizeof b, "%*s", width, "-");
+  else std::snprintf(b, sizeof b, "%*.*f", width, decimals, std::abs(v) < 0.5 * std::pow(10.0, -decimals) ? 0.0 : v);
+  return b;
+}
+
+std::string cell_text(const std::string& t, int width) {
+  char b[64];
+  std::snprintf(b, sizeof b, "%*s", width, t.c_str());
+  return b;
+}
+
+int decimals_of(const TrialsQuantity& q) {
+  const std::string u = q.unit;
+  return u == "rpm" || u == "lb" ? 0 : 2;
+}
+
+// The columns of a quantity: trials, towsim, ratio or difference, SIMRMS as published; 35 wide with its gap.
+constexpr int kValueWidth = 8, kCompareWidth = 7;
+constexpr int kGroupWidth = 3 + kValueWidth + 1 + kValueWidth + 1 + kCompareWidth + 1 + kValueWidth;
+// The inputs: case, towfish depth, scope, turn diameter, rpm set point.
+constexpr int kInputsWidth = 4 + 7 + 7 + 7 + 8;
+
+}  // namespace
+
 void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& trials, std::ostream& os) {
   const std::vector<long> row_of = match_trials_rows(r, trials);
   char buf[1024];
   os << "Sea-trials comparison (Table 1 of Seto, Watt and Hopkin), study " << r.name << "\n"
-     << "ratio = towsim / trials (difference towsim - trials for angles); SIMRMS as published\n";
-  const char* current = "";
+     << "One row per trials case: its inputs, then for each quantity the trials value, towsim's, their ratio\n"
+     << "(towsim / trials; for angles the difference towsim - trials) and SIMRMS's figure as published (its ratio\n"
+     << "to the trials; for angles its value). '-': no value (a withheld case has towsim's prediction alone).\n";
   std::string targets;  // the summary of the targets, printed after the tables
   int mae_level = 0, mae_turn = 0, n_level = 0, n_turn = 0;  // quantities whose towsim MAE is below SIMRMS's
   bool any_missing = false;
-  bool header_difference = false;
-  for (const TrialsQuantity& q : kRows) {
-    const bool new_table = std::string(q.label).substr(0, 2) != std::string(current).substr(0, 2);
-    if (new_table) os << "\nTable " << std::string(q.label).substr(0, 2) << "\n";
-    // The header names the comparison: again where a table goes from ratios to differences (1b, 1c).
-    if (new_table || q.difference != header_difference) {
-      if (!new_table) os << "\n";
-      std::snprintf(buf, sizeof buf, "%-30s %4s %11s %11s %11s %11s %11s\n", "quantity", "case", "trials", "towsim",
-                    q.difference ? "difference" : "ratio", "SIMRMS", q.difference ? "SIMRMS diff" : "SIMRMS ratio");
-      os << buf;
-      header_difference = q.difference;
+  for (const char* table : {"1a", "1b", "1c"}) {
+    std::vector<QuantityColumn> cols;
+    for (const TrialsQuantity& q : kRows)
+      if (std::string(q.label).substr(0, 2) == table) cols.push_back(quantity_column(r, q, trials, row_of));
+    std::string head1(kInputsWidth, ' '), head2, head3;
+    std::snprintf(buf, sizeof buf, "%4s %6s %6s %6s %7s", "case", "depth", "scope", "turn", "rpm set");
+    head2 = buf;
+    std::snprintf(buf, sizeof buf, "%4s %6s %6s %6s %7s", "", "[m]", "[m]", "[m]", "[rpm]");
+    head3 = buf;
+    for (const QuantityColumn& c : cols) {
+      const std::string name = std::string(c.q->label).substr(3) + " [" + c.q->unit + "]";
+      const int pad = std::max(0, kGroupWidth - 3 - static_cast<int>(name.size()));
+      head1 += "   " + std::string(static_cast<std::size_t>(pad / 2), ' ') + name + std::string(static_cast<std::size_t>(pad - pad / 2), ' ');
+      std::snprintf(buf, sizeof buf, "   %*s %*s %*s %*s", kValueWidth, "trials", kValueWidth, "towsim", kCompareWidth,
+                    c.q->difference ? "diff" : "ratio", kValueWidth, c.q->simrms_is_ratio ? "SIMRMS r" : "SIMRMS");
+      head2 += buf;
     }
-    current = q.label;
-    // SIMRMS's figures are over every published case in the study; towsim's error over those that have a
-    // value, and a published case without one (it failed first) is a miss of the target, named.
-    double err_t = 0, err_s = 0;
-    int n = 0, n_t = 0, in_t = 0, in_s = 0;
-    std::vector<std::pair<int, std::string>> missing;  // published cases without a towsim value, and why
-    const auto within = [&](double cmp) { return q.difference ? std::abs(cmp) <= q.target : std::abs(cmp - 1.0) <= q.target; };
-    // A value that rounds to zero at the printed 3 decimals prints as 0.000, not -0.000.
-    const auto shown = [](double v) { return std::abs(v) < 5e-4 ? 0.0 : v; };
+    while (!head1.empty() && head1.back() == ' ') head1.pop_back();
+    os << "\nTable " << table << "\n" << head1 << "\n" << head2 << "\n" << head3 << "\n";
     for (std::size_t k = 0; k < trials.size(); ++k) {
       const long i = row_of[k];
-      const double towsim = towsim_value(r, q, i) * q.scale;
-      const auto tv = trials[k].published.find(q.trials);
-      const std::string label = std::string(q.label).substr(3) + " [" + q.unit + "]";
-      if (tv == trials[k].published.end()) {
-        std::snprintf(buf, sizeof buf, "%-30s %4d %11s %11.3f %11s %11s %11s%s\n", label.c_str(), trials[k].number, "-",
-                      shown(towsim), "-", "-", "-", i < 0 ? "  (not in the study)" : "");
-        os << buf;
-        continue;
+      std::snprintf(buf, sizeof buf, "%4d %6g %6g %6g %7g", trials[k].number, trials[k].depth, trials[k].scope,
+                    trials[k].turn_diameter, trials[k].rpm);
+      std::string line = buf;
+      for (const QuantityColumn& c : cols) {
+        const int d = decimals_of(*c.q);
+        line += "   " + cell(c.trial[k], d, kValueWidth) + " " + cell(c.towsim[k], d, kValueWidth) + " " +
+                cell(c.cmp[k], c.q->difference ? 2 : 3, kCompareWidth) + " " +
+                cell(c.simrms[k], c.q->simrms_is_ratio ? 3 : 2, kValueWidth);
       }
-      const double trial = tv->second, sv = published_or_nan(trials[k], q.simrms);
-      const double simrms = q.simrms_is_ratio ? sv * trial : sv;
-      const double cmp = q.difference ? towsim - trial : towsim / trial;
-      const double cmp_s = q.difference ? simrms - trial : simrms / trial;
-      std::snprintf(buf, sizeof buf, "%-30s %4d %11.3f %11.3f %11.3f %11.3f %11.3f%s\n", label.c_str(), trials[k].number,
-                    trial, shown(towsim), shown(cmp), shown(simrms), shown(cmp_s), i >= 0 && r.status[i] != "ok" ? ("  (" + r.status[i] + ")").c_str() : "");
-      os << buf;
-      if (i < 0) continue;  // a study of some of the cases is compared on those
-      ++n;
-      err_s += std::abs(simrms - trial);
-      in_s += within(cmp_s);
-      if (std::isnan(towsim)) {
-        missing.emplace_back(trials[k].number, r.status[i]);
-        continue;
+      if (i < 0) line += "  (not in the study)";
+      else if (r.status[i] != "ok") line += "  (" + r.status[i] + ")";
+      os << line << "\n";
+    }
+    // The summary rows: towsim's MAE under its column, SIMRMS's under its; the targets' counts likewise.
+    std::string mae = "mean absolute error" + std::string(kInputsWidth - 19, ' '), within = "within the target";
+    within += std::string(kInputsWidth - within.size(), ' ');
+    bool any_target = false;
+    std::string notes;
+    for (const QuantityColumn& c : cols) {
+      mae += "   " + cell_text("", kValueWidth) + " " + cell(c.n_t ? c.err_t / c.n_t : NAN, 3, kValueWidth) + " " +
+             cell_text("", kCompareWidth) + " " + cell(c.n ? c.err_s / c.n : NAN, 3, kValueWidth);
+      if (c.q->target > 0) {
+        any_target = true;
+        within += "   " + cell_text(band_text(*c.q, c.q->target), kValueWidth) + " " +
+                  cell_text(std::to_string(c.in_t) + " of " + std::to_string(c.n), kValueWidth) + " " +
+                  cell_text("", kCompareWidth) + " " + cell_text(std::to_string(c.in_s) + " of " + std::to_string(c.n), kValueWidth);
+      } else {
+        within += "   " + std::string(static_cast<std::size_t>(kGroupWidth - 3), ' ');
       }
-      err_t += std::abs(towsim - trial);
-      ++n_t;
-      in_t += within(cmp);
+      const std::string label = std::string(c.q->label).substr(3);
+      if (!c.missing.empty()) {
+        std::snprintf(buf, sizeof buf, "  %s: towsim's error over %d of %d published cases, SIMRMS's over all %d; no towsim value in %s\n",
+                      label.c_str(), c.n_t, c.n, c.n, case_list(c.missing).c_str());
+        notes += buf;
+      }
+      any_missing = any_missing || !c.missing.empty();
+      const bool level = is_level(*c.q);
+      (level ? n_level : n_turn) += 1;
+      // Below as printed (3 decimals): a difference the table cannot show does not count, nor an error over
+      // fewer cases than SIMRMS's.
+      if (c.n && c.n_t == c.n && std::round(1e3 * c.err_t / c.n) < std::round(1e3 * c.err_s / c.n))
+        (level ? mae_level : mae_turn) += 1;
+      if (c.q->target > 0) {
+        const std::string without = c.missing.empty() ? "" : "; no towsim value in " + case_list(c.missing);
+        std::snprintf(buf, sizeof buf, "\n  %-32s within %-8s towsim %d of %d, SIMRMS %d of %d%s", label.c_str(),
+                      band_text(*c.q, c.q->target).c_str(), c.in_t, c.n, c.in_s, c.n, without.c_str());
+        targets += buf;
+      }
     }
-    any_missing = any_missing || n_t < n;
-    const std::string without = missing.empty() ? "" : "; no towsim value in " + case_list(missing);
-    if (n_t < n)
-      std::snprintf(buf, sizeof buf, "%-30s      mean absolute error: towsim %s over %d of %d published cases, SIMRMS %.3f over all %d %s%s\n",
-                    "", n_t ? fixed3(err_t / n_t).c_str() : "-", n_t, n, n ? err_s / n : NAN, n, q.unit, without.c_str());
-    else
-      std::snprintf(buf, sizeof buf, "%-30s      mean absolute error over %d published cases: towsim %.3f, SIMRMS %.3f %s\n",
-                    "", n, n ? err_t / n : NAN, n ? err_s / n : NAN, q.unit);
-    os << buf;
-    const bool level = is_level(q);
-    (level ? n_level : n_turn) += 1;
-    // Below as printed (3 decimals): a difference the table cannot show does not count, nor an error over
-    // fewer cases than SIMRMS's.
-    if (n && n_t == n && std::round(1e3 * err_t / n) < std::round(1e3 * err_s / n)) (level ? mae_level : mae_turn) += 1;
-    if (q.target > 0) {
-      const std::string band = band_text(q, q.target);
-      std::snprintf(buf, sizeof buf, "%-30s      within the target (%s): towsim %d of %d, SIMRMS %d of %d cases%s\n", "",
-                    band.c_str(), in_t, n, in_s, n, without.c_str());
-      os << buf;
-      std::snprintf(buf, sizeof buf, "\n  %-32s within %-8s towsim %d of %d, SIMRMS %d of %d%s", std::string(q.label).substr(3).c_str(),
-                    band.c_str(), in_t, n, in_s, n, without.c_str());
-      targets += buf;
+    os << mae << "\n";
+    if (any_target) {
+      while (!within.empty() && within.back() == ' ') within.pop_back();
+      os << within << "\n";
     }
+    os << notes;
   }
   if (!targets.empty()) os << "\nTargets on the published cases (every case within the band):" << targets << "\n";
   os << "Mean absolute error below SIMRMS's: level " << mae_level << " of " << n_level << " quantities, turn " << mae_turn
