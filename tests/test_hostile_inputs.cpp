@@ -135,6 +135,9 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
        "e: &e [*d, *d, *d, *d, *d, *d, *d, *d, *d, *d]\nf: &f [*e, *e, *e, *e, *e, *e, *e, *e, *e, *e]\n"
        "g: [*f, *f, *f, *f, *f, *f, *f, *f, *f, *f]\n",
        2, "more than 1000000 values"},
+      // An alias inside its own anchor is a cycle: every walk of the node graph overflowed the stack (SIGSEGV).
+      {"cycle.yaml", "a: &a [*a]\n", 2, "nests deeper than 64 levels (an alias inside its own anchor, such as a: &a [*a]?)"},
+      {"mapcycle.yaml", "include: " + kCfg + "\nx: &x {y: *x}\n", 2, "nests deeper than 64 levels (an alias inside its own anchor"},
       {"baddoc.yaml", "a: [1, 2\n", 2, "YAML syntax error"},
       // A second document was ignored without a word.
       {"twodocs.yaml", "include: " + kCfg + "\n---\ncable: {links: 3}\n", 2,

@@ -15,19 +15,30 @@ namespace {
 
 // Every mapping's keys must be unique scalars (yaml-cpp keeps duplicates and answers with the first):
 // each duplicate is a problem naming both lines. Aliases make a document a graph that can expand
-// exponentially; more than kMaxNodes visited nodes is refused.
+// exponentially; more than kMaxNodes visited nodes is refused. An alias inside its own anchor
+// (`a: &a [*a]`) makes it a cycle, which every later walk would follow until the stack ran out: nesting
+// deeper than kMaxDepth levels is refused (a configuration nests a few).
 constexpr std::size_t kMaxNodes = 1000000;
+constexpr int kMaxDepth = 64;
 
 void check_keys(const YAML::Node& node, const std::string& path, const std::string& name, std::size_t& visited,
-                std::vector<Problem>& problems) {
+                std::vector<Problem>& problems, int depth = 0) {
   if (++visited > kMaxNodes) {
     if (visited == kMaxNodes + 1)
       problems.push_back({name, 0, "(document)", "", "more than 1000000 values (aliases expanding?)"});
     return;
   }
+  if (depth > kMaxDepth) {
+    visited = kMaxNodes + 2;  // stop the whole walk: one problem is enough
+    const std::string where = path.size() > 40 ? path.substr(0, 40) + "..." : path;
+    problems.push_back({name, node.Mark().is_null() ? 0 : node.Mark().line + 1, where, "",
+                        "nests deeper than 64 levels (an alias inside its own anchor, such as a: &a [*a]?)"});
+    return;
+  }
   if (node.IsSequence()) {
     for (std::size_t i = 0; i < node.size() && visited <= kMaxNodes; ++i)
-      check_keys(node[i], path.empty() ? std::to_string(i) : path + "." + std::to_string(i), name, visited, problems);
+      check_keys(node[i], path.empty() ? std::to_string(i) : path + "." + std::to_string(i), name, visited, problems,
+                 depth + 1);
     return;
   }
   if (!node.IsMap()) return;
@@ -44,7 +55,7 @@ void check_keys(const YAML::Node& node, const std::string& path, const std::stri
     if (auto [it, fresh] = seen.emplace(key, line); !fresh)
       problems.push_back({name, line, sub, "", "duplicate key (first given at line " + std::to_string(it->second) +
                                                   "); give each key once"});
-    check_keys(kv.second, sub, name, visited, problems);
+    check_keys(kv.second, sub, name, visited, problems, depth + 1);
     if (visited > kMaxNodes) return;
   }
 }
