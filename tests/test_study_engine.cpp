@@ -443,3 +443,24 @@ TEST_CASE("the envelope draws the power-limited region of a coupled study", "[st
   CHECK_THAT(csv.str(), Catch::StartsWith("vehicle.propulsion.governor.rpm_setpoint,towfish.control.depth_setpoint_m,"
                                           "max_rpm_level_rpm,state,power_limited_fraction,cases,failed\n"));
 }
+
+TEST_CASE("a fresh study run empties its own case folder and nothing else", "[study][engine]") {
+  // Before, OUT.d was removed whatever it held: a user's file there went with it, without a word.
+  const fs::path d = temp_dir("own-folder");
+  const StudyDef s = load_study(write_study(d, "design: list\nfactors:\n  - {key: towfish.control.depth_setpoint_m, values: [60]}\n", "4"));
+  const std::string out = (d / "out.h5").string();
+  REQUIRE(run_study(s, options(out, 1)).complete);
+  // Its own files (case files, ledger, a half-written .tmp): a fresh run clears them.
+  std::ofstream(case_dir(out) + "/case_00000007.h5.tmp") << "half";
+  REQUIRE(run_study(s, options(out, 1)).complete);
+  CHECK(!fs::exists(case_dir(out) + "/case_00000007.h5.tmp"));
+  // A file of the user's: refused, and kept.
+  std::ofstream(case_dir(out) + "/notes.txt") << "keep";
+  CHECK_THROWS_WITH(run_study(s, options(out, 1)), Catch::Contains("holds notes.txt, which is not a study's case file"));
+  CHECK(fs::exists(case_dir(out) + "/notes.txt"));
+  // OUT.d a plain file: refused, and kept.
+  const std::string other = (d / "other.h5").string();
+  std::ofstream(case_dir(other)) << "keep";
+  CHECK_THROWS_WITH(run_study(s, options(other, 1)), Catch::Contains("exists and is not a folder"));
+  CHECK(fs::is_regular_file(case_dir(other)));
+}

@@ -364,9 +364,29 @@ CaseFailure run_and_write_case(const config::Source& base, const std::string& di
   return {id, c.summary.status, c.summary.reason};
 }
 
+// What a study keeps in its case folder: case files (and their half-written .tmp) and the ledger.
+bool study_artifact(const fs::path& p) {
+  const std::string name = p.filename().string();
+  if (name == "ledger.txt") return true;
+  const std::string stem = name.size() > 4 && name.substr(name.size() - 4) == ".tmp" ? name.substr(0, name.size() - 4) : name;
+  return stem.size() == 16 && stem.rfind("case_", 0) == 0 && stem.substr(13) == ".h5" &&
+         std::all_of(stem.begin() + 5, stem.begin() + 13, [](char c) { return c >= '0' && c <= '9'; });
+}
+
 void prepare_case_dir(const std::string& dir, bool resume) {
   std::error_code ec;
-  if (fs::exists(dir) && !resume) fs::remove_all(dir, ec);
+  // A fresh run empties the folder of an earlier run of the study, and nothing else: a file, or a folder
+  // that holds anything but case files and a ledger, is not a study's to delete.
+  if (fs::exists(dir) && !fs::is_directory(dir))
+    throw io::WriteError(dir + " exists and is not a folder: a study keeps its case files there; move it away or "
+                         "choose another -o");
+  if (fs::exists(dir) && !resume) {
+    for (const auto& e : fs::directory_iterator(dir))
+      if (!e.is_regular_file() || !study_artifact(e.path()))
+        throw io::WriteError(dir + " holds " + e.path().filename().string() + ", which is not a study's case file: "
+                             "a fresh run would delete it with the folder; move it away or choose another -o");
+    fs::remove_all(dir, ec);
+  }
   if (ec) throw io::WriteError("cannot clear " + dir + ": " + ec.message());
   fs::create_directories(dir, ec);
   if (ec) throw io::WriteError("cannot create " + dir + ": " + ec.message());
