@@ -498,3 +498,21 @@ TEST_CASE("a study that moves a calibrated value out of reach is warned, naming 
     CHECK_THAT(shipped.out, !Catch::Contains("leaves its calibrated value"));
   }
 }
+
+TEST_CASE("an output naming the command's own input is refused and the input kept", "[cli][hostile]") {
+  // Before, towsim run CONFIG -o CONFIG replaced the YAML with HDF5 (and a study its study file).
+  TempDir d("own-input");
+  const std::string cfg = d.file("c.yaml", "include: " + kCfg + "\nsimulation: {duration_s: 1}\n");
+  const auto run = sh("run " + cfg + " -o " + cfg);
+  CHECK(run.code == 2);
+  CHECK_THAT(run.out, Catch::Contains("-o: " + cfg + " is this command's input"));
+  const auto study_text = "name: s\nbase: " + cfg + "\ndesign: list\nfactors:\n  - {key: towfish.mass_kg, values: [520]}\n";
+  const std::string study = d.file("s.yaml", study_text);
+  const auto st = sh("study " + study + " -q -o " + study);
+  CHECK(st.code == 2);
+  const auto base = sh("study " + study + " -q -o " + cfg);
+  CHECK(base.code == 2);
+  std::ifstream in(cfg);
+  const std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(kept.rfind("include: ", 0) == 0);
+}

@@ -19,6 +19,7 @@ int calibrate_command(const CalibrateArgs& a) {
   const calibrate::CalibrationDef def = calibrate::load_calibration(a.file);
   if (a.out_given) check_output(a.out, "-o");
   const std::string out = a.out_given ? a.out : "results/calibration/" + def.name + ".yaml";
+  check_not_input(out, "-o", {a.file, def.study_path});
   make_parent(out);
   // The evaluations' study files: scratch, removed at the end (in the temporary folder, not beside the output),
   // and those of earlier calibrations that were killed, at the start.

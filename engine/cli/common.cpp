@@ -89,6 +89,13 @@ void check_output(const std::string& path, const std::string& option) {
   if (const std::string problem = io::output_file_problem(path); !problem.empty()) throw UsageError(option + ": " + problem);
 }
 
+void check_not_input(const std::string& path, const std::string& option, const std::vector<std::string>& inputs) {
+  std::error_code ec;
+  for (const std::string& in : inputs)
+    if (fs::exists(path, ec) && fs::exists(in, ec) && fs::equivalent(path, in, ec))
+      throw UsageError(option + ": " + path + " is this command's input " + in + "; writing there would replace it");
+}
+
 void remove_quietly(const std::string& path) {
   std::error_code ec;
   fs::remove(path, ec);

@@ -46,6 +46,9 @@ std::pair<std::string, double> parse_assignment(const std::string& text, const s
 
 /// An output file name given with -o: not empty, not a directory, not an existing device, FIFO or socket.
 void check_output(const std::string& path, const std::string& option);
+/// A UsageError when the output `path` is one of the command's `inputs` (the same file, by any name):
+/// writing it would replace what the command reads.
+void check_not_input(const std::string& path, const std::string& option, const std::vector<std::string>& inputs);
 /// Creates the folder of an output file (io::make_parent_folder).
 inline void make_parent(const std::string& path) { io::make_parent_folder(path); }
 void remove_quietly(const std::string& path);

@@ -152,6 +152,7 @@ int trim_command(const RunArgs& a) {
 
 int run_command(const RunArgs& a) {
   if (a.out_given) check_output(a.out, "-o");
+  if (a.out_given) check_not_input(a.out, "-o", {a.config});
   const Model model = config::load_model(configuration_source(a.config, a.sets));
   if (!a.allow_large) config::check_run_limits(config::estimate_run(model), {}, a.config);
   const std::string out = a.out_given ? a.out : "results/" + std::filesystem::path(a.config).stem().string() + ".h5";

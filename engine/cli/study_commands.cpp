@@ -275,6 +275,7 @@ int study_command(const StudyArgs& a) {
   }
   study::ExecOptions o;
   o.output = a.out_given ? a.out : "results/" + def.name + ".h5";
+  check_not_input(o.output, "-o", {a.file, def.base_path});
   o.jobs = a.jobs;
   o.resume = a.resume;
   o.fail_fast = a.fail_fast;
