@@ -186,6 +186,11 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
                   "  - {key: tow_point.speed_kn, range: {from: 6, to: 10, count: 1000}}\n"),
        7, "1000000 cases (limit 100000)"},
       {"srate.yaml", study_text(kList + "output: {rate_hz: 1e9}\n"), 7, "output.rate_hz"},
+      // A rate per case copied its samples onto the study's one time axis by position (case 1's 0 to 105 s
+      // labelled 0 to 300 s); a rate in `set` was overridden by the study's own without a word.
+      {"sratefactor.yaml",
+       study_text("design: list\nfactors:\n  - {key: output.rate_hz, values: [7, 20]}\n"), 2,
+       "key 'output.rate_hz' = '(a factor)': a study's histories share one time axis"},
       {"ssamples.yaml",
        study_text("design: monte_carlo\nsamples: 99999999999\nfactors:\n  - {key: a.b, distribution: {type: normal, mean: 0, sd: 1}}\n"),
        2, "samples"},

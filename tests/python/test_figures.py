@@ -98,13 +98,13 @@ for row in rows[1:]:
     label_of[label] = quantity
 unit_of = {"relative": lambda w: f"{100 * w:g} %", "absolute": lambda w: f"{math.degrees(w):g} deg"}
 table = run(TOWSIM, "table", out, "--trials").stdout.splitlines()
-shown, last = {}, None
-for line in table:
+# The summary of the targets: "  engine rpm, level                within 1.5 %    towsim 8 of 8, ...".
+shown = {}
+summary = table[table.index("Targets on the published cases (every case within the band):") + 1:]
+for line in summary:
     for label, quantity in label_of.items():
-        if line.startswith(label + " ["):
-            last = quantity
-    if "within the target (" in line:
-        shown[last] = line.split("within the target (")[1].split(")")[0]
+        if line.strip().startswith(label + " ") and " within " in line:
+            shown[quantity] = line.split(" within ")[1].split("towsim")[0].strip()
 expected = {q: unit_of[kind](width) for q, (kind, width) in TOLERANCE.items()}
 assert shown == expected, (shown, expected)
 

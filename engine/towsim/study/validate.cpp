@@ -43,6 +43,17 @@ config::Problem located(const StudyDef& s, config::Problem p, const std::string&
 void validate_study(const StudyDef& s, const CaseTable& t) {
   const config::Source base = config::Source::from_file(s.base_path);
   std::vector<config::Problem> out;
+  // The cases' histories share one time axis in the study file, at the study's own output rate: a rate per
+  // case (a factor) or given in `set` / --set (which the study's rate would override) is refused.
+  std::vector<std::pair<std::string, std::string>> given;  // (key, value)
+  for (const std::string& kv : s.fixed) given.emplace_back(kv.substr(0, kv.find('=')), kv.substr(kv.find('=') + 1));
+  for (const std::string& k : t.keys) given.emplace_back(k, "(a factor)");
+  for (const auto& [key, value] : given)
+    if (key == "output.rate_hz" || key == "output")
+      out.push_back(in_study_file(s, {"--set", 0, key, value,
+                                      "a study's histories share one time axis: give the rate in the study's "
+                                      "own `output: {rate_hz: ...}`, the same for every case"}));
+  if (!out.empty()) throw config::ConfigError(out);
   // The base with the fixed overrides (as case_overrides gives them): every case starts from it.
   std::vector<std::string> fixed = s.fixed;
   fixed.push_back("output.rate_hz=" + fmt(s.output_rate));
