@@ -9,6 +9,7 @@
 
 #include "commands.hpp"
 #include "common.hpp"
+#include "towsim/io/output_lock.hpp"
 #include "towsim/config/estimate.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/run/summary.hpp"
@@ -157,12 +158,14 @@ int run_command(const RunArgs& a) {
   if (!a.allow_large) config::check_run_limits(config::estimate_run(model), {}, a.config);
   const std::string out = a.out_given ? a.out : "results/" + std::filesystem::path(a.config).stem().string() + ".h5";
   make_parent(out);
+  std::string command = "towsim run " + a.config;
+  for (const auto& s : a.sets) command += " --set " + s;
+  // One writer per output, as for studies: a study or another run writing `out` holds it (exit 8).
+  const io::OutputLock lock = io::OutputLock::acquire(out, command);
   const Eigen::VectorXd x0 = initial_state(model);
   RunOptions options;
   options.threads = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const RunResult r = run_simulation(model, x0, options);
-  std::string command = "towsim run " + a.config;
-  for (const auto& s : a.sets) command += " --set " + s;
   write_run_checked(out, model, r, command);
   const bool ok = r.status.code == RunStatus::Code::ok;
   const double simulated = ok ? model.sim.duration : r.status.time;
