@@ -313,6 +313,11 @@ TEST_CASE("every documented exit code is reached", "[cli][exit]") {
   {
     const auto lock = towsim::io::OutputLock::acquire(d / "locked.h5", "exit code test");
     seen[8] = sh("study " + d.file("l.yaml", study_text(kList)) + " -q -o " + (d / "locked.h5"));
+    // A run into an output that a study holds (before, the run wrote it and the study later replaced it).
+    const auto run = sh("run " + kCfg + " --set simulation.duration_s=1 -o " + (d / "locked.h5"));
+    CHECK(run.code == 8);
+    CHECK_THAT(run.out, Catch::Contains("in use by another towsim (") && Catch::Contains("exit code test"));
+    CHECK(!fs::exists(d / "locked.h5"));
   }
   const std::string errs = d.file("e.yaml", study_text("design: list\nfactors:\n  - {key: towfish.control.depth_setpoint_m, "
                                                         "values: [80, 400]}\n"));
