@@ -249,7 +249,9 @@ TEST_CASE("hostile configurations: schedules out of range and parts that do not 
       {check(kCoupled, {"end_body.type=fixed", "end_body.fixed.position_m=[10, 0, 50]", "initial.shape=arc"}), 2,
        "a tow vehicle cannot tow an anchored cable"},
       {check(kCoupled, {"initial.shape=straight"}), 2, "a run with the tow vehicle starts from its trim: use 'trim'"},
-      {check(kCoupled, {"cable=null"}), 4, "deeper than the tow point depth plus the cable scope"},
+      // Without its cable a towfish hung on nothing (0 links): with a shallow set point the run went ahead.
+      {check(kCoupled, {"cable=null"}), 2, "key 'cable': required key is missing: the end body hangs on it"},
+      {check(kCoupled, {"cable=null", "towfish.control.depth_setpoint_m=2"}), 2, "key 'cable': required key is missing"},
       {check(kCoupled, {"vehicle.fuel=null"}), 2, "key 'vehicle.fuel': required key is missing"},
       {check(kCoupled, {"vehicle.surfaces.0.foil=nosuch"}), 2, "key 'vehicle.surfaces.0.foil' = 'nosuch': no foil 'nosuch' under vehicle.foils"},
       {check(kCoupled, {"vehicle.surfaces.1.name=bow_stbd"}), 2, "surface name 'bow_stbd' is used twice"},

@@ -289,6 +289,9 @@ Model load_model(const Source& source, bool keep_text) {
   const bool vehicle = m.top.type == CableEnd::Type::vehicle;
   if (!vehicle || root.has("end_body") || root.has("cable")) read_end_body(root.sub("end_body"), m, root);
   if (!vehicle || root.has("cable")) read_cable(root.sub("cable"), m.cable);
+  else if (root.has("end_body") && !m.docked)  // a towfish with no cable would hang on nothing (0 links)
+    root.problem("cable", "required key is missing: the end body hangs on it (end_body.type docked carries the towfish "
+                          "without one)");
   if (m.docked || (vehicle && !root.has("end_body") && !root.has("cable"))) m.cable.link_length.clear();
   if (!vehicle || root.has("tow_point")) read_tow_point(root.sub("tow_point"), m.tow);
   read_initial(root.optional_sub("initial"), m.initial);
