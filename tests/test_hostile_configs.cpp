@@ -252,6 +252,9 @@ TEST_CASE("hostile configurations: schedules out of range and parts that do not 
       // Without its cable a towfish hung on nothing (0 links): with a shallow set point the run went ahead.
       {check(kCoupled, {"cable=null"}), 2, "key 'cable': required key is missing: the end body hangs on it"},
       {check(kCoupled, {"cable=null", "towfish.control.depth_setpoint_m=2"}), 2, "key 'cable': required key is missing"},
+      // A level window shorter than the output interval held no sample: every level value NaN, status ok.
+      {check(kCoupled, {"phases.level_window_s=0.05"}), 2,
+       "key 'phases.level_window_s' = '0.05': is shorter than the output interval 1 / output.rate_hz = 0.1 s"},
       {check(kCoupled, {"vehicle.fuel=null"}), 2, "key 'vehicle.fuel': required key is missing"},
       {check(kCoupled, {"vehicle.surfaces.0.foil=nosuch"}), 2, "key 'vehicle.surfaces.0.foil' = 'nosuch': no foil 'nosuch' under vehicle.foils"},
       {check(kCoupled, {"vehicle.surfaces.1.name=bow_stbd"}), 2, "surface name 'bow_stbd' is used twice"},

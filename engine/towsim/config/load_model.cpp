@@ -301,6 +301,11 @@ Model load_model(const Source& source, bool keep_text) {
   if (auto ph = root.optional_sub("phases")) {
     m.phases.settle = ph->number("settle_s", m.phases.settle, Limits::non_negative());
     m.phases.level_window = ph->number("level_window_s", m.phases.level_window, Limits::positive());
+    // The level values are means over the samples in the window: one shorter than the output interval can
+    // hold none, and they would all be NaN in a run that ends ok.
+    if (m.sim.output_rate > 0.0 && m.phases.level_window > 0.0 && m.phases.level_window < 1.0 / m.sim.output_rate)
+      ph->problem("level_window_s", "is shorter than the output interval 1 / output.rate_hz = " +
+                                        number_text(1.0 / m.sim.output_rate) + " s: the window would hold no sample");
     ph->finish();
   }
   root.finish();
