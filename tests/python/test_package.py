@@ -169,6 +169,18 @@ os.remove(fifo)
 nested = os.path.join(WORK, "made", "here", "pkg.h5")
 shutil.rmtree(os.path.join(WORK, "made"), ignore_errors=True)
 assert len(towsim.study(study, output=nested, jobs=2)) == 4 and os.path.exists(nested)
+# A study file whose per-case datasets disagree in length (damaged) is refused, naming the dataset, rather
+# than read at its word.
+import h5py  # noqa: E402
+
+damaged = os.path.join(WORK, "damaged.h5")
+shutil.copy(nested, damaged)
+with h5py.File(damaged, "r+") as f:
+    del f["results/tension_top_level"]
+    f["results/tension_top_level"] = np.zeros(7)
+    f["results/tension_top_level"].attrs["units"] = "N"
+r = subprocess.run([TOWSIM, "table", damaged], capture_output=True, text=True)
+assert r.returncode == 1 and "is damaged: /results/tension_top_level holds 7 entries for 4 cases" in r.stderr, r
 # Ctrl-C stops a study: no more cases start, the finished ones are kept, no study file is assembled, and
 # resume=True goes on from them to the same table as an uninterrupted run's case count.
 import signal  # noqa: E402

@@ -4,6 +4,7 @@
 
 #include "towsim/io/h5_file.hpp"
 #include "towsim/run/summary.hpp"
+#include "towsim/study/study_def.hpp"
 
 namespace towsim::study {
 
@@ -41,6 +42,24 @@ StudyResults read_study_results(const std::string& path, const std::string& comm
   r.design = f.attr_string("/", "design");
   r.design_factors = static_cast<std::size_t>(f.attr_int("/", "design_factors"));
   r.keys = f.read_strings("/factor_keys");
+  // Every per-case dataset holds one entry per case, no more than a study may have: a file whose sizes
+  // disagree (damaged) is refused before anything is read at its word (a length of 2e14 spun the reader).
+  const std::vector<std::size_t> cases = f.shape("/case");
+  if (cases.size() != 1 || cases[0] > kMaxStudyCases)
+    throw std::runtime_error(path + " is damaged: /case holds " + (cases.empty() ? std::string("no") : std::to_string(cases[0])) +
+                             " entries; a study has at most " + std::to_string(kMaxStudyCases));
+  const auto check_length = [&](const std::string& name) {
+    const std::vector<std::size_t> d = f.shape(name);
+    if (d.size() != 1 || d[0] != cases[0])
+      throw std::runtime_error(path + " is damaged: " + name + " holds " + (d.empty() ? std::string("no") : std::to_string(d[0])) +
+                               " entries for " + std::to_string(cases[0]) + " cases");
+  };
+  check_length("/results/status");
+  check_length("/results/reason");
+  check_length("/role");
+  for (const auto& k : r.keys) check_length("/factors/" + k);
+  for (const auto& qd : summary_quantities())
+    if (f.exists("/results/" + qd.name)) check_length("/results/" + qd.name);
   r.case_id = f.read_ints("/case");
   for (const auto& k : r.keys) {
     r.factors.push_back(f.read_doubles("/factors/" + k));
