@@ -130,6 +130,9 @@ TEST_CASE("hostile configurations: counts and sizes that are NaN, infinite, huge
       {check(kPrescribed, {"phases.level_window_s=0"}), 2, "key 'phases.level_window_s' = '0': must be > 0"},
       {check(kPrescribed, {"limits.towfish_roll_deg=181"}), 2, "key 'limits.towfish_roll_deg' = '181': must be in (0, 180)"},
       {check(kPrescribed, {"limits.towfish_min_speed_m_s=-1"}), 2, "key 'limits.towfish_min_speed_m_s' = '-1': must be >= 0"},
+      // strtod's hexadecimal ran 0x100 as 256 m.
+      {check(kPrescribed, {"cable.length_m=0x100"}), 2, "key 'cable.length_m' = '0x100': must be a decimal number"},
+      {check(kPrescribed, {"simulation.duration_s=0x1p4"}), 2, "must be a decimal number (no hexadecimal)"},
       {check(kPrescribed, {"towfish.mass_kg=0"}), 2, "key 'towfish.mass_kg' = '0': must be > 0"},
       {check(kPrescribed, {"towfish.inertia_kg_m2=[1, 2]"}), 2, "key 'towfish.inertia_kg_m2' = '(sequence)': must be a list of at least 3 numbers"},
       {check(kPrescribed, {"tow_point.depth_m=1e309"}), 2, "key 'tow_point.depth_m' = '1e309': is too large for a number"},

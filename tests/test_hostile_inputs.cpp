@@ -92,7 +92,7 @@ TEST_CASE("hostile inputs end in a clear message and a documented exit code", "[
       {"check " + kCfg + " --set simulation.integrator=rk4 --set simulation.step_s=1e400", 2, "too large for a number"},
       {"check " + kCfg + " --set simulation.integrator=rk4 --set simulation.step_s=nan", 2, "simulation.step_s"},
       {"check " + kCfg + " --set simulation.integrator=rk4 --set simulation.step_s=inf", 2, "simulation.step_s"},
-      {"check " + kCfg + " --set simulation.integrator=rk4 --set simulation.step_s=0x10", 0, "ok"},
+      {"check " + kCfg + " --set simulation.integrator=rk4 --set simulation.step_s=0x10", 2, "must be a decimal number"},
       {"check " + kCfg + " --set simulation.duration_s=1e9 --set simulation.integrator=rk4 --set simulation.step_s=1e-6", 7, "integration steps"},
       {"run " + kCfg + " --set simulation.duration_s=1e9 --set simulation.integrator=rk4 --set simulation.step_s=1e-6 -o " + (d / "r.h5"), 7,
        "--allow-large"},

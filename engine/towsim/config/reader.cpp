@@ -128,6 +128,11 @@ std::optional<double> Section::scalar_number(const YAML::Node& n, const std::str
     reader_->add(key_path(key), n, text, "must be a number");
     return std::nullopt;
   }
+  // strtod also reads C's hexadecimal (0x100, 0x1p4), which YAML and the integers here do not take.
+  if (text.find_first_of("xX") != std::string::npos) {
+    reader_->add(key_path(key), n, text, "must be a decimal number (no hexadecimal)");
+    return std::nullopt;
+  }
   if (errno == ERANGE && std::isinf(v)) {
     reader_->add(key_path(key), n, text, "is too large for a number (beyond 1.8e308)");
     return std::nullopt;
