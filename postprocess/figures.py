@@ -118,7 +118,8 @@ def case_title(study, case, trials_case):
     with h5py.File(study, "r") as f:
         keys = list(f["factor_keys"].asstr()[:])
         row = list(f["case"][:]).index(case)
-        factors = ", ".join(f"{k.split('.')[-1]} = {f['factors'][k][row]:g}" for k in keys)
+        # The key's last two parts: cable.length_m, not a bare length_m that could be any length.
+        factors = ", ".join(f"{'.'.join(k.split('.')[-2:])} = {f['factors'][k][row]:g}" for k in keys)
         status = f["results/status"].asstr()[row]
         name = f.attrs["study"]
     trials = f" (trials case {trials_case})" if trials_case is not None else ""
