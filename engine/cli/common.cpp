@@ -47,11 +47,8 @@ CLI::Validator named_output() {
 CLI::Validator positive_check() {
   return CLI::Validator(
       [](std::string& v) -> std::string {
-        errno = 0;
-        char* end = nullptr;
-        const double x = std::strtod(v.c_str(), &end);
-        if (v.empty() || *end != '\0' || errno == ERANGE || !std::isfinite(x) || !(x > 0))
-          return "wants a positive number, got '" + v + "'";
+        double x = 0.0;
+        if (!parse_finite(v, x) || !(x > 0)) return "wants a positive number, got '" + v + "'";
         return "";
       },
       "NUMBER > 0");
@@ -73,16 +70,17 @@ std::pair<int, int> parse_shard(const std::string& shard) {
 std::pair<std::string, double> parse_assignment(const std::string& t, const std::string& option) {
   const auto eq = t.find('=');
   double v = 0.0;
-  bool good = eq != std::string::npos && eq > 0 && eq + 1 < t.size();
-  if (good) {
-    const std::string num = t.substr(eq + 1);
-    errno = 0;
-    char* end = nullptr;
-    v = std::strtod(num.c_str(), &end);
-    good = *end == '\0' && errno != ERANGE && std::isfinite(v);
-  }
+  const bool good = eq != std::string::npos && eq > 0 && parse_finite(t.substr(eq + 1), v);
   if (!good) throw UsageError(option + " wants QUANTITY=VALUE with a finite number VALUE, got '" + t + "'");
   return {t.substr(0, eq), v};
+}
+
+bool parse_finite(const std::string& text, double& out) {
+  if (text.empty()) return false;
+  errno = 0;
+  char* end = nullptr;
+  out = std::strtod(text.c_str(), &end);
+  return *end == '\0' && errno != ERANGE && std::isfinite(out);
 }
 
 void check_output(const std::string& path, const std::string& option) {

@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdlib>
 #include <csignal>
 #include <iostream>
 #include <set>
@@ -70,14 +69,6 @@ std::string short_number(double v) {
   return b;
 }
 
-// A whole string as a finite number.
-bool parse_number(const std::string& text, double& out) {
-  if (text.empty()) return false;
-  char* end = nullptr;
-  out = std::strtod(text.c_str(), &end);
-  return end == text.c_str() + text.size() && std::isfinite(out);
-}
-
 // The value of a key path ("vehicle.tanks.0.fill") in a resolved configuration, as YAML text ("" if absent).
 std::string value_text(const YAML::Node& root, const std::string& key_path) {
   YAML::Node n = YAML::Clone(root);
@@ -112,7 +103,7 @@ void warn_calibrated_keys(const std::string& file, const study::StudyDef& def, c
   for (const study::Factor& f : def.factors) {
     const std::string cal = base.calibrated_by(f.key), calibrated = value_text(base.root(), f.key);
     double c = 0.0;
-    if (cal.empty() || !parse_number(calibrated, c)) continue;
+    if (cal.empty() || !parse_finite(calibrated, c)) continue;
     double lo = 0.0, hi = 0.0;
     std::string what;
     if (f.dist) {
@@ -134,7 +125,7 @@ void warn_calibrated_keys(const std::string& file, const study::StudyDef& def, c
     const std::string key = kv.substr(0, kv.find('=')), value = kv.substr(kv.find('=') + 1);
     const std::string cal = base.calibrated_by(key), calibrated = value_text(base.root(), key);
     double a = 0.0, b = 0.0;
-    if (cal.empty() || !parse_number(calibrated, a) || !parse_number(value, b) || std::abs(a - b) <= 1e-9 * std::abs(a)) continue;
+    if (cal.empty() || !parse_finite(calibrated, a) || !parse_finite(value, b) || std::abs(a - b) <= 1e-9 * std::abs(a)) continue;
     say(key, cal, calibrated, "set " + key + "=" + value);
   }
 }

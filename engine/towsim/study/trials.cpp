@@ -157,11 +157,6 @@ std::vector<TrialsCase> read_trials(const std::string& inputs_csv, const std::st
 }
 
 namespace {
-std::string fixed3(double v) {
-  char b[64];
-  std::snprintf(b, sizeof b, "%.3f", v);
-  return b;
-}
 
 // "case 6 (lost_control)", "cases 6, 7 and 9 (lost_control)", "case 6 (lost_control), case 7 (diverged)".
 std::string case_list(const std::vector<std::pair<int, std::string>>& cases) {
@@ -173,9 +168,7 @@ std::string case_list(const std::vector<std::pair<int, std::string>>& cases) {
   }
   return one_reason ? (cases.size() > 1 ? "cases " : "case ") + s + " (" + cases[0].second + ")" : s;
 }
-}  // namespace
 
-namespace {
 
 // One quantity of one table over the trials cases: each case's figures and the quantity's summary.
 struct QuantityColumn {
