@@ -42,7 +42,10 @@ TEST_CASE("hostile inputs end in a clear message and a documented exit code", "[
   const std::vector<towsim::test::HostileCase> corpus = {
       // Command line
       {"", 2, "A subcommand is required"},
-      {"frobnicate", 2, "error:"},
+      {"frobnicate", 2, "error: 'frobnicate' is not a towsim command (the commands: run, trim, check,"},
+      {"frobnicate --help", 2, "'frobnicate' is not a towsim command"},
+      {"--version extra", 2, "--version takes nothing else"},
+      {"check " + study + " --version", 2, "--version takes nothing else"},
       {"check", 2, "config is required"},
       {"check /nonexistent.yaml", 2, "File does not exist"},
       {"study " + study + " -j -1", 2, "wants a whole number from 0 to 1024, got '-1'"},
@@ -118,7 +121,12 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
       {"zero.yaml", "include: /dev/zero\n", 2, "'/dev/zero': not a regular file"},
       {"dir.yaml", "include: " + d.path.string() + "\n", 2, "not a regular file"},
       {"missing.yaml", "include: nowhere.yaml\n", 2, "cannot open the configuration file (not found)"},
-      {"self.yaml", "include: self.yaml\n", 2, "includes nest deeper than 16"},
+      // A cycle of includes is named as one (it was reported as nesting deeper than 16).
+      {"self.yaml", "include: self.yaml\n", 2, "self.yaml:1: key 'include' = 'self.yaml': includes itself ("},
+      {"ping.yaml", "include: pong.yaml\n", 2, "pong.yaml:1: key 'include' = 'ping.yaml': includes itself ("},
+      {"sectioncycle.yaml", "include: " + kCfg + "\ntowfish: {include: ./sectioncycle.yaml}\n", 2,
+       "key 'towfish.include' = './sectioncycle.yaml': includes itself ("},
+      {"deep0.yaml", "include: deep1.yaml\n", 2, "key 'include' = 'deep17.yaml': includes nest deeper than 16 files"},
       {"dup.yaml", "include: " + kCfg + "\ncable: {links: 10}\ncable: {links: 20}\n", 2,
        "dup.yaml:3: key 'cable': duplicate key (first given at line 2)"},
       {"dupdeep.yaml", "include: " + kCfg + "\ntowfish:\n  mass_kg: 500\n  mass_kg: 510\n", 2,
@@ -163,6 +171,8 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
   };
   d.file("scalar.yaml", "just text\n");
   d.file("dupbase.yaml", "a: 1\na: 2\n");
+  d.file("pong.yaml", "include: ping.yaml\n");
+  for (int i = 1; i < 20; ++i) d.file("deep" + std::to_string(i) + ".yaml", "include: deep" + std::to_string(i + 1) + ".yaml\n");
   for (const Case& c : corpus) {
     INFO(c.name);
     const Result r = sh("check " + d.file(c.name, c.text));

@@ -173,6 +173,26 @@ int main(int argc, char** argv) {
   figures->add_option("--uncertainty", fa.uncertainty, "Percentile CSV (case,quantity,units,p5,p50,p95,trials) for the uncertainty bands")
       ->check(CLI::ExistingFile);
 
+  // Two mistakes CLI11 would not name: a first word that is no command (it says only that a subcommand is
+  // required, or prints the help), and --version with other arguments (it prints and ignores them).
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const CLI::App* sub : app.get_subcommands({})) {
+      known = known || sub->get_name() == argv[1];
+      names += (names.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!known) {
+      std::cerr << "error: '" << argv[1] << "' is not a towsim command (the commands: " << names
+                << ")\nrun 'towsim --help' for the options\n";
+      return kInput;
+    }
+  }
+  for (int i = 1; i < argc && argc > 2; ++i)
+    if (std::string(argv[i]) == "--version") {
+      std::cerr << "error: --version takes nothing else (give it alone)\nrun 'towsim --help' for the options\n";
+      return kInput;
+    }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

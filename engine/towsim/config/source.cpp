@@ -1,5 +1,6 @@
 #include "towsim/config/source.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <sstream>
 
@@ -217,11 +218,22 @@ void apply_calibration(YAML::Node root, const fs::path& dir, const std::string& 
   }
 }
 
+// The files of the include chain being resolved, the outermost first, each as its canonical path (for
+// the cycle check) and as named (for the message).
+struct IncludeChain {
+  std::vector<std::string> canonical, named;
+};
+
+std::string canonical_name(const std::string& file) {
+  std::error_code ec;
+  const fs::path c = fs::weakly_canonical(fs::path(file), ec);
+  return ec ? fs::path(file).lexically_normal().string() : c.string();
+}
+
 // Resolves `include:` keys below `node` (a file's own tree), recording the file of every path. Nodes
 // without includes are kept as they are, so that their line marks survive for error messages.
 YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir, const std::string& file,
-                   Origins& origins, int depth) {
-  if (depth > 16) throw ConfigError({{file, node.Mark().line + 1, path, "", "includes nest deeper than 16"}});
+                   Origins& origins, IncludeChain& chain) {
   if (!node.IsMap()) return node;
   YAML::Node base;
   bool has_base = false;  // (a default YAML::Node is a valid null node, so it cannot say this itself)
@@ -231,8 +243,24 @@ YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir
       throw ConfigError({{file, inc.Mark().line + 1, join_path(path, "include"), "", "must be a file path"}});
     const fs::path inc_path = dir / inc.as<std::string>();
     const std::string inc_file = inc_path.lexically_normal().string();
-    base = resolve(parse(read_config_file(inc_file, file, join_path(path, "include")), inc_file), path,
-                   inc_path.parent_path(), inc_file, origins, depth + 1);
+    const std::string inc_canonical = canonical_name(inc_file);
+    const auto seen = std::find(chain.canonical.begin(), chain.canonical.end(), inc_canonical);
+    if (seen != chain.canonical.end()) {
+      std::string cycle;
+      for (auto i = static_cast<std::size_t>(seen - chain.canonical.begin()); i < chain.named.size(); ++i)
+        cycle += chain.named[i] + " -> ";
+      throw ConfigError({{file, inc.Mark().line + 1, join_path(path, "include"), inc.as<std::string>(),
+                          "includes itself (" + cycle + inc_file + ")"}});
+    }
+    if (chain.named.size() > 16)
+      throw ConfigError({{file, inc.Mark().line + 1, join_path(path, "include"), inc.as<std::string>(),
+                          "includes nest deeper than 16 files"}});
+    const YAML::Node inc_root = parse(read_config_file(inc_file, file, join_path(path, "include")), inc_file);
+    chain.canonical.push_back(inc_canonical);
+    chain.named.push_back(inc_file);
+    base = resolve(inc_root, path, inc_path.parent_path(), inc_file, origins, chain);
+    chain.canonical.pop_back();
+    chain.named.pop_back();
     if (!base.IsMap())
       throw ConfigError({{file, inc.Mark().line + 1, join_path(path, "include"), inc.as<std::string>(),
                           "an included file must hold a mapping (" + inc_file + " does not)"}});
@@ -243,7 +271,7 @@ YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir
     const std::string sub = join_path(path, key);
     if (!(has_base && base[key] && base[key].IsMap() && kv.second.IsMap())) origins.forget_below(sub);
     origins.set(sub, file, kv.first);
-    YAML::Node child = resolve(kv.second, sub, dir, file, origins, depth);
+    YAML::Node child = resolve(kv.second, sub, dir, file, origins, chain);
     if (!child.is(kv.second)) node[key] = child;  // reassigning an unchanged node would drop its marks
   }
   if (has_base) merge_into(base, node);
@@ -261,7 +289,8 @@ Source Source::from_string(const std::string& text, const std::string& name,
   s.file_of_path_[""] = name;
   const fs::path dir = fs::path(name).parent_path();
   Origins origins{s.file_of_path_, s.line_of_path_, s.calibration_files_};
-  s.root_ = resolve(parse(text, name), "", dir, name, origins, 0);
+  IncludeChain chain{{canonical_name(name)}, {name}};
+  s.root_ = resolve(parse(text, name), "", dir, name, origins, chain);
   if (!s.root_.IsMap()) throw ConfigError({{name, 1, "(document)", "", "a configuration must be a mapping"}});
   s.record_lines(s.root_, "");
   for (const auto& o : overrides) s.apply_override(o);
