@@ -175,6 +175,13 @@ TEST_CASE("hostile configurations: counts and sizes that are NaN, infinite, huge
        "key 'vehicle.guidance.figure8.turn_diameter_m' = '0': must be > 0"},
       {check(kFigure8, {"vehicle.guidance.figure8.loop_angle_deg=180"}), 2,
        "key 'vehicle.guidance.figure8.loop_angle_deg' = '180': must be in [200, 360]"},
+      // A turn too small to draw left waypoints on top of each other, and the message named the pattern's
+      // section (vehicle.guidance.figure8) or a key that does not exist (vehicle.guidance.preview).
+      {check(kFigure8, {"vehicle.guidance.figure8.turn_diameter_m=1"}), 2,
+       "key 'vehicle.guidance.figure8.turn_diameter_m' = '1': the turns are too small to draw with waypoints 10 m "
+       "apart (waypoints 40 and 41 coincide)"},
+      {check(kSurvey, {"vehicle.guidance.survey.min_turn_diameter_m=1e-7"}), 2,
+       "key 'vehicle.guidance.survey.min_turn_diameter_m' = '1e-7': the turns are too small to draw with waypoints 50 m apart"},
   };
   towsim::test::expect_all(corpus);
 }

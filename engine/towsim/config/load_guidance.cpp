@@ -3,12 +3,22 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "towsim/model/number_text.hpp"
+
 namespace towsim::config {
 
 namespace {
 
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kKnot = 1852.0 / 3600.0;
+
+// "waypoints i and i + 1 coincide" for the first such pair, or empty.
+std::string coincidence(const std::vector<Waypoint>& w) {
+  for (std::size_t i = 1; i < w.size(); ++i)
+    if (std::hypot(w[i].x - w[i - 1].x, w[i].y - w[i - 1].y) < 1e-6)
+      return "waypoints " + std::to_string(i - 1) + " and " + std::to_string(i) + " coincide";
+  return {};
+}
 
 double side_sign(Section& s, const std::string& key) {
   return s.choice(key, {"starboard", "port"}, "starboard") == "starboard" ? 1.0 : -1.0;
@@ -125,6 +135,9 @@ void read_guidance(Section g, Vehicle& v) {
       } catch (const std::length_error& e) {
         f.problem("waypoint_spacing_m", e.what());
       }
+      if (const std::string c = coincidence(gd.waypoints); !c.empty())
+        f.problem("turn_diameter_m", "the turns are too small to draw with waypoints " + number_text(f8.spacing) +
+                                         " m apart (" + c + ")");
       f.finish();
       gd.pattern = "figure8";
     } else {
@@ -139,16 +152,17 @@ void read_guidance(Section g, Vehicle& v) {
       } catch (const std::length_error& e) {
         sr.problem("waypoint_spacing_m", e.what());
       }
+      if (const std::string c = coincidence(gd.waypoints); !c.empty())
+        sr.problem("min_turn_diameter_m", "the turns are too small to draw with waypoints " +
+                                              number_text(sv.spacing) + " m apart (" + c + ")");
       gd.pattern_speed = sv.speed;
       gd.pattern = "survey";
     }
     if (gd.waypoints.size() < 2 && gd.pattern != "none") g.problem("mode", "waypoint mode needs at least two waypoints");
-    for (std::size_t i = 1; i < gd.waypoints.size(); ++i)
-      if (std::hypot(gd.waypoints[i].x - gd.waypoints[i - 1].x, gd.waypoints[i].y - gd.waypoints[i - 1].y) < 1e-6) {
-        g.problem(mode == "waypoints" ? (g.has("waypoints") ? "waypoints" : "waypoints_file") : mode,
-                  "waypoints " + std::to_string(i - 1) + " and " + std::to_string(i) + " coincide");
-        break;
-      }
+    if (mode == "waypoints") {
+      if (const std::string c = coincidence(gd.waypoints); !c.empty())
+        g.problem(g.has("waypoints") ? "waypoints" : "waypoints_file", c);
+    }
     if (!has_heading && gd.waypoints.size() >= 2)  // start on the first line's heading
       gd.heading = std::atan2(gd.waypoints[1].y - gd.waypoints[0].y, gd.waypoints[1].x - gd.waypoints[0].x);
   }
