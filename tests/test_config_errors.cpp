@@ -326,6 +326,17 @@ simulation: {duration_s: 10}
     REQUIRE(hull.size() == 1);
     check(hull, "vehicle.control.depth_setpoint_m", "--set", 0, "0.3", "must be at least the hull's radius (0.5 m)");
     CHECK_NOTHROW(load_model_file(cfg, {"vehicle.control.depth_setpoint_m=0.5"}));
+    // Nor below the depth where the mast's top goes under: its 4.5 m stand on the hull's top (0.5 m above the
+    // axis), so at zero pitch the top is at the surface for a 5.0 m set point. A deeper one was accepted, and
+    // the trim found a balance fully submerged and then refused it.
+    const auto deep = problems_of_file(cfg, {"vehicle.control.depth_setpoint_m=5.1"});
+    INFO(dump(deep));
+    REQUIRE(deep.size() == 1);
+    check(deep, "vehicle.control.depth_setpoint_m", "--set", 0, "5.1",
+          "puts the mast's top 0.1 m under water, beyond vehicle.limits.mast_top_depth_m 0");
+    CHECK(deep[0].infeasible);
+    CHECK_NOTHROW(load_model_file(cfg, {"vehicle.control.depth_setpoint_m=5.0"}));
+    CHECK_NOTHROW(load_model_file(cfg, {"vehicle.control.depth_setpoint_m=6", "vehicle.limits.mast_top_depth_m=1.0"}));
     // The towfish's top fin (centre 0.37 m above its origin) would break the surface at 0.3 m.
     const std::string shallow = kConfigDir + "/prescribed.yaml";
     const auto fin = problems_of_file(shallow, {"towfish.control.depth_setpoint_m=0.3", "cable.length_m=20", "cable.links=10"});

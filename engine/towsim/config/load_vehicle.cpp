@@ -3,6 +3,7 @@
 // hull volume and the strip-theory added mass, and checks that every channel's allocation pushes the way
 // its loop expects.
 #include <Eigen/Cholesky>
+#include <Eigen/Geometry>
 #include <cmath>
 #include <map>
 
@@ -13,6 +14,7 @@
 #include "towsim/model/tank_flow.hpp"
 #include "towsim/physics/hull_loads.hpp"
 #include "towsim/physics/lifting_surface.hpp"
+#include "towsim/physics/mast.hpp"
 #include "towsim/physics/propulsion.hpp"
 
 namespace towsim::config {
@@ -291,6 +293,17 @@ void read_vehicle(Section s, Vehicle& v, const Environment& env) {
     v.roll_limit = 60.0 * kDeg;
   }
   v.broach_depth = 0.5 * v.hull.diameter;
+  // A set point that puts the mast's top under water cannot be flown: the run stops there (run.cpp).
+  if (v.mast.present && v.depth_setpoint > 0.0) {
+    const Eigen::Matrix3d R = (Eigen::AngleAxisd(v.pitch_setpoint, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(v.roll_setpoint, Eigen::Vector3d::UnitX())).toRotationMatrix();
+    const double top = mast_top_depth(v.mast, Eigen::Vector3d(0.0, 0.0, v.depth_setpoint), R);
+    if (top > v.mast_top_limit)
+      c.infeasible("depth_setpoint_m", "puts the mast's top " + number_text(top) +
+                                           " m under water, beyond vehicle.limits.mast_top_depth_m " +
+                                           number_text(v.mast_top_limit) +
+                                           ": the vehicle cannot fly there (its engine breathes through the mast)");
+  }
   s.finish();
   check_allocation(s, v, env.rho);
 }
