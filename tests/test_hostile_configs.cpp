@@ -300,6 +300,14 @@ TEST_CASE("hostile configurations: waypoint lists and waypoint files that are no
   }
   const std::string turn = d.file("turn.csv", "x_m,y_m,turn\n0,0,0\n100,0,1e300\n200,0,0\n");
   const std::string words = d.file("words.csv", "x_m,y_m\n0,0\nfoo,bar\n");
+  // A typo in the first row was taken for a header line and the row dropped; extra columns were ignored.
+  const std::string typo = d.file("typo.csv", "1O0,0\n200,0\n300,0\n");
+  const std::string extra = d.file("extra.csv", "0,0\n100,0,1,7\n");
+  const std::string header_extra = d.file("hextra.csv", "x_m,y_m,turn\n0,0\n100,0,1,7\n");
+  const std::string unknown = d.file("unknown.csv", "x_m,y_m,speed\n0,0,3\n100,0,3\n");
+  const std::string no_y = d.file("noy.csv", "x_m,turn\n0,0\n100,1\n");
+  const std::string twice = d.file("twice.csv", "x_m,y_m,x_m\n0,0,0\n100,0,0\n");
+  const std::string hex = d.file("hex.csv", "0,0\n0x64,0\n");
   const std::vector<std::string> mode = {"vehicle.guidance.mode=waypoints", "vehicle.guidance.turn=null"};
   auto file = [&](const std::string& path) {
     std::vector<std::string> s = mode;
@@ -319,6 +327,13 @@ TEST_CASE("hostile configurations: waypoint lists and waypoint files that are no
       {file(d / "big.csv"), 2, "waypoint files are limited to 4194304 bytes"},
       {file(d / "nowhere.csv"), 2, "nowhere.csv: cannot open the waypoint file (not found)"},
       {file(words), 2, "words.csv:3: expected x_m,y_m[,turn] numbers, got 'foo,bar'"},
+      {file(typo), 2, "typo.csv:1: expected x_m,y_m[,turn] numbers, got '1O0,0' ('1O0' is not a decimal number)"},
+      {file(extra), 2, "extra.csv:2: 4 values, expected x_m,y_m[,turn], got '100,0,1,7'"},
+      {file(header_extra), 2, "hextra.csv:2: 2 values, expected 3 as the header names, got '0,0'"},
+      {file(unknown), 2, "unknown.csv:1: header column 'speed' is not one of x_m, y_m, turn and t_s"},
+      {file(no_y), 2, "noy.csv:1: the header names no y_m column, got 'x_m,turn'"},
+      {file(twice), 2, "twice.csv:1: header column 'x_m' is given twice"},
+      {file(hex), 2, "hex.csv:2: expected x_m,y_m[,turn] numbers, got '0x64,0' ('0x64' is not a decimal number)"},
       // A turn number beyond an int was cast anyway (undefined behaviour).
       {file(turn), 2, "turn.csv:3: turn must be a whole number from 0 to 1000000, got '1e300'"},
       {list("[{x_m: 0, y_m: 0}]"), 2, "key 'vehicle.guidance.mode' = 'waypoints': waypoint mode needs at least two waypoints"},

@@ -419,8 +419,25 @@ TEST_CASE("towsim preview and towsim summary", "[navigation][cli]") {
   INFO(p.out);
   REQUIRE(p.code == 0);
   CHECK_THAT(p.out, Catch::Contains("lanes in the order flown"));
+  // What preview writes (x_m,y_m,turn,t_s) reads back as the pattern's waypoints, the times read past.
   const std::vector<Waypoint> w = read_waypoints_csv((d / "w.csv").string());
-  CHECK(w.size() == load("survey.yaml").top.vehicle.guidance.waypoints.size());
+  const std::vector<Waypoint> pattern = load("survey.yaml").top.vehicle.guidance.waypoints;
+  REQUIRE(w.size() == pattern.size());
+  for (std::size_t i = 0; i < w.size(); ++i) {
+    CHECK(std::abs(w[i].x - pattern[i].x) <= 1e-9 * std::max(1.0, std::abs(pattern[i].x)));
+    CHECK(std::abs(w[i].y - pattern[i].y) <= 1e-9 * std::max(1.0, std::abs(pattern[i].y)));
+    CHECK(w[i].turn == pattern[i].turn);
+  }
+  // Columns named by the header may come in any order.
+  {
+    std::ofstream os(d / "swapped.csv");
+    os << "turn,y_m,x_m\n0,0,0\n2,5,100\n";
+  }
+  const std::vector<Waypoint> swapped = read_waypoints_csv((d / "swapped.csv").string());
+  REQUIRE(swapped.size() == 2);
+  CHECK(swapped[1].x == 100.0);
+  CHECK(swapped[1].y == 5.0);
+  CHECK(swapped[1].turn == 2);
   const auto run = towsim::test::towsim_cli("run " + std::string(TOWSIM_CONFIG_DIR) + "/figure8.yaml -o " + (d / "f8.h5").string());
   REQUIRE(run.code == 0);
   const auto s = towsim::test::towsim_cli("summary " + (d / "f8.h5").string());

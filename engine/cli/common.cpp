@@ -10,6 +10,7 @@
 #include <regex>
 #include <sstream>
 
+#include "towsim/io/decimal.hpp"
 #include "towsim/io/h5_file.hpp"
 
 namespace towsim::cli {
@@ -48,7 +49,7 @@ CLI::Validator positive_check() {
   return CLI::Validator(
       [](std::string& v) -> std::string {
         double x = 0.0;
-        if (!parse_finite(v, x) || !(x > 0)) return "wants a positive number, got '" + v + "'";
+        if (!io::parse_decimal(v, x) || !(x > 0)) return "wants a positive number, got '" + v + "'";
         return "";
       },
       "NUMBER > 0");
@@ -70,17 +71,9 @@ std::pair<int, int> parse_shard(const std::string& shard) {
 std::pair<std::string, double> parse_assignment(const std::string& t, const std::string& option) {
   const auto eq = t.find('=');
   double v = 0.0;
-  const bool good = eq != std::string::npos && eq > 0 && parse_finite(t.substr(eq + 1), v);
+  const bool good = eq != std::string::npos && eq > 0 && io::parse_decimal(t.substr(eq + 1), v);
   if (!good) throw UsageError(option + " wants QUANTITY=VALUE with a finite number VALUE, got '" + t + "'");
   return {t.substr(0, eq), v};
-}
-
-bool parse_finite(const std::string& text, double& out) {
-  if (text.empty()) return false;
-  errno = 0;
-  char* end = nullptr;
-  out = std::strtod(text.c_str(), &end);
-  return *end == '\0' && errno != ERANGE && std::isfinite(out);
 }
 
 void check_output(const std::string& path, const std::string& option) {

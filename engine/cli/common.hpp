@@ -43,8 +43,6 @@ CLI::Validator positive_check();
 std::pair<int, int> parse_shard(const std::string& shard);
 /// QUANTITY=VALUE with a finite VALUE (`option` names the option in the message).
 std::pair<std::string, double> parse_assignment(const std::string& text, const std::string& option);
-/// A whole string as a finite number (strtod, every character read, no overflow); false otherwise.
-bool parse_finite(const std::string& text, double& out);
 
 /// An output file name given with -o: not empty, not a directory, not an existing device, FIFO or socket.
 void check_output(const std::string& path, const std::string& option);

@@ -14,6 +14,7 @@
 #include "towsim/config/error.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/config/source.hpp"
+#include "towsim/io/decimal.hpp"
 #include "towsim/io/h5_file.hpp"
 #include "towsim/io/output_lock.hpp"
 #include "towsim/study/executor.hpp"
@@ -103,7 +104,7 @@ void warn_calibrated_keys(const std::string& file, const study::StudyDef& def, c
   for (const study::Factor& f : def.factors) {
     const std::string cal = base.calibrated_by(f.key), calibrated = value_text(base.root(), f.key);
     double c = 0.0;
-    if (cal.empty() || !parse_finite(calibrated, c)) continue;
+    if (cal.empty() || !io::parse_decimal(calibrated, c)) continue;
     double lo = 0.0, hi = 0.0;
     std::string what;
     if (f.dist) {
@@ -125,7 +126,7 @@ void warn_calibrated_keys(const std::string& file, const study::StudyDef& def, c
     const std::string key = kv.substr(0, kv.find('=')), value = kv.substr(kv.find('=') + 1);
     const std::string cal = base.calibrated_by(key), calibrated = value_text(base.root(), key);
     double a = 0.0, b = 0.0;
-    if (cal.empty() || !parse_finite(calibrated, a) || !parse_finite(value, b) || std::abs(a - b) <= 1e-9 * std::abs(a)) continue;
+    if (cal.empty() || !io::parse_decimal(calibrated, a) || !io::parse_decimal(value, b) || std::abs(a - b) <= 1e-9 * std::abs(a)) continue;
     say(key, cal, calibrated, "set " + key + "=" + value);
   }
 }

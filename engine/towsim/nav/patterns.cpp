@@ -1,10 +1,12 @@
 #include "towsim/nav/patterns.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
 
 #include "towsim/io/csv_file.hpp"
+#include "towsim/io/decimal.hpp"
 
 namespace towsim {
 
@@ -207,25 +209,53 @@ void write_waypoints_csv(const std::string& path, const std::vector<Waypoint>& w
 }
 
 std::vector<Waypoint> read_waypoints_csv(const std::string& path) {
+  // Columns by position (x_m, y_m, turn), or named by a header line, which is the first line when none of
+  // its cells is a number: then x_m and y_m are needed, turn is optional, and t_s (the times that towsim
+  // preview writes) is read past.
+  int col_x = 0, col_y = 1, col_turn = 2;
+  std::size_t width = 0;  // cells per row when a header names them; 0: 2 or 3 cells
   std::vector<Waypoint> w;
+  auto where = [&](int no) { return path + ":" + std::to_string(no) + ": "; };
   for (const io::CsvLine& l : io::read_csv_file(path, kMaxWaypointFileBytes, "waypoint file")) {
-    const int no = l.number;
-    const std::string& line = l.text;
     const std::vector<std::string>& cells = l.cells;
-    auto number = [&](std::size_t i, double& v) {
-      char* end = nullptr;
-      v = std::strtod(cells[i].c_str(), &end);
-      return end != cells[i].c_str() && *end == '\0' && std::isfinite(v);
-    };
-    double x = 0, y = 0, turn = 0;
-    if (cells.size() < 2 || !number(0, x) || !number(1, y) || (cells.size() > 2 && !number(2, turn))) {
-      if (no == 1 && w.empty()) continue;  // the header
-      throw std::runtime_error(path + ":" + std::to_string(no) + ": expected x_m,y_m[,turn] numbers, got '" + line + "'");
+    double v = 0.0;
+    if (w.empty() && width == 0 && l.number == 1 &&
+        std::none_of(cells.begin(), cells.end(), [&](const std::string& c) { return io::parse_decimal(c, v); })) {
+      col_x = col_y = col_turn = -1;
+      for (std::size_t i = 0; i < cells.size(); ++i) {
+        const std::string& name = cells[i];
+        int* col = name == "x_m" ? &col_x : name == "y_m" ? &col_y : name == "turn" ? &col_turn : nullptr;
+        if (name != "t_s" && (col == nullptr || *col >= 0))
+          throw std::runtime_error(where(l.number) + "header column '" + name + "' " +
+                                   (col ? "is given twice" : "is not one of x_m, y_m, turn and t_s"));
+        if (col) *col = static_cast<int>(i);
+      }
+      if (col_x < 0 || col_y < 0)
+        throw std::runtime_error(where(l.number) + "the header names no " + (col_x < 0 ? "x_m" : "y_m") +
+                                 " column, got '" + l.text + "'");
+      width = cells.size();
+      continue;
     }
+    if (width > 0 ? cells.size() != width : (cells.size() < 2 || cells.size() > 3))
+      throw std::runtime_error(where(l.number) + std::to_string(cells.size()) + " values, expected " +
+                               (width > 0 ? std::to_string(width) + " as the header names"
+                                          : std::string("x_m,y_m[,turn]")) +
+                               ", got '" + l.text + "'");
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (!io::parse_decimal(cells[i], v))
+        throw std::runtime_error(where(l.number) + "expected x_m,y_m[,turn] numbers, got '" + l.text + "' ('" +
+                                 cells[i] + "' is not a decimal number)");
+    const auto cell = [&](int col) {
+      double x = 0.0;
+      io::parse_decimal(cells[static_cast<std::size_t>(col)], x);
+      return x;
+    };
+    const bool has_turn = col_turn >= 0 && static_cast<std::size_t>(col_turn) < cells.size();
+    const double turn = has_turn ? cell(col_turn) : 0.0;
     if (!(turn >= 0 && turn <= kMaxTurn && turn == std::floor(turn)))
-      throw std::runtime_error(path + ":" + std::to_string(no) + ": turn must be a whole number from 0 to " +
-                               std::to_string(kMaxTurn) + ", got '" + cells[2] + "'");
-    w.push_back({x, y, static_cast<int>(turn)});
+      throw std::runtime_error(where(l.number) + "turn must be a whole number from 0 to " + std::to_string(kMaxTurn) +
+                               ", got '" + cells[static_cast<std::size_t>(col_turn)] + "'");
+    w.push_back({cell(col_x), cell(col_y), static_cast<int>(turn)});
   }
   return w;
 }

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "towsim/io/csv_file.hpp"
+#include "towsim/io/decimal.hpp"
 
 namespace towsim::study {
 
@@ -42,9 +43,8 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path, std::vec
 }
 
 double number(const std::string& path, const std::string& cell) {
-  char* end = nullptr;
-  const double v = std::strtod(cell.c_str(), &end);
-  if (end == cell.c_str() || *end != '\0') throw std::runtime_error(path + ": '" + cell + "' is not a number");
+  double v = 0.0;
+  if (!io::parse_decimal(cell, v)) throw std::runtime_error(path + ": '" + cell + "' is not a finite decimal number");
   return v;
 }
 
