@@ -44,7 +44,7 @@ std::vector<std::vector<std::string>> read_csv(const std::string& path, std::vec
 
 double number(const std::string& path, const std::string& cell) {
   double v = 0.0;
-  if (!io::parse_decimal(cell, v)) throw std::runtime_error(path + ": '" + cell + "' is not a finite decimal number");
+  if (!io::parse_decimal(cell, v)) throw std::runtime_error(path + ": '" + cell + "' is not a number (a finite decimal one)");
   return v;
 }
 
