@@ -787,6 +787,21 @@ TEST_CASE("fuel: a run whose bags empty while the engine runs ends out of fuel, 
     CHECK(r.status.reason.find("out of fuel") != std::string::npos);
     CHECK(r.status.time == Approx(t_empty).margin(0.01 * t_empty + 0.05));
   }
+  // A trace of fuel (1e-12 m^3: 4e-10 kg, gone in about 6 us) ended "diverged" in a step size underflow: error
+  // control cannot step across the burn's end on that scale. It is out of fuel where the burn says, within
+  // 1 % (the power is the trim's over those microseconds).
+  for (const char* method : {"esdirk3", "dopri5"}) {
+    const Model m = load("default.yaml", {"vehicle.fuel.volume_m3=1e-12", std::string("simulation.integrator=") + method});
+    const SteadyState ss = trim(m);
+    const Vehicle& v = m.top.vehicle;
+    const double t_empty = v.fuel.initial_fill * v.fuel.volume * v.fuel.fuel_density /
+                           (v.propulsion.specific_fuel_consumption * ss.vehicle.power);
+    const RunResult r = run_simulation(m, ss.x);
+    INFO(method << ": " << r.status.str() << "; predicted empty at " << t_empty << " s");
+    CHECK(r.status.code == RunStatus::Code::lost_control);
+    CHECK(r.status.reason.find("out of fuel") != std::string::npos);
+    CHECK(r.status.time == Approx(t_empty).epsilon(0.01));
+  }
   // With the engine stopped and the bags empty, a vehicle at rest is not out of fuel: it floats.
   const RunResult rest = run_from_rest(alone(at_rest({"vehicle.fuel.fill=0", "simulation.duration_s=5"})));
   INFO(rest.status.str());

@@ -268,13 +268,24 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
   // Error-controlled steps also end about where the fuel runs out, where the run stops ("out of fuel",
   // healthy above): the fuel left over the burn rate at the step's start, at least 1 ms, so that a burn that
   // eases as the step goes cannot shrink the steps toward the crossing.
-  auto fuel_bound = [&]() -> double {
+  constexpr double kFuelStepFloor = 1e-3;
+  auto fuel_time_left = [&]() -> double {
     if (!m.layout.top.present() || m.top.vehicle.fuel.volume <= 0.0) return std::numeric_limits<double>::infinity();
     const int k = m.layout.top.fuel;
-    return x[k] > 0.0 && f0[k] < 0.0 ? std::max(x[k] / -f0[k], 1e-3) : std::numeric_limits<double>::infinity();
+    return x[k] > 0.0 && f0[k] < 0.0 ? x[k] / -f0[k] : std::numeric_limits<double>::infinity();
   };
+  auto fuel_bound = [&]() { return std::max(fuel_time_left(), kFuelStepFloor); };
   if (implicit) h = esdirk.initial_step(sys, t, x, f0, std::min(h_max, T));
   while (res.status.code == RunStatus::Code::ok && t < T - eps) {
+    // Bags that empty within the steps' floor (a bag of a trace of fuel) stop the run out of fuel where they
+    // empty: error control cannot step across the burn's end on that scale (it underflowed, "diverged").
+    if (const double left = fuel_time_left(); (implicit || adaptive) && left < kFuelStepFloor && t + left < T - eps) {
+      const Vehicle& v = m.top.vehicle;
+      res.status = {RunStatus::Code::lost_control, t + left, "tow vehicle",
+                    "out of fuel: the bags are empty (vehicle.fuel.fill " + number_text(v.fuel.initial_fill) +
+                        " of volume_m3 " + number_text(v.fuel.volume) + " at the start), and the engine stops"};
+      break;
+    }
     double h_step;
     x_new = x;
     const double t_break = implicit || adaptive ? next_break(t) : std::numeric_limits<double>::infinity();
