@@ -177,6 +177,9 @@ TEST_CASE("hostile configurations: counts and sizes that are NaN, infinite, huge
        "key 'vehicle.guidance.figure8.loop_angle_deg' = '180': must be in [200, 360]"},
       // A turn too small to draw left waypoints on top of each other, and the message named the pattern's
       // section (vehicle.guidance.figure8) or a key that does not exist (vehicle.guidance.preview).
+      // An anchor at the tow point: the starting arc had no plane, and the run diverged at t = 0.
+      {check(std::string(TOWSIM_CONFIG_DIR) + "/oracles/catenary.yaml", {"end_body.fixed.position_m=[0, 0, 0]"}), 2,
+       "key 'end_body.fixed.position_m' = '(sequence)': at the tow point (0 m from it): the starting arc needs the ends apart"},
       {check(kFigure8, {"vehicle.guidance.figure8.turn_diameter_m=1"}), 2,
        "key 'vehicle.guidance.figure8.turn_diameter_m' = '1': the turns are too small to draw with waypoints 10 m "
        "apart (waypoints 40 and 41 coincide)"},

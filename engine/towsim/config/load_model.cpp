@@ -259,6 +259,11 @@ void cross_check(Model& m, Section& root) {
   if (m.bottom.type == CableEnd::Type::anchor && !vehicle) {
     const double span = (m.bottom.anchor_n - m.tow.start_n).norm();
     if (span >= scope) root.sub("end_body").sub("fixed").problem("position_m", "farther from the tow point than the cable scope");
+    // The starting arc lies in the plane of the span and the vertical: with the ends together it has no
+    // plane, and the run diverged at t = 0 (state not finite).
+    if (span < 1e-6 * scope)
+      root.sub("end_body").sub("fixed").problem(
+          "position_m", "at the tow point (" + number_text(span) + " m from it): the starting arc needs the ends apart, by at least 1e-6 of the scope");
     if (m.cable.links() < 2) root.sub("cable").problem("links", "a cable fixed at both ends needs at least 2 links");
     if (m.tow.speed != 0.0 || m.tow.kind != TowPointMotion::Kind::straight)
       root.sub("tow_point").problem("motion", "a cable fixed at both ends needs a tow point at rest");
