@@ -317,6 +317,22 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
   const auto no_rpm = sh("table " + out + " --stats --exceed rpm_level=100");
   CHECK(no_rpm.code == 2);
   CHECK_THAT(no_rpm.out, Catch::Contains("--exceed rpm_level: no successful case has a value of it"));
+  // A study in which no case ended ok: every P is unknown, anywhere in [0, 1] over all cases, and says so (it
+  // was exit 2 with "a quantity of a part this study's model lacks").
+  const std::string none_ok = d / "none.h5";
+  const std::string none_def = "name: none\nbase: " + kCfg +
+                               "\nset: {simulation.duration_s: 6}\ndesign: list\nfactors:\n"
+                               "  - {key: towfish.control.depth_setpoint_m, values: [1e5, 2e5]}\n";
+  REQUIRE(sh("study " + d.file("none.yaml", none_def) + " -q --fail-on none -o " + none_ok).code == 0);
+  const auto unknown = sh("table " + none_ok + " --stats --exceed tension_top_level=100");
+  INFO(unknown.out);
+  CHECK(unknown.code == 0);
+  CHECK_THAT(unknown.out, Catch::Contains("no case ended ok: nothing to take statistics of"));
+  CHECK_THAT(unknown.out, Catch::Contains("P(tension_top_level > 100 N) unknown: none of the 2 cases ended ok, so over "
+                                          "all it is between 0 and 1"));
+  const auto unknown_csv = towsim::test::towsim_cli("table " + none_ok + " --stats --csv --exceed tension_top_level=100", 30, false);
+  CHECK(unknown_csv.code == 0);
+  CHECK_THAT(unknown_csv.out, Catch::Contains("\ntension_top_level,N,0,,,,,,,,100,,0,,,2,0,1\n"));
 
   // The envelope in the same units; a third factor that varies within the cells needs --reduce.
   const std::string x = " --x towfish.control.depth_setpoint_m --y tow_point.speed_kn --z tension_top_level";

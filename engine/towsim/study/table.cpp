@@ -249,9 +249,12 @@ Exceedance exceedance_of(const StudyResults& r, const Threshold& th, UnitSystem 
   return e;
 }
 
+// A threshold on a quantity no successful case has is a mistake of the query, unless no case succeeded:
+// then every P is unknown, and the output says so (exceedance_of's range over all cases is 0 to 1).
 void check_thresholds(const StudyResults& r, const std::vector<Threshold>& thresholds) {
+  const bool any_ok = failed_cases(r) < r.cases();
   for (const Threshold& th : thresholds)
-    if (ok_values(r, r.quantity(th.quantity)).empty())
+    if (ok_values(r, r.quantity(th.quantity)).empty() && any_ok)
       throw QueryError("--exceed " + th.quantity + ": no successful case has a value of it (a quantity of a part "
                        "this study's model lacks, or of a turn it never flew)");
 }
@@ -282,9 +285,16 @@ void print_statistics(const StudyResults& r, const std::vector<Threshold>& thres
     ++rows;
   }
   print_columns(cols, rows, os);
+  if (ok == 0) os << "no case ended ok: nothing to take statistics of (towsim table lists the cases' statuses)\n";
   for (const Threshold& th : thresholds) {
     const Exceedance e = exceedance_of(r, th, u);
     char buf[640];
+    if (e.n == 0) {
+      std::snprintf(buf, sizeof buf, "P(%s > %g %s) unknown: none of the %zu cases ended ok, so over all it is between 0 and 1\n",
+                    th.quantity.c_str(), th.value, display(r.units.at(th.quantity), u).units.c_str(), r.cases());
+      os << buf;
+      continue;
+    }
     std::snprintf(buf, sizeof buf, "P(%s > %g %s) = %.4f (%zu of %zu cases; 95 %% interval [%.4f, %.4f])",
                   th.quantity.c_str(), th.value, display(r.units.at(th.quantity), u).units.c_str(), e.p, e.above, e.n,
                   e.lo, e.hi);
@@ -308,7 +318,15 @@ void print_statistics_csv(const StudyResults& r, const std::vector<Threshold>& t
   for (const auto& entry : r.q) {
     const std::string& name = entry.first;
     const QuantityStatistics st = statistics_of(r, name, u);
-    if (st.n == 0) continue;
+    if (st.n == 0) {  // (no case ended ok: a threshold's row says that over all cases P is anywhere in [0, 1])
+      for (const Threshold& th : thresholds)
+        if (th.quantity == name) {
+          const Exceedance e = exceedance_of(r, th, u);
+          os << name << "," << st.units << ",0,,,,,,,," << csv_number(th.value) << ",,0,,," << failed << ","
+             << csv_number(e.all_min) << "," << csv_number(e.all_max) << "\n";
+        }
+      continue;
+    }
     const std::string head = name + "," + st.units + "," + std::to_string(st.n) + "," + csv_number(st.mean) + "," +
                              csv_number(st.sd) + "," + csv_number(st.p5) + "," + csv_number(st.p50) + "," +
                              csv_number(st.p95) + "," + csv_number(st.min) + "," + csv_number(st.max);
