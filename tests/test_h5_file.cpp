@@ -5,7 +5,10 @@
 #include <hdf5_hl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <fstream>
+#include <iterator>
 #include <filesystem>
 #include <memory>
 #include <random>
@@ -115,11 +118,106 @@ TEST_CASE("H5File round-trips doubles, ints and strings with dims", "[h5]") {
   CHECK(f.read_doubles("/results/ids")[2] == 7.0);
   CHECK_THROWS_AS(f.read_ints("/results/grid"), std::runtime_error);
   CHECK_THROWS_AS(f.read_strings("/results/grid"), std::runtime_error);
-  // Small datasets are contiguous; large ones chunked with shuffle + gzip.
-  CHECK(filters_and_chunk(tmp.path(), "/results/grid") == std::pair<int, hsize_t>{0, 0});
+  // Numbers are chunked at any size with shuffle, gzip and a Fletcher-32 checksum per chunk; a few strings
+  // are contiguous (no filter takes a checksum of them).
+  CHECK(filters_and_chunk(tmp.path(), "/results/grid") == std::pair<int, hsize_t>{3, 3});
   const auto [nfilters, chunk0] = filters_and_chunk(tmp.path(), "/results/big");
-  CHECK(nfilters == 2);
+  CHECK(nfilters == 3);
   CHECK(chunk0 > 0);
+  CHECK(filters_and_chunk(tmp.path(), "/meta/names") == std::pair<int, hsize_t>{0, 0});
+}
+
+namespace {
+
+std::vector<unsigned char> bytes_of(const std::string& path) {
+  std::ifstream is(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(is), std::istreambuf_iterator<char>()};
+}
+
+void write_bytes(const std::string& path, const std::vector<unsigned char>& b) {
+  std::ofstream(path, std::ios::binary).write(reinterpret_cast<const char*>(b.data()), static_cast<std::streamsize>(b.size()));
+}
+
+}  // namespace
+
+TEST_CASE("H5File's files carry checksums: a damaged value or attribute is refused, not read as another", "[h5]") {
+  // One bit flipped in a dataset's stored chunk, or in an attribute's text in its object header, was read
+  // back as other numbers or other text (the HDF5 1.0 format has no checksums). Written through the
+  // in-memory image (commit), whose superblock checksum HDF5 1.10 leaves stale: the file must reopen.
+  TempFile tmp("checksums");
+  const std::vector<double> values = {1.5, 2.5, 3.5, 4.5};
+  const std::string marker = "a-unique-long-name-marker";
+  {
+    H5File f = H5File::create_in_memory(tmp.path());
+    f.write("/x", values, {4}, "m");
+    f.set_attr("/x", "long_name", marker);
+    f.commit(tmp.path());
+  }
+  {
+    H5File f = H5File::open_read(tmp.path());
+    REQUIRE(f.read_doubles("/x") == values);
+    REQUIRE(f.attr_string("/x", "long_name") == marker);
+  }
+  const std::vector<unsigned char> good = bytes_of(tmp.path());
+  // The chunk: its address from the library.
+  haddr_t addr = HADDR_UNDEF;
+  hsize_t size = 0;
+  {
+    hid_t file = H5Fopen(tmp.path().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    hid_t dset = H5Dopen2(file, "/x", H5P_DEFAULT);
+    hid_t space = H5Dget_space(dset);
+    hsize_t offset[1] = {0};
+    unsigned mask = 0;
+    const herr_t rc = H5Dget_chunk_info(dset, space, 0, offset, &mask, &addr, &size);
+    H5Sclose(space);
+    H5Dclose(dset);
+    H5Fclose(file);
+    REQUIRE(rc >= 0);
+  }
+  REQUIRE(addr != HADDR_UNDEF);
+  REQUIRE(size > 4);
+  for (hsize_t k = 0; k < size; ++k) {
+    std::vector<unsigned char> bad = good;
+    bad[addr + k] ^= 0x10;
+    write_bytes(tmp.path(), bad);
+    INFO("chunk byte " << k << " of " << size);
+    H5File f = H5File::open_read(tmp.path());
+    CHECK_THROWS(f.read_doubles("/x"));
+  }
+  // Every other byte but the global heap's (where HDF5 keeps variable-length text, without a checksum):
+  // a flipped bit is refused, or changes nothing that is read back. The first format (HDF5 1.0) read 1 in
+  // 300 such flips of a study file as other values.
+  std::size_t gcol_begin = good.size(), gcol_end = good.size();
+  const std::string gcol = "GCOL";
+  if (const auto g = std::search(good.begin(), good.end(), gcol.begin(), gcol.end()); g != good.end()) {
+    gcol_begin = static_cast<std::size_t>(g - good.begin());
+    std::uint64_t len = 0;
+    for (int j = 7; j >= 0; --j) len = (len << 8) | good[gcol_begin + 8 + static_cast<std::size_t>(j)];
+    gcol_end = gcol_begin + len;
+  }
+  std::size_t refused = 0, same = 0;
+  for (std::size_t k = 0; k < good.size(); ++k) {
+    if (k >= gcol_begin && k < gcol_end) continue;
+    std::vector<unsigned char> bad = good;
+    bad[k] ^= static_cast<unsigned char>(1u << (k % 8));
+    write_bytes(tmp.path(), bad);
+    INFO("byte " << k << " of " << good.size());
+    try {
+      H5File f = H5File::open_read(tmp.path());
+      const std::vector<double> v = f.read_doubles("/x");
+      const std::string a = f.attr_string("/x", "long_name");
+      const std::string u = f.attr_string("/x", "units");
+      CHECK(v == values);
+      CHECK(a == marker);
+      CHECK(u == "m");
+      ++same;
+    } catch (const std::exception&) {
+      ++refused;
+    }
+  }
+  INFO(refused << " refused, " << same << " read the same");
+  CHECK(refused > 100);
+  CHECK(open_hdf5_objects() == 0);
 }
 
 TEST_CASE("H5File puts a units attribute on every numeric dataset, none on strings", "[h5]") {
@@ -236,7 +334,7 @@ TEST_CASE("RowAppender writes 1000 rows in chunks of 64 and reads back after reo
   CHECK(f.read_doubles("/history/state", &dims) == expected);
   CHECK(dims == std::vector<std::size_t>{kRows, kCols});
   const auto [nfilters, chunk0] = filters_and_chunk(tmp.path(), "/history/state");
-  CHECK(nfilters == 2);
+  CHECK(nfilters == 3);
   CHECK(chunk0 == 64);
 }
 

@@ -21,7 +21,7 @@ namespace {
 static_assert(std::is_same_v<hid_t, std::int64_t>, "H5File stores hid_t as std::int64_t");
 static_assert(sizeof(hsize_t) >= sizeof(std::size_t), "hsize_t must hold any std::size_t");
 
-constexpr std::size_t kChunkThreshold = 1024;        // datasets larger than this are chunked
+constexpr std::size_t kChunkThreshold = 1024;        // string datasets larger than this are chunked
 constexpr hsize_t kTargetChunkElements = 64 * 1024;  // about 512 KiB of doubles per chunk
 constexpr unsigned kGzipLevel = 4;
 
@@ -431,6 +431,11 @@ Dataset create_dataset(hid_t file, const Where& w, hid_t file_type,
          "cannot set chunking");
     w.ok(H5Pset_shuffle(dcpl.get()), "cannot set shuffle filter");
     w.ok(H5Pset_deflate(dcpl.get(), kGzipLevel), "cannot set gzip filter");
+    // A checksum of every chunk (its stored, compressed bytes): a damaged chunk fails to read instead of
+    // reading as other numbers. HDF5 takes no filter on variable-length strings (references into its
+    // global heap).
+    if (H5Tis_variable_str(file_type) <= 0)
+      w.ok(H5Pset_fletcher32(dcpl.get()), "cannot set the Fletcher-32 checksum filter");
   }
   PropList lcpl = link_props(w);
   Dataset dset(w.id(H5Dcreate2(file, w.obj.c_str(), file_type, space.get(), lcpl.get(),
@@ -450,8 +455,12 @@ Dataset create_dataset(hid_t file, const Where& w, hid_t file_type,
 void write_dataset(hid_t file, const Where& w, hid_t file_type, hid_t mem_type,
                    const std::vector<hsize_t>& dims, std::size_t n, const void* buf,
                    const std::string& units, bool compress = true) {
-  const std::vector<hsize_t> chunk =
-      compress && n > kChunkThreshold ? chunk_shape(dims) : std::vector<hsize_t>{};
+  // Numbers are chunked at any size, so that every one is under a chunk's checksum (create_dataset); text
+  // only when large (HDF5 takes no checksum on it, and deflate gains nothing on a few strings).
+  const bool numeric = H5Tget_class(file_type) != H5T_STRING;
+  const std::vector<hsize_t> chunk = compress && !dims.empty() && n > 0 && (numeric || n > kChunkThreshold)
+                                         ? chunk_shape(dims)
+                                         : std::vector<hsize_t>{};
   bool created = false;
   try {
     Dataset dset = create_dataset(file, w, file_type, dims, {}, chunk, units);
@@ -610,18 +619,77 @@ void rebuild_scales(hid_t dst_file, const Where& w, const std::string& src_root,
 
 H5File::H5File(std::string path, std::int64_t id) : path_(std::move(path)), id_(id) {}
 
+namespace {
+
+// The file format of HDF5 1.8 and later, whose superblock, object headers (with their attributes), B-trees
+// and heaps carry checksums: a damaged file is refused on reading instead of read as other values (or
+// stalling libhdf5). h5py, xarray and netCDF-4 readers of HDF5 1.8 or later read it.
+PropList checksummed_file_access(const Where& w) {
+  PropList fapl(w.id(H5Pcreate(H5P_FILE_ACCESS), "cannot create file access properties"));
+  w.ok(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST), "cannot select the HDF5 1.8 file format");
+  return fapl;
+}
+
+// Bob Jenkins' lookup3 hash (hashlittle, byte by byte), which HDF5 uses for its metadata checksums.
+std::uint32_t lookup3(const unsigned char* k, std::size_t length, std::uint32_t initval) {
+  const auto rot = [](std::uint32_t x, int n) { return (x << n) | (x >> (32 - n)); };
+  std::uint32_t a = 0xdeadbeefu + static_cast<std::uint32_t>(length) + initval, b = a, c = a;
+  const auto word = [&](std::size_t i, std::size_t n) {  // n bytes of k from i, little-endian
+    std::uint32_t w = 0;
+    for (std::size_t j = 0; j < n; ++j) w |= static_cast<std::uint32_t>(k[i + j]) << (8 * j);
+    return w;
+  };
+  for (; length > 12; length -= 12, k += 12) {
+    a += word(0, 4);
+    b += word(4, 4);
+    c += word(8, 4);
+    a -= c; a ^= rot(c, 4);  c += b;
+    b -= a; b ^= rot(a, 6);  a += c;
+    c -= b; c ^= rot(b, 8);  b += a;
+    a -= c; a ^= rot(c, 16); c += b;
+    b -= a; b ^= rot(a, 19); a += c;
+    c -= b; c ^= rot(b, 4);  b += a;
+  }
+  if (length == 0) return c;
+  a += word(0, std::min<std::size_t>(length, 4));
+  if (length > 4) b += word(4, std::min<std::size_t>(length - 4, 4));
+  if (length > 8) c += word(8, length - 8);
+  c ^= b; c -= rot(b, 14);
+  a ^= c; a -= rot(c, 11);
+  b ^= a; b -= rot(a, 25);
+  c ^= b; c -= rot(b, 16);
+  a ^= c; a -= rot(c, 4);
+  b ^= a; b -= rot(a, 14);
+  c ^= b; c -= rot(b, 24);
+  return c;
+}
+
+// HDF5 before 2.0 clears the file's status flags in the image H5Fget_file_image returns without updating
+// the superblock's checksum (HDFGroup/hdf5 issue 1915), so a version 2 or 3 superblock (the 1.8 format
+// and later) would fail its check on reading. The checksum covers the superblock up to itself: signature
+// (8 bytes), version, offset size O, length size, flags, then four addresses of O bytes.
+void repair_superblock_checksum(std::vector<unsigned char>& image) {
+  if (image.size() < 12 || image[8] < 2) return;
+  const std::size_t at = 12 + 4 * static_cast<std::size_t>(image[9]);
+  if (image.size() < at + 4) return;
+  const std::uint32_t sum = lookup3(image.data(), at, 0);
+  for (int j = 0; j < 4; ++j) image[at + j] = static_cast<unsigned char>(sum >> (8 * j));
+}
+
+}  // namespace
+
 H5File H5File::create(const std::string& path) {
   ApiGuard guard;
   const Where w{path, "/", {}};
-  const hid_t id = w.id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT),
-                        "cannot create HDF5 file");
+  PropList fapl = checksummed_file_access(w);
+  const hid_t id = w.id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()), "cannot create HDF5 file");
   return H5File(path, id);
 }
 
 H5File H5File::create_in_memory(const std::string& path) {
   ApiGuard guard;
   const Where w{path, "/", {}};
-  PropList fapl(w.id(H5Pcreate(H5P_FILE_ACCESS), "cannot create file access properties"));
+  PropList fapl = checksummed_file_access(w);
   w.ok(H5Pset_fapl_core(fapl.get(), 64 * 1024, 0), "cannot select the in-memory file driver");
   const hid_t id = w.id(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.get()),
                         "cannot create in-memory HDF5 file");
@@ -642,6 +710,7 @@ void H5File::commit(const std::string& path) {
     if (size <= 0) w.fail_h5("cannot get the file image");
     image.resize(static_cast<std::size_t>(size));
     if (H5Fget_file_image(id, image.data(), image.size()) != size) w.fail_h5("cannot copy the file image");
+    repair_superblock_checksum(image);
   }
   close();
   write_file_checked(path, image.data(), image.size());
