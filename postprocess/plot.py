@@ -157,7 +157,8 @@ def plot_study(f, a):
     if a.case is not None:
         row = ids.index(a.case)
         factors = ", ".join(f"{short_key(k, keys)} = {f['factors'][k][row]:g}" for k in keys)
-        title = "\n".join(textwrap.wrap(f"study {name}, case {a.case} ({factors}): {status[row]}", 100))
+        trials = f", trials case {a.trials_case}" if a.trials_case else ""
+        title = "\n".join(textwrap.wrap(f"study {name}, case {a.case}{trials} ({factors}): {status[row]}", 100))
         if status[row] != "ok":
             title += f"\n{reason[row][:140]}"
         rows = [row]
@@ -201,6 +202,7 @@ def main():
     p.add_argument("--units", choices=["si", "trials"], default="si")
     p.add_argument("--case", type=int)
     p.add_argument("--turn-start", type=float)
+    p.add_argument("--trials-case", type=int, help="the sea-trials case (Table 1's number) the study case flies")
     p.add_argument("--time", type=float, action="append", default=[])
     a = p.parse_args()
     with h5py.File(a.file, "r") as f:

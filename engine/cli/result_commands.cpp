@@ -85,6 +85,24 @@ std::optional<Model> study_case_model(const std::string& study_h5, long long id)
   }
 }
 
+std::vector<study::TrialsCase> shipped_trials() {
+  const std::string data = std::string(TOWSIM_SOURCE_DIR) + "/data/";
+  return study::read_trials(data + "trials-table1-inputs.csv", data + "trials-table1-calibration.csv");
+}
+
+// The sea-trials case (Table 1's number) that case `id` of a study flies, by its inputs; 0 when none.
+int trials_case_of(const std::string& study_h5, long long id) {
+  try {
+    const auto r = study::read_study_results(study_h5, "plot");
+    const auto trials = shipped_trials();
+    const std::vector<long> rows = study::match_trials_rows(r, trials);
+    for (std::size_t k = 0; k < trials.size(); ++k)
+      if (rows[k] >= 0 && r.case_id[static_cast<std::size_t>(rows[k])] == id) return trials[k].number;
+  } catch (const std::exception&) {
+  }
+  return 0;  // (a study without the trials factors, or not over their levels)
+}
+
 }  // namespace
 
 int table_command(const TableArgs& a) {
@@ -103,8 +121,7 @@ int table_command(const TableArgs& a) {
     return kOk;
   }
   if (a.trials || (r.name == "table1" && !a.csv && !a.quantities_given)) {
-    const std::string data = std::string(TOWSIM_SOURCE_DIR) + "/data/";
-    const auto trials = study::read_trials(data + "trials-table1-inputs.csv", data + "trials-table1-calibration.csv");
+    const auto trials = shipped_trials();
     if (a.csv) study::write_trials_csv(r, trials, u, std::cout);
     else study::print_trials_tables(r, trials, std::cout);
     return kOk;
@@ -171,6 +188,7 @@ int plot_command(const PlotArgs& a) {
         throw UsageError("case " + std::to_string(a.case_id) + " is not in " + a.file + " (study case ids " +
                          std::to_string(ids.front()) + " to " + std::to_string(ids.back()) + ")");
       args.insert(args.end(), {"--case", std::to_string(a.case_id)});
+      if (const int k = trials_case_of(a.file, a.case_id); k > 0) args.insert(args.end(), {"--trials-case", std::to_string(k)});
       if (const auto m = study_case_model(a.file, a.case_id)) args.insert(args.end(), {"--turn-start", json_number(turn_start(*m))});
     }
     if (!a.times.empty()) throw UsageError("--times picks cable shapes of a run file; a study file keeps none");

@@ -85,8 +85,11 @@ with tempfile.TemporaryDirectory() as work:
     plot.save = lambda fig, out, f: drawn.append(fig)
     with h5py.File(path, "r") as f:
         for case in (1, None):
-            plot.plot_study(f, argparse.Namespace(case=case, turn_start=None, units="si", out="x.png"))
-    one, both = drawn
+            plot.plot_study(f, argparse.Namespace(case=case, turn_start=None, units="si", out="x.png", trials_case=None))
+        # towsim plot --case names the sea-trials case a study case flies (it passes --trials-case).
+        plot.plot_study(f, argparse.Namespace(case=1, turn_start=None, units="si", out="x.png", trials_case=8))
+    one, both, trials = drawn
+    assert "study s, case 1, trials case 8 (" in trials._suptitle.get_text(), trials._suptitle.get_text()
     shaded = [(p.get_xy()[:, 0].min(), p.get_xy()[:, 0].max()) for p in one.axes[0].patches]
     assert shaded == [(20.0, 50.0)], shaded
     title = one.texts[0].get_text() if one.texts else one._suptitle.get_text()
