@@ -532,7 +532,7 @@ TEST_CASE("H5File and RowAppender can be used from several threads at once", "[h
   }
 }
 
-TEST_CASE("write_uncompressed stores a large dataset contiguous and unfiltered", "[h5]") {
+TEST_CASE("write_uncompressed stores a large dataset uncompressed, under a checksum", "[h5]") {
   const TempFile tmp("uncompressed");
   const std::string& path = tmp.path();
   std::vector<double> v(5000);
@@ -549,9 +549,44 @@ TEST_CASE("write_uncompressed stores a large dataset contiguous and unfiltered",
   const hid_t file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   const hid_t d = H5Dopen2(file, "/a", H5P_DEFAULT);
   const hid_t plist = H5Dget_create_plist(d);
-  CHECK(H5Pget_layout(plist) == H5D_CONTIGUOUS);
-  CHECK(H5Pget_nfilters(plist) == 0);
+  // Chunked, with Fletcher-32 alone: a case file's history, copied into the study file on --resume, was
+  // unchecked and a flipped bit went into the study without a word.
+  CHECK(H5Pget_layout(plist) == H5D_CHUNKED);
+  REQUIRE(H5Pget_nfilters(plist) == 1);
+  unsigned flags = 0;
+  std::size_t nelmts = 0;
+  CHECK(H5Pget_filter2(plist, 0, &flags, &nelmts, nullptr, 0, nullptr, nullptr) == H5Z_FILTER_FLETCHER32);
   H5Pclose(plist);
   H5Dclose(d);
   H5Fclose(file);
+}
+
+TEST_CASE("a scalar dataset is kept in its object header, under the header's checksum", "[h5]") {
+  // A run file's /summary values are scalars, which cannot be chunked: a flipped byte read as another value.
+  const TempFile tmp("scalar");
+  {
+    auto f = towsim::io::H5File::create(tmp.path());
+    f.write("/s", std::vector<double>{12626.33}, {}, "N");
+  }
+  const hid_t file = H5Fopen(tmp.path().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  const hid_t d = H5Dopen2(file, "/s", H5P_DEFAULT);
+  const hid_t plist = H5Dget_create_plist(d);
+  CHECK(H5Pget_layout(plist) == H5D_COMPACT);
+  H5Pclose(plist);
+  H5Dclose(d);
+  H5Fclose(file);
+  // The value's bytes, found in the file: each flipped bit is refused.
+  const std::vector<unsigned char> good = bytes_of(tmp.path());
+  const double v = 12626.33;
+  const auto* vb = reinterpret_cast<const unsigned char*>(&v);
+  const auto at = std::search(good.begin(), good.end(), vb, vb + sizeof v);
+  REQUIRE(at != good.end());
+  for (std::size_t k = 0; k < sizeof v; ++k) {
+    std::vector<unsigned char> bad = good;
+    bad[static_cast<std::size_t>(at - good.begin()) + k] ^= 0x04;
+    write_bytes(tmp.path(), bad);
+    INFO("value byte " << k);
+    CHECK_THROWS([&] { (void)H5File::open_read(tmp.path()).read_doubles("/s"); }());
+  }
+  CHECK(open_hdf5_objects() == 0);
 }

@@ -414,9 +414,15 @@ T read_numeric_attribute(hid_t obj, const Where& w, hid_t mem_type, bool allow_f
 
 // Creates the dataset w.obj (which must not exist yet) with its "units" attribute (none for strings:
 // `units` empty, which only the string writers pass).
+// How a dataset is stored. Chunked: with a Fletcher-32 checksum of each chunk (numbers), after shuffle and
+// gzip when compressed. Compact: the data in the object header, under its metadata checksum (a scalar,
+// which cannot be chunked). Contiguous: small text (HDF5 takes no checksum filter on variable-length text).
+enum class Storage { contiguous, compact, chunked, chunked_compressed };
+
 Dataset create_dataset(hid_t file, const Where& w, hid_t file_type,
                        const std::vector<hsize_t>& dims, const std::vector<hsize_t>& maxdims,
-                       const std::vector<hsize_t>& chunk, const std::string& units, hid_t dapl = H5P_DEFAULT) {
+                       const std::vector<hsize_t>& chunk, Storage storage, const std::string& units,
+                       hid_t dapl = H5P_DEFAULT) {
   const bool text = H5Tget_class(file_type) == H5T_STRING;
   if (!text) require_units(w, units);
   if (w.obj == "/") w.fail("the root group cannot be a dataset");
@@ -426,14 +432,16 @@ Dataset create_dataset(hid_t file, const Where& w, hid_t file_type,
                                                    maxdims.empty() ? nullptr : maxdims.data()),
                    "cannot create dataspace"));
   PropList dcpl(w.id(H5Pcreate(H5P_DATASET_CREATE), "cannot create dataset properties"));
-  if (!chunk.empty()) {
+  if (storage == Storage::compact) w.ok(H5Pset_layout(dcpl.get(), H5D_COMPACT), "cannot set the compact layout");
+  if (storage == Storage::chunked || storage == Storage::chunked_compressed) {
     w.ok(H5Pset_chunk(dcpl.get(), static_cast<int>(chunk.size()), chunk.data()),
          "cannot set chunking");
-    w.ok(H5Pset_shuffle(dcpl.get()), "cannot set shuffle filter");
-    w.ok(H5Pset_deflate(dcpl.get(), kGzipLevel), "cannot set gzip filter");
-    // A checksum of every chunk (its stored, compressed bytes): a damaged chunk fails to read instead of
-    // reading as other numbers. HDF5 takes no filter on variable-length strings (references into its
-    // global heap).
+    if (storage == Storage::chunked_compressed) {
+      w.ok(H5Pset_shuffle(dcpl.get()), "cannot set shuffle filter");
+      w.ok(H5Pset_deflate(dcpl.get(), kGzipLevel), "cannot set gzip filter");
+    }
+    // A checksum of every chunk (its stored bytes): a damaged chunk fails to read instead of reading as
+    // other numbers. HDF5 takes no filter on variable-length strings (references into its global heap).
     if (H5Tis_variable_str(file_type) <= 0)
       w.ok(H5Pset_fletcher32(dcpl.get()), "cannot set the Fletcher-32 checksum filter");
   }
@@ -455,15 +463,19 @@ Dataset create_dataset(hid_t file, const Where& w, hid_t file_type,
 void write_dataset(hid_t file, const Where& w, hid_t file_type, hid_t mem_type,
                    const std::vector<hsize_t>& dims, std::size_t n, const void* buf,
                    const std::string& units, bool compress = true) {
-  // Numbers are chunked at any size, so that every one is under a chunk's checksum (create_dataset); text
-  // only when large (HDF5 takes no checksum on it, and deflate gains nothing on a few strings).
+  // Every number is under a checksum (create_dataset): a scalar in the object header, an array chunked at
+  // any size (uncompressed where asked: small staging files). Text is chunked and compressed only when large
+  // (HDF5 takes no checksum on it, and deflate gains nothing on a few strings).
   const bool numeric = H5Tget_class(file_type) != H5T_STRING;
-  const std::vector<hsize_t> chunk = compress && !dims.empty() && n > 0 && (numeric || n > kChunkThreshold)
-                                         ? chunk_shape(dims)
-                                         : std::vector<hsize_t>{};
+  Storage storage = Storage::contiguous;
+  if (numeric && dims.empty()) storage = Storage::compact;
+  else if (numeric && n > 0) storage = compress ? Storage::chunked_compressed : Storage::chunked;
+  else if (!numeric && compress && n > kChunkThreshold) storage = Storage::chunked_compressed;
+  const bool chunked = storage == Storage::chunked || storage == Storage::chunked_compressed;
+  const std::vector<hsize_t> chunk = chunked ? chunk_shape(dims) : std::vector<hsize_t>{};
   bool created = false;
   try {
-    Dataset dset = create_dataset(file, w, file_type, dims, {}, chunk, units);
+    Dataset dset = create_dataset(file, w, file_type, dims, {}, chunk, storage, units);
     created = true;
     if (n > 0) {
       const PropList dxpl = H5Tget_class(file_type) == H5T_STRING ? string_transfer_props(w, n) : PropList();
@@ -621,12 +633,12 @@ H5File::H5File(std::string path, std::int64_t id) : path_(std::move(path)), id_(
 
 namespace {
 
-// The file format of HDF5 1.8 and later, whose superblock, object headers (with their attributes), B-trees
-// and heaps carry checksums: a damaged file is refused on reading instead of read as other values (or
-// stalling libhdf5). h5py, xarray and netCDF-4 readers of HDF5 1.8 or later read it.
+// The file format of HDF5 1.10, whose superblock, object headers (with numeric attributes' and compact datasets'
+// values) and chunk indexes carry checksums: a damaged file is refused on reading instead of read as other
+// values (or stalling libhdf5). h5py, xarray and netCDF-4 readers of HDF5 1.10 or later read it.
 PropList checksummed_file_access(const Where& w) {
   PropList fapl(w.id(H5Pcreate(H5P_FILE_ACCESS), "cannot create file access properties"));
-  w.ok(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST), "cannot select the HDF5 1.8 file format");
+  w.ok(H5Pset_libver_bounds(fapl.get(), H5F_LIBVER_V110, H5F_LIBVER_LATEST), "cannot select the HDF5 1.10 file format");
   return fapl;
 }
 
@@ -1113,7 +1125,7 @@ RowAppender::RowAppender(H5File& file, const std::string& path, std::size_t ncol
   PropList dapl(w.id(H5Pcreate(H5P_DATASET_ACCESS), "cannot create dataset access properties"));
   w.ok(H5Pset_chunk_cache(dapl.get(), H5D_CHUNK_CACHE_NSLOTS_DEFAULT, 0, H5D_CHUNK_CACHE_W0_DEFAULT),
        "cannot set the chunk cache");
-  dset_ = create_dataset(fid, w, H5T_IEEE_F64LE, dims, maxdims, chunk, units, dapl.get()).release();
+  dset_ = create_dataset(fid, w, H5T_IEEE_F64LE, dims, maxdims, chunk, Storage::chunked_compressed, units, dapl.get()).release();
 }
 
 RowAppender::RowAppender(RowAppender&& other) noexcept

@@ -100,7 +100,7 @@ class H5File {
              const std::vector<std::size_t>& dims, const std::string& units);
   void write(const std::string& path, const std::vector<long long>& data,
              const std::vector<std::size_t>& dims, const std::string& units);
-  // The same as write() for doubles, but contiguous and never compressed (small staging files).
+  // The same as write() for doubles, but never compressed (staging files; still chunked, under a checksum).
   void write_uncompressed(const std::string& path, const std::vector<double>& data,
                           const std::vector<std::size_t>& dims, const std::string& units);
   void write_strings(const std::string& path, const std::vector<std::string>& data);
