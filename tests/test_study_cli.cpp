@@ -532,3 +532,23 @@ TEST_CASE("an output naming the command's own input is refused and the input kep
   const std::string kept((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   CHECK(kept.rfind("include: ", 0) == 0);
 }
+
+TEST_CASE("towsim run does not replace a study's file", "[cli][study]") {
+  // configs/default.yaml runs to results/default.h5 by default, where studies/default.yaml writes its
+  // study: the run replaced the study file without a word and left its case folder orphaned.
+  TempDir d("run-over-study");
+  const std::string out = d / "s.h5";
+  REQUIRE(sh("study " + d.file("s.yaml", grid_study()) + " -q --fail-on none -o " + out).code == 0);
+  const std::string short_run = " --set simulation.duration_s=2 --set tow_point.turn.start_s=1";
+  const auto r = sh("run " + kCfg + short_run + " -o " + out);
+  CHECK(r.code == 2);
+  CHECK_THAT(r.out, Catch::Contains("'" + out + "' belongs to the study 'g' (towsim study): a run would replace it"));
+  CHECK(H5File::open_read(out).has_attr("/", "study"));
+  // A case folder alone (the study file not yet written) is a study's too.
+  fs::create_directories(d / "t.h5.d");
+  CHECK(sh("run " + kCfg + short_run + " -o " + (d / "t.h5")).code == 2);
+  // A run's own earlier file is replaced as before.
+  const std::string run_out = d / "r.h5";
+  REQUIRE(sh("run " + kCfg + short_run + " -o " + run_out).code == 0);
+  CHECK(sh("run " + kCfg + short_run + " -o " + run_out).code == 0);
+}
