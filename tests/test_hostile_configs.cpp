@@ -163,8 +163,9 @@ TEST_CASE("hostile configurations: counts and sizes that are NaN, infinite, huge
       {check(kSurvey, {"vehicle.guidance.survey.waypoint_spacing_m=0"}), 2,
        "key 'vehicle.guidance.survey.waypoint_spacing_m' = '0': must be > 0"},
       // A fine spacing or a long pattern: millions of waypoints (it hung, and overflowed an int count).
+      // (one problem: "needs at least two waypoints" followed it)
       {check(kSurvey, {"vehicle.guidance.survey.waypoint_spacing_m=1e-6"}), 2,
-       "key 'vehicle.guidance.survey.waypoint_spacing_m' = '1e-6': the pattern would have more than 1000000 waypoints"},
+       "1 configuration error:\n  --set: key 'vehicle.guidance.survey.waypoint_spacing_m' = '1e-6': the pattern would have more than 1000000 waypoints"},
       {check(kSurvey, {"vehicle.guidance.survey.swath_length_m=1e12"}), 2,
        "key 'vehicle.guidance.survey.waypoint_spacing_m' = '50': the pattern would have more than 1000000 waypoints"},
       {check(kFigure8, {"vehicle.guidance.figure8.waypoint_spacing_m=1e-4"}), 2,
@@ -185,6 +186,9 @@ TEST_CASE("hostile configurations: counts and sizes that are NaN, infinite, huge
        "apart (waypoints 40 and 41 coincide)"},
       {check(kSurvey, {"vehicle.guidance.survey.min_turn_diameter_m=1e-7"}), 2,
        "key 'vehicle.guidance.survey.min_turn_diameter_m' = '1e-7': the turns are too small to draw with waypoints 50 m apart"},
+      // Lanes of no length were blamed on the turns.
+      {check(kSurvey, {"vehicle.guidance.survey.swath_length_m=1e-9"}), 2,
+       "1 configuration error:\n  --set: key 'vehicle.guidance.survey.swath_length_m' = '1e-9': the straight lines are too small to draw"},
   };
   towsim::test::expect_all(corpus);
 }

@@ -12,12 +12,28 @@ namespace {
 constexpr double kDeg = 3.14159265358979323846 / 180.0;
 constexpr double kKnot = 1852.0 / 3600.0;
 
-// "waypoints i and i + 1 coincide" for the first such pair, or empty.
-std::string coincidence(const std::vector<Waypoint>& w) {
+// The first pair of waypoints that coincide, or none.
+struct Coincidence {
+  std::size_t at = 0;  // the second of the pair; 0: none
+  bool in_turn = false;  // on a turn (turn > 0), not on a straight line (a leg, a lane)
+  std::string text() const { return "waypoints " + std::to_string(at - 1) + " and " + std::to_string(at) + " coincide"; }
+};
+
+Coincidence coincidence(const std::vector<Waypoint>& w) {
   for (std::size_t i = 1; i < w.size(); ++i)
-    if (std::hypot(w[i].x - w[i - 1].x, w[i].y - w[i - 1].y) < 1e-6)
-      return "waypoints " + std::to_string(i - 1) + " and " + std::to_string(i) + " coincide";
+    if (std::hypot(w[i].x - w[i - 1].x, w[i].y - w[i - 1].y) < 1e-6) return {i, w[i].turn > 0};
   return {};
+}
+
+// A generated pattern's waypoints coincide where a turn or a straight line is too small to draw: the
+// problem is named at the key that sets it.
+void pattern_coincidence(Section& s, const std::vector<Waypoint>& w, double spacing, const std::string& turn_key,
+                         const std::string& line_key) {
+  const Coincidence c = coincidence(w);
+  if (c.at == 0) return;
+  s.problem(c.in_turn ? turn_key : line_key, std::string(c.in_turn ? "the turns are" : "the straight lines are") +
+                                                 " too small to draw with waypoints " + number_text(spacing) +
+                                                 " m apart (" + c.text() + ")");
 }
 
 double side_sign(Section& s, const std::string& key) {
@@ -119,6 +135,7 @@ void read_guidance(Section g, Vehicle& v) {
     gd.mode = Guidance::Mode::waypoints;
     gd.lookahead = g.number("lookahead_m", 50.0, Limits::positive());
     gd.acceptance_radius = g.number("acceptance_radius_m", 0.0, Limits::non_negative());
+    bool pattern_failed = false;
     if (mode == "waypoints") {
       read_waypoint_list(g, gd);
     } else if (mode == "figure8") {
@@ -132,12 +149,11 @@ void read_guidance(Section g, Vehicle& v) {
       f8.heading = gd.heading;
       try {
         gd.waypoints = figure8_waypoints(f8);
+        pattern_coincidence(f, gd.waypoints, f8.spacing, "turn_diameter_m", "leg_length_m");
       } catch (const std::length_error& e) {
         f.problem("waypoint_spacing_m", e.what());
+        pattern_failed = true;
       }
-      if (const std::string c = coincidence(gd.waypoints); !c.empty())
-        f.problem("turn_diameter_m", "the turns are too small to draw with waypoints " + number_text(f8.spacing) +
-                                         " m apart (" + c + ")");
       f.finish();
       gd.pattern = "figure8";
     } else {
@@ -149,19 +165,20 @@ void read_guidance(Section g, Vehicle& v) {
         gd.waypoints = std::move(sp.waypoints);
         gd.lane_order = std::move(sp.lane_order);
         gd.lane_turns = std::move(sp.turn_kind);
+        pattern_coincidence(sr, gd.waypoints, sv.spacing, "min_turn_diameter_m", "swath_length_m");
       } catch (const std::length_error& e) {
         sr.problem("waypoint_spacing_m", e.what());
+        pattern_failed = true;
       }
-      if (const std::string c = coincidence(gd.waypoints); !c.empty())
-        sr.problem("min_turn_diameter_m", "the turns are too small to draw with waypoints " +
-                                              number_text(sv.spacing) + " m apart (" + c + ")");
       gd.pattern_speed = sv.speed;
       gd.pattern = "survey";
     }
-    if (gd.waypoints.size() < 2 && gd.pattern != "none") g.problem("mode", "waypoint mode needs at least two waypoints");
+    // (a pattern that could not be generated has its problem already)
+    if (gd.waypoints.size() < 2 && gd.pattern != "none" && !pattern_failed)
+      g.problem("mode", "waypoint mode needs at least two waypoints");
     if (mode == "waypoints") {
-      if (const std::string c = coincidence(gd.waypoints); !c.empty())
-        g.problem(g.has("waypoints") ? "waypoints" : "waypoints_file", c);
+      if (const Coincidence c = coincidence(gd.waypoints); c.at > 0)
+        g.problem(g.has("waypoints") ? "waypoints" : "waypoints_file", c.text());
     }
     if (!has_heading && gd.waypoints.size() >= 2)  // start on the first line's heading
       gd.heading = std::atan2(gd.waypoints[1].y - gd.waypoints[0].y, gd.waypoints[1].x - gd.waypoints[0].x);
