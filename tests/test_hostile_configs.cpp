@@ -315,6 +315,9 @@ TEST_CASE("hostile configurations: waypoint lists and waypoint files that are no
   const std::string no_y = d.file("noy.csv", "x_m,turn\n0,0\n100,1\n");
   const std::string twice = d.file("twice.csv", "x_m,y_m,x_m\n0,0,0\n100,0,0\n");
   const std::string hex = d.file("hex.csv", "0,0\n0x64,0\n");
+  // A header past comment and blank lines, a UTF-8 byte order mark, blanks around cells (spreadsheets):
+  // all were refused ("line 2: 'x_m' is not a decimal number", "header column '\xEF\xBB\xBFx_m'").
+  const std::string friendly = d.file("friendly.csv", "\xEF\xBB\xBF# exported\n\n x_m , y_m\n0, 0\n100 ,\t0\n");
   const std::vector<std::string> mode = {"vehicle.guidance.mode=waypoints", "vehicle.guidance.turn=null"};
   auto file = [&](const std::string& path) {
     std::vector<std::string> s = mode;
@@ -341,6 +344,7 @@ TEST_CASE("hostile configurations: waypoint lists and waypoint files that are no
       {file(no_y), 2, "noy.csv:1: the header names no y_m column, got 'x_m,turn'"},
       {file(twice), 2, "twice.csv:1: header column 'x_m' is given twice"},
       {file(hex), 2, "hex.csv:2: expected x_m,y_m[,turn] numbers, got '0x64,0' ('0x64' is not a decimal number)"},
+      {file(friendly), 0, ": ok ("},
       // A turn number beyond an int was cast anyway (undefined behaviour).
       {file(turn), 2, "turn.csv:3: turn must be a whole number from 0 to 1000000, got '1e300'"},
       {list("[{x_m: 0, y_m: 0}]"), 2, "key 'vehicle.guidance.mode' = 'waypoints': waypoint mode needs at least two waypoints"},

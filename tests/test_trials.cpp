@@ -195,7 +195,7 @@ TEST_CASE("the trials data files: comments and CRLF are read, bad files are name
   write("case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint\n1,20,fifty,250,1895\n");
   fails(inputs, "'fifty' is not a number");
   // strtod read these as numbers: NaN and infinity ran as a case, 0x32 as 50 m.
-  for (const std::string bad : {"nan", "inf", "0x32", " 50"}) {
+  for (const std::string bad : {"nan", "inf", "0x32", "5 0"}) {
     write("case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint\n1,20," + bad + ",250,1895\n");
     fails(inputs, "'" + bad + "' is not a number (a finite decimal one)");
   }

@@ -11,14 +11,20 @@ std::vector<CsvLine> read_csv_file(const std::string& path, std::uintmax_t max_b
   const BoundedFile f = read_bounded_file(path, max_bytes, what);
   if (!f.problem.empty()) throw std::runtime_error(path + ": " + f.problem);
   std::vector<CsvLine> lines;
-  std::istringstream in(f.text);
+  // A UTF-8 byte order mark (spreadsheets write one) is not part of the first cell.
+  const std::string bom = "\xEF\xBB\xBF";
+  std::istringstream in(f.text.compare(0, bom.size(), bom) == 0 ? f.text.substr(bom.size()) : f.text);
   std::string line;
+  const auto trimmed = [](const std::string& c) {  // blanks around a cell ("0, 0") are not part of it
+    const auto b = c.find_first_not_of(" \t"), e = c.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : c.substr(b, e - b + 1);
+  };
   for (int no = 1; std::getline(in, line); ++no) {
     if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
-    if (line.empty() || line[0] == '#') continue;
+    if (trimmed(line).empty() || line[0] == '#') continue;
     CsvLine l{no, line, {}};
     std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) l.cells.push_back(cell);
+    for (std::string cell; std::getline(ss, cell, ',');) l.cells.push_back(trimmed(cell));
     lines.push_back(std::move(l));
   }
   return lines;

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fstream>
 #include <stdexcept>
+#include <utility>
 
 #include "towsim/io/csv_file.hpp"
 #include "towsim/io/decimal.hpp"
@@ -209,17 +210,19 @@ void write_waypoints_csv(const std::string& path, const std::vector<Waypoint>& w
 }
 
 std::vector<Waypoint> read_waypoints_csv(const std::string& path) {
-  // Columns by position (x_m, y_m, turn), or named by a header line, which is the first line when none of
-  // its cells is a number: then x_m and y_m are needed, turn is optional, and t_s (the times that towsim
-  // preview writes) is read past.
+  // Columns by position (x_m, y_m, turn), or named by a header line, which is the first line (past comments
+  // and blank lines) when none of its cells is a number: then x_m and y_m are needed, turn is optional, and
+  // t_s (the times that towsim preview writes) is read past.
   int col_x = 0, col_y = 1, col_turn = 2;
   std::size_t width = 0;  // cells per row when a header names them; 0: 2 or 3 cells
   std::vector<Waypoint> w;
   auto where = [&](int no) { return path + ":" + std::to_string(no) + ": "; };
+  bool first = true;
   for (const io::CsvLine& l : io::read_csv_file(path, kMaxWaypointFileBytes, "waypoint file")) {
     const std::vector<std::string>& cells = l.cells;
     double v = 0.0;
-    if (w.empty() && width == 0 && l.number == 1 &&
+    const bool first_line = std::exchange(first, false);
+    if (first_line &&
         std::none_of(cells.begin(), cells.end(), [&](const std::string& c) { return io::parse_decimal(c, v); })) {
       col_x = col_y = col_turn = -1;
       for (std::size_t i = 0; i < cells.size(); ++i) {
