@@ -87,6 +87,7 @@ def history_panel(title, time, series, spans, units, failure=None):
         if head == "depth":
             ax.invert_yaxis()
         ax.set_ylabel(f"{head}\n[{shown}]", fontsize=8)
+        ax.ticklabel_format(axis="y", useOffset=False, style="plain")
         ax.grid(alpha=0.3)
         handles, labels = ax.get_legend_handles_labels()
         if 0 < len(labels) <= 16:
@@ -166,17 +167,27 @@ def plot_study(f, a):
         title = f"study {name}: all {len(ids)} cases ({sum(s == 'ok' for s in status)} ok)"
         rows = range(len(ids))
 
+    # Up to 4 cases: a line (and a legend entry) per case and channel. More: one colour per channel, its
+    # cases drawn thin in it, and the legend names the channels (a line per case would not fit one).
+    many = len(rows) > 4
+
     def series(spec):
         if isinstance(spec, str):
             return []  # deflections are not kept in a study file
         out = []
-        for n, label in channels_of(h, spec):
+        for k, (n, label) in enumerate(channels_of(h, spec)):
             data = h[n]
+            labelled = False
             for row in rows:
                 if not np.isfinite(data[row]).any():
                     continue
-                tag = label if len(rows) == 1 else f"{label}, case {ids[row]}"
                 style = {"lw": 1} if status[row] == "ok" else {"lw": 1, "ls": "--"}
+                if many:
+                    style.update(color=f"C{k}", lw=0.6, alpha=0.6)
+                    tag = "_nolegend_" if labelled else f"{label} (each line a case)"
+                    labelled = True
+                else:
+                    tag = label if len(rows) == 1 else f"{label}, case {ids[row]}"
                 out.append((data[row], tag, style))
         return out
 

@@ -89,12 +89,12 @@ def read_run(path):
 
 
 def heading(yaw):
-    """Heading from north [rad] in [-pi, pi) (east positive, west negative: a leg near north stays by 0
-    instead of flickering between 0 and 2 pi), NaN at each wrap through south so that no line crosses the
-    axis there."""
-    h = np.mod(np.asarray(yaw, dtype=float) + np.pi, 2 * np.pi) - np.pi
-    if len(h) > 1:
-        h[1:][np.abs(np.diff(h)) > np.pi] = np.nan
+    """Heading from north [rad], continuous through the turns (unwrapped: a figure 8's circles run down to
+    -2 pi and back rather than jumping at south), starting in [-pi, pi) (east positive: a leg near north
+    stays by 0 instead of flickering between 0 and 2 pi)."""
+    h = np.unwrap(np.asarray(yaw, dtype=float))
+    if len(h):
+        h = h - 2 * np.pi * np.round(h[0] / (2 * np.pi))
     return h
 
 
@@ -120,6 +120,8 @@ def _axis(ax, case, name, what, units, spans):
     if units == "m" and "depth" in name:
         ax.invert_yaxis()
     ax.set_ylabel(f"{what}\n[{shown}]", fontsize=8)
+    # Values as they are: a towfish held at 20 m within millimetres read as "+2e1" and ticks of -0.004.
+    ax.ticklabel_format(axis="y", useOffset=False, style="plain")
     ax.tick_params(labelsize=7)
     ax.grid(alpha=0.3)
 
