@@ -148,6 +148,11 @@ TEST_CASE("failed cases are counted by status and listed, exit 9 when one failed
   const auto twice = sh("merge " + (d / "m2.h5") + " " + (d / "part1.h5") + " " + (d / "part1.h5"));
   CHECK(twice.code == 1);
   CHECK_THAT(twice.out, Catch::Contains("part1.h5 is given more than once"));
+  // A shard left off the command line: its cases are not to be run again, its file is to be given.
+  const auto one = sh("merge " + (d / "m4.h5") + " " + (d / "part1.h5"));
+  CHECK(one.code == 1);
+  CHECK_THAT(one.out, Catch::Contains("belong to none of the 1 shard files given: give every shard's file to merge"));
+  CHECK_THAT(one.out, !Catch::Contains("--resume"));
   fs::rename(d / "part2.h5", d / "killed.h5");
   fs::rename(d / "part2.h5.d", d / "part3.h5.d");
   const auto killed = sh("merge " + (d / "m3.h5") + " " + (d / "part1.h5") + " " + (d / "part3.h5"));

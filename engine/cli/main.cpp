@@ -52,7 +52,7 @@ int main(int argc, char** argv) {
   auto* check = app.add_subcommand("check", "Validate a configuration, a study (every case) or a calibration, with the estimated size, and exit");
   check->add_option("config", ra.config, "Run configuration, study or calibration definition (YAML)")->required()->check(CLI::ExistingFile);
   check->add_option("--set", ra.sets, set_help);
-  check->add_flag("--allow-large", ra.allow_large, large_help);
+  check->add_flag("--allow-large", ra.allow_large, "Report ok even when the estimated size is beyond the limits (docs/exit-codes.md)");
 
   auto* preview = app.add_subcommand("preview", "Write the waypoints of a configuration's pattern (survey, figure 8, list) to CSV and PNG");
   std::string preview_png, preview_csv;
@@ -99,7 +99,7 @@ int main(int argc, char** argv) {
                     "diverged, lost_control, or none (default: error)");
   study->add_flag("--list", sa.list, "Print the case table and exit");
   study->add_flag("--resume", sa.resume, "Keep the cases an interrupted run finished (same configuration); run the rest");
-  study->add_flag("--fail-fast", sa.fail_fast, "Stop at the first failed case");
+  study->add_flag("--fail-fast", sa.fail_fast, "Stop at the first case that does not end ok (any status but ok, infeasible too; exit 5)");
   study->add_flag("-q,--quiet", sa.quiet, "No progress output");
   study->add_flag("--allow-large", sa.allow_large, large_help);
 
@@ -113,7 +113,7 @@ int main(int argc, char** argv) {
   long long case_id = -1;
   auto* cas = app.add_subcommand("case", "Print a study case's resolved configuration (YAML, to re-run with towsim run)");
   cas->add_option("file", study_h5, "Study HDF5 file")->required()->check(CLI::ExistingFile);
-  cas->add_option("id", case_id, "Case id (towsim table lists them)")->required()->check(count_check(0, kMaxCaseId, "id"));
+  cas->add_option("id", case_id, "Case id, from 0 (towsim table lists them; in the table1 study id k is trials case k + 1)")->required()->check(count_check(0, kMaxCaseId, "id"));
 
   TableArgs ta;
   auto* table = app.add_subcommand("table", "Print the Table 1 style summary of a study file, one line per case");
@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
   auto* plot = app.add_subcommand("plot", "Plot a run or a study case (time histories, cable shapes) or an envelope map");
   plot->add_option("file", pa.file, "Run or study HDF5 file")->required()->check(CLI::ExistingFile);
   auto* plot_out = plot->add_option("-o,--output", pa.out, "PNG file (default: next to the input)");
-  plot->add_option("--case", pa.case_id, "Study case id (default: every case of the study)")
+  plot->add_option("--case", pa.case_id, "Study case id, from 0 (default: every case of the study)")
       ->check(count_check(0, kMaxCaseId, "--case"));
   plot->add_option("--times", pa.times, "Run file: times of the cable shapes [s] (default: up to 6 snapshots)")
       ->delimiter(',');
@@ -169,7 +169,7 @@ int main(int argc, char** argv) {
   auto* figures = app.add_subcommand("figures", "Draw every figure of a study or run file into a folder (docs/figures.md)");
   figures->add_option("file", fa.file, "Study or run HDF5 file")->required()->check(CLI::ExistingFile);
   figures->add_option("-o,--output", fa.out, "Folder of the PNGs (default results/figures)");
-  figures->add_option("--case", fa.cases, "Study case to draw Fig. 3 of (repeatable; default every case of a study of up to 20)");
+  figures->add_option("--case", fa.cases, "Study case id, from 0, to draw Fig. 3 of (repeatable; default every case of a study of up to 20)");
   figures->add_option("--uncertainty", fa.uncertainty, "Percentile CSV (case,quantity,units,p5,p50,p95,trials) for the uncertainty bands")
       ->check(CLI::ExistingFile);
 

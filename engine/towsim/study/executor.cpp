@@ -553,6 +553,7 @@ void merge_shards(const std::vector<std::string>& shard_outputs, const std::stri
   std::vector<std::string> dirs;
   std::string text, study_file;
   std::vector<std::string> sets;
+  std::set<long long> in_given;  // the case ids of the shards given
   for (const auto& p : shard_outputs) {
     if (std::count(shard_outputs.begin(), shard_outputs.end(), p) > 1)
       throw std::runtime_error("merge: " + p + " is given more than once");
@@ -574,6 +575,7 @@ void merge_shards(const std::vector<std::string>& shard_outputs, const std::stri
     }
     if (!fs::is_directory(case_dir(p))) throw std::runtime_error("merge: case directory " + case_dir(p) + " is missing");
     dirs.push_back(case_dir(p));
+    for (const long long id : f.read_ints("/case")) in_given.insert(id);
   }
   StudyDef s = load_study(study_file);
   if (s.text != text) throw std::runtime_error("merge: " + study_file + " changed since the shards ran");
@@ -596,12 +598,21 @@ void merge_shards(const std::vector<std::string>& shard_outputs, const std::stri
     if (!found) missing.push_back(id);
   }
   if (!missing.empty()) {
+    // Cases of no shard given: a shard's file is missing from the command line, not unfinished.
+    std::size_t elsewhere = 0;
+    for (std::uint64_t id : missing) elsewhere += in_given.count(static_cast<long long>(id)) == 0;
     std::string list;
     for (std::size_t i = 0; i < missing.size() && i < 20; ++i) list += (i ? ", " : "") + std::to_string(missing[i]);
+    const std::string advice =
+        elsewhere == missing.size()
+            ? "; they belong to none of the " + std::to_string(shard_outputs.size()) +
+                  " shard files given: give every shard's file to merge"
+            : elsewhere > 0 ? "; " + std::to_string(elsewhere) + " of them belong to none of the shard files given " +
+                                  "(give every shard's file), the others: run their shards again with --resume"
+                            : "; run their shards again with --resume";
     throw std::runtime_error("merge: " + std::to_string(missing.size()) + " of " + std::to_string(t.case_id.size()) +
                              " cases are not finished in the shards given (" + list +
-                             (missing.size() > 20 ? ", ..." : "") + ")" + stale +
-                             "; run their shards again with --resume");
+                             (missing.size() > 20 ? ", ..." : "") + ")" + stale + advice);
   }
   assemble(s, t, t.case_id, dirs, output);
 }

@@ -334,8 +334,9 @@ void print_trials_tables(const StudyResults& r, const std::vector<TrialsCase>& t
      << "\n";
   // What the errors measure: some columns are held by a controller, others may be fitted to these cases.
   os << "  (level rpm, RMV pitch and RMV roll are held at their set points by the governor and the attitude loops:\n"
-        "   their errors measure the set points against what the trials flew, not a prediction; a calibrated\n"
-        "   base fits some quantities to these same cases, which `towsim calibrate` names, with its leave-one-out)\n";
+        "   their errors measure the set points against what the trials flew, not a prediction, but for the rpm of\n"
+        "   a power-limited case (below), which is predicted; a calibrated base fits some quantities to these\n"
+        "   same cases, which `towsim calibrate` names, with its leave-one-out)\n";
   os << "\nPower limited (largest fraction of the run with the rack saturated below the set point):";
   const auto pl = r.q.find("power_limited_fraction");
   for (std::size_t k = 0; k < trials.size(); ++k) {
