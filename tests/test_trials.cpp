@@ -138,15 +138,15 @@ TEST_CASE("trials CSV: one row per quantity and case, SI values, empty cells whe
   while (std::getline(lines, line)) ++rows;
   CHECK(rows == 12 * 12);  // 12 quantities x 12 trials cases
   // Case 2 (study case 0): no published values; towsim's prediction in N.
-  CHECK_THAT(out, Catch::Contains("tension_top_level,\"RMV tow tension, level\",1a,ratio,N,2,0,ok,,1000,,0.050000000000000003\n"));
+  CHECK_THAT(out, Catch::Contains("tension_top_level,\"RMV tow tension, level\",1a,ratio,N,2,0,ok,,1000,,0.05\n"));
   // Case 1 (study case 1) diverged: no towsim value; trials 597 lb and SIMRMS 0.873 x 597 lb, in N.
   CHECK_THAT(out, Catch::Contains("tension_top_level,\"RMV tow tension, level\",1a,ratio,N,1,1,diverged,2655.58830431"));
   CHECK_THAT(out, Catch::Contains(",,2318.328589"));
   // Angles in rad; SIMRMS published as an angle (1.43 deg), not a ratio.
   CHECK_THAT(out, Catch::Contains("rmv_pitch_level,\"RMV pitch, level\",1b,difference,rad,1,1,diverged,-0.0108210413"));
   CHECK_THAT(out, Catch::Contains(",,0.0249582083"));
-  CHECK_THAT(out, Catch::Contains("rmv_depth_level,\"RMV depth, level\",1b,ratio,m,1,1,diverged,3.1000000000000001,3.25,"));
-  CHECK_THAT(out, Catch::Contains("rmv_depth_turn_min,\"RMV depth, turn min\",1b,ratio,m,1,1,diverged,3.0960000000000001,,"));
+  CHECK_THAT(out, Catch::Contains("rmv_depth_level,\"RMV depth, level\",1b,ratio,m,1,1,diverged,3.1,3.25,"));
+  CHECK_THAT(out, Catch::Contains("rmv_depth_turn_min,\"RMV depth, turn min\",1b,ratio,m,1,1,diverged,3.096,,"));
   // The targets: a fraction for a ratio, the row's units for a difference (5 deg in rad), none for depth.
   const auto last_cell = [](const std::string& csv, const std::string& quantity) {
     std::set<std::string> cells;  // the last cell of each of the quantity's rows
@@ -155,8 +155,8 @@ TEST_CASE("trials CSV: one row per quantity and case, SI values, empty cells whe
       if (row.rfind(quantity + ",", 0) == 0) cells.insert(row.substr(row.rfind(',') + 1));
     return cells;
   };
-  CHECK(last_cell(out, "rmv_roll_turn_extreme") == std::set<std::string>{"0.087266462599716474"});
-  CHECK(last_cell(out, "speed_turn_min") == std::set<std::string>{"0.10000000000000001"});
+  CHECK(last_cell(out, "rmv_roll_turn_extreme") == std::set<std::string>{"0.08726646259971647"});
+  CHECK(last_cell(out, "speed_turn_min") == std::set<std::string>{"0.1"});
   CHECK(last_cell(out, "rmv_depth_turn_min") == std::set<std::string>{""});
   // Case 3 is not in the study.
   CHECK_THAT(out, Catch::Contains("tension_top_level,\"RMV tow tension, level\",1a,ratio,N,3,,not_in_study,7819.97359962"));
@@ -164,7 +164,7 @@ TEST_CASE("trials CSV: one row per quantity and case, SI values, empty cells whe
   std::ostringstream tr;
   write_trials_csv(r, trials, UnitSystem::trials, tr);
   CHECK_THAT(tr.str(), Catch::Contains("tension_top_level,\"RMV tow tension, level\",1a,ratio,lbf,1,1,diverged,597,,521.18"));
-  CHECK_THAT(tr.str(), Catch::Contains("rmv_pitch_level,\"RMV pitch, level\",1b,difference,deg,1,1,diverged,-0.62,,1.429999"));
+  CHECK_THAT(tr.str(), Catch::Contains("rmv_pitch_level,\"RMV pitch, level\",1b,difference,deg,1,1,diverged,-0.62,,1.43,"));
   CHECK(last_cell(tr.str(), "rmv_roll_turn_extreme") == std::set<std::string>{"5"});
 }
 

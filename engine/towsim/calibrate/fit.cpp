@@ -1,4 +1,5 @@
 #include "towsim/calibrate/fit.hpp"
+#include "towsim/model/number_text.hpp"
 
 #include <nlopt.h>
 
@@ -20,11 +21,7 @@ namespace fs = std::filesystem;
 namespace {
 
 // A parameter value as a `--set` override: every digit, so that the run sees the optimiser's value exactly.
-std::string exact_text(double v) {
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string exact_text(double v) { return exact_number_text(v); }
 
 struct Objective {
   Calibrator* cal;

@@ -7,6 +7,8 @@
 #include <set>
 #include <stdexcept>
 
+#include "towsim/model/number_text.hpp"
+
 namespace towsim::study {
 
 namespace {
@@ -112,13 +114,11 @@ void write_envelope_csv(const Envelope& e, std::ostream& os) {
   const std::string suffix = e.z_units.suffix();
   os << e.x << "," << e.y << "," << (e.reduce.empty() ? "" : e.reduce + "_") << e.z << (suffix.empty() ? "" : "_" + suffix)
      << ",state,power_limited_fraction,cases,failed\n";
-  char buf[160];
   for (std::size_t iy = 0; iy < e.ys.size(); ++iy)
-    for (std::size_t ix = 0; ix < e.xs.size(); ++ix) {
-      std::snprintf(buf, sizeof buf, "%.17g,%.17g,%.17g,%s,%.17g,%zu,%zu\n", e.xs[ix], e.ys[iy], e.value[iy][ix],
-                    e.state[iy][ix].c_str(), e.power_limited[iy][ix], e.cases[iy][ix], e.failed[iy][ix]);
-      os << buf;
-    }
+    for (std::size_t ix = 0; ix < e.xs.size(); ++ix)
+      os << exact_number_text(e.xs[ix]) << "," << exact_number_text(e.ys[iy]) << "," << exact_number_text(e.value[iy][ix])
+         << "," << e.state[iy][ix] << "," << exact_number_text(e.power_limited[iy][ix]) << "," << e.cases[iy][ix] << ","
+         << e.failed[iy][ix] << "\n";
 }
 
 }  // namespace towsim::study

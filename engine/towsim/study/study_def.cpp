@@ -1,4 +1,5 @@
 #include "towsim/study/study_def.hpp"
+#include "towsim/model/number_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -179,11 +180,7 @@ StudyDef parse(const config::Source& src, const std::string& text) {
   return s;
 }
 
-std::string fmt(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string fmt(double v) { return exact_number_text(v); }
 
 }  // namespace
 

@@ -1,4 +1,5 @@
 #include "towsim/study/table.hpp"
+#include "towsim/model/number_text.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -15,11 +16,7 @@ namespace towsim::study {
 
 namespace {
 
-std::string full(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string full(double v) { return exact_number_text(v); }
 
 // The shortest trailing part of each key path that no other key ends with ("depth_setpoint_m").
 std::vector<std::string> short_keys(const std::vector<std::string>& keys) {

@@ -1,4 +1,5 @@
 #include "towsim/study/units.hpp"
+#include "towsim/model/number_text.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -59,11 +60,6 @@ std::string format_quantity(const std::string& name, double v, int decimals) {
   return buf;
 }
 
-std::string csv_number(double v) {
-  if (!std::isfinite(v)) return "";
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string csv_number(double v) { return std::isfinite(v) ? exact_number_text(v) : ""; }
 
 }  // namespace towsim::study

@@ -1,4 +1,5 @@
 #include "towsim/study/validate.hpp"
+#include "towsim/model/number_text.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -12,11 +13,7 @@ namespace towsim::study {
 
 namespace {
 
-std::string fmt(double v) {
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
+std::string fmt(double v) { return exact_number_text(v); }
 
 // The problems of a configuration that are not cross-checks between keys (none: empty).
 std::vector<config::Problem> own_problems(const config::Source& base, const std::vector<std::string>& overrides) {
