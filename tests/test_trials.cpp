@@ -195,6 +195,11 @@ TEST_CASE("the trials data files: comments and CRLF are read, bad files are name
   write("case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint\n1,20,fifty,250,1895\n");
   fails(inputs, "'fifty' is not a number");
   // strtod read these as numbers: NaN and infinity ran as a case, 0x32 as 50 m.
+  // A case number beyond an int was cast anyway (undefined behaviour), 1.5 truncated to 1.
+  for (const std::string bad : {"1e300", "1.5", "0"}) {
+    write("case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint\n" + bad + ",20,50,250,1895\n");
+    fails(inputs, "case '" + bad + "' is not a whole number from 1 to 1000000");
+  }
   for (const std::string bad : {"nan", "inf", "0x32", "5 0"}) {
     write("case,vdt_depth_m,scope_m,turn_dia_m,rpm_setpoint\n1,20," + bad + ",250,1895\n");
     fails(inputs, "'" + bad + "' is not a number (a finite decimal one)");

@@ -143,13 +143,16 @@ std::vector<TrialsCase> read_trials(const std::string& inputs_csv, const std::st
   std::vector<TrialsCase> out;
   for (const auto& row : inputs) {
     TrialsCase c;
-    c.number = static_cast<int>(number(inputs_csv, row[0]));
+    const double id = number(inputs_csv, row[0]);
+    if (!(id >= 1 && id <= 1e6 && id == std::floor(id)))
+      throw std::runtime_error(inputs_csv + ": case '" + row[0] + "' is not a whole number from 1 to 1000000");
+    c.number = static_cast<int>(id);
     c.depth = number(inputs_csv, row[1]);
     c.scope = number(inputs_csv, row[2]);
     c.turn_diameter = number(inputs_csv, row[3]);
     c.rpm = number(inputs_csv, row[4]);
     for (const auto& p : published)
-      if (static_cast<int>(number(calibration_csv, p[0])) == c.number)
+      if (number(calibration_csv, p[0]) == static_cast<double>(c.number))
         for (std::size_t k = 5; k < hc.size(); ++k) c.published[hc[k]] = number(calibration_csv, p[k]);
     out.push_back(c);
   }
