@@ -557,3 +557,34 @@ TEST_CASE("towsim run does not replace a study's file", "[cli][study]") {
   REQUIRE(sh("run " + kCfg + short_run + " -o " + run_out).code == 0);
   CHECK(sh("run " + kCfg + short_run + " -o " + run_out).code == 0);
 }
+
+TEST_CASE("a case whose trim leaves a set point unreached ends ok with the trim's warning as its reason", "[cli][study]") {
+  // The envelope's case 597: 80 m on 100 m of cable at 7.5 kn needs 14.9 deg of Aurora's 15 deg wing, in
+  // its depth integral's rounded corner; the towfish flies at 79.69 m, and the case read `ok` with no reason.
+  // The calibrated RMV depth loop (ki 0) leaves its steady error by design, and is not reported.
+  TempDir d("shortfall");
+  const std::string def = "name: shortfall\nbase: " + kCfg +
+                          "\nset: {simulation.duration_s: 20, tow_point.turn.start_s: 10, tow_point.speed_kn: 7.5}\n"
+                          "design: list\nfactors:\n"
+                          "  - {key: towfish.control.depth_setpoint_m, values: [80, 40]}\n"
+                          "  - {key: cable.length_m, values: [100, 100]}\n";
+  const std::string out = d / "s.h5";
+  REQUIRE(sh("study " + d.file("s.yaml", def) + " -q --fail-on none -o " + out).code == 0);
+  const H5File f = H5File::open_read(out);
+  const auto status = f.read_strings("/results/status"), reason = f.read_strings("/results/reason");
+  REQUIRE(status.size() == 2);
+  CHECK(status[0] == "ok");
+  CHECK_THAT(reason[0], Catch::StartsWith("trim warning: the towfish's depth loop holds its trim command of 14.9") &&
+                            Catch::Contains("(set point 80.00)"));
+  CHECK(status[1] == "ok");
+  CHECK(reason[1].empty());
+  // towsim run says it too; the default tow (its RMV depth loop without integral) does not.
+  const auto run = sh("run " + kCfg + " --set tow_point.speed_kn=7.5 --set cable.length_m=100 --set "
+                      "towfish.control.depth_setpoint_m=80 --set simulation.duration_s=2 -o " + (d / "r.h5"));
+  CHECK(run.code == 0);
+  CHECK_THAT(run.out, Catch::Contains("warning: the trim it started from misses a set point: the towfish's depth loop"));
+  const auto coupled = sh("run " + std::string(TOWSIM_CONFIG_DIR) + "/default.yaml --set simulation.duration_s=2 -o " +
+                          (d / "c.h5"));
+  CHECK(coupled.code == 0);
+  CHECK_THAT(coupled.out, !Catch::Contains("misses a set point"));
+}

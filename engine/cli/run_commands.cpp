@@ -187,7 +187,15 @@ int run_command(const RunArgs& a) {
   for (const auto& s : a.sets) command += " --set " + s;
   // One writer per output, as for studies: a study or another run writing `out` holds it (exit 8).
   const io::OutputLock lock = io::OutputLock::acquire(out, command);
-  const Eigen::VectorXd x0 = initial_state(model);
+  Eigen::VectorXd x0;
+  std::string trim_warning;  // (a set point that a loop with integral action cannot hold in the trim)
+  if (model.initial.shape == Initial::Shape::trim) {
+    SteadyState ss = trim(model);
+    x0 = std::move(ss.x);
+    trim_warning = std::move(ss.shortfall);
+  } else {
+    x0 = initial_state(model);
+  }
   RunOptions options;
   options.threads = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const RunResult r = run_simulation(model, x0, options);
@@ -218,6 +226,7 @@ int run_command(const RunArgs& a) {
   if (const CaseSummary sum = summarize(model, r); k < channels.size() && sum.extrema[4 * k] < 0.0)
     std::cout << "warning: the cable went into compression (smallest link tension " << number_text(sum.extrema[4 * k])
               << " N at t = " << number_text(sum.extrema[4 * k + 1]) << " s): a real cable goes slack there, which the rigid links do not model\n";
+  if (!trim_warning.empty()) std::cout << "warning: the trim it started from misses a set point: " << trim_warning << "\n";
   std::cout << "wrote " << out << "\n";
   return r.status.code == RunStatus::Code::ok ? kOk : kDiverged;
 }

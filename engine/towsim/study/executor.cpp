@@ -106,8 +106,15 @@ CaseOutcome run_case(const config::Source& base, const std::string& digest, cons
     const auto t1 = std::chrono::steady_clock::now();
     out.load_seconds = std::chrono::duration<double>(t1 - t0).count();
     Eigen::VectorXd x0;
+    std::string trim_warning;
     try {
-      x0 = initial_state(model);
+      if (model.initial.shape == Initial::Shape::trim) {
+        SteadyState ss = trim(model);
+        x0 = std::move(ss.x);
+        trim_warning = std::move(ss.shortfall);
+      } else {
+        x0 = initial_state(model);
+      }
       out.trim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     } catch (const TrimError& e) {
       out.trim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
@@ -118,6 +125,9 @@ CaseOutcome run_case(const config::Source& base, const std::string& digest, cons
     out.run = run_simulation(model, x0);
     out.has_run = true;
     out.summary = summarize(model, out.run);
+    // A case that ran ok from a trim whose loop could not reach its set point (a towfish short of its depth,
+    // its wing's integral at its limit) says so in its reason: the status alone would read as asked for.
+    if (out.summary.status == "ok" && !trim_warning.empty()) out.summary.reason = "trim warning: " + trim_warning;
   } catch (const config::ConfigError& e) {
     out.summary.status = e.infeasible() ? "infeasible" : "error";
     for (const config::Problem& p : e.problems()) out.summary.reason += (out.summary.reason.empty() ? "" : "; ") + p.str();

@@ -24,4 +24,13 @@ inline std::string hold_warning(const std::string& who, const char* loop, const 
          ", with a steady error: " + result;
 }
 
+/// Appends the hold warning to `warning`, and to `shortfall` too when the loop has integral action: then it
+/// was meant to reach its set point and cannot (a loop without one leaves its steady error by design).
+inline void add_hold_warning(std::string& warning, std::string& shortfall, const std::string& who, const char* loop,
+                             const Pid& k, double command, const std::string& result) {
+  const std::string w = hold_warning(who, loop, k, command, result);
+  append_warning(warning, w);
+  if (k.ki != 0.0) append_warning(shortfall, w);
+}
+
 }  // namespace towsim

@@ -210,8 +210,8 @@ void place_towfish(const Model& m, const Eigen::Matrix3d& R, const Vector3d& r_t
 // Sets each integral so that the PID output equals the trim command with dI/dt = 0 (physics/pid.hpp). Where
 // the integral alone cannot give it, the loop holds it with the steady error that the trim has put in the
 // towfish's depth or pitch (steady_depth, steady_pitch), and the warning says so.
-double integral_for(const Pid& k, double command, std::string& warning, const char* loop, const std::string& result) {
-  append_warning(warning, hold_warning("towfish", loop, k, command, result));
+double integral_for(const Pid& k, double command, SteadyState& ss, const char* loop, const std::string& result) {
+  add_hold_warning(ss.warning, ss.shortfall, "towfish", loop, k, command, result);
   return loop_hold(k, command).integral;
 }
 
@@ -313,9 +313,9 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
     const int c = m.layout.bottom.control;
     const Pid pitch_loop = trim_pitch_loop(m, p);
     const double depth = steady_depth(f, wing), pitch = steady_pitch(f, pitch_loop, pitch_cmd);
-    ss.x[c + 0] = integral_for(f.control.depth, wing, ss.warning, "depth",
+    ss.x[c + 0] = integral_for(f.control.depth, wing, ss, "depth",
                                "depth " + fmt(depth) + " m (set point " + fmt(z_ref) + ")");
-    ss.x[c + 1] = integral_for(pitch_loop, pitch_cmd, ss.warning, "pitch",
+    ss.x[c + 1] = integral_for(pitch_loop, pitch_cmd, ss, "pitch",
                                "pitch " + fmt(pitch * 180.0 / kPi) + " deg (set point " +
                                    fmt(f.control.pitch_setpoint * 180.0 / kPi) + ")");
     ss.wing = wing;

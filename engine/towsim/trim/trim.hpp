@@ -46,6 +46,9 @@ struct SteadyState {
   Eigen::Vector3d top_force_n = Eigen::Vector3d::Zero();  ///< the cable's force on the top end [N]
   VehicleTrim vehicle;                             ///< the tow vehicle's trim (vehicle top end only)
   std::string warning;                             ///< e.g. an autopilot that cannot hold the trim
+  /// The part of `warning` that says a set point is not reached although its loop has integral action (a
+  /// towfish short of its depth with its wing's integral at its limit): what a run or a study case reports.
+  std::string shortfall;
   /// With TrimOptions::nearest_depth: why the towfish's depth set point is out of reach (empty if not).
   std::string unreachable;
 };

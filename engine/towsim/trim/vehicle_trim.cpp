@@ -273,11 +273,10 @@ SteadyState trim_with_vehicle(const Model& m) {
       throw TrimError("no steady flight of the tow vehicle: its " + std::string(loop) + " loop would need " +
                       fmt(vt.channels[k] * 180.0 / kPi) + " deg, and without a proportional term it gives " +
                       fmt(lo * 180.0 / kPi) + " to " + fmt(hi * 180.0 / kPi) + " deg");
-    append_warning(ss.warning, hold_warning("vehicle", loop, v.loops[k], vt.channels[k],
-                                            k == kChPitch ? "pitch " + fmt(vt.pitch * 180.0 / kPi) + " deg (set point " +
-                                                                fmt(v.pitch_setpoint * 180.0 / kPi) + ")"
-                                                          : "depth " + fmt(vt.depth) + " m (set point " +
-                                                                fmt(v.depth_setpoint) + ")"));
+    add_hold_warning(ss.warning, ss.shortfall, "vehicle", loop, v.loops[k], vt.channels[k],
+                     k == kChPitch ? "pitch " + fmt(vt.pitch * 180.0 / kPi) + " deg (set point " +
+                                         fmt(v.pitch_setpoint * 180.0 / kPi) + ")"
+                                   : "depth " + fmt(vt.depth) + " m (set point " + fmt(v.depth_setpoint) + ")");
   }
   // A plane at its stop: the loop's command is not what the plane gives, and nothing is left to manoeuvre.
   std::string stops;
