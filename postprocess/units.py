@@ -9,7 +9,7 @@ _LB_PER_N = 1.0 / 4.4482216152605
 _DEG_PER_RAD = 180.0 / math.pi
 _SYSTEMS = {
     "trials": {"N": ("lbf", _LB_PER_N), "m/s": ("kn", 3600.0 / 1852.0), "rad": ("deg", _DEG_PER_RAD)},
-    "paper": {"N": ("lb", _LB_PER_N), "rad": ("deg", _DEG_PER_RAD)},
+    "paper": {"N": ("lbf", _LB_PER_N), "rad": ("deg", _DEG_PER_RAD)},
 }
 
 

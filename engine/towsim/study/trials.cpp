@@ -51,8 +51,8 @@ double number(const std::string& path, const std::string& cell) {
 const TrialsQuantity kRows[] = {
     {"1a engine rpm, level", "rpm_level", "rpm_level_trials", "rpm_level_simrms_ratio", true, false, 1.0, "rpm", 0.015},
     {"1a engine rpm, turn max", "rpm_turn_max", "rpm_turnmax_trials", "rpm_turnmax_simrms_ratio", true, false, 1.0, "rpm"},
-    {"1a RMV tow tension, level", "tension_top_level", "tension_level_trials_lb", "tension_level_simrms_ratio", true, false, kLbPerN, "lb", 0.05},
-    {"1a RMV tow tension, turn min", "tension_top_turn_min", "tension_turnmin_trials_lb", "tension_turnmin_simrms_ratio", true, false, kLbPerN, "lb", 0.15},
+    {"1a RMV tow tension, level", "tension_top_level", "tension_level_trials_lb", "tension_level_simrms_ratio", true, false, kLbPerN, "lbf", 0.05},
+    {"1a RMV tow tension, turn min", "tension_top_turn_min", "tension_turnmin_trials_lb", "tension_turnmin_simrms_ratio", true, false, kLbPerN, "lbf", 0.15},
     {"1b RMV depth, level", "rmv_depth_level", "rmv_depth_level_trials_m", "rmv_depth_level_simrms_ratio", true, false, 1.0, "m"},
     {"1b RMV depth, turn min", "rmv_depth_turn_min", "rmv_depth_turnmin_trials_m", "rmv_depth_turnmin_simrms_ratio", true, false, 1.0, "m"},
     {"1b RMV pitch, level", "rmv_pitch_level", "rmv_pitch_level_trials_deg", "rmv_pitch_level_simrms_deg", false, true, kDegPerRad, "deg"},
@@ -91,7 +91,7 @@ std::string band_text(const TrialsQuantity& q, double v) {
 
 std::string si_units(const TrialsQuantity& q) {
   const std::string u = q.unit;
-  return u == "lb" ? "N" : u == "deg" ? "rad" : u;
+  return u == "lbf" ? "N" : u == "deg" ? "rad" : u;
 }
 
 const TrialsQuantity* find_trials_quantity(const std::string& name) {
@@ -233,7 +233,7 @@ std::string cell_text(const std::string& t, int width) {
 
 int decimals_of(const TrialsQuantity& q) {
   const std::string u = q.unit;
-  return u == "rpm" || u == "lb" ? 0 : 2;
+  return u == "rpm" || u == "lbf" ? 0 : 2;
 }
 
 // The columns of a quantity: trials, towsim, ratio or difference, SIMRMS as published; 35 wide with its gap.
