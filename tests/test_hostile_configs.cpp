@@ -36,6 +36,10 @@ std::string unknown(const std::string& key, const std::string& value) {
 TEST_CASE("hostile configurations: an unknown key under every section and variant is named", "[cli][hostile][config]") {
   const std::vector<HostileCase> corpus = {
       {check(kPrescribed, {"environment.salinity=35"}), 2, unknown("environment.salinity", "35")},
+      // A misspelling is answered with the key it is nearest to; a key near none, without a guess.
+      {check(kPrescribed, {"cable.lenght_m=100"}), 2,
+       "key 'cable.lenght_m' = '100': unknown key (not used by towsim; check its spelling: did you mean 'length_m'?)"},
+      {check(kPrescribed, {"cable.zzz=1"}), 2, "key 'cable.zzz' = '1': unknown key (not used by towsim; check its spelling)\n"},
       {check(kPrescribed, {"cable.loading.roughness=1"}), 2, unknown("cable.loading.roughness", "1")},
       // faired-only keys under the bare law (the included file's line)
       {check(kPrescribed, {"cable.loading.law=bare"}), 2, "faired-17mm.yaml:9: key 'cable.loading.thickness_m' = '0.03': unknown key"},

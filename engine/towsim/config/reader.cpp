@@ -1,5 +1,6 @@
 #include "towsim/config/reader.hpp"
 
+#include <algorithm>
 #include <cctype>
 #include <cerrno>
 #include <cmath>
@@ -329,13 +330,39 @@ std::vector<Section> Section::list(const std::string& key) {
   return out;
 }
 
+namespace {
+
+// Edit distance (insertions, deletions, substitutions, adjacent swaps) between two keys.
+std::size_t edit_distance(const std::string& a, const std::string& b) {
+  std::vector<std::vector<std::size_t>> d(a.size() + 1, std::vector<std::size_t>(b.size() + 1));
+  for (std::size_t i = 0; i <= a.size(); ++i) d[i][0] = i;
+  for (std::size_t j = 0; j <= b.size(); ++j) d[0][j] = j;
+  for (std::size_t i = 1; i <= a.size(); ++i)
+    for (std::size_t j = 1; j <= b.size(); ++j) {
+      d[i][j] = std::min({d[i - 1][j] + 1, d[i][j - 1] + 1, d[i - 1][j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      if (i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1]) d[i][j] = std::min(d[i][j], d[i - 2][j - 2] + 1);
+    }
+  return d[a.size()][b.size()];
+}
+
+}  // namespace
+
 void Section::finish() {
   if (!node_.IsMap()) return;
   for (const auto& kv : node_) {
     const std::string key = kv.first.as<std::string>();
-    if (!used_.count(key))
-      reader_->add(key_path(key), kv.first.Mark().is_null() ? kv.second : kv.first, scalar_text(kv.second),
-                   "unknown key (not used by towsim; check its spelling)");
+    if (used_.count(key)) continue;
+    // The nearest key this section reads, when it is near enough to be a misspelling of it.
+    std::string nearest;
+    std::size_t best = std::max<std::size_t>(1, key.size() / 3) + 1;
+    for (const std::string& known : used_)
+      if (const std::size_t dist = edit_distance(key, known); dist < best) {
+        best = dist;
+        nearest = known;
+      }
+    reader_->add(key_path(key), kv.first.Mark().is_null() ? kv.second : kv.first, scalar_text(kv.second),
+                 "unknown key (not used by towsim; check its spelling" +
+                     (nearest.empty() ? std::string(")") : ": did you mean '" + nearest + "'?)"));
   }
 }
 
