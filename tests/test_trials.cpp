@@ -220,3 +220,14 @@ TEST_CASE("trials tables of a study with none of the trials cases are an error t
   r.factors[0] = {60, 20};  // one of them is trials case 1: a table with that case
   CHECK_NOTHROW(write_trials_csv(r, trials, UnitSystem::si, os));
 }
+
+TEST_CASE("towsim case names the sea-trials case a study case flies", "[trials][cli]") {
+  // Study ids count from 0, the paper's cases from 1: case 7 of the table1 study is trials case 8.
+  const towsim::test::TempDir d("trials-case");
+  const std::string out = d / "t.h5";
+  const std::string study = std::string(TOWSIM_SOURCE_DIR) + "/studies/table1.yaml";
+  REQUIRE(towsim::test::towsim_cli("study " + study + " -q --set simulation.duration_s=2 -o " + out, 120).code == 0);
+  const auto c = towsim::test::towsim_cli("case " + out + " 7", 30, false);
+  REQUIRE(c.code == 0);
+  CHECK(c.out.rfind("# case 7 (trials case 8) of study table1 (", 0) == 0);
+}

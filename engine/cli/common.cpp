@@ -12,6 +12,8 @@
 
 #include "towsim/io/decimal.hpp"
 #include "towsim/io/h5_file.hpp"
+#include "towsim/study/results.hpp"
+#include "towsim/study/trials.hpp"
 
 namespace towsim::cli {
 
@@ -139,6 +141,23 @@ bool run_python(const std::string& script, const std::vector<std::string>& args)
   std::string cmd = "MPLBACKEND=Agg " + quote(TOWSIM_PYTHON) + " " + quote(script);
   for (const auto& a : args) cmd += " " + quote(a);
   return std::system(cmd.c_str()) == 0;
+}
+
+std::vector<study::TrialsCase> shipped_trials() {
+  const std::string data = std::string(TOWSIM_SOURCE_DIR) + "/data/";
+  return study::read_trials(data + "trials-table1-inputs.csv", data + "trials-table1-calibration.csv");
+}
+
+int trials_case_of(const std::string& study_h5, long long id) {
+  try {
+    const auto r = study::read_study_results(study_h5, "case");
+    const auto trials = shipped_trials();
+    const std::vector<long> rows = study::match_trials_rows(r, trials);
+    for (std::size_t k = 0; k < trials.size(); ++k)
+      if (rows[k] >= 0 && r.case_id[static_cast<std::size_t>(rows[k])] == id) return trials[k].number;
+  } catch (const std::exception&) {
+  }
+  return 0;  // (a study without the trials factors, or not over their levels)
 }
 
 }  // namespace towsim::cli

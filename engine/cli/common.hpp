@@ -7,6 +7,7 @@
 #include <utility>
 
 #include "towsim/io/h5_file.hpp"
+#include "towsim/study/trials.hpp"
 
 namespace towsim::cli {
 
@@ -63,5 +64,11 @@ std::string json_number(double v);
 std::string postprocess_script(const std::string& name);
 /// Runs Debian's python3 (TOWSIM_PYTHON) with `script` and `args` (each quoted); false when it failed.
 bool run_python(const std::string& script, const std::vector<std::string>& args);
+
+/// The sea trials' inputs and published measurements shipped in data/.
+std::vector<study::TrialsCase> shipped_trials();
+/// The sea-trials case (Table 1's number) that case `id` of a study flies, matched by its inputs as the
+/// trials tables match them; 0 when none.
+int trials_case_of(const std::string& study_h5, long long id);
 
 }  // namespace towsim::cli

@@ -85,24 +85,6 @@ std::optional<Model> study_case_model(const std::string& study_h5, long long id)
   }
 }
 
-std::vector<study::TrialsCase> shipped_trials() {
-  const std::string data = std::string(TOWSIM_SOURCE_DIR) + "/data/";
-  return study::read_trials(data + "trials-table1-inputs.csv", data + "trials-table1-calibration.csv");
-}
-
-// The sea-trials case (Table 1's number) that case `id` of a study flies, by its inputs; 0 when none.
-int trials_case_of(const std::string& study_h5, long long id) {
-  try {
-    const auto r = study::read_study_results(study_h5, "plot");
-    const auto trials = shipped_trials();
-    const std::vector<long> rows = study::match_trials_rows(r, trials);
-    for (std::size_t k = 0; k < trials.size(); ++k)
-      if (rows[k] >= 0 && r.case_id[static_cast<std::size_t>(rows[k])] == id) return trials[k].number;
-  } catch (const std::exception&) {
-  }
-  return 0;  // (a study without the trials factors, or not over their levels)
-}
-
 }  // namespace
 
 int table_command(const TableArgs& a) {

@@ -354,7 +354,9 @@ int case_command(const std::string& study_h5, long long id) {
   const auto row = static_cast<std::size_t>(id);
   const std::vector<std::string> status = f.read_strings("/results/status");
   const auto at = static_cast<std::size_t>(std::find(ids.begin(), ids.end(), id) - ids.begin());
-  std::cout << "# case " << id << " of study " << s.name << " (" << study_h5 << "), status " << status[at] << "\n#";
+  const int trials_case = trials_case_of(study_h5, id);
+  std::cout << "# case " << id << (trials_case > 0 ? " (trials case " + std::to_string(trials_case) + ")" : std::string())
+            << " of study " << s.name << " (" << study_h5 << "), status " << status[at] << "\n#";
   for (std::size_t c = 0; c < t.keys.size(); ++c) std::cout << " " << t.keys[c] << "=" << json_number(t.rows[row][c]);
   std::cout << "\n# re-run it: towsim case " << study_h5 << " " << id << " > case.yaml && towsim run case.yaml\n"
             << base.with_overrides(study::case_overrides(s, t, row)).resolved_text() << "\n";
