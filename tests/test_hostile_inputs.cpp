@@ -127,6 +127,8 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
       {"sectioncycle.yaml", "include: " + kCfg + "\ntowfish: {include: ./sectioncycle.yaml}\n", 2,
        "key 'towfish.include' = './sectioncycle.yaml': includes itself ("},
       {"deep0.yaml", "include: deep1.yaml\n", 2, "key 'include' = 'deep17.yaml': includes nest deeper than 16 files"},
+      {"loop.yaml", "include: selflink.yaml\n", 2, "selflink.yaml': cannot open the configuration file (Too many levels of symbolic links)"},
+      {"dotdot.yaml", "include: lnk/../x.yaml\n", 2, "lnk/../x.yaml:1: key 'scalar' = '1': unknown key"},
       {"dup.yaml", "include: " + kCfg + "\ncable: {links: 10}\ncable: {links: 20}\n", 2,
        "dup.yaml:3: key 'cable': duplicate key (first given at line 2)"},
       {"dupdeep.yaml", "include: " + kCfg + "\ntowfish:\n  mass_kg: 500\n  mass_kg: 510\n", 2,
@@ -172,6 +174,12 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
   d.file("scalar.yaml", "just text\n");
   d.file("dupbase.yaml", "a: 1\na: 2\n");
   d.file("pong.yaml", "include: ping.yaml\n");
+  // A symbolic link to itself was "not found"; a link to a folder followed by '..' was read as the lexically
+  // normalised name, another file than the system opens.
+  fs::create_symlink("selflink.yaml", d.path / "selflink.yaml");
+  fs::create_directories(d.path / "far" / "deep");
+  d.file("far/x.yaml", "scalar: 1\n");
+  fs::create_symlink(d.path / "far" / "deep", d.path / "lnk");
   for (int i = 1; i < 20; ++i) d.file("deep" + std::to_string(i) + ".yaml", "include: deep" + std::to_string(i + 1) + ".yaml\n");
   for (const Case& c : corpus) {
     INFO(c.name);

@@ -189,6 +189,17 @@ void merge_recorded(YAML::Node base, const YAML::Node& over, const std::string& 
   }
 }
 
+// The name of an included file: lexically normalised (configs/vehicles/../cables/x.yaml reads as
+// configs/cables/x.yaml) where that is the file the system opens, else as written (a symbolic link to a
+// folder followed by '..' leads elsewhere than the normalised name).
+std::string include_name(const fs::path& written) {
+  const fs::path normal = written.lexically_normal();
+  std::error_code ec;
+  if (normal == written || !fs::exists(written, ec) || (fs::exists(normal, ec) && fs::equivalent(written, normal, ec)))
+    return normal.string();
+  return written.string();
+}
+
 // A file's root may name a calibration (`calibration: path.yaml`, relative to the file): a mapping of fitted
 // values (towsim calibrate writes it) merged over the file's own resolved keys, so that the calibrated values
 // win over the estimates the file includes, while a file that includes this one can still override them.
@@ -198,8 +209,7 @@ void apply_calibration(YAML::Node root, const fs::path& dir, const std::string& 
   if (!c) return;
   if (!c.IsScalar())
     throw ConfigError({{file, c.Mark().line + 1, "calibration", "", "must be a file path (a calibration written by towsim calibrate)"}});
-  const fs::path cal_path = dir / c.as<std::string>();
-  const std::string cal_file = cal_path.lexically_normal().string();
+  const std::string cal_file = include_name(dir / c.as<std::string>());
   const YAML::Node values = parse(read_config_file(cal_file, file, "calibration"), cal_file);
   if (!values.IsMap()) throw ConfigError({{cal_file, 1, "calibration", "", "a calibration file must hold a mapping"}});
   if (values["include"] || values["calibration"])
@@ -241,8 +251,8 @@ YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir
     has_base = true;
     if (!inc.IsScalar() || inc.Scalar().empty())
       throw ConfigError({{file, inc.Mark().line + 1, join_path(path, "include"), "", "must be a file path"}});
-    const fs::path inc_path = dir / inc.as<std::string>();
-    const std::string inc_file = inc_path.lexically_normal().string();
+    const std::string inc_file = include_name(dir / inc.as<std::string>());
+    const fs::path inc_path = inc_file;
     const std::string inc_canonical = canonical_name(inc_file);
     const auto seen = std::find(chain.canonical.begin(), chain.canonical.end(), inc_canonical);
     if (seen != chain.canonical.end()) {

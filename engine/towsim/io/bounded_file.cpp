@@ -11,7 +11,11 @@ BoundedFile read_bounded_file(const std::string& path, std::uintmax_t max_bytes,
   BoundedFile f;
   std::error_code ec;
   const auto st = fs::status(path, ec);
-  if (ec || !fs::exists(st)) {
+  if (ec && ec != std::errc::no_such_file_or_directory) {  // a symbolic link loop, a folder not searchable
+    f.problem = "cannot open the " + what + " (" + ec.message() + ")";
+    return f;
+  }
+  if (!fs::exists(st)) {
     f.problem = "cannot open the " + what + " (not found)";
     return f;
   }
