@@ -6,7 +6,20 @@
 execute_process(COMMAND git rev-parse --short=12 HEAD WORKING_DIRECTORY ${SOURCE_DIR}
                 OUTPUT_VARIABLE commit OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
 if(NOT commit)
-  set(commit "unknown")
+  # No git (a source archive): a digest of the sources stands for the commit, so that builds of different
+  # sources still differ in their resume fingerprints (all of them read "unknown" before).
+  file(GLOB_RECURSE sources ${SOURCE_DIR}/engine/*.cpp ${SOURCE_DIR}/engine/*.hpp ${SOURCE_DIR}/engine/*.txt
+       ${SOURCE_DIR}/cmake/*.cmake ${SOURCE_DIR}/CMakeLists.txt)
+  list(SORT sources)
+  set(sums "")
+  foreach(f ${sources})
+    file(SHA1 ${f} sum)
+    file(RELATIVE_PATH rel ${SOURCE_DIR} ${f})
+    string(APPEND sums "${rel} ${sum}\n")
+  endforeach()
+  string(SHA1 digest "${sums}")
+  string(SUBSTRING "${digest}" 0 12 digest)
+  set(commit "unversioned-${digest}")
 else()
   # A build of a tree with uncommitted changes is not the commit's: it is marked dirty, with a digest of the
   # changes, so that two such builds differ (a study's resume takes the build into each case's fingerprint).

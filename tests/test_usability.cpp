@@ -70,7 +70,8 @@ TEST_CASE("the commit a build records is the source tree's HEAD at build time, n
   std::string head = got ? buf : "";
   while (!head.empty() && (head.back() == '\n' || head.back() == '\r')) head.pop_back();
   if (head.empty()) {
-    CHECK(std::string(TOWSIM_GIT_COMMIT) == "unknown");  // a source tree without git
+    // A source tree without git: a digest of its sources (cmake/write_git_commit.cmake).
+    CHECK(std::string(TOWSIM_GIT_COMMIT).rfind("unversioned-", 0) == 0);
     return;
   }
   // A tree with uncommitted changes builds "<commit>-dirty-<digest of git diff HEAD>": two such builds differ.
