@@ -92,9 +92,11 @@ def heading(yaw):
     """Heading from north [rad], continuous through the turns (unwrapped: a figure 8's circles run down to
     -2 pi and back rather than jumping at south), starting in [-pi, pi) (east positive: a leg near north
     stays by 0 instead of flickering between 0 and 2 pi)."""
-    h = np.unwrap(np.asarray(yaw, dtype=float))
-    if len(h):
-        h = h - 2 * np.pi * np.round(h[0] / (2 * np.pi))
+    h = np.asarray(yaw, dtype=float).copy()
+    finite = np.isfinite(h)  # (np.unwrap would carry a NaN into every later sample)
+    if finite.any():
+        h[finite] = np.unwrap(h[finite])
+        h[finite] -= 2 * np.pi * np.round(h[finite][0] / (2 * np.pi))
     return h
 
 

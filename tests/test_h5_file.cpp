@@ -3,10 +3,13 @@
 
 #include <hdf5.h>
 #include <hdf5_hl.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
+#include <cstdio>
+#include <functional>
 #include <fstream>
 #include <iterator>
 #include <filesystem>
@@ -140,10 +143,49 @@ void write_bytes(const std::string& path, const std::vector<unsigned char>& b) {
 
 }  // namespace
 
+namespace {
+
+// Runs `f` in a child process and returns what it returns. The child ends with _exit, past LeakSanitizer:
+// HDF5 1.10.8 does not free an object header whose checksum failed (H5O_protect), a leak of the library's
+// that thousands of damaged reads would report (the asan-fast preset runs these tests).
+std::string in_child(const std::function<std::string()>& f) {
+  int fd[2];
+  REQUIRE(::pipe(fd) == 0);
+  const pid_t pid = ::fork();
+  REQUIRE(pid >= 0);
+  if (pid == 0) {
+    ::close(fd[0]);
+    std::string out;
+    try {
+      out = f();
+    } catch (const std::exception& e) {
+      out = std::string("child failed: ") + e.what();
+    }
+    std::size_t done = 0;
+    while (done < out.size()) {
+      const ssize_t n = ::write(fd[1], out.data() + done, out.size() - done);
+      if (n <= 0) break;
+      done += static_cast<std::size_t>(n);
+    }
+    ::_exit(0);
+  }
+  ::close(fd[1]);
+  std::string out;
+  char buf[4096];
+  for (ssize_t n; (n = ::read(fd[0], buf, sizeof buf)) > 0;) out.append(buf, static_cast<std::size_t>(n));
+  ::close(fd[0]);
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  CHECK(WIFEXITED(status));
+  return out;
+}
+
+}  // namespace
+
 TEST_CASE("H5File's files carry checksums: a damaged value or attribute is refused, not read as another", "[h5]") {
-  // One bit flipped in a dataset's stored chunk, or in an attribute's text in its object header, was read
-  // back as other numbers or other text (the HDF5 1.0 format has no checksums). Written through the
-  // in-memory image (commit), whose superblock checksum HDF5 1.10 leaves stale: the file must reopen.
+  // One bit flipped in a dataset's stored chunk, or in an object header, was read back as other numbers
+  // or other text (the HDF5 1.0 format has no checksums). Written through the in-memory image (commit),
+  // whose superblock checksum HDF5 1.10 leaves stale: the file must reopen.
   TempFile tmp("checksums");
   const std::vector<double> values = {1.5, 2.5, 3.5, 4.5};
   const std::string marker = "a-unique-long-name-marker";
@@ -176,17 +218,9 @@ TEST_CASE("H5File's files carry checksums: a damaged value or attribute is refus
   }
   REQUIRE(addr != HADDR_UNDEF);
   REQUIRE(size > 4);
-  for (hsize_t k = 0; k < size; ++k) {
-    std::vector<unsigned char> bad = good;
-    bad[addr + k] ^= 0x10;
-    write_bytes(tmp.path(), bad);
-    INFO("chunk byte " << k << " of " << size);
-    H5File f = H5File::open_read(tmp.path());
-    CHECK_THROWS(f.read_doubles("/x"));
-  }
-  // Every other byte but the global heap's (where HDF5 keeps variable-length text, without a checksum):
-  // a flipped bit is refused, or changes nothing that is read back. The first format (HDF5 1.0) read 1 in
-  // 300 such flips of a study file as other values.
+  // Every byte but the global heap's (where HDF5 keeps variable-length text, without a checksum): a flipped
+  // bit is refused, or changes nothing that is read back. The first format (HDF5 1.0) read 1 in 300 such
+  // flips of a study file as other values. The chunk's own bytes must all be refused.
   std::size_t gcol_begin = good.size(), gcol_end = good.size();
   const std::string gcol = "GCOL";
   if (const auto g = std::search(good.begin(), good.end(), gcol.begin(), gcol.end()); g != good.end()) {
@@ -195,28 +229,32 @@ TEST_CASE("H5File's files carry checksums: a damaged value or attribute is refus
     for (int j = 7; j >= 0; --j) len = (len << 8) | good[gcol_begin + 8 + static_cast<std::size_t>(j)];
     gcol_end = gcol_begin + len;
   }
-  std::size_t refused = 0, same = 0;
-  for (std::size_t k = 0; k < good.size(); ++k) {
-    if (k >= gcol_begin && k < gcol_end) continue;
-    std::vector<unsigned char> bad = good;
-    bad[k] ^= static_cast<unsigned char>(1u << (k % 8));
-    write_bytes(tmp.path(), bad);
-    INFO("byte " << k << " of " << good.size());
-    try {
-      H5File f = H5File::open_read(tmp.path());
-      const std::vector<double> v = f.read_doubles("/x");
-      const std::string a = f.attr_string("/x", "long_name");
-      const std::string u = f.attr_string("/x", "units");
-      CHECK(v == values);
-      CHECK(a == marker);
-      CHECK(u == "m");
-      ++same;
-    } catch (const std::exception&) {
-      ++refused;
+  const std::string report = in_child([&] {
+    std::size_t refused = 0, same = 0;
+    std::string wrong;  // the bytes whose flip read as something else, or whose chunk flip was not refused
+    for (std::size_t k = 0; k < good.size(); ++k) {
+      if (k >= gcol_begin && k < gcol_end) continue;
+      std::vector<unsigned char> bad = good;
+      bad[k] ^= static_cast<unsigned char>(1u << (k % 8));
+      write_bytes(tmp.path(), bad);
+      try {
+        H5File f = H5File::open_read(tmp.path());
+        const bool equal = f.read_doubles("/x") == values && f.attr_string("/x", "long_name") == marker &&
+                           f.attr_string("/x", "units") == "m";
+        if (!equal || (k >= addr && k < addr + size)) wrong += " " + std::to_string(k);
+        ++same;
+      } catch (const std::exception&) {
+        ++refused;
+      }
     }
-  }
-  INFO(refused << " refused, " << same << " read the same");
+    return "refused " + std::to_string(refused) + " same " + std::to_string(same) + " wrong" + wrong;
+  });
+  INFO(report << " (of " << good.size() << " bytes; chunk at " << addr << ", " << size << " bytes)");
+  std::size_t refused = 0, same = 0;
+  REQUIRE(std::sscanf(report.c_str(), "refused %zu same %zu", &refused, &same) == 2);
+  CHECK(report.substr(report.find("wrong")) == "wrong");
   CHECK(refused > 100);
+  CHECK(refused + same == good.size() - (gcol_end - std::min(gcol_begin, gcol_end)));
   CHECK(open_hdf5_objects() == 0);
 }
 
@@ -575,18 +613,26 @@ TEST_CASE("a scalar dataset is kept in its object header, under the header's che
   H5Pclose(plist);
   H5Dclose(d);
   H5Fclose(file);
-  // The value's bytes, found in the file: each flipped bit is refused.
+  // The value's bytes, found in the file: each flipped bit is refused (read in a child, see in_child).
   const std::vector<unsigned char> good = bytes_of(tmp.path());
   const double v = 12626.33;
   const auto* vb = reinterpret_cast<const unsigned char*>(&v);
   const auto at = std::search(good.begin(), good.end(), vb, vb + sizeof v);
   REQUIRE(at != good.end());
-  for (std::size_t k = 0; k < sizeof v; ++k) {
-    std::vector<unsigned char> bad = good;
-    bad[static_cast<std::size_t>(at - good.begin()) + k] ^= 0x04;
-    write_bytes(tmp.path(), bad);
-    INFO("value byte " << k);
-    CHECK_THROWS([&] { (void)H5File::open_read(tmp.path()).read_doubles("/s"); }());
-  }
+  const std::string report = in_child([&] {
+    std::string read;  // the bytes whose flip was read
+    for (std::size_t k = 0; k < sizeof v; ++k) {
+      std::vector<unsigned char> bad = good;
+      bad[static_cast<std::size_t>(at - good.begin()) + k] ^= 0x04;
+      write_bytes(tmp.path(), bad);
+      try {
+        (void)H5File::open_read(tmp.path()).read_doubles("/s");
+        read += " " + std::to_string(k);
+      } catch (const std::exception&) {
+      }
+    }
+    return "read" + read;
+  });
+  CHECK(report == "read");
   CHECK(open_hdf5_objects() == 0);
 }

@@ -190,9 +190,9 @@ TEST_CASE("hostile configurations: counts and sizes that are NaN, infinite, huge
        "apart (waypoints 40 and 41 coincide)"},
       {check(kSurvey, {"vehicle.guidance.survey.min_turn_diameter_m=1e-7"}), 2,
        "key 'vehicle.guidance.survey.min_turn_diameter_m' = '1e-7': the turns are too small to draw with waypoints 50 m apart"},
-      // Lanes of no length were blamed on the turns.
-      {check(kSurvey, {"vehicle.guidance.survey.swath_length_m=1e-9"}), 2,
-       "1 configuration error:\n  --set: key 'vehicle.guidance.survey.swath_length_m' = '1e-9': the straight lines are too small to draw"},
+      // A lane change a hair wider than the turn's diameter left a straight of a micrometre between its
+      // arcs, whose waypoint coincided: refused, blamed on the turn diameter. The straight is dropped.
+      {check(kSurvey, {"vehicle.guidance.survey.lane_spacing_m=250.000001"}), 0, "survey.yaml: ok ("},
   };
   towsim::test::expect_all(corpus);
 }

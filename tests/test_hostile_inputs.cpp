@@ -123,7 +123,7 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
       {"missing.yaml", "include: nowhere.yaml\n", 2, "cannot open the configuration file (not found)"},
       // A cycle of includes is named as one (it was reported as nesting deeper than 16).
       {"self.yaml", "include: self.yaml\n", 2, "self.yaml:1: key 'include' = 'self.yaml': includes itself ("},
-      {"ping.yaml", "include: pong.yaml\n", 2, "pong.yaml:1: key 'include' = 'ping.yaml': includes itself ("},
+      {"ping.yaml", "include: pong.yaml\n", 2, "pong.yaml:1: key 'include' = 'ping.yaml': closes a cycle of includes ("},
       {"sectioncycle.yaml", "include: " + kCfg + "\ntowfish: {include: ./sectioncycle.yaml}\n", 2,
        "key 'towfish.include' = './sectioncycle.yaml': includes itself ("},
       {"deep0.yaml", "include: deep1.yaml\n", 2, "key 'include' = 'deep17.yaml': includes nest deeper than 16 files"},

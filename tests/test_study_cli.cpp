@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "support.hpp"
+#include "towsim/model/number_text.hpp"
 #include "towsim/io/h5_file.hpp"
 #include "towsim/study/table.hpp"
 
@@ -151,7 +152,8 @@ TEST_CASE("failed cases are counted by status and listed, exit 9 when one failed
   // A shard left off the command line: its cases are not to be run again, its file is to be given.
   const auto one = sh("merge " + (d / "m4.h5") + " " + (d / "part1.h5"));
   CHECK(one.code == 1);
-  CHECK_THAT(one.out, Catch::Contains("belong to none of the 1 shard files given: give every shard's file to merge"));
+  CHECK_THAT(one.out, Catch::Contains("cases belong to none of the 1 shard files given (") &&
+                         Catch::Contains("): give every shard's file to merge"));
   CHECK_THAT(one.out, !Catch::Contains("--resume"));
   fs::rename(d / "part2.h5", d / "killed.h5");
   fs::rename(d / "part2.h5.d", d / "part3.h5.d");
@@ -587,4 +589,20 @@ TEST_CASE("a case whose trim leaves a set point unreached ends ok with the trim'
                           (d / "c.h5"));
   CHECK(coupled.code == 0);
   CHECK_THAT(coupled.out, !Catch::Contains("misses a set point"));
+}
+
+TEST_CASE("a case's factor values are written exactly and as their keys read them", "[cli][study]") {
+  // The shortest text that reads back as the same double, and whole numbers written out: to_chars' own
+  // "1e+05" for 100000 made an integer key (cable.links) refuse its level.
+  CHECK(towsim::exact_number_text(1.9) == "1.9");
+  CHECK(towsim::exact_number_text(0.1) == "0.1");
+  CHECK(towsim::exact_number_text(100000.0) == "100000");
+  CHECK(towsim::exact_number_text(-3.0) == "-3");
+  CHECK(towsim::exact_number_text(1e300) == "1e+300");
+  CHECK(std::stod(towsim::exact_number_text(0.1 + 0.2)) == 0.1 + 0.2);
+  TempDir d("exact-levels");
+  const std::string def = "name: links\nbase: " + kCfg + "\ndesign: list\nfactors:\n  - {key: cable.links, values: [10, 100000]}\n";
+  const auto c = sh("check " + d.file("s.yaml", def));
+  INFO(c.out);
+  CHECK_THAT(c.out, !Catch::Contains("must be an integer"));
 }

@@ -186,7 +186,8 @@ TEST_CASE("a study gives the same results on 1 and 2 threads, and from shards me
   b.shard = 2;
   b.shards = 2;
   REQUIRE(run_study(s, a).complete);
-  CHECK_THROWS_WITH(merge_shards({(d / "s1.h5").string()}, (d / "m.h5").string()), Catch::Contains("cases are not finished"));
+  CHECK_THROWS_WITH(merge_shards({(d / "s1.h5").string()}, (d / "m.h5").string()),
+                    Catch::Contains("cases belong to none of the 1 shard files given"));
   REQUIRE(run_study(s, b).complete);
   merge_shards({(d / "s1.h5").string(), (d / "s2.h5").string()}, (d / "m.h5").string());
   require_same_results((d / "j1.h5").string(), (d / "m.h5").string());

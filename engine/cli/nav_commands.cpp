@@ -10,6 +10,7 @@
 #include "common.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/io/h5_file.hpp"
+#include "towsim/model/number_text.hpp"
 #include "towsim/nav/patterns.hpp"
 #include "towsim/run/summary.hpp"
 #include "towsim/study/units.hpp"
@@ -83,13 +84,13 @@ int summary_command(const std::string& run_h5, bool json) {
     std::cout << "{\"file\": " << json_str(run_h5) << ", \"status\": " << json_str(status) << ", \"summary\": {";
     for (std::size_t i = 0; i < q.size(); ++i) {
       std::cout << (i ? ", " : "") << json_str(q[i].first.name) << ": {\"value\": ";
-      if (std::isfinite(q[i].second)) std::printf("%.17g", q[i].second);
+      if (std::isfinite(q[i].second)) std::cout << exact_number_text(q[i].second);
       else std::cout << "null";
       std::cout << ", \"units\": " << json_str(q[i].first.units) << "}";
     }
     std::cout << "}, \"events\": [";
     for (std::size_t i = 0; i < et.size(); ++i) {
-      std::printf("%s{\"time_s\": %.17g, ", i ? ", " : "", et[i]);
+      std::cout << (i ? ", " : "") << "{\"time_s\": " << exact_number_text(et[i]) << ", ";
       std::cout << "\"kind\": " << json_str(ek[i]) << ", \"detail\": " << json_str(ed[i]) << "}";
     }
     std::cout << "]}\n";

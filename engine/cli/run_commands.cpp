@@ -187,15 +187,8 @@ int run_command(const RunArgs& a) {
   for (const auto& s : a.sets) command += " --set " + s;
   // One writer per output, as for studies: a study or another run writing `out` holds it (exit 8).
   const io::OutputLock lock = io::OutputLock::acquire(out, command);
-  Eigen::VectorXd x0;
   std::string trim_warning;  // (a set point that a loop with integral action cannot hold in the trim)
-  if (model.initial.shape == Initial::Shape::trim) {
-    SteadyState ss = trim(model);
-    x0 = std::move(ss.x);
-    trim_warning = std::move(ss.shortfall);
-  } else {
-    x0 = initial_state(model);
-  }
+  const Eigen::VectorXd x0 = initial_state(model, &trim_warning);
   RunOptions options;
   options.threads = a.jobs > 0 ? a.jobs : static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   const RunResult r = run_simulation(model, x0, options);

@@ -259,8 +259,9 @@ YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir
       std::string cycle;
       for (auto i = static_cast<std::size_t>(seen - chain.canonical.begin()); i < chain.named.size(); ++i)
         cycle += chain.named[i] + " -> ";
+      const bool self = seen + 1 == chain.canonical.end();
       throw ConfigError({{file, inc.Mark().line + 1, join_path(path, "include"), inc.as<std::string>(),
-                          "includes itself (" + cycle + inc_file + ")"}});
+                          (self ? "includes itself (" : "closes a cycle of includes (") + cycle + inc_file + ")"}});
     }
     if (chain.named.size() > 16)
       throw ConfigError({{file, inc.Mark().line + 1, join_path(path, "include"), inc.as<std::string>(),

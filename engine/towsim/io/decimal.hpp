@@ -4,7 +4,6 @@
 // (it reads as 0 or a subnormal), as in the configuration reader.
 #pragma once
 #include <cctype>
-#include <cerrno>
 #include <cmath>
 #include <cstdlib>
 #include <string>
@@ -15,7 +14,6 @@ inline bool parse_decimal(const std::string& text, double& out) {
   if (text.empty() || std::isspace(static_cast<unsigned char>(text[0])) ||
       text.find_first_of("xX") != std::string::npos)
     return false;
-  errno = 0;
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (end != text.c_str() + text.size() || !std::isfinite(v)) return false;

@@ -412,13 +412,14 @@ T read_numeric_attribute(hid_t obj, const Where& w, hid_t mem_type, bool allow_f
   return value;
 }
 
-// Creates the dataset w.obj (which must not exist yet) with its "units" attribute (none for strings:
-// `units` empty, which only the string writers pass).
 // How a dataset is stored. Chunked: with a Fletcher-32 checksum of each chunk (numbers), after shuffle and
 // gzip when compressed. Compact: the data in the object header, under its metadata checksum (a scalar,
-// which cannot be chunked). Contiguous: small text (HDF5 takes no checksum filter on variable-length text).
+// which cannot be chunked). Contiguous: small text (HDF5 takes no checksum filter on variable-length text)
+// and empty datasets.
 enum class Storage { contiguous, compact, chunked, chunked_compressed };
 
+// Creates the dataset w.obj (which must not exist yet) with its "units" attribute (none for strings:
+// `units` empty, which only the string writers pass).
 Dataset create_dataset(hid_t file, const Where& w, hid_t file_type,
                        const std::vector<hsize_t>& dims, const std::vector<hsize_t>& maxdims,
                        const std::vector<hsize_t>& chunk, Storage storage, const std::string& units,

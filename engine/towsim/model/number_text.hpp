@@ -21,9 +21,13 @@ inline std::string number_text(double v) {
 /// A number exactly: the shortest text that reads back as the same double ("1.9", not %.17g's
 /// "1.8999999999999999"), for values that are read again (a case's configuration, CSV for pandas) and for
 /// messages that echo what the user wrote.
+/// A whole number below 2^53 is written out ("100000", not to_chars' shorter "1e+05", which an integer key
+/// would refuse).
 inline std::string exact_number_text(double v) {
   char buf[32];
-  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  const bool whole = std::abs(v) < 9007199254740992.0 && v == std::floor(v);
+  const auto r = whole ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed)
+                       : std::to_chars(buf, buf + sizeof buf, v);
   return std::string(buf, r.ptr);
 }
 

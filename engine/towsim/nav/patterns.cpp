@@ -23,10 +23,15 @@ class Path {
  public:
   Path(const V2& start, double spacing) : spacing_(spacing), at_(start) { w_.push_back({start.x(), start.y(), 0}); }
 
-  /// Straight to p, waypoints every spacing (the last gap the remainder).
+  /// Straight to p, waypoints every spacing (the last gap the remainder). A line shorter than a micrometre
+  /// (a lane change a hair wider than the turn's diameter) adds none: its waypoint would coincide.
   void line(const V2& p, int turn) {
     const V2 d = p - at_;
     const double L = d.norm();
+    if (L < 1e-6) {
+      at_ = p;
+      return;
+    }
     const double count = std::floor(L / spacing_ + 1e-9);
     room_for(count + 1.0);
     const int n = static_cast<int>(count);

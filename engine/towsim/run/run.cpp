@@ -90,6 +90,12 @@ struct Watch {
   bool towfish_depth_reached = false;
 };
 
+// The loss of an engine whose bags are empty while it runs.
+std::string out_of_fuel(const Vehicle& v) {
+  return "out of fuel: the bags are empty (vehicle.fuel.fill " + number_text(v.fuel.initial_fill) + " of volume_m3 " +
+         number_text(v.fuel.volume) + " at the start), and the engine stops";
+}
+
 bool healthy(const Model& m, double t, const Eigen::VectorXd& x, double drift, Watch& watch, RunStatus& st) {
   if (!x.allFinite())
     for (int i = 0; i < x.size(); ++i)
@@ -138,8 +144,7 @@ bool healthy(const Model& m, double t, const Eigen::VectorXd& x, double drift, W
     // The bags empty while the shaft turns: the diesel stops, and the flight the run was asked for ends.
     const BodySlots& B = m.layout.top;
     if (v.fuel.volume > 0.0 && x[B.fuel] <= 0.0 && x[B.engine] > 0.0)
-      return lost("tow vehicle", "out of fuel: the bags are empty (vehicle.fuel.fill " + number_text(v.fuel.initial_fill) +
-                                     " of volume_m3 " + number_text(v.fuel.volume) + " at the start), and the engine stops");
+      return lost("tow vehicle", out_of_fuel(v));
   }
   if (m.layout.bottom.present()) {
     const BodyPose p = body_pose(x, m.layout.bottom.pose);
@@ -280,10 +285,7 @@ RunResult run_simulation(const Model& m, const Eigen::VectorXd& x0, const RunOpt
     // Bags that empty within the steps' floor (a bag of a trace of fuel) stop the run out of fuel where they
     // empty: error control cannot step across the burn's end on that scale (it underflowed, "diverged").
     if (const double left = fuel_time_left(); (implicit || adaptive) && left < kFuelStepFloor && t + left < T - eps) {
-      const Vehicle& v = m.top.vehicle;
-      res.status = {RunStatus::Code::lost_control, t + left, "tow vehicle",
-                    "out of fuel: the bags are empty (vehicle.fuel.fill " + number_text(v.fuel.initial_fill) +
-                        " of volume_m3 " + number_text(v.fuel.volume) + " at the start), and the engine stops"};
+      res.status = {RunStatus::Code::lost_control, t + left, "tow vehicle", out_of_fuel(m.top.vehicle)};
       break;
     }
     double h_step;

@@ -108,13 +108,7 @@ CaseOutcome run_case(const config::Source& base, const std::string& digest, cons
     Eigen::VectorXd x0;
     std::string trim_warning;
     try {
-      if (model.initial.shape == Initial::Shape::trim) {
-        SteadyState ss = trim(model);
-        x0 = std::move(ss.x);
-        trim_warning = std::move(ss.shortfall);
-      } else {
-        x0 = initial_state(model);
-      }
+      x0 = initial_state(model, &trim_warning);
       out.trim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
     } catch (const TrimError& e) {
       out.trim_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count();
@@ -613,16 +607,16 @@ void merge_shards(const std::vector<std::string>& shard_outputs, const std::stri
     for (std::uint64_t id : missing) elsewhere += in_given.count(static_cast<long long>(id)) == 0;
     std::string list;
     for (std::size_t i = 0; i < missing.size() && i < 20; ++i) list += (i ? ", " : "") + std::to_string(missing[i]);
-    const std::string advice =
-        elsewhere == missing.size()
-            ? "; they belong to none of the " + std::to_string(shard_outputs.size()) +
-                  " shard files given: give every shard's file to merge"
-            : elsewhere > 0 ? "; " + std::to_string(elsewhere) + " of them belong to none of the shard files given " +
-                                  "(give every shard's file), the others: run their shards again with --resume"
-                            : "; run their shards again with --resume";
-    throw std::runtime_error("merge: " + std::to_string(missing.size()) + " of " + std::to_string(t.case_id.size()) +
-                             " cases are not finished in the shards given (" + list +
-                             (missing.size() > 20 ? ", ..." : "") + ")" + stale + advice);
+    const std::string count = std::to_string(missing.size()) + " of " + std::to_string(t.case_id.size()) + " cases";
+    const std::string ids = " (" + list + (missing.size() > 20 ? ", ..." : "") + ")";
+    if (elsewhere == missing.size())
+      throw std::runtime_error("merge: " + count + " belong to none of the " + std::to_string(shard_outputs.size()) +
+                               " shard files given" + ids + ": give every shard's file to merge");
+    throw std::runtime_error("merge: " + count + " are not finished in the shards given" + ids + stale +
+                             (elsewhere > 0 ? "; " + std::to_string(elsewhere) +
+                                                  " of them belong to none of the shard files given (give every "
+                                                  "shard's file), the others: run their shards again with --resume"
+                                            : "; run their shards again with --resume"));
   }
   assemble(s, t, t.case_id, dirs, output);
 }

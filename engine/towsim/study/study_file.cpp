@@ -190,7 +190,7 @@ void write_study_file(const StudyDef& s, const CaseTable& t, const std::vector<s
   CaseGroup results{out, "/results", t.keys};
   results.begin(id_ll, factor_values);
   results.strings("status", status, "case status: ok, diverged, lost_control, infeasible or error");
-  results.strings("reason", reason, "why the case failed (empty when ok)");
+  results.strings("reason", reason, "why the case failed; for an ok case a trim warning (a set point not reached), else empty");
   results.numbers("failure_time", failure_time, "s", "simulated time at which the run failed (NaN for a run that did not fail, or failed before it started)");
   results.numbers("wall_time", wall, "s", "wall-clock time of the run");
   // A case's random draws come from streams keyed by (seed, case id): with `case` this replays any case.

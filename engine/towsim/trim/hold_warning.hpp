@@ -24,13 +24,16 @@ inline std::string hold_warning(const std::string& who, const char* loop, const 
          ", with a steady error: " + result;
 }
 
-/// Appends the hold warning to `warning`, and to `shortfall` too when the loop has integral action: then it
-/// was meant to reach its set point and cannot (a loop without one leaves its steady error by design).
+/// Appends the hold warning to `warning`, and to `shortfall` too when the loop has integral action and
+/// misses by more than 1 cm of depth or 0.06 deg of pitch: then it was meant to reach its set point and
+/// cannot (a loop without one leaves its steady error by design; within its limit's rounded corner the
+/// error can be micrometres).
 inline void add_hold_warning(std::string& warning, std::string& shortfall, const std::string& who, const char* loop,
                              const Pid& k, double command, const std::string& result) {
   const std::string w = hold_warning(who, loop, k, command, result);
   append_warning(warning, w);
-  if (k.ki != 0.0) append_warning(shortfall, w);
+  const double tolerance = std::string(loop) == "depth" ? 0.01 : 1e-3;  // [m] or [rad]
+  if (k.ki != 0.0 && std::abs(loop_hold(k, command).error) > tolerance) append_warning(shortfall, w);
 }
 
 }  // namespace towsim

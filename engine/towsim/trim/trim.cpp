@@ -347,8 +347,12 @@ SteadyState trim(const Model& m, const TrimOptions& options) {
   return ss;
 }
 
-Eigen::VectorXd initial_state(const Model& m) {
-  if (m.initial.shape == Initial::Shape::trim) return trim(m).x;
+Eigen::VectorXd initial_state(const Model& m, std::string* trim_shortfall) {
+  if (m.initial.shape == Initial::Shape::trim) {
+    SteadyState ss = trim(m);
+    if (trim_shortfall) *trim_shortfall = std::move(ss.shortfall);
+    return std::move(ss.x);
+  }
   Eigen::VectorXd x = Eigen::VectorXd::Zero(m.layout.size);
   const int N = m.cable.links();
   const Vector3d r0 = tow_point(m.tow, 0.0).p;

@@ -68,7 +68,8 @@ SteadyState trim(const Model& model, const TrimOptions& options = {});
 /// itself. An rpm set point beyond the engine's power gives the power-limited trim (rack at 1).
 SteadyState trim_with_vehicle(const Model& model);
 
-/// The state at t = 0 chosen by model.initial (trim, straight line, or arc).
-Eigen::VectorXd initial_state(const Model& model);
+/// The state at t = 0 chosen by model.initial (trim, straight line, or arc); from a trim, its shortfall
+/// (SteadyState::shortfall: a set point not reached) into `trim_shortfall` when given.
+Eigen::VectorXd initial_state(const Model& model, std::string* trim_shortfall = nullptr);
 
 }  // namespace towsim
