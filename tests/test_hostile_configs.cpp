@@ -321,7 +321,7 @@ TEST_CASE("hostile configurations: waypoint lists and waypoint files that are no
   const std::string hex = d.file("hex.csv", "0,0\n0x64,0\n");
   // A header past comment and blank lines, a UTF-8 byte order mark, blanks around cells (spreadsheets):
   // all were refused ("line 2: 'x_m' is not a decimal number", "header column '\xEF\xBB\xBFx_m'").
-  const std::string friendly = d.file("friendly.csv", "\xEF\xBB\xBF# exported\n\n x_m , y_m\n0, 0\n100 ,\t0\n");
+  const std::string friendly = d.file("friendly.csv", "\xEF\xBB\xBF# exported\n\n  # indented comment\n x_m , y_m\n0, 0\n100 ,\t0\n");
   const std::vector<std::string> mode = {"vehicle.guidance.mode=waypoints", "vehicle.guidance.turn=null"};
   auto file = [&](const std::string& path) {
     std::vector<std::string> s = mode;

@@ -2,6 +2,7 @@
 // documented exit codes (docs/exit-codes.md). The commands are in run_commands.cpp, study_commands.cpp
 // and result_commands.cpp.
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <csignal>
 #include <iostream>
 #include <new>
@@ -188,11 +189,10 @@ int main(int argc, char** argv) {
       return kInput;
     }
   }
-  for (int i = 1; i < argc && argc > 2; ++i)
-    if (std::string(argv[i]) == "--version") {
-      std::cerr << "error: --version takes nothing else (give it alone)\nrun 'towsim --help' for the options\n";
-      return kInput;
-    }
+  if (argc > 2 && std::find(argv + 1, argv + argc, std::string("--version")) != argv + argc) {
+    std::cerr << "error: --version takes nothing else (give it alone)\nrun 'towsim --help' for the options\n";
+    return kInput;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

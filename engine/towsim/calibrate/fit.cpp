@@ -1,5 +1,4 @@
 #include "towsim/calibrate/fit.hpp"
-#include "towsim/model/number_text.hpp"
 
 #include <nlopt.h>
 
@@ -11,6 +10,7 @@
 #include <iostream>
 #include <stdexcept>
 
+#include "towsim/model/number_text.hpp"
 #include "towsim/study/executor.hpp"
 #include "towsim/study/results.hpp"
 
@@ -19,9 +19,6 @@ namespace towsim::calibrate {
 namespace fs = std::filesystem;
 
 namespace {
-
-// A parameter value as a `--set` override: every digit, so that the run sees the optimiser's value exactly.
-std::string exact_text(double v) { return exact_number_text(v); }
 
 struct Objective {
   Calibrator* cal;
@@ -184,7 +181,7 @@ std::vector<Residual> Calibrator::evaluate(const std::vector<double>& x, const s
   s.histories = false;
   std::vector<std::string> sets;
   for (const FixedSetting& f : def_.fixed) sets.push_back(f.key + "=" + f.value);
-  for (std::size_t j = 0; j < x.size(); ++j) sets.push_back(def_.parameters[j].key + "=" + exact_text(x[j]));
+  for (std::size_t j = 0; j < x.size(); ++j) sets.push_back(def_.parameters[j].key + "=" + exact_number_text(x[j]));
   study::add_command_line_set(s, sets);
   study::ExecOptions o;
   o.output = (fs::path(work_dir_) / "evaluation.h5").string();

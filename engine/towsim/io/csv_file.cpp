@@ -21,7 +21,7 @@ std::vector<CsvLine> read_csv_file(const std::string& path, std::uintmax_t max_b
   };
   for (int no = 1; std::getline(in, line); ++no) {
     if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
-    if (trimmed(line).empty() || line[0] == '#') continue;
+    if (const std::string content = trimmed(line); content.empty() || content[0] == '#') continue;
     CsvLine l{no, line, {}};
     std::stringstream ss(line);
     for (std::string cell; std::getline(ss, cell, ',');) l.cells.push_back(trimmed(cell));

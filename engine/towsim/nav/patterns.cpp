@@ -249,21 +249,18 @@ std::vector<Waypoint> read_waypoints_csv(const std::string& path) {
                                (width > 0 ? std::to_string(width) + " as the header names"
                                           : std::string("x_m,y_m[,turn]")) +
                                ", got '" + l.text + "'");
+    std::vector<double> values(cells.size());
     for (std::size_t i = 0; i < cells.size(); ++i)
-      if (!io::parse_decimal(cells[i], v))
+      if (!io::parse_decimal(cells[i], values[i]))
         throw std::runtime_error(where(l.number) + "expected x_m,y_m[,turn] numbers, got '" + l.text + "' ('" +
                                  cells[i] + "' is not a decimal number)");
-    const auto cell = [&](int col) {
-      double x = 0.0;
-      io::parse_decimal(cells[static_cast<std::size_t>(col)], x);
-      return x;
-    };
-    const bool has_turn = col_turn >= 0 && static_cast<std::size_t>(col_turn) < cells.size();
-    const double turn = has_turn ? cell(col_turn) : 0.0;
+    const auto at = [](int col) { return static_cast<std::size_t>(col); };
+    const bool has_turn = col_turn >= 0 && at(col_turn) < cells.size();
+    const double turn = has_turn ? values[at(col_turn)] : 0.0;
     if (!(turn >= 0 && turn <= kMaxTurn && turn == std::floor(turn)))
       throw std::runtime_error(where(l.number) + "turn must be a whole number from 0 to " + std::to_string(kMaxTurn) +
-                               ", got '" + cells[static_cast<std::size_t>(col_turn)] + "'");
-    w.push_back({cell(col_x), cell(col_y), static_cast<int>(turn)});
+                               ", got '" + cells[at(col_turn)] + "'");
+    w.push_back({values[at(col_x)], values[at(col_y)], static_cast<int>(turn)});
   }
   return w;
 }

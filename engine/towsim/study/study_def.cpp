@@ -1,5 +1,4 @@
 #include "towsim/study/study_def.hpp"
-#include "towsim/model/number_text.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -10,6 +9,7 @@
 #include <sstream>
 
 #include "towsim/config/reader.hpp"
+#include "towsim/model/number_text.hpp"
 
 namespace towsim::study {
 
@@ -180,8 +180,6 @@ StudyDef parse(const config::Source& src, const std::string& text) {
   return s;
 }
 
-std::string fmt(double v) { return exact_number_text(v); }
-
 }  // namespace
 
 StudyDef load_study(const std::string& path) {
@@ -232,8 +230,8 @@ void add_command_line_set(StudyDef& s, const std::vector<std::string>& overrides
 
 std::vector<std::string> case_overrides(const StudyDef& s, const CaseTable& t, std::size_t r) {
   std::vector<std::string> o = s.fixed;
-  o.push_back("output.rate_hz=" + fmt(s.output_rate));
-  for (std::size_t c = 0; c < t.keys.size(); ++c) o.push_back(t.keys[c] + "=" + fmt(t.rows[r][c]));
+  o.push_back("output.rate_hz=" + exact_number_text(s.output_rate));
+  for (std::size_t c = 0; c < t.keys.size(); ++c) o.push_back(t.keys[c] + "=" + exact_number_text(t.rows[r][c]));
   return o;
 }
 

@@ -1,5 +1,4 @@
 #include "towsim/study/table.hpp"
-#include "towsim/model/number_text.hpp"
 
 #include <algorithm>
 #include <cctype>
@@ -10,13 +9,12 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "towsim/model/number_text.hpp"
 #include "towsim/study/sensitivity.hpp"
 
 namespace towsim::study {
 
 namespace {
-
-std::string full(double v) { return exact_number_text(v); }
 
 // The shortest trailing part of each key path that no other key ends with ("depth_setpoint_m").
 std::vector<std::string> short_keys(const std::vector<std::string>& keys) {
@@ -169,9 +167,9 @@ void print_table_csv(const StudyResults& r, const std::vector<std::string>& quan
   os << ",reason\n";
   for (std::size_t i = 0; i < r.cases(); ++i) {
     os << r.case_id[i];
-    for (const auto& col : r.factors) os << "," << full(col[i]);
+    for (const auto& col : r.factors) os << "," << exact_number_text(col[i]);
     os << "," << r.status[i];
-    for (std::size_t k = 0; k < quantities.size(); ++k) os << "," << full(shown[k].show(r.q.at(quantities[k])[i]));
+    for (std::size_t k = 0; k < quantities.size(); ++k) os << "," << exact_number_text(shown[k].show(r.q.at(quantities[k])[i]));
     std::string reason = r.reason[i];
     std::replace(reason.begin(), reason.end(), '"', '\'');
     os << ",\"" << reason << "\"\n";

@@ -1,9 +1,10 @@
 #include "towsim/study/units.hpp"
-#include "towsim/model/number_text.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
+
+#include "towsim/model/number_text.hpp"
 
 namespace towsim::study {
 

@@ -1,5 +1,4 @@
 #include "towsim/study/validate.hpp"
-#include "towsim/model/number_text.hpp"
 
 #include <algorithm>
 #include <cstdio>
@@ -8,12 +7,11 @@
 #include "towsim/config/error.hpp"
 #include "towsim/config/load_model.hpp"
 #include "towsim/config/source.hpp"
+#include "towsim/model/number_text.hpp"
 
 namespace towsim::study {
 
 namespace {
-
-std::string fmt(double v) { return exact_number_text(v); }
 
 // The problems of a configuration that are not cross-checks between keys (none: empty).
 std::vector<config::Problem> own_problems(const config::Source& base, const std::vector<std::string>& overrides) {
@@ -53,7 +51,7 @@ void validate_study(const StudyDef& s, const CaseTable& t) {
   if (!out.empty()) throw config::ConfigError(out);
   // The base with the fixed overrides (as case_overrides gives them): every case starts from it.
   std::vector<std::string> fixed = s.fixed;
-  fixed.push_back("output.rate_hz=" + fmt(s.output_rate));
+  fixed.push_back("output.rate_hz=" + exact_number_text(s.output_rate));
   const std::vector<config::Problem> at_base = own_problems(base, fixed);
   for (const config::Problem& p : at_base) out.push_back(located(s, p, ""));
   if (!out.empty()) throw config::ConfigError(out);
@@ -68,10 +66,10 @@ void validate_study(const StudyDef& s, const CaseTable& t) {
     }
     for (double level : {lo, hi}) {
       std::vector<std::string> o = fixed;
-      o.push_back(t.keys[c] + "=" + fmt(level));
+      o.push_back(t.keys[c] + "=" + exact_number_text(level));
       for (const config::Problem& p : own_problems(base, o))  // (a misspelt key once, not once per level)
         if (seen.insert(p.key + "\n" + p.message).second)
-          out.push_back(located(s, p, "factor '" + t.keys[c] + "' at " + fmt(level)));
+          out.push_back(located(s, p, "factor '" + t.keys[c] + "' at " + exact_number_text(level)));
       if (lo == hi) break;
     }
   }
