@@ -319,6 +319,11 @@ TEST_CASE("hostile configurations: waypoint lists and waypoint files that are no
   const std::string no_y = d.file("noy.csv", "x_m,turn\n0,0\n100,1\n");
   const std::string twice = d.file("twice.csv", "x_m,y_m,x_m\n0,0,0\n100,0,0\n");
   const std::string hex = d.file("hex.csv", "0,0\n0x64,0\n");
+  // A last empty cell was dropped (std::getline), so a trailing comma passed where an inner empty cell did
+  // not; and t_s could be named twice.
+  const std::string trailing = d.file("trailing.csv", "x_m,y_m,\n0,0,\n100,0,\n");
+  const std::string row_trailing = d.file("rowtrailing.csv", "0,0\n100,0,\n");
+  const std::string t_twice = d.file("ttwice.csv", "x_m,y_m,t_s,t_s\n0,0,0,0\n100,0,1,1\n");
   // A header past comment and blank lines, a UTF-8 byte order mark, blanks around cells (spreadsheets):
   // all were refused ("line 2: 'x_m' is not a decimal number", "header column '\xEF\xBB\xBFx_m'").
   const std::string friendly = d.file("friendly.csv", "\xEF\xBB\xBF# exported\n\n  # indented comment\n x_m , y_m\n0, 0\n100 ,\t0\n");
@@ -347,6 +352,9 @@ TEST_CASE("hostile configurations: waypoint lists and waypoint files that are no
       {file(unknown), 2, "unknown.csv:1: header column 'speed' is not one of x_m, y_m, turn and t_s"},
       {file(no_y), 2, "noy.csv:1: the header names no y_m column, got 'x_m,turn'"},
       {file(twice), 2, "twice.csv:1: header column 'x_m' is given twice"},
+      {file(trailing), 2, "trailing.csv:1: header column '' is not one of x_m, y_m, turn and t_s"},
+      {file(row_trailing), 2, "rowtrailing.csv:2: expected x_m,y_m[,turn] numbers, got '100,0,' ('' is not a decimal number)"},
+      {file(t_twice), 2, "ttwice.csv:1: header column 't_s' is given twice"},
       {file(hex), 2, "hex.csv:2: expected x_m,y_m[,turn] numbers, got '0x64,0' ('0x64' is not a decimal number)"},
       {file(friendly), 0, ": ok ("},
       // A turn number beyond an int was cast anyway (undefined behaviour).

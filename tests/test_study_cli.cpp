@@ -211,6 +211,10 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
   }
   for (const char* u : {"[lbf]", "[kn]", "[deg]", "[m]"}) CHECK_THAT(lines[3], Catch::Contains(u));
   CHECK_THAT(lines[3], !Catch::Contains("[N]"));
+  // The speed factor's units read as its key and the docs write them (the file keeps CF's "knot").
+  const auto si = towsim::test::towsim_cli("table " + out, 30, false);
+  REQUIRE(si.code == 0);
+  CHECK_THAT(lines_of(si.out)[3], Catch::Contains("[kn]") && !Catch::Contains("[knot]"));
 
   // --quantities picks the columns (the same in the CSV); an unknown one is named with the ones there are.
   const auto two = towsim::test::towsim_cli("table " + out + " --quantities depth_level,speed_level", 30, false);

@@ -23,8 +23,14 @@ std::vector<CsvLine> read_csv_file(const std::string& path, std::uintmax_t max_b
     if (!line.empty() && line.back() == '\r') line.pop_back();  // CRLF files
     if (const std::string content = trimmed(line); content.empty() || content[0] == '#') continue;
     CsvLine l{no, line, {}};
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) l.cells.push_back(trimmed(cell));
+    // Every comma separates two cells, so "x_m,y_m," has an empty third cell, as "x_m,,y_m" has an empty
+    // second one (std::getline would drop a last empty cell and accept the first).
+    for (std::size_t begin = 0;;) {
+      const std::size_t comma = line.find(',', begin);
+      l.cells.push_back(trimmed(line.substr(begin, comma == std::string::npos ? std::string::npos : comma - begin)));
+      if (comma == std::string::npos) break;
+      begin = comma + 1;
+    }
     lines.push_back(std::move(l));
   }
   return lines;

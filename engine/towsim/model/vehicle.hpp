@@ -139,7 +139,7 @@ struct Vehicle {
   double broach_depth = 0.0;    ///< hull-axis depth at which the hull breaks the surface [m]
   /// The mast's top deeper than this is loss of control: the diesel breathes through the mast [m].
   double mast_top_limit = 0.0;
-  double inertia_scale = 1.0;   ///< multiplies the whole mass matrix (1e6: the infinitely large vehicle limit)
+  double inertia_scale = 1.0;   ///< multiplies the whole mass matrix, not the Coriolis terms (1e6: the infinitely large vehicle limit; docs/config.md)
   int surface_count() const { return static_cast<int>(surfaces.size()); }
 };
 

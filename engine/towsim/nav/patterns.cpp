@@ -230,10 +230,15 @@ std::vector<Waypoint> read_waypoints_csv(const std::string& path) {
     if (first_line &&
         std::none_of(cells.begin(), cells.end(), [&](const std::string& c) { return io::parse_decimal(c, v); })) {
       col_x = col_y = col_turn = -1;
+      int col_t = -1;  // read past
       for (std::size_t i = 0; i < cells.size(); ++i) {
         const std::string& name = cells[i];
-        int* col = name == "x_m" ? &col_x : name == "y_m" ? &col_y : name == "turn" ? &col_turn : nullptr;
-        if (name != "t_s" && (col == nullptr || *col >= 0))
+        int* col = name == "x_m"    ? &col_x
+                   : name == "y_m"  ? &col_y
+                   : name == "turn" ? &col_turn
+                   : name == "t_s"  ? &col_t
+                                    : nullptr;
+        if (col == nullptr || *col >= 0)
           throw std::runtime_error(where(l.number) + "header column '" + name + "' " +
                                    (col ? "is given twice" : "is not one of x_m, y_m, turn and t_s"));
         if (col) *col = static_cast<int>(i);

@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "towsim/model/number_text.hpp"
+#include "towsim/study/units.hpp"
 
 namespace towsim::study {
 
@@ -57,8 +58,8 @@ Envelope envelope(const StudyResults& r, const std::string& x, const std::string
   e.y = y;
   e.z = z;
   e.reduce = reduce;
-  e.x_units = r.key_units[cx];
-  e.y_units = r.key_units[cy];
+  e.x_units = shown_units(r.key_units[cx]);
+  e.y_units = shown_units(r.key_units[cy]);
   e.z_units = display(r.units.at(z), u);
   e.xs = X;
   e.ys = Y;

@@ -136,7 +136,7 @@ void print_table(const StudyResults& r, const std::vector<std::string>& quantiti
   for (long long c : r.case_id) id.cells.push_back(std::to_string(c));
   cols.push_back(id);
   for (std::size_t c = 0; c < r.keys.size(); ++c) {
-    Column f{shorts[c], "[" + r.key_units[c] + "]", {}, false};
+    Column f{shorts[c], "[" + shown_units(r.key_units[c]) + "]", {}, false};
     for (double v : r.factors[c]) {
       char buf[40];
       std::snprintf(buf, sizeof buf, "%g", v);

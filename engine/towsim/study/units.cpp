@@ -29,6 +29,8 @@ std::string DisplayUnit::suffix() const {
   return s;
 }
 
+std::string shown_units(const std::string& stored) { return stored == "knot" ? "kn" : stored; }
+
 DisplayUnit display(const std::string& si, UnitSystem u) {
   const bool trials = u == UnitSystem::trials;
   if (si == "N") return trials ? DisplayUnit{"lbf", kLbfPerNewton, 0} : DisplayUnit{"N", 1.0, 0};

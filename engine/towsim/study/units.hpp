@@ -23,6 +23,10 @@ struct DisplayUnit {
   std::string suffix() const;
 };
 
+/// A factor's stored units as printed: "kn" for the UDUNITS name "knot" that the file keeps for CF readers,
+/// as the keys (`speed_kn`) and the docs write it; any other units as stored.
+std::string shown_units(const std::string& stored);
+
 /// How a value stored in `si_units` is shown in the system `u`.
 DisplayUnit display(const std::string& si_units, UnitSystem u);
 
