@@ -286,6 +286,34 @@ TEST_CASE("per-phase summary equals a hand computation on a synthetic history", 
   CHECK(std::isnan(of(failed, "tension_top_turn_min")));
 }
 
+TEST_CASE("the turn values cover the tow's overshoot after the turn: the default run's peaks are its turn maxima",
+          "[navigation][summary]") {
+  // With 30 s of transition, the tension's overshoot 40 s after the turn's end (12 784 N) and the towfish's
+  // depth overshoot 60 s after (101.25 m) were level flight again: tension_top_turn_max read the level
+  // tension at the turn's start. From the turn's start on, the largest values are these overshoots.
+  const Model m = load("default.yaml", {});
+  const RunResult r = fly(m);
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  const CaseSummary s = summarize(m, r);
+  auto value = [&](const std::string& name) {
+    for (std::size_t q = 0; q < summary_quantities().size(); ++q)
+      if (summary_quantities()[q].name == name) return s.values[q];
+    FAIL("no quantity " << name);
+    return 0.0;
+  };
+  const auto &t = channel(r, "time"), &ph = channel(r, "phase");
+  std::size_t first = 0;
+  while (first < t.size() && ph[first] != 1.0) ++first;
+  REQUIRE(first < t.size());
+  for (const char* c : {"tension_top", "depth"}) {
+    const auto& v = channel(r, c);
+    const auto peak = std::max_element(v.begin() + static_cast<long>(first), v.end());
+    INFO(c << " peaks at t = " << t[static_cast<std::size_t>(peak - v.begin())] << " s");
+    CHECK(value(std::string(c) + "_turn_max") == *peak);
+    CHECK(*peak > v[first]);  // an overshoot beyond the value at the turn's start, not the level value
+  }
+}
+
 TEST_CASE("figure 8: loops of less than a circle join on the crossing leg, which crosses the leg's line halfway",
           "[navigation][figure8]") {
   for (const double loop_deg : {360.0, 300.0, 270.0, 200.0})
@@ -455,14 +483,15 @@ TEST_CASE("towsim preview and towsim summary", "[navigation][cli]") {
 
 TEST_CASE("the prescribed tow point's turn has phases and events too", "[navigation][phases]") {
   // prescribed.yaml: 10 kn, a 360 deg turn of 250 m diameter from 60 s: pi 250 / 5.144 = 152.7 s of turn,
-  // then 30 s of transition (phases.settle_s) and level flight again.
-  const Model m = load("prescribed.yaml", {"simulation.duration_s=260"});
+  // then 90 s of transition (phases.settle_s) and level flight again.
+  const Model m = load("prescribed.yaml", {"simulation.duration_s=320"});
+  REQUIRE(m.phases.settle == 90.0);
   const RunResult r = fly(m);
   const double end = 60.0 + kPi * 250.0 / m.tow.speed;
   const auto &t = channel(r, "time"), &ph = channel(r, "phase");
   for (std::size_t i = 0; i < t.size(); ++i) {
-    const double expect = t[i] < 60.0 ? 0 : t[i] < end ? 1 : t[i] < end + 30.0 ? 2 : 0;
-    if (std::abs(t[i] - 60.0) > 0.06 && std::abs(t[i] - end) > 0.06 && std::abs(t[i] - end - 30.0) > 0.06)
+    const double expect = t[i] < 60.0 ? 0 : t[i] < end ? 1 : t[i] < end + 90.0 ? 2 : 0;
+    if (std::abs(t[i] - 60.0) > 0.06 && std::abs(t[i] - end) > 0.06 && std::abs(t[i] - end - 90.0) > 0.06)
       CHECK(ph[i] == expect);
   }
   REQUIRE(r.events.size() == 2);

@@ -544,9 +544,10 @@ TEST_CASE("an output naming the command's own input is refused and the input kep
   CHECK(kept.rfind("include: ", 0) == 0);
 }
 
-TEST_CASE("towsim run does not replace a study's file", "[cli][study]") {
-  // configs/default.yaml runs to results/default.h5 by default, where studies/default.yaml writes its
-  // study: the run replaced the study file without a word and left its case folder orphaned.
+TEST_CASE("towsim run does not replace a study's file, nor a study a run's", "[cli][study]") {
+  // configs/default.yaml ran to results/default.h5 by default, where studies/default.yaml writes its
+  // study: the run replaced the study file without a word and left its case folder orphaned, and the study
+  // replaced the run's file. The run's default is now results/STEM-run.h5.
   TempDir d("run-over-study");
   const std::string out = d / "s.h5";
   REQUIRE(sh("study " + d.file("s.yaml", grid_study()) + " -q --fail-on none -o " + out).code == 0);
@@ -562,6 +563,15 @@ TEST_CASE("towsim run does not replace a study's file", "[cli][study]") {
   const std::string run_out = d / "r.h5";
   REQUIRE(sh("run " + kCfg + short_run + " -o " + run_out).code == 0);
   CHECK(sh("run " + kCfg + short_run + " -o " + run_out).code == 0);
+  // A study does not replace a run's file: refused before any case runs, the run's file kept.
+  const auto over = sh("study " + d.file("s2.yaml", grid_study()) + " -q --fail-on none -o " + run_out);
+  CHECK(over.code == 2);
+  CHECK_THAT(over.out, Catch::Contains("'" + run_out + "' belongs to a run (towsim run of '"));
+  CHECK(H5File::open_read(run_out).exists("/summary"));
+  CHECK_FALSE(fs::exists(run_out + ".d"));
+  // The run's default output is results/STEM-run.h5, apart from the study's results/NAME.h5.
+  const auto help = sh("run --help");
+  CHECK_THAT(help.out, Catch::Contains("results/STEM-run.h5"));
 }
 
 TEST_CASE("a case whose trim leaves a set point unreached ends ok with the trim's warning as its reason", "[cli][study]") {

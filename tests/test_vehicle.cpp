@@ -101,6 +101,32 @@ TEST_CASE("power limit: an rpm set point inside the power curve is reached, one 
   CHECK(std::abs(rpm[200] - lim.vehicle.engine_rpm) < 0.5);
 }
 
+TEST_CASE("power limit: a set point a few rpm beyond full power is limited in the trim, the run and its summary alike",
+          "[vehicle][propulsion]") {
+  // The run's test used to allow 0.5 % below the set point at full rack, the trim's none: a trim at 2593 of
+  // 2600 rpm said POWER LIMITED, and its run recorded a power-limited fraction of 0.
+  const double top = trim(load("default.yaml", {"vehicle.propulsion.governor.rpm_setpoint=3200"})).vehicle.engine_rpm;
+  const std::string near = "vehicle.propulsion.governor.rpm_setpoint=" + std::to_string(top + 5.0);
+  const std::vector<std::string> straight = {near, "simulation.duration_s=20", "vehicle.guidance.turn=null"};
+  const Model m = load("default.yaml", straight);
+  const SteadyState ss = trim(m);
+  REQUIRE(ss.vehicle.engine_rpm == Approx(top).epsilon(1e-6));
+  CHECK(ss.vehicle.power_limited);
+  const RunResult r = run_simulation(m, ss.x);
+  REQUIRE(r.status.code == RunStatus::Code::ok);
+  for (double f : channel(r, "rmv_power_limited")) CHECK(f == 1.0);
+  // A tolerance of 1 % judges both the same way: at the set point within it, so neither is limited.
+  std::vector<std::string> tolerant = straight;
+  tolerant.push_back("vehicle.propulsion.governor.limited_tolerance=0.01");
+  const Model mt = load("default.yaml", tolerant);
+  const SteadyState st = trim(mt);
+  CHECK_FALSE(st.vehicle.power_limited);
+  CHECK(st.warning.find("power limited") == std::string::npos);
+  const RunResult rt = run_simulation(mt, st.x);
+  REQUIRE(rt.status.code == RunStatus::Code::ok);
+  for (double f : channel(rt, "rmv_power_limited")) CHECK(f == 0.0);
+}
+
 TEST_CASE("anti-windup: the integral's rate is continuous through its limit and zero at the loop's equilibrium", "[vehicle][control]") {
   // Back-calculation (physics/pid.hpp): with a steady error pushing outward, dI/dt changes by O(eps) across
   // ki I = limit, where conditional integration jumped from e to 0; at the loop's equilibrium it is zero.

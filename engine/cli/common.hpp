@@ -50,6 +50,10 @@ void check_output(const std::string& path, const std::string& option);
 /// A UsageError when the output `path` is one of the command's `inputs` (the same file, by any name):
 /// writing it would replace what the command reads.
 void check_not_input(const std::string& path, const std::string& option, const std::vector<std::string>& inputs);
+/// What another towsim command wrote at `out`, which a run (`writer_is_study` false) or a study must not
+/// replace: a UsageError naming it (a study's file or case folder for a run; a run's file for a study). Any
+/// other file at `out`, the writer's own kind among them, is replaced as before.
+void refuse_to_replace_other(const std::string& out, bool writer_is_study);
 /// Creates the folder of an output file (io::make_parent_folder).
 inline void make_parent(const std::string& path) { io::make_parent_folder(path); }
 void remove_quietly(const std::string& path);

@@ -40,7 +40,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "Simulate one configuration and write its time histories to HDF5");
   run->add_option("config", ra.config, "Run configuration (YAML)")->required()->check(CLI::ExistingFile);
   run->add_option("--set", ra.sets, set_help);
-  auto* run_out = run->add_option("-o,--output", ra.out, "Output HDF5 file (default results/STEM.h5, STEM the configuration file's name without .yaml)");
+  auto* run_out = run->add_option("-o,--output", ra.out, "Output HDF5 file (default results/STEM-run.h5, STEM the configuration file's name without .yaml)");
   run->add_flag("--allow-large", ra.allow_large, large_help);
   run->add_option("-j,--jobs", ra.jobs, "Threads inside this run: the output samples on one, esdirk3's Jacobian shared out over all (default 1, 0: all cores); "
                   "the results do not depend on it")->check(count_check(0, 1024, "-j"));

@@ -151,37 +151,16 @@ int trim_command(const RunArgs& a) {
   return kOk;
 }
 
-namespace {
-
-// A run's default output (results/STEM.h5) is also a study's (results/<name>.h5: studies/default.yaml and
-// configs/default.yaml both write results/default.h5): a run must not replace a study's file and orphan its
-// case folder. Refused whether the name is the default or given.
-void refuse_to_replace_study(const std::string& out) {
-  std::error_code ec;
-  std::string study;
-  if (std::filesystem::is_regular_file(out, ec)) {
-    try {
-      const io::H5File f = io::H5File::open_read(out);
-      if (f.has_attr("/", "study")) study = "the study '" + f.attr_string("/", "study") + "'";
-    } catch (const std::exception&) {
-      // (not an HDF5 file of towsim's: a run replaces it, as any output)
-    }
-  }
-  if (study.empty() && std::filesystem::is_directory(out + ".d", ec)) study = "a study's case folder " + out + ".d";
-  if (!study.empty())
-    throw UsageError("'" + out + "' belongs to " + study + " (towsim study): a run would replace it; give the run " +
-                     "another output with -o, or remove the study's file and folder first");
-}
-
-}  // namespace
-
 int run_command(const RunArgs& a) {
   if (a.out_given) check_output(a.out, "-o");
   if (a.out_given) check_not_input(a.out, "-o", {a.config});
   const Model model = config::load_model(configuration_source(a.config, a.sets));
   if (!a.allow_large) config::check_run_limits(config::estimate_run(model), {}, a.config);
-  const std::string out = a.out_given ? a.out : "results/" + std::filesystem::path(a.config).stem().string() + ".h5";
-  refuse_to_replace_study(out);
+  // The default output is results/STEM-run.h5, not results/STEM.h5, which is also the name of a study's file
+  // (configs/default.yaml and studies/default.yaml both wrote results/default.h5, each over the other).
+  const std::string out =
+      a.out_given ? a.out : "results/" + std::filesystem::path(a.config).stem().string() + "-run.h5";
+  refuse_to_replace_other(out, false);
   make_parent(out);
   std::string command = "towsim run " + a.config;
   for (const auto& s : a.sets) command += " --set " + s;

@@ -268,6 +268,7 @@ int study_command(const StudyArgs& a) {
   study::ExecOptions o;
   o.output = a.out_given ? a.out : "results/" + def.name + ".h5";
   check_not_input(o.output, "-o", {a.file, def.base_path});
+  refuse_to_replace_other(o.output, true);
   o.jobs = a.jobs;
   o.resume = a.resume;
   o.fail_fast = a.fail_fast;

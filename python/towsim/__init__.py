@@ -4,7 +4,7 @@
     ds = towsim.run("configs/default.yaml", set={"simulation.duration_s": 60})   # xarray.Dataset on time
     towsim.trim("configs/default.yaml")["tension_top_N"]
     table = towsim.study("studies/default.yaml", output="results/default.h5")  # pandas.DataFrame per case
-    towsim.open_run("results/default.h5")["history"]                            # what towsim run wrote
+    towsim.open_run("results/default-run.h5")["history"]                        # what towsim run wrote
     towsim.open_study("results/default.h5", "histories")                        # a group of a study file
 
 Everything is in SI as the engine computes it (N, m, m/s, rad); each variable carries `units` and

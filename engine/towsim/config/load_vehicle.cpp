@@ -160,7 +160,7 @@ void read_propulsion(Section s, Propulsion& p) {
   p.rpm_setpoint = g.number("rpm_setpoint", Limits::positive());
   p.governor_kp = g.number("kp_per_rpm", Limits::non_negative());
   p.governor_ki = g.number("ki_per_rpm_s", Limits::non_negative());
-  p.limited_tolerance = g.number("limited_tolerance", 0.005, Limits::closed(0.0, 0.5));
+  p.limited_tolerance = g.number("limited_tolerance", 0.0, Limits::closed(0.0, 0.5));
   g.finish();
   s.finish();
 }

@@ -60,9 +60,10 @@ struct Guidance {
 /// How a run's samples are put in phases: turn while the guidance turns (or the prescribed tow point does),
 /// transition for `settle` after each turn, level otherwise. Level-flight values are means over the
 /// `level_window` before the first turn (the end of the run without one), turn values extrema over the
-/// turn and transition samples.
+/// turn and transition samples. 90 s covers the towed system's overshoot after a turn: in the default run
+/// (250 m of cable at 5 m/s) the tension peaks 40 s after the turn's end and the towfish's depth 60 s after.
 struct Phases {
-  double settle = 30.0;        ///< [s]
+  double settle = 90.0;        ///< [s]
   double level_window = 10.0;  ///< [s]
 };
 

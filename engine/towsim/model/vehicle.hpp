@@ -78,7 +78,7 @@ struct Propulsion {
   // Governor: PI on engine rpm -> rack in [0, 1]
   double rpm_setpoint = 2400.0;  ///< engine [rpm]
   double governor_kp = 0.002, governor_ki = 0.004;  ///< per rpm, per rpm s
-  double limited_tolerance = 0.005;  ///< power limited: rack at 1 and rpm below (1 - tol) of the set point
+  double limited_tolerance = 0.0;  ///< power limited: rack at 1 and rpm below (1 - tol) of the set point
   // Fuel burn
   double specific_fuel_consumption = 0.25 / 3.6e6;  ///< [kg/J] (0.25 kg/kWh)
 };

@@ -8,6 +8,10 @@
 
 namespace towsim {
 
+bool power_limited(const Propulsion& p, double rack_demand, double engine_rpm) {
+  return rack_demand >= 1.0 && engine_rpm < (1.0 - p.limited_tolerance) * p.rpm_setpoint;
+}
+
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 
@@ -60,7 +64,7 @@ PropulsionOutput propulsion(const Propulsion& p, double rho, double n, double I,
   const double q_max = engine_max_power(p, rpm_q) / (2.0 * kPi * rpm_q / 60.0);
   o.engine_torque = o.rack * q_max;
   o.engine_power = o.engine_torque * 2.0 * kPi * o.engine_rpm / 60.0;
-  o.limited = o.rack_demand >= 1.0 && o.engine_rpm < (1.0 - p.limited_tolerance) * p.rpm_setpoint;
+  o.limited = power_limited(p, o.rack_demand, o.engine_rpm);
 
   const Eigen::Vector3d u_loc = nu_r.head<3>() + nu_r.tail<3>().cross(p.position_b);
   const double va = u_loc.x() * (1.0 - p.wake_fraction);

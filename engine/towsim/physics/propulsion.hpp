@@ -27,6 +27,10 @@ struct PropulsionOutput {
   Vec6 tau = Vec6::Zero();               ///< thrust (and roll reaction) about the origin, body axes
 };
 
+/// Power limited: the rack demanded at or beyond full power while the engine runs below (1 - tol) of its set
+/// point. The one test of the run's channel, its events and the trim's flag.
+bool power_limited(const Propulsion& p, double rack_demand, double engine_rpm);
+
 double propeller_kt(const PropellerCurves& c, double J);
 double propeller_kq(const PropellerCurves& c, double J);
 /// Engine maximum power at an engine rpm [W] (linear in the table, clamped to its ends).

@@ -260,7 +260,7 @@ SteadyState trim_with_vehicle(const Model& m) {
   vt.rack = s.top_out.propulsion.rack;
   vt.power = s.top_out.propulsion.engine_power;
   vt.thrust = s.top_out.propulsion.effective_thrust;
-  vt.power_limited = limited;
+  vt.power_limited = limited && power_limited(p, 1.0, vt.engine_rpm);
   vt.tow_tension = s.tow_force_n.norm();
   vt.channels = {0.0, c.c_pitch, c.c_depth, 0.0};
   vt.deflections = s.top_out.deflection;
@@ -296,7 +296,7 @@ SteadyState trim_with_vehicle(const Model& m) {
                     " at " + fmt(p.rpm_setpoint, 0) + " rpm: its trim balances at " + fmt(vt.depth) +
                     " m depth, the top " + fmt(top) + " m under (beyond vehicle.limits.mast_top_depth_m " +
                     fmt(v.mast_top_limit) + ")");
-  if (limited)
+  if (vt.power_limited)
     append_warning(ss.warning, "power limited: " + fmt(vt.engine_rpm, 0) + " rpm of the " + fmt(p.rpm_setpoint, 0) +
                                    " rpm set point");
   if (m.layout.links > 0) ss.tension_top = vt.tow_tension;
