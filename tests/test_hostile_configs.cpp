@@ -45,7 +45,14 @@ TEST_CASE("hostile configurations: an unknown key under every section and varian
       {check(kPrescribed, {"cable.loading.law=bare"}), 2, "faired-17mm.yaml:9: key 'cable.loading.thickness_m' = '0.03': unknown key"},
       {check(kPrescribed, {"cable.link_lengths_m=[1, 2, 3]"}), 2, "give either link_lengths_m or length_m with links, not both"},
       {check(kPrescribed, {"end_body.colour=red"}), 2, unknown("end_body.colour", "red")},
-      {check(kPrescribed, {"end_body.sphere.mass_kg=1"}), 2, "key 'end_body.sphere.added_mass_kg': required key is missing"},
+      // A key of a section the configuration lacks makes that section: one error naming the key, not one per
+      // key the section would need (44 of them for a vehicle on the prescribed tow point, each "--set").
+      {check(kPrescribed, {"end_body.sphere.mass_kg=1"}), 2,
+       "1 configuration error:\n  --set: key 'end_body.sphere.mass_kg' = '1': this configuration has no 'end_body.sphere', "
+       "so setting it makes one, which lacks what 'end_body.sphere' must have (is the key meant for another configuration?); "
+       "missing: added_mass_kg, wet_weight_N, drag_coeff, diameter_m\n"},
+      {check(kPrescribed, {"vehicle.propulsion.governor.rpm_setpoint=2000"}), 2,
+       "1 configuration error:\n  --set: key 'vehicle.propulsion.governor.rpm_setpoint' = '2000': this configuration has no 'vehicle'"},
       {check(kPrescribed, {"towfish.hull.fairing=1"}), 2, unknown("towfish.hull.fairing", "1")},
       {check(kPrescribed, {"towfish.wing.actuator.backlash_deg=1"}), 2, unknown("towfish.wing.actuator.backlash_deg", "1")},
       {check(kPrescribed, {"towfish.fin.position_m=[0, 0, 0]"}), 2, unknown("towfish.fin.position_m", "(sequence)")},

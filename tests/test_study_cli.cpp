@@ -84,6 +84,11 @@ TEST_CASE("a misspelt factor key or a bad level stops a study before any case ru
       {"name: b\nbase: " + kCfg + "\nset: {simulation.duraton_s: 4}\ndesign: list\nfactors:\n"
                                   "  - {key: tow_point.speed_kn, values: [8, 10]}\n",
        "b.yaml:3: key 'simulation.duraton_s'"},
+      // A factor of a section the base does not have (a tow vehicle's rpm behind the prescribed tow point)
+      // was "--set: ... required key is missing", 44 times, with no line.
+      {head + "  - {key: vehicle.propulsion.governor.rpm_setpoint, values: [2000, 2400]}\n",
+       "b.yaml:6: key 'vehicle.propulsion.governor.rpm_setpoint' = '2000': factor "
+       "'vehicle.propulsion.governor.rpm_setpoint' at 2000: this configuration has no 'vehicle'"},
   };
   for (const Bad& b : bad) {
     const auto r = sh("study " + d.file("b.yaml", b.body) + " -q -o " + (d / "b.h5"));

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "towsim/model/number_text.hpp"
@@ -64,7 +66,36 @@ void Reader::add(const std::string& key_path, const YAML::Node& at, const std::s
 }
 
 void Reader::throw_if_any() const {
-  if (!problems_.empty()) throw ConfigError(problems_);
+  if (problems_.empty()) return;
+  // The problems of a mapping that an override made, which lacks keys it must have, are one mistake, the
+  // override's: a key of a section this configuration does not have (a tow point's speed for a configuration
+  // with a tow vehicle), not a list of every key that section would need and what their absence upsets.
+  const std::string missing = "required key is missing";
+  std::map<std::string, std::string> lacking;  // the made mapping -> its missing keys
+  for (const Problem& p : problems_) {
+    const std::string section = source_.made_by_override(p.key).first;
+    if (section.empty() || p.message.compare(0, missing.size(), missing) != 0) continue;
+    const std::string leaf = p.key.size() > section.size() ? p.key.substr(section.size() + 1) : section;
+    std::string& list = lacking[section];
+    if (leaf.find('.') == std::string::npos) list += (list.empty() ? "" : ", ") + leaf;
+  }
+  std::vector<Problem> out;
+  std::set<std::string> told;
+  for (const Problem& p : problems_) {
+    const auto [section, assignment] = source_.made_by_override(p.key);
+    const auto it = lacking.find(section);
+    if (section.empty() || it == lacking.end()) {
+      out.push_back(p);
+      continue;
+    }
+    if (!told.insert(section).second) continue;
+    const auto eq = assignment.find('=');
+    out.push_back({"--set", 0, assignment.substr(0, eq), assignment.substr(eq + 1),
+                   "this configuration has no '" + section + "', so setting it makes one, which lacks what '" +
+                       section + "' must have (is the key meant for another configuration?); missing: " +
+                       it->second});
+  }
+  throw ConfigError(out);
 }
 
 Section::Section(Reader& reader, YAML::Node node, std::string path)

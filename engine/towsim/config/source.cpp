@@ -387,6 +387,7 @@ void Source::apply_override(const std::string& assignment) {
     if (create && !cur[part]) {
       cur[part] = YAML::Node(YAML::NodeType::Map);
       file_of_path_[prefix(i)] = "--set";  // a mapping --set made: its errors are --set's, not the parent file's
+      made_by_.emplace(prefix(i), assignment);
     }
     return cur[part];
   };
@@ -412,9 +413,19 @@ Source Source::with_overrides(const std::vector<std::string>& overrides) const {
   s.file_of_path_ = file_of_path_;
   s.line_of_path_ = line_of_path_;
   s.marks_lost_ = true;
+  s.made_by_ = made_by_;
   s.root_ = YAML::Clone(root_);
   for (const auto& o : overrides) s.apply_override(o);
   return s;
+}
+
+std::pair<std::string, std::string> Source::made_by_override(const std::string& key_path) const {
+  for (std::size_t dot = 0;; ++dot) {
+    dot = key_path.find('.', dot);
+    const std::string prefix = key_path.substr(0, dot);
+    if (const auto it = made_by_.find(prefix); it != made_by_.end()) return *it;
+    if (dot == std::string::npos) return {};
+  }
 }
 
 std::string Source::file_of(const std::string& key_path) const {

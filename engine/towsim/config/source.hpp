@@ -46,6 +46,9 @@ class Source {
   /// The calibration file (`calibration:`) that gave a key path its value, or "" when none did (the value
   /// is an estimate, or a file or override after the calibration replaced it).
   std::string calibrated_by(const std::string& key_path) const;
+  /// The outermost mapping on a key path's way that no file had and an override made (its key path), with
+  /// the override that made it ("key=value"); empty strings when the path runs through no such mapping.
+  std::pair<std::string, std::string> made_by_override(const std::string& key_path) const;
 
  private:
   YAML::Node root_;
@@ -53,6 +56,7 @@ class Source {
   std::map<std::string, std::string> file_of_path_;
   std::map<std::string, int> line_of_path_;
   std::set<std::string> calibration_files_;
+  std::map<std::string, std::string> made_by_;  ///< mapping made by an override -> the override
   bool marks_lost_ = false;
   void apply_override(const std::string& assignment);
   void record_lines(const YAML::Node& node, const std::string& path);
