@@ -322,6 +322,14 @@ TEST_CASE("every documented exit code is reached", "[cli][exit]") {
   seen[4] = sh("trim " + kCfg + " --set towfish.control.depth_setpoint_m=240");
   const std::string ff = d.file("ff.yaml", rk4_study_text("design: list\nfactors:\n  - {key: simulation.step_s, values: [5.0, 0.05]}\n"));
   seen[5] = sh("study " + ff + " -q -j 1 --fail-fast -o " + (d / "ff.h5"));
+  // The failing case last: every case had run when it failed, nothing was stopped, and the whole study file
+  // is written; the exit is --fail-on's (a diverged case: 9 with --fail-on diverged, 0 by default), not 5.
+  const std::string last = d.file("last.yaml", rk4_study_text("design: list\nfactors:\n  - {key: simulation.step_s, values: [0.05, 5.0]}\n"));
+  const auto whole = sh("study " + last + " -q -j 1 --fail-fast --fail-on diverged -o " + (d / "last.h5"));
+  CHECK(whole.code == 9);
+  CHECK_THAT(whole.out, Catch::Contains("--fail-fast stopped nothing"));
+  CHECK(fs::exists(d / "last.h5"));
+  CHECK(sh("study " + last + " -q -j 1 --fail-fast -o " + (d / "last2.h5")).code == 0);
   // 6 (a failed write) is reached for real in test_reliability.cpp (RLIMIT_FSIZE); here: an unwritable folder.
   fs::create_directories(d.path / "ro");
   fs::permissions(d.path / "ro", fs::perms::owner_read | fs::perms::owner_exec);

@@ -213,7 +213,10 @@ int figures_command(const FiguresArgs& a) {
   }
   std::vector<std::string> args{a.file, "-o", a.out, "--towsim", self.string(), "--survey",
                                 std::string(TOWSIM_SOURCE_DIR) + "/configs/survey.yaml"};
-  for (long long k : a.cases) args.insert(args.end(), {"--case", std::to_string(k)});
+  std::vector<long long> cases;  // each once: a case given twice was drawn twice, the second into the first's lock
+  for (long long k : a.cases)
+    if (std::find(cases.begin(), cases.end(), k) == cases.end()) cases.push_back(k);
+  for (long long k : cases) args.insert(args.end(), {"--case", std::to_string(k)});
   if (!a.uncertainty.empty()) args.insert(args.end(), {"--uncertainty", a.uncertainty});
   if (!run_python(postprocess_script("figures.py"), args))
     throw std::runtime_error("the figures of " + a.file + " were not all drawn (postprocess/figures.py failed)");

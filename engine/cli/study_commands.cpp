@@ -308,7 +308,11 @@ int study_command(const StudyArgs& a) {
   if (r.complete) std::cout << "wrote " << o.output << "\n";
   else if (a.fail_fast && r.failed > 0)
     std::cout << "stopped at the first failed case (--fail-fast); --resume runs the rest\n";
-  if (r.failed > 0 && a.fail_fast) {
+  // Exit 5 says that --fail-fast stopped the study. When every case had run (or started) before the first
+  // failure ended, nothing was stopped and the study file is whole: its exit is --fail-on's, as without it.
+  if (r.complete && a.fail_fast && r.failed > 0)
+    std::cout << "--fail-fast stopped nothing: every case had run or started when the first failed\n";
+  if (r.failed > 0 && a.fail_fast && !r.complete) {
     std::cerr << study::failure_summary(r.failures, r.cases);
     return kFailFast;
   }

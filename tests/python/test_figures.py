@@ -144,6 +144,10 @@ with h5py.File(straight, "a") as f:
     del f["waypoints"]
 run(TOWSIM, "figures", straight, "-o", os.path.join(WORK, "no-waypoints"))
 check_png(os.path.join(WORK, "no-waypoints", "fig3-no-waypoints.png"))
+# A case given twice is drawn once (the second drawing ran into the first one's output lock, exit 1).
+twice = os.path.join(WORK, "twice")
+r = run(TOWSIM, "figures", out, "--case", "1", "--case", "1", "-o", twice)
+assert r.stdout.count("fig3-") == 1 and "not drawn" not in r.stdout + r.stderr, (r.stdout, r.stderr)
 r = run(TOWSIM, "figures", out, "--case", "9", "-o", os.path.join(WORK, "none"), ok=False)
 assert r.returncode == 2 and "case 9 is not in" in r.stderr, (r.returncode, r.stderr)
 print("ok")
