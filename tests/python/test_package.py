@@ -30,6 +30,10 @@ assert towsim.__version__ == cli("--version").strip(), (towsim.__version__, cli(
 
 # A run: the same channels, units and values as the run file of `towsim run`, to the bit.
 ds = towsim.run(DEFAULT, set={"simulation.duration_s": 4.0})
+# A study table's float64 factor value reads back where an integer is required ("must be an integer" before).
+assert towsim.run(DEFAULT, set={"simulation.duration_s": 2.0, "cable.links": np.float64(50.0)}).attrs["status"] == "ok"
+# Whole floats (a study table's float64 factor values) read back where an integer is required.
+assert towsim.run(DEFAULT, set={"simulation.duration_s": 2.0, "cable.links": np.float64(50.0)}).attrs["status"] == "ok"
 run_h5 = os.path.join(WORK, "pkg-run.h5")
 cli("run", DEFAULT, "--set", "simulation.duration_s=4.0", "-o", run_h5)
 f = towsim.open_run(run_h5)

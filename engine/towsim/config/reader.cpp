@@ -10,6 +10,7 @@
 #include <set>
 #include <sstream>
 
+#include "towsim/io/decimal.hpp"
 #include "towsim/model/number_text.hpp"
 
 namespace towsim::config {
@@ -217,6 +218,13 @@ long Section::integer(const std::string& key, long fallback, long lo, long hi) {
     } catch (const std::exception&) {
       good = false;
     }
+  }
+  // A whole number written as a decimal ("50.0", "5e1": what a table of float factor values, or Python's
+  // float64, gives back) is that integer; 2.5, 0x10 and nan are not.
+  double d = 0.0;
+  if (!good && n.IsScalar() && io::parse_decimal(n.Scalar(), d) && d == std::floor(d) && std::abs(d) <= 9.0e15) {
+    v = static_cast<long>(d);
+    good = true;
   }
   if (!good) {
     reader_->add(key_path(key), n, scalar_text(n), "must be an integer");
