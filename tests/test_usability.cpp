@@ -89,6 +89,22 @@ TEST_CASE("the commit a build records is the source tree's HEAD at build time, n
   CHECK(commit.find_first_not_of("0123456789abcdef", head.size() + 7) == std::string::npos);
 }
 
+TEST_CASE("a turn that begins after the run's end is warned of by towsim check and towsim run", "[cli][phases]") {
+  // The run ended ok with every turn value NaN and no word why.
+  TempDir d("late-turn");
+  const std::string coupled = std::string(TOWSIM_CONFIG_DIR) + "/default.yaml";
+  const auto run = sh("run " + coupled + " --set simulation.duration_s=20 --set vehicle.guidance.turn.start_s=500 -o " +
+                      (d / "r.h5"));
+  CHECK(run.code == 0);
+  CHECK_THAT(run.out, Catch::Contains("warning: the turn begins at 500 s (vehicle.guidance.turn.start_s), not before "
+                                      "the run's end at 20 s (simulation.duration_s)"));
+  const auto check = sh("check " + kCfg + " --set tow_point.turn.start_s=300");
+  CHECK(check.code == 0);
+  CHECK_THAT(check.out, Catch::Contains("warning: the turn begins at 300 s (tow_point.turn.start_s)"));
+  // A turn inside the run: no such warning.
+  CHECK_THAT(sh("check " + kCfg).out, !Catch::Contains("the turn begins"));
+}
+
 TEST_CASE("towsim --help prints to standard output and exits 0 for every command and towsim-mpi", "[cli][help]") {
   for (const char* cmd : {"", "run", "trim", "check", "study", "merge", "case", "table", "envelope", "sobol", "plot"}) {
     const auto h = towsim::test::towsim_cli(std::string(cmd) + " --help", 10, false);

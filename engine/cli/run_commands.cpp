@@ -98,6 +98,27 @@ void print_trim(const Model& model, const SteadyState& s) {
 
 }  // namespace
 
+namespace {
+
+// A configured turn that begins at or after the run's end: the run flies straight, and every turn value of
+// its summary is NaN with no word why ("" when the turn is inside the run, or there is none).
+std::string turn_after_end(const Model& m) {
+  double start = -1.0;
+  std::string key;
+  if (m.top.type == CableEnd::Type::vehicle && m.top.vehicle.guidance.turn) {
+    start = m.top.vehicle.guidance.turn_start;
+    key = "vehicle.guidance.turn.start_s";
+  } else if (m.top.type == CableEnd::Type::prescribed && m.tow.kind == TowPointMotion::Kind::turn) {
+    start = m.tow.turn_start;
+    key = "tow_point.turn.start_s";
+  }
+  if (start < m.sim.duration) return "";
+  return "the turn begins at " + number_text(start) + " s (" + key + "), not before the run's end at " +
+         number_text(m.sim.duration) + " s (simulation.duration_s): the run flies straight and has no turn values";
+}
+
+}  // namespace
+
 int check_command(const RunArgs& a) {
   const config::Source source = config::Source::from_file(a.config);
   switch (definition_kind(source.root())) {
@@ -133,6 +154,7 @@ int check_command(const RunArgs& a) {
   }
   if (!a.allow_large) config::check_run_limits(est, {}, a.config);
   if (!stability.empty()) std::cout << stability << "\n";
+  if (const std::string late = turn_after_end(model); !late.empty()) std::cout << "warning: " << late << "\n";
   if (model.top.type == CableEnd::Type::vehicle) {
     const AtRestReport rest = at_rest_report(model);
     std::cout << rest.text() << "\n";
@@ -199,6 +221,7 @@ int run_command(const RunArgs& a) {
     std::cout << "warning: the cable went into compression (smallest link tension " << number_text(sum.extrema[4 * k])
               << " N at t = " << number_text(sum.extrema[4 * k + 1]) << " s): a real cable goes slack there, which the rigid links do not model\n";
   if (!trim_warning.empty()) std::cout << "warning: the trim it started from misses a set point: " << trim_warning << "\n";
+  if (const std::string late = turn_after_end(model); !late.empty()) std::cout << "warning: " << late << "\n";
   std::cout << "wrote " << out << "\n";
   return r.status.code == RunStatus::Code::ok ? kOk : kDiverged;
 }
