@@ -225,6 +225,9 @@ TEST_CASE("towsim table: one aligned line per case, units on every column, the s
   const auto two = towsim::test::towsim_cli("table " + out + " --quantities depth_level,speed_level", 30, false);
   REQUIRE(two.code == 0);
   CHECK(spans(lines_of(two.out)[2]).size() == 5 + 2);
+  const auto spaced = towsim::test::towsim_cli("table " + out + " --quantities 'depth_level, speed_level'", 30, false);
+  CHECK(spaced.code == 0);
+  CHECK(spaced.out == two.out);
   CHECK(csv_fields(lines_of(sh("table " + out + " --quantities depth_level --csv").out)[0]).size() == 5 + 1 + 1);
   const auto bogus = sh("table " + out + " --quantities depth_levle");
   CHECK(bogus.code == 2);  // a command-line value the file does not hold: invalid input

@@ -45,7 +45,8 @@ int calibrate_command(const CalibrateArgs& a) {
     f.initial = f.x = start;
     f.before = f.after = cal.evaluate(start, f.cases, &f.checks, def.bands.empty() ? nullptr : &f.bands);
     f.bands_met = def.bands.empty() || calibrate::worst_violation(f.bands) <= 0.0;
-    f.band_stop = "at the initial values";
+    f.fitted = false;
+    f.band_stop = "not fitted";
     f.cost_before = f.cost = calibrate::cost_of(f.after);
     f.std_error.assign(start.size(), NAN);
     f.at_bound.assign(start.size(), false);

@@ -203,7 +203,8 @@ int run_command(const RunArgs& a) {
   else speed << "no speed figure: the run did not end ok";
   std::cout << model.name << ": " << r.status.str() << "; " << simulated << " s simulated in " << r.wall_seconds
             << " s wall (" << speed.str() << "), " << r.steps << " steps ("
-            << r.stats.rejected << " rejected, " << r.stats.newton_failures << " Newton failures, h " << r.stats.min_step
+            << r.stats.rejected << " rejected, " << r.stats.newton_failures << " Newton failure"
+            << (r.stats.newton_failures == 1 ? "" : "s") << ", h " << r.stats.min_step
             << " .. " << r.stats.max_step << " s); max link drift " << r.max_drift << "\n";
   if (!r.stability.unstable.empty()) {
     std::cout << "initial state: " << r.stability.text();

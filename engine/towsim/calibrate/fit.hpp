@@ -61,6 +61,7 @@ struct FitResult {
   std::string band_stop;                ///< what the banded fit did (empty without bands)
   double cost_before = 0, cost = 0;     ///< sum of squared residuals
   int evaluations = 0;
+  bool fitted = true;             ///< false: evaluated at the initial values only (calibrate --evaluate-only)
   std::string stop;               ///< why the optimiser stopped
   std::vector<int> cases;         ///< trials cases fitted
 };

@@ -64,7 +64,8 @@ std::string band_text(const std::string& quantity, double v) {
 
 void print_bands(std::ostream& os, const CalibrationDef& def, const FitResult& f) {
   if (def.bands.empty()) return;
-  os << "\nacceptance bands, at the fitted values: " << f.band_stop << "\n";
+  os << "\nacceptance bands, at the " << (f.fitted ? "fitted values: " + f.band_stop : std::string("initial values"))
+     << "\n";
   for (const AcceptanceBand& b : def.bands) {
     int inside = 0, n = 0, tight = 0;
     double margin = INFINITY;
@@ -86,7 +87,7 @@ void print_bands(std::ostream& os, const CalibrationDef& def, const FitResult& f
 
 void print_checks(std::ostream& os, const FitResult& f) {
   if (f.checks.empty()) return;
-  os << "\nout of the fit, at the fitted values: towfish depth in the turns (largest departure from its level depth;"
+  os << "\nout of the fit, at the " << (f.fitted ? "fitted" : "initial") << " values: towfish depth in the turns (largest departure from its level depth;"
      << " the paper has SIMRMS within " << fmt("%.1f", 100.0 * study::kTowfishDepthAgreement) << " % of the trials)\n";
   std::vector<int> beyond;
   for (const CaseCheck& c : f.checks) {
@@ -122,7 +123,7 @@ void print_fit(std::ostream& os, const CalibrationDef& def, const FitResult& f) 
   os << "calibration " << def.name << ": " << def.parameters.size() << " parameters fitted to " << f.cases.size()
      << " trials cases (";
   for (std::size_t i = 0; i < f.cases.size(); ++i) os << (i ? ", " : "") << f.cases[i];
-  os << "), " << f.after.size() << " residuals; " << f.evaluations << " evaluations; " << f.stop << "\n";
+  os << "), " << f.after.size() << " residuals; " << f.evaluations << (f.evaluations == 1 ? " evaluation; " : " evaluations; ") << f.stop << "\n";
   os << "sum of squared residuals: " << fmt("%.4g", f.cost_before) << " -> " << fmt("%.4g", f.cost) << "\n\n";
   os << pad("parameter", 48) << "     initial      fitted   std error       lower       upper\n";
   for (std::size_t j = 0; j < def.parameters.size(); ++j) {

@@ -115,6 +115,8 @@ std::vector<std::string> parse_quantities(const StudyResults& r, const std::stri
   }
   std::stringstream ss(list);
   for (std::string name; std::getline(ss, name, ',');) {
+    const auto b = name.find_first_not_of(" \t"), e = name.find_last_not_of(" \t");
+    name = b == std::string::npos ? std::string() : name.substr(b, e - b + 1);  // "a, b" as the docs' lists read
     (void)r.quantity(name);  // throws naming the quantities there are
     out.push_back(name);
   }
