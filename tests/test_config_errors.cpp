@@ -493,12 +493,13 @@ simulation: {duration_s: 10}
     CHECK(at(ps, "cable.colour").file == part);
     (void)outer;
   }
-  SECTION("an include that cannot be opened names the including file and the path") {
-    const std::string bad = dir.write("bad.yaml", "cable: {include: cables/nowhere.yaml}\n");
+  SECTION("an include that cannot be opened names the including file, its line and the path") {
+    const std::string bad = dir.write("bad.yaml", "name: b\ncable: {include: cables/nowhere.yaml}\n");
     const auto ps = problems_of_file(bad);
     INFO(dump(ps));
     REQUIRE(ps.size() == 1);
     CHECK(ps[0].file == bad);
+    CHECK(ps[0].line == 2);  // (0, no line, until 2026-12-25)
     CHECK(ps[0].value == (dir.path / "cables/nowhere.yaml").lexically_normal().string());
     CHECK_THAT(ps[0].message, Contains("cannot open the configuration file (not found)"));
   }

@@ -116,9 +116,9 @@ YAML::Node parse(const std::string& text, const std::string& name) {
 
 }  // namespace
 
-std::string read_config_file(const std::string& path, const std::string& referrer, const std::string& key) {
+std::string read_config_file(const std::string& path, const std::string& referrer, const std::string& key, int line) {
   io::BoundedFile f = io::read_bounded_file(path, kMaxConfigBytes, "configuration file");
-  if (!f.problem.empty()) throw ConfigError({{referrer, 0, key, path, f.problem}});
+  if (!f.problem.empty()) throw ConfigError({{referrer, line, key, path, f.problem}});
   // A binary file is not a configuration: say what it is rather than report YAML syntax in it.
   if (f.text.rfind("\x89HDF\r\n\x1a\n", 0) == 0)
     throw ConfigError({{path, 0, "(document)", "", "an HDF5 file (a towsim output?), not a YAML configuration"}});
@@ -210,7 +210,7 @@ void apply_calibration(YAML::Node root, const fs::path& dir, const std::string& 
   if (!c.IsScalar())
     throw ConfigError({{file, c.Mark().line + 1, "calibration", "", "must be a file path (a calibration written by towsim calibrate)"}});
   const std::string cal_file = include_name(dir / c.as<std::string>());
-  const YAML::Node values = parse(read_config_file(cal_file, file, "calibration"), cal_file);
+  const YAML::Node values = parse(read_config_file(cal_file, file, "calibration", c.Mark().is_null() ? 0 : c.Mark().line + 1), cal_file);
   if (!values.IsMap()) throw ConfigError({{cal_file, 1, "calibration", "", "a calibration file must hold a mapping"}});
   if (values["include"] || values["calibration"])
     throw ConfigError({{cal_file, 1, values["include"] ? "include" : "calibration", "",
@@ -266,7 +266,7 @@ YAML::Node resolve(YAML::Node node, const std::string& path, const fs::path& dir
     if (chain.named.size() > 16)
       throw ConfigError({{file, inc.Mark().line + 1, join_path(path, "include"), inc.as<std::string>(),
                           "includes nest deeper than 16 files"}});
-    const YAML::Node inc_root = parse(read_config_file(inc_file, file, join_path(path, "include")), inc_file);
+    const YAML::Node inc_root = parse(read_config_file(inc_file, file, join_path(path, "include"), inc.Mark().line + 1), inc_file);
     chain.canonical.push_back(inc_canonical);
     chain.named.push_back(inc_file);
     base = resolve(inc_root, path, inc_path.parent_path(), inc_file, origins, chain);

@@ -17,8 +17,9 @@ namespace towsim::config {
 constexpr std::size_t kMaxConfigBytes = 4 * 1024 * 1024;
 
 /// The text of a configuration, study or include file: a regular file of at most kMaxConfigBytes, or a
-/// ConfigError naming `referrer` (the file that asked for it), `key` and the path.
-std::string read_config_file(const std::string& path, const std::string& referrer, const std::string& key);
+/// ConfigError naming `referrer` (the file that asked for it), the `line` of `key` there (0: none) and the path.
+std::string read_config_file(const std::string& path, const std::string& referrer, const std::string& key,
+                             int line = 0);
 
 class Source {
  public:
