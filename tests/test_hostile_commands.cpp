@@ -73,7 +73,7 @@ TEST_CASE("hostile command lines: every subcommand refuses what it cannot do, wi
       {"check " + kPrescribed + " " + kPrescribed, 2, "The following argument was not expected"},
       {"check " + kPrescribed + " --bogus", 2, extra},
       // preview, summary
-      {"preview " + kPrescribed + " -o " + (f.d / "w.csv"), 1, "no waypoints to preview"},
+      {"preview " + kPrescribed + " -o " + (f.d / "w.csv"), 2, "no waypoints to preview"},
       {"preview " + kFigure8 + " -o " + f.fifo, 2, "-o: '" + f.fifo + not_regular},
       {"preview " + kFigure8 + " -o ''", 2, "-o: the output file name is empty"},
       {"preview " + kFigure8 + " -o " + (f.d / "no/such/folder/w.csv"), 6, "error: output not written: cannot write"},
@@ -81,7 +81,7 @@ TEST_CASE("hostile command lines: every subcommand refuses what it cannot do, wi
        "the pattern would have more than 1000000 waypoints"},
       {"preview " + kFigure8 + " -o " + (f.d / "w.csv") + " --png ''", 2, "--png: the output file name is empty"},  // (was skipped)
       {"preview " + kFigure8 + " --bogus", 2, extra},
-      {"summary " + f.list, 1, "not a run file with a summary"},
+      {"summary " + f.list, 1, "not a run file with a summary (written by towsim run of this version); it is a study file: 'towsim table "},
       {"summary " + f.not_h5, 1, "file signature not found"},
       {"summary " + f.run + " --bogus", 2, extra},
       // table

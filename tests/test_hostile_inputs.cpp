@@ -90,6 +90,11 @@ TEST_CASE("hostile inputs end in a clear message and a documented exit code", "[
       {"check " + kCfg + " --set towfish.fins.99999999999999999999.name=x", 2, "index it with 0 to 3"},
       {"check " + kCfg + " --set 'towfish.fins=[]' --set towfish.fins.0.name=x", 2, "'towfish.fins' is an empty list"},
       {"check " + kCfg + " --set cable.links=1e99", 2, "must be an integer"},
+      // A part of a configuration (54 and 29 errors, one per missing key, before): one error.
+      {"check " + std::string(TOWSIM_CONFIG_DIR) + "/calibration/trials-1998.yaml", 2,
+       "1 configuration error:\n  " + std::string(TOWSIM_CONFIG_DIR) + "/calibration/trials-1998.yaml: key 'simulation': "
+       "required key is missing (a mapping, here or in a file included): the file reads as a part of a configuration"},
+      {"run " + std::string(TOWSIM_CONFIG_DIR) + "/vehicles/aurora.yaml", 2, "1 configuration error:\n"},
       // Numbers and sizes
       {"check " + kCfg + " --set simulation.integrator=rk4 --set simulation.step_s=1e-310", 7, "integration steps"},
       {"check " + kCfg + " --set simulation.integrator=rk4 --set simulation.step_s=1e400", 2, "too large for a number"},
@@ -128,7 +133,7 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
        "key 'towfish.include' = './sectioncycle.yaml': includes itself ("},
       {"deep0.yaml", "include: deep1.yaml\n", 2, "key 'include' = 'deep17.yaml': includes nest deeper than 16 files"},
       {"loop.yaml", "include: selflink.yaml\n", 2, "selflink.yaml': cannot open the configuration file (Too many levels of symbolic links)"},
-      {"dotdot.yaml", "include: lnk/../x.yaml\n", 2, "lnk/../x.yaml:1: key 'scalar' = '1': unknown key"},
+      {"dotdot.yaml", "include: lnk/../x.yaml\nsimulation: {duration_s: 1}\n", 2, "lnk/../x.yaml:1: key 'scalar' = '1': unknown key"},
       {"dup.yaml", "include: " + kCfg + "\ncable: {links: 10}\ncable: {links: 20}\n", 2,
        "dup.yaml:3: key 'cable': duplicate key (first given at line 2)"},
       {"dupdeep.yaml", "include: " + kCfg + "\ntowfish:\n  mass_kg: 500\n  mass_kg: 510\n", 2,

@@ -478,7 +478,7 @@ TEST_CASE("towsim preview and towsim summary", "[navigation][cli]") {
   CHECK_THAT(s.out, !Catch::Contains("-0.0000") && !Catch::Contains(".0000 1\n  steps_rejected"));
   const auto j = towsim::test::towsim_cli("summary --json " + (d / "f8.h5").string());
   CHECK_THAT(j.out, Catch::Contains("\"kind\": \"turn_end\""));
-  CHECK(towsim::test::towsim_cli("preview " + std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml -o " + (d / "x.csv").string()).code == 1);
+  CHECK(towsim::test::towsim_cli("preview " + std::string(TOWSIM_CONFIG_DIR) + "/prescribed.yaml -o " + (d / "x.csv").string()).code == 2);
 }
 
 TEST_CASE("the prescribed tow point's turn has phases and events too", "[navigation][phases]") {

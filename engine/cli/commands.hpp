@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "towsim/config/source.hpp"
+#include "towsim/model/model.hpp"
 
 namespace towsim::cli {
 
@@ -34,6 +35,10 @@ DefinitionKind definition_kind(const YAML::Node& root);
 /// defines something else than `want`.
 void require_kind(const std::string& path, const YAML::Node& root, DefinitionKind want);
 void require_kind(const std::string& path, DefinitionKind want);
+/// The model of the configuration `source` read from `path` (config::load_model). A file without
+/// `simulation` (here or in a file included) is a part of a configuration (a cable, vehicle or towfish
+/// file to include, a calibration to name): its problems are one, not one per key it lacks.
+Model load_configuration(const std::string& path, const config::Source& source);
 /// The run configuration at `path` with `sets` applied, read once; a UsageError if it is a study or a
 /// calibration.
 config::Source configuration_source(const std::string& path, const std::vector<std::string>& sets);

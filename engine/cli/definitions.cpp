@@ -2,6 +2,8 @@
 // keys, so that a file given to another kind's command gets one line naming the command that takes it.
 #include "commands.hpp"
 #include "common.hpp"
+#include "towsim/config/error.hpp"
+#include "towsim/config/load_model.hpp"
 
 namespace towsim::cli {
 
@@ -29,6 +31,23 @@ void require_kind(const std::string& path, const YAML::Node& root, DefinitionKin
 
 void require_kind(const std::string& path, DefinitionKind want) {
   require_kind(path, config::Source::from_file(path).root(), want);
+}
+
+Model load_configuration(const std::string& path, const config::Source& source) {
+  try {
+    return config::load_model(source);
+  } catch (const config::CrossCheckError&) {
+    throw;
+  } catch (const config::ConfigError&) {
+    // Without `simulation` (here or in a file included) the file is a part of a configuration: its problems
+    // as a whole one (tens of missing keys, its own keys unknown at the top level) are one, named once.
+    if (!source.root().IsMap() || source.root()["simulation"]) throw;
+    throw config::ConfigError(
+        {{path, 0, "simulation", "",
+          "required key is missing (a mapping, here or in a file included): the file reads as a part of a "
+          "configuration (a file to include, or a calibration to name with `calibration:`), not a whole one, so the "
+          "other keys it lacks are not listed; run or check a configuration that includes it (configs/default.yaml)"}});
+  }
 }
 
 config::Source configuration_source(const std::string& path, const std::vector<std::string>& sets) {

@@ -19,9 +19,9 @@ namespace towsim::cli {
 
 int preview_command(const std::string& config, const std::vector<std::string>& sets, const std::string& csv,
                     const std::string& png) {
-  const Model m = config::load_model(configuration_source(config, sets));
+  const Model m = load_configuration(config, configuration_source(config, sets));
   if (m.top.type != CableEnd::Type::vehicle || m.top.vehicle.guidance.mode != Guidance::Mode::waypoints)
-    throw std::runtime_error(config + ": no waypoints to preview (vehicle.guidance.mode is not waypoints, figure8 or preview)");
+    throw UsageError(config + ": no waypoints to preview (vehicle.guidance.mode is not waypoints, figure8 or preview)");
   const Guidance& g = m.top.vehicle.guidance;
   double length = 0.0;
   for (std::size_t i = 1; i < g.waypoints.size(); ++i)
@@ -59,7 +59,10 @@ int preview_command(const std::string& config, const std::vector<std::string>& s
 int summary_command(const std::string& run_h5, bool json) {
   const io::H5File f = io::H5File::open_read(run_h5);
   if (!f.exists("/summary"))
-    throw std::runtime_error(run_h5 + ": not a run file with a summary (written by towsim run of this version)");
+    throw std::runtime_error(run_h5 + ": not a run file with a summary (written by towsim run of this version)" +
+                             (f.has_attr("/", "study") ? std::string("; it is a study file: 'towsim table ") + run_h5 +
+                                                             "' prints its cases' values"
+                                                       : std::string()));
   const std::string status = f.attr_string("/", "status");
   std::vector<std::pair<Quantity, double>> q;
   for (const Quantity& s : summary_quantities())

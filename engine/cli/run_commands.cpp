@@ -127,7 +127,7 @@ int check_command(const RunArgs& a) {
     case DefinitionKind::configuration:
     case DefinitionKind::unknown: break;
   }
-  const Model model = config::load_model(a.sets.empty() ? source : source.with_overrides(a.sets));
+  const Model model = load_configuration(a.config, a.sets.empty() ? source : source.with_overrides(a.sets));
   config::RunEstimate est = config::estimate_run(model);
   if (!a.allow_large) config::check_run_limits(est, {}, a.config);
   // An unstable trim holds esdirk3's steps (run/stability.hpp): the estimate counts them, and the user
@@ -166,7 +166,7 @@ int check_command(const RunArgs& a) {
 }
 
 int trim_command(const RunArgs& a) {
-  const Model model = config::load_model(configuration_source(a.config, a.sets));
+  const Model model = load_configuration(a.config, configuration_source(a.config, a.sets));
   const SteadyState s = trim(model);
   if (a.json) print_trim_json(model, s);
   else print_trim(model, s);
@@ -176,7 +176,7 @@ int trim_command(const RunArgs& a) {
 int run_command(const RunArgs& a) {
   if (a.out_given) check_output(a.out, "-o");
   if (a.out_given) check_not_input(a.out, "-o", {a.config});
-  const Model model = config::load_model(configuration_source(a.config, a.sets));
+  const Model model = load_configuration(a.config, configuration_source(a.config, a.sets));
   if (!a.allow_large) config::check_run_limits(config::estimate_run(model), {}, a.config);
   // The default output is results/STEM-run.h5, not results/STEM.h5, which is also the name of a study's file
   // (configs/default.yaml and studies/default.yaml both wrote results/default.h5, each over the other).

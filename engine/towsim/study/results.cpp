@@ -29,7 +29,8 @@ void require_study_file(const std::string& path, const std::string& command) {
   if (f.has_attr("/", "study") && f.exists("/results/status")) return;
   if (f.exists("/history") || f.has_attr("/", "model"))
     throw std::runtime_error(path + " is a run file (towsim run), not a study file: 'towsim " + command +
-                             "' reads the output of 'towsim study'; for a run use 'towsim plot " + path + "'");
+                             "' reads the output of 'towsim study'; for a run use 'towsim summary " + path +
+                                 "' (its values) or 'towsim plot " + path + "'");
   throw std::runtime_error(path + " is not a towsim study file (no study attribute and no /results)");
 }
 
