@@ -138,6 +138,24 @@ TEST_CASE("DOPRI5 meets its tolerance on a closed-form ODE", "[integrator]") {
   }
 }
 
+TEST_CASE("DOPRI5's next first stage is f at the projected state, not at the state before its projection", "[integrator]") {
+  // The oscillator with a projection onto the unit circle: after each step the state is moved, and the
+  // last stage (f before the move) may no longer serve as the next step's first.
+  struct Projected : Oscillator {
+    void project(double, Eigen::Ref<Eigen::VectorXd> x) override { x.normalize(); }
+  } sys;
+  Dopri5 dp(2, 1e-3, 1e-3);
+  Eigen::VectorXd x(2), f(2);
+  x << 1.0, 0.0;
+  double t = 0.0, h = 0.5, h_next = h;
+  for (int k = 0; k < 5; ++k) {
+    if (dp.try_step(sys, t, x, h, h_next)) t += h;
+    h = h_next;
+    sys.derivative(t, x, f);
+    CHECK((dp.end_derivative() - f).norm() == 0.0);
+  }
+}
+
 TEST_CASE("with fluid loads off, cable + body energy is conserved at RK4's order", "[oracle][integrator]") {
   // Baumgarte stabilisation is off in this config (it is not conservative), so drift is integration error.
   const double d1 = energy_drift(0.004), d2 = energy_drift(0.002);

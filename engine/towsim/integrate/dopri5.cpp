@@ -54,7 +54,13 @@ bool Dopri5::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, d
     err_prev_ = std::max(err_, 1e-4);
     x = xnew_;
     sys.project(t + h, x);
-    k1_ = k7_;
+    // First same as last: k7 is f at the step's end, unless the projection moved the state off it.
+    if ((x.array() == xnew_.array()).all()) {
+      k1_ = k7_;
+    } else {
+      sys.derivative(t + h, x, k1_);
+      ++sys.evaluations;
+    }
     return true;
   }
   h_next = h * std::max(0.2, kSafety * std::pow(err_, -kAlpha));
