@@ -20,6 +20,8 @@
 #include "towsim/physics/propulsion.hpp"
 #include "towsim/physics/towfish_loads.hpp"
 #include "towsim/physics/rigid_body.hpp"
+#include "towsim/physics/vehicle_loads.hpp"
+#include "towsim/physics/mast.hpp"
 #include "towsim/model/tank_flow.hpp"
 #include "towsim/run/breakpoints.hpp"
 
@@ -447,6 +449,51 @@ TEST_CASE("Kirchhoff: a body with a general added mass and a CG offset conserves
   CHECK(std::abs(0.5 * nb.dot(M * nb) - E0) > 1e-3 * E0);
 }
 
+TEST_CASE("mast: its strip added mass follows its immersion, in sway, roll and yaw", "[vehicle][mast]") {
+  // The strips were integrated once, over the nominal immersion (the depth set point's 2.5 m); the
+  // calibrated RMV trims at 3.42 m, 2.92 m immersed, and heels and heaves in turns.
+  const Model m = load("default.yaml", {});
+  const Vehicle& v = m.top.vehicle;
+  REQUIRE(v.mast_strips);
+  const double per_length = m.env.rho * 3.14159265358979323846 * 0.25 * v.mast.chord * v.mast.chord;
+  for (double depth : {3.0, 3.42, 4.5}) {
+    const double l = std::clamp(depth + v.mast.foot_z, 0.0, v.mast.height);
+    const Mat6 A = mast_added_mass(v.mast, m.env.rho, l);
+    // Midpoint strips of 1 mm: the integrals to 1e-6.
+    Mat6 strips = Mat6::Zero();
+    const int n = static_cast<int>(std::ceil(l / 1e-3));
+    for (int i = 0; i < n; ++i) {
+      const double dz = l / n, z = v.mast.foot_z - (i + 0.5) * dz, ma = per_length * dz;
+      strips(1, 1) += ma;
+      strips(3, 3) += z * z * ma;
+      strips(1, 3) -= z * ma;
+      strips(5, 5) += v.mast.x * v.mast.x * ma;
+      strips(1, 5) += v.mast.x * ma;
+      strips(3, 5) -= v.mast.x * z * ma;
+    }
+    INFO("depth " << depth << " m, immersion " << l << " m");
+    for (auto [i, j] : {std::pair{1, 1}, {3, 3}, {1, 3}, {5, 5}, {1, 5}, {3, 5}}) {
+      CHECK(A(i, j) == Approx(strips(i, j)).epsilon(1e-6));
+      CHECK(A(j, i) == A(i, j));
+    }
+    // The vehicle's loads carry it at the immersion of their state: upright at `depth`, the hull's and
+    // the given roll part plus the mast's.
+    std::vector<double> tanks;
+    for (const BallastTank& t : v.tanks) tanks.push_back(t.initial);
+    const MassProperties mp = vehicle_mass_properties(v, m.env.rho, tanks.data(), v.fuel.initial_fill);
+    const std::vector<double> deflections(v.surfaces.size(), 0.0);
+    Vec6 nu = Vec6::Zero();
+    nu[0] = 5.0;
+    const VehicleLoads loads = vehicle_loads(v, m.env, mp, Eigen::Vector3d(0, 0, depth), Eigen::Matrix3d::Identity(),
+                                             nu, deflections.data(), Vec6::Zero());
+    CHECK(loads.mast.immersion == Approx(l).epsilon(1e-12));
+    CHECK((loads.added_mass - v.added_mass - A).norm() < 1e-9 * A.norm());
+  }
+  // 2.5 m immersed: the 986 kg of sway of configs/vehicles/dolphin-mk2.md.
+  CHECK(mast_added_mass(v.mast, m.env.rho, 2.5)(1, 1) == Approx(986.0).margin(1.0));
+  CHECK(mast_added_mass(v.mast, m.env.rho, 0.0).isZero());
+}
+
 TEST_CASE("fuel: a fuller fuel state changes mass and BG by what the bag contents predict", "[vehicle][mass]") {
   const Model m = alone();
   const Vehicle& v = m.top.vehicle;
@@ -859,7 +906,7 @@ TEST_CASE("fuel: BG and the roll period change with the fuel state as the mass p
     REQUIRE(l > 0.0);
     REQUIRE(l < v.mast.height);
     const double K = g * mp.mass * mp.cg_b.z() - Bm * (v.mast.foot_z - 0.5 * l);
-    const Mat6 M = mp.M_rb + v.added_mass;
+    const Mat6 M = mp.M_rb + v.added_mass + mast_added_mass(v.mast, m.env.rho, l);  // the mast's at this immersion
     const std::array<int, 3> lat = {1, 3, 5};
     Eigen::Matrix3d Ml;
     for (int a = 0; a < 3; ++a)
@@ -883,8 +930,11 @@ TEST_CASE("fuel: BG and the roll period change with the fuel state as the mass p
   const double t_empty = period(0.0, pred_empty), t_full = period(1.0, pred_full);
   INFO("empty: predicted " << pred_empty << " s, simulated " << t_empty << " s; full: predicted " << pred_full
                            << " s, simulated " << t_full << " s");
-  // Full bags hold lighter fuel low down: a higher CG, smaller BG, a longer period.
-  CHECK(pred_full > pred_empty * 1.05);
+  // Full bags hold lighter fuel low down: a higher CG and a smaller BG, and the vehicle floats higher. Empty,
+  // it floats with 4.4 m of its mast under water, whose roll added mass (growing with the cube of the
+  // immersed length: physics/mast.hpp) makes its period the longer one, 4.07 s against 2.56 s. With the
+  // mast's added mass at the nominal immersion (until 2026-12-25) the full vehicle's was the longer one.
+  CHECK(pred_empty > pred_full * 1.05);
   // 0.2 %: the quadratic roll damping and the sway drag shift the damped period at 2 deg by less than
   // 1e-4 (measured 1e-4 and 7e-5), and the 200 Hz zero crossings are interpolated to better than 1e-4 s.
   // The ratio of the two periods (a 14 % change) to 0.05 %.

@@ -191,28 +191,6 @@ void read_tanks(Section& parent, std::vector<BallastTank>& tanks) {
   }
 }
 
-// Mast strips over its nominal immersion (foot to the surface at the depth set point): sway added mass
-// rho pi (c/2)^2 per length at (x, z), coupled to roll by -z and to yaw by x.
-void add_mast_added_mass(const Vehicle& v, double rho, Mat6& M) {
-  const Mast& m = v.mast;
-  if (!m.present) return;
-  const double immersed = std::clamp(v.depth_setpoint + m.foot_z, 0.0, m.height);
-  constexpr int kStrips = 8;
-  for (int i = 0; i < kStrips; ++i) {
-    const double dz = immersed / kStrips, z = m.foot_z - (i + 0.5) * dz;
-    const double ma = rho * kPi * 0.25 * m.chord * m.chord * dz;
-    M(1, 1) += ma;
-    M(1, 5) += m.x * ma;
-    M(5, 1) += m.x * ma;
-    M(1, 3) -= z * ma;
-    M(3, 1) -= z * ma;
-    M(3, 3) += z * z * ma;
-    M(5, 5) += m.x * m.x * ma;
-    M(3, 5) -= m.x * z * ma;
-    M(5, 3) -= m.x * z * ma;
-  }
-}
-
 // Every channel with a loop must move the vehicle the way the loop assumes (positive roll moment, nose-up
 // moment, downforce, starboard yaw moment per positive command), checked at 1 m/s ahead.
 void check_allocation(Section& s, const Vehicle& v, double rho) {
@@ -277,7 +255,7 @@ void read_vehicle(Section s, Vehicle& v, const Environment& env) {
   Section am = s.sub("added_mass");
   if (am.boolean("from_strips", false)) {
     v.added_mass = hull_added_mass(v.hull, env.rho, v.hull_volume);
-    add_mast_added_mass(v, env.rho, v.added_mass);
+    v.mast_strips = true;  // the mast's strips at the immersion of each evaluation, not at the nominal one
     v.added_mass(3, 3) += am.number("roll_kg_m2", Limits::non_negative());
     am.finish();
   } else {

@@ -99,7 +99,7 @@ void vehicle_eval(const Model& m, const Vehicle& v, const BodySlots& slots, doub
   const VehicleLoads loads = vehicle_loads(v, m.env, out.mass, p.r_o, p.R, p.nu, out.deflection.data(), thrust);
   out.mast = loads.mast;
   es.M = out.mass.M_rb;
-  if (m.env.fluid_loads) es.M += v.added_mass;
+  if (m.env.fluid_loads) es.M += loads.added_mass;
   es.M *= v.inertia_scale;
   es.tau = loads.tau;
 }

@@ -120,6 +120,9 @@ struct Vehicle {
   Eigen::Matrix3d fixed_inertia_cg = Eigen::Matrix3d::Zero();  ///< about its own CG [kg m^2]
   double hull_volume = 0.0;                               ///< displaced by the hull (mast apart) [m^3]
   Eigen::Matrix<double, 6, 6> added_mass = Eigen::Matrix<double, 6, 6>::Zero();  ///< general, symmetric
+  /// The mast's strip added mass is taken at each evaluation's immersion (physics/mast.hpp) on top of
+  /// `added_mass` (added_mass.from_strips); false: `added_mass` is the whole, as given.
+  bool mast_strips = false;
   Eigen::Vector3d tow_point_b = Eigen::Vector3d::Zero();  ///< [m]
   Hull hull;
   Mast mast;

@@ -11,6 +11,23 @@ double mast_top_depth(const Mast& mast, const Eigen::Vector3d& r_o, const Eigen:
   return (r_o + R_nb * Eigen::Vector3d(mast.x, 0.0, mast.foot_z - mast.height)).z();
 }
 
+Mat6 mast_added_mass(const Mast& m, double rho, double immersed) {
+  Mat6 A = Mat6::Zero();
+  if (!m.present || immersed <= 0.0) return A;
+  constexpr double kPi = 3.14159265358979323846;
+  const double per_length = rho * kPi * 0.25 * m.chord * m.chord;
+  // z runs from the foot (foot_z) up to foot_z - l: the integrals of 1, z and z^2 over it.
+  const double l = immersed, z0 = m.foot_z, z1 = m.foot_z - l;
+  const double i0 = l, i1 = 0.5 * (z0 * z0 - z1 * z1), i2 = (z0 * z0 * z0 - z1 * z1 * z1) / 3.0;
+  A(1, 1) = per_length * i0;
+  A(1, 5) = A(5, 1) = per_length * m.x * i0;
+  A(1, 3) = A(3, 1) = -per_length * i1;
+  A(3, 3) = per_length * i2;
+  A(5, 5) = per_length * m.x * m.x * i0;
+  A(3, 5) = A(5, 3) = -per_length * m.x * i1;
+  return A;
+}
+
 MastLoads mast_loads(const Mast& mast, double rho, double g, bool fluid, const Eigen::Vector3d& r_o,
                      const Eigen::Matrix3d& R_nb, const Vec6& nu_r) {
   MastLoads out;

@@ -25,6 +25,11 @@ struct MastLoads {
 /// -infinity without a mast.
 double mast_top_depth(const Mast& mast, const Eigen::Vector3d& r_o, const Eigen::Matrix3d& R_nb);
 
+/// The immersed part's strip added mass, rho pi (c/2)^2 per length in sway on the mast's axis from the foot
+/// up `immersed` metres, coupled to roll by -z and to yaw by x (exact integrals over the length). The
+/// vehicle's mass matrix takes it at each evaluation's immersion (`Vehicle::mast_strips`).
+Mat6 mast_added_mass(const Mast& mast, double rho, double immersed);
+
 /// r_o: origin position NED; nu_r: velocity through the water (body axes).
 MastLoads mast_loads(const Mast& mast, double rho, double g, bool fluid, const Eigen::Vector3d& r_o,
                      const Eigen::Matrix3d& R_nb, const Vec6& nu_r);

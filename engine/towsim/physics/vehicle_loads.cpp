@@ -24,9 +24,11 @@ VehicleLoads vehicle_loads(const Vehicle& v, const Environment& env, const MassP
   tau += out.mast.tau;
   if (!env.fluid_loads) return out;
 
+  out.added_mass = v.added_mass;
+  if (v.mast_strips) out.added_mass += mast_added_mass(v.mast, env.rho, out.mast.immersion);
   const Eigen::Vector3d omega = nu.tail<3>(), vc_b = R_nb.transpose() * env.current_n;
-  tau -= coriolis_times_nu(v.added_mass, nu_r);
-  tau -= v.added_mass.leftCols<3>() * omega.cross(vc_b);
+  tau -= coriolis_times_nu(out.added_mass, nu_r);
+  tau -= out.added_mass.leftCols<3>() * omega.cross(vc_b);
   tau += hull_loads(v.hull, env.rho, nu_r);
 
   // Near-surface wave-making drag, suction toward the surface and its pitch moment.

@@ -19,6 +19,7 @@ namespace towsim {
 struct VehicleLoads {
   Vec6 tau = Vec6::Zero();
   MastLoads mast;
+  Mat6 added_mass = Mat6::Zero();  ///< the vehicle's, its mast's strips at this immersion included (fluid loads on)
 };
 
 /// deflections: one per surface; thrust_tau: from propulsion() (zero with fluid loads off).
