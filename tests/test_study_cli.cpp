@@ -180,6 +180,14 @@ TEST_CASE("failed cases are counted by status and listed, exit 9 when one failed
   const auto row = std::vector<double>(hist.begin() + 3 * static_cast<long>(dims[1]), hist.begin() + 4 * static_cast<long>(dims[1]));
   CHECK(run.read_doubles("/history/tension_top") == row);
   CHECK(run.read_doubles("/history/time") == f.read_doubles("/histories/time"));
+  // An edit of the study file since (a comment) changes nothing: the case comes from the study's recorded text.
+  {
+    std::ofstream more(study, std::ios::app);
+    more << "# a note added after the study ran\n";
+  }
+  const auto again = towsim::test::towsim_cli("case " + (d / "s.h5") + " 3", 30, false);
+  CHECK(again.code == 0);
+  CHECK(again.out == cas.out);
   const auto missing = sh("case " + (d / "s.h5") + " 99");
   CHECK(missing.code == 2);
   CHECK_THAT(missing.out, Catch::Contains("case 99 is not in"));

@@ -69,16 +69,16 @@ double turn_start(const Model& m) {
   return m.tow.kind == TowPointMotion::Kind::turn ? m.tow.turn_start : -1;
 }
 
-// Case `id` of a study file rebuilt into its model (for the turn phase of its plot); nullopt when the study
-// or its base changed since.
+// Case `id` of a study file rebuilt into its model from the study's text as the file records it (for the
+// turn phase of its plot); nullopt when its base changed since.
 std::optional<Model> study_case_model(const std::string& study_h5, long long id) {
   try {
     const io::H5File f = io::H5File::open_read(study_h5);
-    study::StudyDef s = study::load_study(f.attr_string("/", "study_file"));
-    if (s.text != f.read_strings("/study_text").at(0)) return std::nullopt;
+    study::StudyDef s = study::load_study_string(f.read_strings("/study_text").at(0), f.attr_string("/", "study_file"));
     study::add_command_line_set(s, study::command_line_set_of(f));
     const study::CaseTable t = study::expand(s);
     const config::Source base = config::Source::from_file(s.base_path);
+    if (f.has_attr("/", "base_digest") && f.attr_string("/", "base_digest") != study::base_digest(base)) return std::nullopt;
     return study::load_case(base, s, t, static_cast<std::size_t>(id));
   } catch (const std::exception&) {
     return std::nullopt;

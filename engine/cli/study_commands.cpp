@@ -344,12 +344,10 @@ int case_command(const std::string& study_h5, long long id) {
   if (std::find(ids.begin(), ids.end(), id) == ids.end())
     throw UsageError("case " + std::to_string(id) + " is not in " + study_h5 + " (cases " + std::to_string(ids.front()) +
                      " to " + std::to_string(ids.back()) + ")");
-  // The configuration is rebuilt from the study file and its base as they are now: both must be unchanged.
+  // The configuration is rebuilt from the study's text as the file records it (an edit of the study file
+  // since, a comment say, changes nothing) and its base as it is now, which must be unchanged.
   const std::string study_file = f.attr_string("/", "study_file");
-  study::StudyDef s = study::load_study(study_file);
-  if (s.text != f.read_strings("/study_text").at(0))
-    throw std::runtime_error(study_file + " changed since " + study_h5 + " was made: case " + std::to_string(id) +
-                             "'s configuration cannot be rebuilt");
+  study::StudyDef s = study::load_study_string(f.read_strings("/study_text").at(0), study_file);
   study::add_command_line_set(s, study::command_line_set_of(f));
   const config::Source base = config::Source::from_file(s.base_path);
   if (f.has_attr("/", "base_digest") && f.attr_string("/", "base_digest") != study::base_digest(base))
