@@ -253,10 +253,10 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
       // A key varied twice: a tie on a factor's key, or two ties on one key, failed after every case had run
       // (exit 6, "object already exists"); a `set` key that is also a factor silently lost to the factor.
       {"s24.yaml", study_text(kList + "  - {key: tow_point.speed_kn, tie: {to: tow_point.speed_kn}}\n"), 2,
-       "key 'tow_point.speed_kn' appears twice (factors and ties each vary a key of their own)"},
+       "s24.yaml:7: key 'factors.1.key' = 'tow_point.speed_kn': appears twice (factors and ties each vary a key of their own)"},
       {"s25.yaml", study_text(kList + "  - {key: towfish.mass_kg, tie: {to: tow_point.speed_kn, scale: 10}}\n"
                                       "  - {key: towfish.mass_kg, tie: {to: tow_point.speed_kn, scale: 20}}\n"),
-       2, "key 'towfish.mass_kg' appears twice"},
+       2, "key 'factors.2.key' = 'towfish.mass_kg': appears twice"},
       {"s26.yaml", "name: t\nbase: " + kCfg + "\nset: {simulation.duration_s: 10, tow_point.speed_kn: 5}\n" + kList, 2,
        "key 'set.tow_point.speed_kn' = '5': is also a factor of the study: give it in factors or in set, not both"},
       {"s27.yaml", "name: t\nbase: " + std::string(TOWSIM_CONFIG_DIR) + "\n" + kList, 2, "key 'base' = '" +

@@ -98,6 +98,19 @@ TEST_CASE("a misspelt factor key or a bad level stops a study before any case ru
     CHECK_FALSE(fs::exists(d / "b.h5"));
     CHECK_FALSE(fs::exists(d / "b.h5.d"));  // no case ran
   }
+  // A typo in `set` no longer hides a bad factor level, and `samples` on a grid is one problem, not also an
+  // unknown key.
+  const auto both = sh("study " + d.file("b.yaml", "name: b\nbase: " + kCfg + "\nset: {simulation.duraton_s: 4}\n"
+                                                   "design: grid\nfactors:\n  - {key: cable.diameter_m, values: [0.01, -1]}\n") +
+                       " -q -o " + (d / "b.h5"));
+  CHECK(both.code == 2);
+  CHECK_THAT(both.out, Catch::Contains("2 configuration errors") && Catch::Contains("b.yaml:3: key 'simulation.duraton_s'") &&
+                           Catch::Contains("b.yaml:6: key 'cable.diameter_m' = '-1'"));
+  const auto grid_samples =
+      sh("check " + d.file("g.yaml", "name: b\nbase: " + kCfg + "\nsamples: 10\ndesign: grid\nfactors:\n"
+                                     "  - {key: cable.diameter_m, values: [0.01]}\n"));
+  CHECK(grid_samples.code == 2);
+  CHECK_THAT(grid_samples.out, Catch::Contains("1 configuration error:\n") && Catch::Contains("only sampled designs take samples"));
   // The misspelt key is reported once, not once per level.
   const auto r = sh("study " + d.file("b.yaml", bad[0].body) + " -q -o " + (d / "b.h5"));
   CHECK(r.out.find("unknown key") == r.out.rfind("unknown key"));

@@ -150,7 +150,7 @@ TEST_CASE("bad study files: one error per class, naming file, line and key", "[s
       {"design: grid\nfactors:\n  - {key: a.b, range: {from: 1, to: 2, step: 1, count: 3}}\n", "factors.0.range.step",
        "exactly one of step and count"},
       {"design: grid\nfactors:\n  - {key: a.b, values: [1]}\n  - {key: c.d, tie: {to: x.y}}\n", "factors", "not a design factor"},
-      {"design: grid\nfactors:\n  - {key: a.b, values: [1]}\n  - {key: a.b, values: [2]}\n", "factors", "appears twice"},
+      {"design: grid\nfactors:\n  - {key: a.b, values: [1]}\n  - {key: a.b, values: [2]}\n", "factors.1.key", "appears twice"},
       {"design: grid\nfactors:\n  - {key: a.b, values: [one]}\n", "factors.0.values.0", "must be a number"},
   };
   for (const Bad& b : bad) {

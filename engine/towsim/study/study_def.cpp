@@ -108,10 +108,16 @@ StudyDef parse(const config::Source& src, const std::string& text) {
   const bool sampled = s.design == "monte_carlo" || s.design == "latin_hypercube" || s.design == "sobol" ||
                        s.design == "saltelli";
   s.samples = sampled ? static_cast<std::size_t>(root.integer("samples", 1, 10000000)) : 0;
-  if (!sampled && root.has("samples")) root.problem("samples", "only sampled designs take samples");
+  if (!sampled && root.has("samples")) {
+    (void)root.text("samples");  // read, so that finish() does not call it unknown too
+    root.problem("samples", "only sampled designs take samples");
+  }
   s.seed = static_cast<std::uint64_t>(root.integer("seed", 0, 0, 9007199254740991L));
+  std::set<std::string> varied;  // each key once, as a factor or a tie (two would fight over the same key)
   for (Section f : root.list("factors")) {
     const std::string key = f.text("key");
+    if (!key.empty() && !varied.insert(key).second)  // at the second one's own line
+      f.problem("key", "appears twice (factors and ties each vary a key of their own)");
     // (from the factor's own mapping: the list skips elements that are not mappings, so an index into the
     // file's list could point at a plain value, and yaml-cpp throws on a key lookup in one)
     if (f.line_of("key") > 0) s.key_lines[key] = f.line_of("key");
@@ -135,14 +141,7 @@ StudyDef parse(const config::Source& src, const std::string& text) {
     }
     f.finish();
   }
-  // Each key once: as a factor, a tie or a fixed `set` value (two would fight over the same configuration key).
-  std::set<std::string> varied;
-  std::vector<std::string> keys;
-  for (const Factor& f : s.factors) keys.push_back(f.key);
-  for (const Tie& t : s.ties) keys.push_back(t.key);
-  for (const std::string& k : keys)
-    if (!varied.insert(k).second)
-      root.problem("factors", "key '" + k + "' appears twice (factors and ties each vary a key of their own)");
+  // And not in `set` as well.
   for (const std::string& f : s.fixed)
     if (const std::string key = f.substr(0, f.find('=')); varied.count(key))
       root.sub("set").problem(key, "is also a factor of the study: give it in factors or in set, not both");

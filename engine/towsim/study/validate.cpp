@@ -52,11 +52,11 @@ void validate_study(const StudyDef& s, const CaseTable& t) {
   // The base with the fixed overrides (as case_overrides gives them): every case starts from it.
   std::vector<std::string> fixed = s.fixed;
   fixed.push_back("output.rate_hz=" + exact_number_text(s.output_rate));
-  const std::vector<config::Problem> at_base = own_problems(base, fixed);
-  for (const config::Problem& p : at_base) out.push_back(located(s, p, ""));
-  if (!out.empty()) throw config::ConfigError(out);
-  // Each factor (and tie) at its lowest and highest value, the others at the base.
+  // Then each factor (and tie) at its lowest and highest value, the others at the base: every problem once,
+  // the base's (a typo in `set`) not hiding a factor level's.
   std::set<std::string> seen;
+  for (const config::Problem& p : own_problems(base, fixed))
+    if (seen.insert(p.key + "\n" + p.message).second) out.push_back(located(s, p, ""));
   for (std::size_t c = 0; c < t.keys.size(); ++c) {
     if (t.rows.empty()) break;
     double lo = t.rows[0][c], hi = lo;
