@@ -20,7 +20,7 @@ data[7] = (1.0, 2.0, 1e6, "ok")
 data[12] = (2.0, 2.0, float("nan"), "lost_control")
 data[13] = (2.0, 3.0, float("nan"), "error")
 data[14] = (2.0, 4.0, 104.0, "lost_control", "3 of 9")  # a cell where some cases succeeded
-fig = heatmap.draw(data, "max of tension_top_turn_max over tow_point.speed_kn [N], study envelope",
+fig = heatmap.draw(data, "max of tension_top_turn_max [N] over tow_point.speed_kn, study envelope",
                    "towfish.control.depth_setpoint_m [m]", "cable.length_m [m]", "tension_top_turn_max [N]")
 ax, cbar = fig.axes[0], fig.axes[1]
 assert ax.get_xlabel() == "towfish.control.depth_setpoint_m [m]" and ax.get_ylabel() == "cable.length_m [m]"

@@ -123,6 +123,9 @@ for g in ("/factors", "/results", "/extrema", "/histories"):
 res, hist, ext = ds["/results"], ds["/histories"], ds["/extrema"]
 assert res[DEPTH].attrs["units"] == "m" and res["tension_top_turn_max"].attrs["units"] == "N"
 assert res["tension_top_turn_max"].attrs["long_name"] == "maximum in the turn of cable tension at the tow point"
+# The solver's figures say what they count (they read "steps accepted", "step min" before).
+assert res["steps_accepted"].attrs["long_name"] == "integration steps accepted"
+assert res["step_min"].attrs["long_name"] == "smallest integration step taken"
 assert hist["time"].attrs["units"] == "s" and hist["time"].attrs["standard_name"] == "time"
 assert np.allclose(hist["time"].values, np.arange(0, 12.01, 0.5)), hist["time"].values
 assert hist["tension_top"].dims == ("case", "time")

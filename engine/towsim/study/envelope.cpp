@@ -30,12 +30,13 @@ std::size_t index_of(const std::vector<double>& levels, double v) {
 }  // namespace
 
 std::string Envelope::title() const {
-  std::string t = reduce.empty() ? z : reduce + " of " + z;
+  // The units next to the quantity they belong to, before the factors it is reduced over.
+  std::string t = (reduce.empty() ? z : reduce + " of " + z) + " [" + z_units.units + "]";
   if (!reduced_over.empty()) {
     t += " over";
     for (std::size_t k = 0; k < reduced_over.size(); ++k) t += (k ? ", " : " ") + reduced_over[k];
   }
-  return t + " [" + z_units.units + "], study " + study;
+  return t + ", study " + study;
 }
 
 Envelope envelope(const StudyResults& r, const std::string& x, const std::string& y, const std::string& z,
