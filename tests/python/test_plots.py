@@ -25,7 +25,7 @@ fig = heatmap.draw(data, "max of tension_top_turn_max [N] over tow_point.speed_k
 ax, cbar = fig.axes[0], fig.axes[1]
 assert ax.get_xlabel() == "towfish.control.depth_setpoint_m [m]" and ax.get_ylabel() == "cable.length_m [m]"
 assert cbar.get_ylabel() == "tension_top_turn_max [N]", cbar.get_ylabel()
-assert "study envelope" in ax.get_title() and ax.get_title().startswith("max of tension_top_turn_max over")
+assert "study envelope" in ax.get_title() and ax.get_title().startswith("max of tension_top_turn_max [N] over")
 lo, hi = ax.collections[0].get_clim()
 assert hi < 200, (lo, hi)  # the spike (1e6) is clipped, the other cells span 100..108
 assert "colours clipped" in ax.get_title()
