@@ -186,6 +186,7 @@ int run_command(const RunArgs& a) {
   make_parent(out);
   std::string command = "towsim run " + a.config;
   for (const auto& s : a.sets) command += " --set " + s;
+  if (a.out_given) command += " -o " + a.out;  // (the file's `history` says how it was made, as given)
   // One writer per output, as for studies: a study or another run writing `out` holds it (exit 8).
   const io::OutputLock lock = io::OutputLock::acquire(out, command);
   std::string trim_warning;  // (a set point that a loop with integral action cannot hold in the trim)
