@@ -1,9 +1,9 @@
 # Uncertainty of the 100 m / 250 m Aurora tow through a 250 m turn: faired-cable drag, towfish mass
 # (ballast, entrained water) and depressor lift slope. Summarise with
-#   towsim table results/monte-carlo.h5 --stats --exceed tension_top_turn_max=13500
-# The tow point keeps its speed through the turn, which only slackens the cable: every sample's largest
-# tension from the turn's start on is the level tension there (tension_top_turn_max = tension_top_level in
-# all 200 cases, 2026-12-25), so the exceedance is that of the steady tow's load.
+#   towsim table results/monte-carlo.h5 --stats --exceed tension_top_level=13500
+# The tow point keeps its speed through the turn, which only slackens the cable: from the turn's start on the
+# largest tension is the level tension there (tension_top_turn_max = tension_top_level in all 200 cases,
+# 2026-12-25), so the steady tow's load is the one that can exceed a limit.
 name: monte-carlo
 base: ../configs/prescribed.yaml
 set: {simulation.duration_s: 220, tow_point.turn.start_s: 30}

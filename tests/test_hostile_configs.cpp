@@ -362,7 +362,7 @@ TEST_CASE("hostile configurations: waypoint lists and waypoint files that are no
       {file(unknown), 2, "unknown.csv:1: header column 'speed' is not one of x_m, y_m, turn and t_s"},
       {file(no_y), 2, "noy.csv:1: the header names no y_m column, got 'x_m,turn'"},
       {file(twice), 2, "twice.csv:1: header column 'x_m' is given twice"},
-      {file(trailing), 2, "trailing.csv:1: header column '' is not one of x_m, y_m, turn and t_s"},
+      {file(trailing), 2, "trailing.csv:1: header column 3 is empty (a comma too many?); the columns are x_m, y_m, turn and t_s"},
       {file(row_trailing), 2, "rowtrailing.csv:2: expected x_m,y_m[,turn] numbers, got '100,0,' ('' is not a decimal number)"},
       {file(t_twice), 2, "ttwice.csv:1: header column 't_s' is given twice"},
       {file(hex), 2, "hex.csv:2: expected x_m,y_m[,turn] numbers, got '0x64,0' ('0x64' is not a decimal number)"},

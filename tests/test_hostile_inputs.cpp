@@ -134,6 +134,9 @@ TEST_CASE("hostile files: includes, duplicate keys, sizes, names", "[cli][hostil
       {"deep0.yaml", "include: deep1.yaml\n", 2, "key 'include' = 'deep17.yaml': includes nest deeper than 16 files"},
       {"loop.yaml", "include: selflink.yaml\n", 2, "selflink.yaml': cannot open the configuration file (Too many levels of symbolic links)"},
       {"dotdot.yaml", "include: lnk/../x.yaml\nsimulation: {duration_s: 1}\n", 2, "lnk/../x.yaml:1: key 'scalar' = '1': unknown key"},
+      // A whole configuration whose `simulation` is misspelt is not taken for a part of one: its typo is named.
+      {"simtypo.yaml", "simulaton: {duration_s: 1}\ncable: {length_m: 10}\n", 2,
+       "simtypo.yaml:1: key 'simulaton' = '(mapping)': unknown key (not used by towsim; check its spelling: did you mean 'simulation'?)"},
       {"dup.yaml", "include: " + kCfg + "\ncable: {links: 10}\ncable: {links: 20}\n", 2,
        "dup.yaml:3: key 'cable': duplicate key (first given at line 2)"},
       {"dupdeep.yaml", "include: " + kCfg + "\ntowfish:\n  mass_kg: 500\n  mass_kg: 510\n", 2,

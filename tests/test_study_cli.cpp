@@ -595,7 +595,7 @@ TEST_CASE("towsim run does not replace a study's file, nor a study a run's", "[c
   // A study does not replace a run's file: refused before any case runs, the run's file kept.
   const auto over = sh("study " + d.file("s2.yaml", grid_study()) + " -q --fail-on none -o " + run_out);
   CHECK(over.code == 2);
-  CHECK_THAT(over.out, Catch::Contains("'" + run_out + "' belongs to a run (towsim run of '"));
+  CHECK_THAT(over.out, Catch::Contains("'" + run_out + "' belongs to the file of a run of the model '"));
   CHECK(H5File::open_read(run_out).exists("/summary"));
   CHECK_FALSE(fs::exists(run_out + ".d"));
   // The run's default output is results/STEM-run.h5, apart from the study's results/NAME.h5.

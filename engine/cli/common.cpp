@@ -12,6 +12,7 @@
 
 #include "towsim/io/decimal.hpp"
 #include "towsim/io/h5_file.hpp"
+#include "towsim/io/run_output.hpp"
 #include "towsim/study/results.hpp"
 #include "towsim/study/trials.hpp"
 
@@ -92,25 +93,25 @@ void check_not_input(const std::string& path, const std::string& option, const s
 void refuse_to_replace_other(const std::string& out, bool writer_is_study) {
   std::error_code ec;
   std::string owner;
-  if (fs::is_regular_file(out, ec)) {
-    try {
-      const io::H5File f = io::H5File::open_read(out);
-      if (f.has_attr("/", "study")) {
-        if (!writer_is_study) owner = "the study '" + f.attr_string("/", "study") + "' (towsim study)";
-      } else if (writer_is_study && f.exists("/summary") && f.has_attr("/", "status")) {
-        owner = "a run (towsim run" + (f.has_attr("/", "model") ? " of '" + f.attr_string("/", "model") + "'" : "") + ")";
+  bool folder = false;
+  if (writer_is_study) {
+    if (const std::string run = io::run_file_at(out); !run.empty()) owner = "the file of " + run + " (towsim run)";
+  } else {
+    if (fs::is_regular_file(out, ec)) {
+      try {
+        const io::H5File f = io::H5File::open_read(out);
+        if (f.has_attr("/", "study")) owner = "the study '" + f.attr_string("/", "study") + "' (towsim study)";
+      } catch (const std::exception&) {
+        // (not an HDF5 file of towsim's: replaced, as any output)
       }
-    } catch (const std::exception&) {
-      // (not an HDF5 file of towsim's: replaced, as any output)
     }
+    folder = fs::is_directory(out + ".d", ec);
+    if (owner.empty() && folder) owner = "a study's case folder " + out + ".d (towsim study)";
   }
-  if (!writer_is_study && owner.empty() && fs::is_directory(out + ".d", ec))
-    owner = "a study's case folder " + out + ".d (towsim study)";
   if (owner.empty()) return;
-  const std::string writer = writer_is_study ? "a study" : "a run";
-  throw UsageError("'" + out + "' belongs to " + owner + ": " + writer + " would replace it; give the " +
-                   (writer_is_study ? "study" : "run") + " another output with -o, or remove that file" +
-                   (writer_is_study ? "" : " and its folder") + " first");
+  throw UsageError("'" + out + "' belongs to " + owner + ": " + (writer_is_study ? "a study" : "a run") +
+                   " would replace it; give the " + (writer_is_study ? "study" : "run") +
+                   " another output with -o, or remove that file" + (folder ? " and its folder" : "") + " first");
 }
 
 void remove_quietly(const std::string& path) {

@@ -38,10 +38,13 @@ Model load_configuration(const std::string& path, const config::Source& source) 
     return config::load_model(source);
   } catch (const config::CrossCheckError&) {
     throw;
-  } catch (const config::ConfigError&) {
+  } catch (const config::ConfigError& e) {
     // Without `simulation` (here or in a file included) the file is a part of a configuration: its problems
     // as a whole one (tens of missing keys, its own keys unknown at the top level) are one, named once.
+    // Unless a key of its own is a misspelt `simulation`: then it is a whole one with a typo, listed as such.
     if (!source.root().IsMap() || source.root()["simulation"]) throw;
+    for (const config::Problem& p : e.problems())
+      if (p.message.find("did you mean 'simulation'") != std::string::npos) throw;
     throw config::ConfigError(
         {{path, 0, "simulation", "",
           "required key is missing (a mapping, here or in a file included): the file reads as a part of a "

@@ -30,10 +30,10 @@ assert towsim.__version__ == cli("--version").strip(), (towsim.__version__, cli(
 
 # A run: the same channels, units and values as the run file of `towsim run`, to the bit.
 ds = towsim.run(DEFAULT, set={"simulation.duration_s": 4.0})
-# A study table's float64 factor value reads back where an integer is required ("must be an integer" before).
-assert towsim.run(DEFAULT, set={"simulation.duration_s": 2.0, "cable.links": np.float64(50.0)}).attrs["status"] == "ok"
-# Whole floats (a study table's float64 factor values) read back where an integer is required.
-assert towsim.run(DEFAULT, set={"simulation.duration_s": 2.0, "cable.links": np.float64(50.0)}).attrs["status"] == "ok"
+# A study table's float64 factor value reads back where an integer is required ("must be an integer" before),
+# and is the value used: 40 links, 41 joints in the cable's shape.
+links40 = towsim.run(DEFAULT, set={"simulation.duration_s": 2.0, "cable.links": np.float64(40.0)})
+assert links40.attrs["status"] == "ok" and links40["down"].shape[-1] == 41, links40["down"].shape
 run_h5 = os.path.join(WORK, "pkg-run.h5")
 cli("run", DEFAULT, "--set", "simulation.duration_s=4.0", "-o", run_h5)
 f = towsim.open_run(run_h5)
@@ -150,6 +150,15 @@ try:
     raise AssertionError("no error for set=5")
 except TypeError as e:
     assert "a dict {key: value} or a list" in str(e), e
+# A study does not replace a run's file (towsim study refuses it too); it did, silently.
+run_copy = os.path.join(WORK, "pkg-run-kept.h5")
+shutil.copy(run_h5, run_copy)
+try:
+    towsim.study(study, output=run_copy)
+    raise AssertionError("no error for a study over a run's file")
+except (ValueError, RuntimeError, OSError) as e:
+    assert "is the file of a run of the model" in str(e), e
+assert "history" in towsim.open_run(run_copy)  # still the run's file
 try:
     towsim.study(study, jobs=-1)
     raise AssertionError("no error for jobs=-1")

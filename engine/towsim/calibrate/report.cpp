@@ -120,7 +120,8 @@ double mean_abs_residual(const std::vector<Residual>& r, const std::string& quan
 }
 
 void print_fit(std::ostream& os, const CalibrationDef& def, const FitResult& f) {
-  os << "calibration " << def.name << ": " << def.parameters.size() << " parameters fitted to " << f.cases.size()
+  os << "calibration " << def.name << ": " << def.parameters.size() << " parameters "
+     << (f.fitted ? "fitted to " : "evaluated (not fitted) on ") << f.cases.size()
      << " trials cases (";
   for (std::size_t i = 0; i < f.cases.size(); ++i) os << (i ? ", " : "") << f.cases[i];
   os << "), " << f.after.size() << " residuals; " << f.evaluations << (f.evaluations == 1 ? " evaluation; " : " evaluations; ") << f.stop << "\n";

@@ -72,14 +72,20 @@ void Reader::throw_if_any() const {
   // override's: a key of a section this configuration does not have (a tow point's speed for a configuration
   // with a tow vehicle), not a list of every key that section would need and what their absence upsets.
   const std::string missing = "required key is missing";
-  std::map<std::string, std::string> lacking;  // the made mapping -> its missing keys
+  std::map<std::string, std::string> lacking;  // the made mapping -> its missing keys (direct ones first)
+  std::map<std::string, std::vector<std::string>> nested;
   for (const Problem& p : problems_) {
     const std::string section = source_.made_by_override(p.key).first;
     if (section.empty() || p.message.compare(0, missing.size(), missing) != 0) continue;
     const std::string leaf = p.key.size() > section.size() ? p.key.substr(section.size() + 1) : section;
     std::string& list = lacking[section];
     if (leaf.find('.') == std::string::npos) list += (list.empty() ? "" : ", ") + leaf;
+    else nested[section].push_back(leaf);
   }
+  // A made mapping whose direct keys are all there (the override made them) lacks keys further down.
+  for (auto& [section, list] : lacking)
+    if (list.empty())
+      for (std::size_t k = 0; k < nested[section].size() && k < 8; ++k) list += (k ? ", " : "") + nested[section][k];
   std::vector<Problem> out;
   std::set<std::string> told;
   for (const Problem& p : problems_) {

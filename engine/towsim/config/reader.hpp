@@ -83,6 +83,8 @@ class Section {
   void problem(const std::string& key, const std::string& message);
   // Records a set point at this key that no physical state can reach (ConfigError::infeasible).
   void infeasible(const std::string& key, const std::string& message);
+  // Marks `key` as read without reading it (a key whose presence alone is the problem).
+  void read_past(const std::string& key) { used_.insert(key); }
   // Records every key of this mapping that was never read. Call once all keys are read.
   void finish();
 

@@ -54,7 +54,9 @@ bool Dopri5::try_step(OdeSystem& sys, double t, Eigen::Ref<Eigen::VectorXd> x, d
     err_prev_ = std::max(err_, 1e-4);
     x = xnew_;
     sys.project(t + h, x);
-    // First same as last: k7 is f at the step's end, unless the projection moved the state off it.
+    // First same as last: k7 is f at the step's end, unless the projection moved the state off it. With a
+    // cable or a body it nearly always does (links rescaled, quaternions normalised), so such runs take 7
+    // evaluations a step, not 6: the price of starting each step from f at the state it starts from.
     if ((x.array() == xnew_.array()).all()) {
       k1_ = k7_;
     } else {

@@ -1,12 +1,25 @@
 #include "towsim/io/run_output.hpp"
 
 #include <ctime>
+#include <filesystem>
 
 #include "towsim/io/cf.hpp"
 #include "towsim/io/h5_file.hpp"
 #include "towsim/run/summary.hpp"
 
 namespace towsim::io {
+
+std::string run_file_at(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return "";
+  try {
+    const H5File f = H5File::open_read(path);
+    if (f.has_attr("/", "study") || !f.exists("/summary") || !f.has_attr("/", "status")) return "";
+    return "a run of the model '" + (f.has_attr("/", "model") ? f.attr_string("/", "model") : std::string("?")) + "'";
+  } catch (const std::exception&) {
+    return "";  // (not an HDF5 file of towsim's)
+  }
+}
 
 std::string utc_now() {
   const std::time_t now = std::time(nullptr);

@@ -24,6 +24,10 @@ namespace towsim::io {
 void write_run(const std::string& path, const Model& model, const RunResult& result,
                const std::string& command = "towsim run");
 
+/// What a run file (write_run) at `path` holds, "a run of the model 'NAME'", or "" when `path` is no run
+/// file (missing, another file, a study's): a study or merge refuses to replace one.
+std::string run_file_at(const std::string& path);
+
 /// "YYYY-MM-DDTHH:MM:SSZ" now.
 std::string utc_now();
 

@@ -238,6 +238,9 @@ std::vector<Waypoint> read_waypoints_csv(const std::string& path) {
                    : name == "turn" ? &col_turn
                    : name == "t_s"  ? &col_t
                                     : nullptr;
+        if (name.empty())
+          throw std::runtime_error(where(l.number) + "header column " + std::to_string(i + 1) +
+                                   " is empty (a comma too many?); the columns are x_m, y_m, turn and t_s");
         if (col == nullptr || *col >= 0)
           throw std::runtime_error(where(l.number) + "header column '" + name + "' " +
                                    (col ? "is given twice" : "is not one of x_m, y_m, turn and t_s"));

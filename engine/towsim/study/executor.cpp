@@ -434,6 +434,9 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
   // would be replaced by the study file.
   if (const std::string problem = io::output_file_problem(o.output); !problem.empty())
     throw io::WriteError("study output: " + problem);
+  if (const std::string run = io::run_file_at(o.output); !run.empty())  // (towsim.study, towsim-mpi, uncertainty)
+    throw std::runtime_error("study output: '" + o.output + "' is the file of " + run +
+                             " (towsim run): a study would replace it; give the study another output");
   // One writer per output: a second process fails here, before it touches anything.
   const io::OutputLock lock = io::OutputLock::acquire(o.output, o.command.empty() ? "towsim study " + s.file : o.command);
   prepare_case_dir(dir, o.resume);
@@ -554,6 +557,9 @@ ExecReport run_study(const StudyDef& s, const ExecOptions& o) {
 
 void merge_shards(const std::vector<std::string>& shard_outputs, const std::string& output) {
   if (shard_outputs.empty()) throw std::runtime_error("merge: no shard files given");
+  if (const std::string run = io::run_file_at(output); !run.empty())
+    throw std::runtime_error("merge: '" + output + "' is the file of " + run +
+                             " (towsim run): the merged study would replace it; give it another output");
   std::vector<std::string> dirs;
   std::string text, study_file;
   std::vector<std::string> sets;

@@ -109,7 +109,7 @@ StudyDef parse(const config::Source& src, const std::string& text) {
                        s.design == "saltelli";
   s.samples = sampled ? static_cast<std::size_t>(root.integer("samples", 1, 10000000)) : 0;
   if (!sampled && root.has("samples")) {
-    (void)root.text("samples");  // read, so that finish() does not call it unknown too
+    root.read_past("samples");  // so that finish() does not call it unknown too
     root.problem("samples", "only sampled designs take samples");
   }
   s.seed = static_cast<std::uint64_t>(root.integer("seed", 0, 0, 9007199254740991L));

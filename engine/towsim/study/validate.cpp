@@ -52,11 +52,19 @@ void validate_study(const StudyDef& s, const CaseTable& t) {
   // The base with the fixed overrides (as case_overrides gives them): every case starts from it.
   std::vector<std::string> fixed = s.fixed;
   fixed.push_back("output.rate_hz=" + exact_number_text(s.output_rate));
-  // Then each factor (and tie) at its lowest and highest value, the others at the base: every problem once,
-  // the base's (a typo in `set`) not hiding a factor level's.
+  // The first case (every factor at its first level: a factor may complete a section that `set` begins),
+  // then each factor (and tie) at its lowest and highest value, the others at the first case's: every problem
+  // once, the base's (a typo in `set`) not hiding a factor level's.
+  std::vector<std::string> first = fixed;
+  for (std::size_t c = 0; c < t.keys.size() && !t.rows.empty(); ++c)
+    first.push_back(t.keys[c] + "=" + exact_number_text(t.rows[0][c]));
   std::set<std::string> seen;
-  for (const config::Problem& p : own_problems(base, fixed))
-    if (seen.insert(p.key + "\n" + p.message).second) out.push_back(located(s, p, ""));
+  for (const config::Problem& p : own_problems(base, first)) {
+    std::string what;  // a problem of a factor's own key is that factor's, at its first level
+    for (std::size_t c = 0; c < t.keys.size() && !t.rows.empty(); ++c)
+      if (p.key == t.keys[c]) what = "factor '" + t.keys[c] + "' at " + exact_number_text(t.rows[0][c]);
+    if (seen.insert(p.key + "\n" + p.message).second) out.push_back(located(s, p, what));
+  }
   for (std::size_t c = 0; c < t.keys.size(); ++c) {
     if (t.rows.empty()) break;
     double lo = t.rows[0][c], hi = lo;
@@ -65,7 +73,7 @@ void validate_study(const StudyDef& s, const CaseTable& t) {
       hi = std::max(hi, row[c]);
     }
     for (double level : {lo, hi}) {
-      std::vector<std::string> o = fixed;
+      std::vector<std::string> o = first;
       o.push_back(t.keys[c] + "=" + exact_number_text(level));
       for (const config::Problem& p : own_problems(base, o))  // (a misspelt key once, not once per level)
         if (seen.insert(p.key + "\n" + p.message).second)
