@@ -154,6 +154,20 @@ TEST_CASE("DOPRI5's next first stage is f at the projected state, not at the sta
     sys.derivative(t, x, f);
     CHECK((dp.end_derivative() - f).norm() == 0.0);
   }
+  // Without a projection the last stage is reused as it is: also f at the step's end, exactly.
+  Oscillator plain;
+  Dopri5 dq(2, 1e-3, 1e-3);
+  x << 1.0, 0.0;
+  t = 0.0;
+  h = 0.5;
+  const long before = plain.evaluations;
+  for (int k = 0; k < 5; ++k) {
+    if (dq.try_step(plain, t, x, h, h_next)) t += h;
+    h = h_next;
+    plain.derivative(t, x, f);
+    CHECK((dq.end_derivative() - f).norm() == 0.0);
+  }
+  CHECK(plain.evaluations - before == 1 + 5 * 6);  // one first stage, then six a step: first same as last
 }
 
 TEST_CASE("with fluid loads off, cable + body energy is conserved at RK4's order", "[oracle][integrator]") {

@@ -489,6 +489,25 @@ TEST_CASE("mast: its strip added mass follows its immersion, in sway, roll and y
     CHECK(loads.mast.immersion == Approx(l).epsilon(1e-12));
     CHECK((loads.added_mass - v.added_mass - A).norm() < 1e-9 * A.norm());
   }
+  // Heeled 20 deg at 3.42 m: the immersed length along the tilted mast, d_foot / cos(heel), and the added
+  // mass over it.
+  {
+    std::vector<double> tanks;
+    for (const BallastTank& t : v.tanks) tanks.push_back(t.initial);
+    const MassProperties mp = vehicle_mass_properties(v, m.env.rho, tanks.data(), v.fuel.initial_fill);
+    const std::vector<double> deflections(v.surfaces.size(), 0.0);
+    const double heel = 20.0 * 3.14159265358979323846 / 180.0;
+    const Eigen::Matrix3d R = Eigen::AngleAxisd(heel, Eigen::Vector3d::UnitX()).toRotationMatrix();
+    Vec6 nu = Vec6::Zero();
+    nu[0] = 5.0;
+    const VehicleLoads loads =
+        vehicle_loads(v, m.env, mp, Eigen::Vector3d(0, 0, 3.42), R, nu, deflections.data(), Vec6::Zero());
+    const double foot_depth = 3.42 + v.mast.foot_z * std::cos(heel);  // the foot at (x, 0, foot_z), heeled
+    const double l = std::min(foot_depth / std::cos(heel), v.mast.height);
+    CHECK(loads.mast.immersion == Approx(l).epsilon(1e-12));
+    CHECK((loads.added_mass - v.added_mass - mast_added_mass(v.mast, m.env.rho, l)).norm() < 1e-9 * loads.added_mass.norm());
+    CHECK(l > 3.42 + v.mast.foot_z);  // heeled, more of the mast is under water than upright
+  }
   // 2.5 m immersed: the 986 kg of sway of configs/vehicles/dolphin-mk2.md.
   CHECK(mast_added_mass(v.mast, m.env.rho, 2.5)(1, 1) == Approx(986.0).margin(1.0));
   CHECK(mast_added_mass(v.mast, m.env.rho, 0.0).isZero());
