@@ -603,6 +603,20 @@ TEST_CASE("towsim run does not replace a study's file, nor a study a run's", "[c
   CHECK_THAT(help.out, Catch::Contains("results/STEM-run.h5"));
 }
 
+TEST_CASE("a study whose turn begins after its runs end is warned of by check, and its ok cases say so", "[cli][study]") {
+  TempDir d("late-turn");
+  // prescribed.yaml turns at 60 s; these runs end at 3 s.
+  const std::string study = d.file("l.yaml", "name: l\nbase: " + kCfg + "\nset: {simulation.duration_s: 3}\n"
+                                             "design: list\nfactors:\n  - {key: tow_point.speed_kn, values: [9, 10]}\n");
+  const auto check = sh("check " + study);
+  CHECK(check.code == 0);
+  CHECK_THAT(check.out, Catch::Contains("warning: in 2 of 2 cases the turn begins at or after the run's end"));
+  REQUIRE(sh("study " + study + " -q -o " + (d / "l.h5")).code == 0);
+  const auto reasons = H5File::open_read(d / "l.h5").read_strings("/results/reason");
+  REQUIRE(reasons.size() == 2);
+  for (const std::string& r : reasons) CHECK_THAT(r, Catch::StartsWith("warning: the turn begins at 60 s (tow_point.turn.start_s)"));
+}
+
 TEST_CASE("a case whose trim leaves a set point unreached ends ok with the trim's warning as its reason", "[cli][study]") {
   // The envelope's case 597: 80 m on 100 m of cable at 7.5 kn needs 14.9 deg of Aurora's 15 deg wing, in
   // its depth integral's rounded corner; the towfish flies at 79.69 m, and the case read `ok` with no reason.

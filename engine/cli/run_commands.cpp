@@ -98,27 +98,6 @@ void print_trim(const Model& model, const SteadyState& s) {
 
 }  // namespace
 
-namespace {
-
-// A configured turn that begins at or after the run's end: the run flies straight, and every turn value of
-// its summary is NaN with no word why ("" when the turn is inside the run, or there is none).
-std::string turn_after_end(const Model& m) {
-  double start = -1.0;
-  std::string key;
-  if (m.top.type == CableEnd::Type::vehicle && m.top.vehicle.guidance.turn) {
-    start = m.top.vehicle.guidance.turn_start;
-    key = "vehicle.guidance.turn.start_s";
-  } else if (m.top.type == CableEnd::Type::prescribed && m.tow.kind == TowPointMotion::Kind::turn) {
-    start = m.tow.turn_start;
-    key = "tow_point.turn.start_s";
-  }
-  if (start < m.sim.duration) return "";
-  return "the turn begins at " + number_text(start) + " s (" + key + "), not before the run's end at " +
-         number_text(m.sim.duration) + " s (simulation.duration_s): the run flies straight and has no turn values";
-}
-
-}  // namespace
-
 int check_command(const RunArgs& a) {
   const config::Source source = config::Source::from_file(a.config);
   switch (definition_kind(source.root())) {

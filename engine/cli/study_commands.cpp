@@ -20,6 +20,7 @@
 #include "towsim/study/executor.hpp"
 #include "towsim/study/failures.hpp"
 #include "towsim/study/results.hpp"
+#include "towsim/run/summary.hpp"
 #include "towsim/study/validate.hpp"
 #include "towsim/trim/at_rest.hpp"
 
@@ -137,10 +138,11 @@ int check_cases(const std::string& file, const ExpandedStudy& s, const config::S
   const study::StudyEstimate est = study::estimate_study(s.def, t, 1, 1);
   if (!allow_large) study::check_study_limits(est, {}, 0);
   warn_calibrated_keys(file, s.def, base);
-  std::vector<std::string> errors, infeasible, sinking;
+  std::vector<std::string> errors, infeasible, sinking, late;
   for (std::size_t r = 0; r < t.rows.size(); ++r) {
     try {
       const Model m = study::load_case(base, s.def, t, r);
+      if (const std::string w = turn_after_end(m); !w.empty()) late.push_back("case " + std::to_string(t.case_id[r]) + ": " + w);
       if (m.top.type == CableEnd::Type::vehicle) {
         const std::string shortfall = at_rest_report(m).shortfall();
         if (!shortfall.empty()) sinking.push_back("case " + std::to_string(t.case_id[r]) + ": " + shortfall);
@@ -169,6 +171,11 @@ int check_cases(const std::string& file, const ExpandedStudy& s, const config::S
               << " speed may still hold it up; `towsim check` on a case's configuration, from `towsim case`, says"
               << " more):\n";
     print_some(sinking);
+  }
+  if (!late.empty()) {
+    std::cerr << file << ": warning: in " << late.size() << " of " << t.rows.size()
+              << " cases the turn begins at or after the run's end (their turn values will be NaN):\n";
+    print_some(late);
   }
   if (!errors.empty()) {
     std::cerr << file << ": " << errors.size() << " of " << t.rows.size()

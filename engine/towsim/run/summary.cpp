@@ -3,6 +3,8 @@
 #include <cmath>
 #include <limits>
 
+#include "towsim/model/number_text.hpp"
+
 namespace towsim {
 
 const std::vector<Quantity>& summary_quantities() {
@@ -31,6 +33,21 @@ const std::vector<Quantity>& summary_channels() {
                                           {"rmv_power", "W"},   {"rmv_power_limited", "1"}, {"phase", "1"},
                                           {"tension_link_min", "N"}};
   return c;
+}
+
+std::string turn_after_end(const Model& m) {
+  double start = -1.0;
+  std::string key;
+  if (m.top.type == CableEnd::Type::vehicle && m.top.vehicle.guidance.turn) {
+    start = m.top.vehicle.guidance.turn_start;
+    key = "vehicle.guidance.turn.start_s";
+  } else if (m.top.type == CableEnd::Type::prescribed && m.tow.kind == TowPointMotion::Kind::turn) {
+    start = m.tow.turn_start;
+    key = "tow_point.turn.start_s";
+  }
+  if (start < m.sim.duration) return "";
+  return "the turn begins at " + exact_number_text(start) + " s (" + key + "), not before the run's end at " +
+         exact_number_text(m.sim.duration) + " s (simulation.duration_s): the run flies straight and has no turn values";
 }
 
 CaseSummary summarize(const Model& m, const RunResult& r) {

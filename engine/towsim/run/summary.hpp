@@ -34,4 +34,8 @@ struct CaseSummary {
 
 CaseSummary summarize(const Model& model, const RunResult& run);
 
+/// A configured turn (the one-turn manoeuvre, the prescribed tow point's) that begins at or after the run's
+/// end: the run flies straight and every turn value is NaN. The warning, naming the keys, or "".
+std::string turn_after_end(const Model& model);
+
 }  // namespace towsim

@@ -122,6 +122,8 @@ CaseOutcome run_case(const config::Source& base, const std::string& digest, cons
     // A case that ran ok from a trim whose loop could not reach its set point (a towfish short of its depth,
     // its wing's integral at its limit) says so in its reason: the status alone would read as asked for.
     if (out.summary.status == "ok" && !trim_warning.empty()) out.summary.reason = "trim warning: " + trim_warning;
+    if (const std::string late = turn_after_end(model); out.summary.status == "ok" && !late.empty())
+      out.summary.reason += (out.summary.reason.empty() ? "" : "; ") + ("warning: " + late);
   } catch (const config::ConfigError& e) {
     out.summary.status = e.infeasible() ? "infeasible" : "error";
     for (const config::Problem& p : e.problems()) out.summary.reason += (out.summary.reason.empty() ? "" : "; ") + p.str();
