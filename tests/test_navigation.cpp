@@ -30,6 +30,14 @@ RunResult fly(const Model& m) {
   return r;
 }
 
+// A summary quantity by name (a test failure for a name the summary does not have).
+double summary_value(const CaseSummary& s, const std::string& name) {
+  for (std::size_t q = 0; q < summary_quantities().size(); ++q)
+    if (summary_quantities()[q].name == name) return s.values[q];
+  FAIL("no quantity " << name);
+  return 0.0;
+}
+
 // Least-squares circle (Kasa) through the RMV's track over the samples where keep(i) holds: diameter [m].
 template <class Keep>
 double track_diameter(const RunResult& r, Keep keep) {
@@ -244,12 +252,7 @@ TEST_CASE("per-phase summary equals a hand computation on a synthetic history", 
     h.columns[4].push_back(i == 40 ? -0.3 : 0.01 * (i % 3));
   }
   const CaseSummary s = summarize(m, r);
-  auto value = [&](const std::string& name) {
-    for (std::size_t q = 0; q < summary_quantities().size(); ++q)
-      if (summary_quantities()[q].name == name) return s.values[q];
-    FAIL("no quantity " << name);
-    return 0.0;
-  };
+  auto value = [&](const std::string& name) { return summary_value(s, name); };
   // Level: the mean over the 10 s window before the first turn sample (t = 30): samples 20..29.
   double level_tension = 0, level_depth = 0;
   for (int i = 20; i < 30; ++i) {
@@ -269,11 +272,7 @@ TEST_CASE("per-phase summary equals a hand computation on a synthetic history", 
   // run's extremes are the channels' extrema).
   for (auto& c : h.columns[1]) c = 0.0;
   const CaseSummary straight = summarize(m, r);
-  const auto of = [](const CaseSummary& cs, const std::string& name) {
-    for (std::size_t q = 0; q < summary_quantities().size(); ++q)
-      if (summary_quantities()[q].name == name) return cs.values[q];
-    return -1.0;
-  };
+  const auto of = summary_value;
   CHECK(of(straight, "tension_top_level") == Approx(1000.0 + 64.0));  // samples 59..69 (t >= 69 - 10)
   for (const char* q : {"tension_top_turn_min", "tension_top_turn_max", "depth_turn_max", "roll_turn_max_abs"}) {
     INFO(q);
@@ -292,15 +291,8 @@ TEST_CASE("the turn values cover the tow's overshoot after the turn: the default
   // depth overshoot 60 s after (101.25 m) were level flight again: tension_top_turn_max read the level
   // tension at the turn's start. From the turn's start on, the largest values are these overshoots.
   const Model m = load("default.yaml", {});
-  const RunResult r = fly(m);
-  REQUIRE(r.status.code == RunStatus::Code::ok);
+  const RunResult r = fly(m);  // (ok, or it fails here)
   const CaseSummary s = summarize(m, r);
-  auto value = [&](const std::string& name) {
-    for (std::size_t q = 0; q < summary_quantities().size(); ++q)
-      if (summary_quantities()[q].name == name) return s.values[q];
-    FAIL("no quantity " << name);
-    return 0.0;
-  };
   const auto &t = channel(r, "time"), &ph = channel(r, "phase");
   std::size_t first = 0;
   while (first < t.size() && ph[first] != 1.0) ++first;
@@ -309,7 +301,7 @@ TEST_CASE("the turn values cover the tow's overshoot after the turn: the default
     const auto& v = channel(r, c);
     const auto peak = std::max_element(v.begin() + static_cast<long>(first), v.end());
     INFO(c << " peaks at t = " << t[static_cast<std::size_t>(peak - v.begin())] << " s");
-    CHECK(value(std::string(c) + "_turn_max") == *peak);
+    CHECK(summary_value(s, std::string(c) + "_turn_max") == *peak);
     CHECK(*peak > v[first]);  // an overshoot beyond the value at the turn's start, not the level value
   }
 }

@@ -101,6 +101,10 @@ TEST_CASE("a turn that begins after the run's end is warned of by towsim check a
   const auto check = sh("check " + kCfg + " --set tow_point.turn.start_s=300");
   CHECK(check.code == 0);
   CHECK_THAT(check.out, Catch::Contains("warning: the turn begins at 300 s (tow_point.turn.start_s)"));
+  // A run that failed before its end says why, not that it would not have turned either.
+  const auto failed = sh("run " + coupled + " --set simulation.duration_s=60 --set vehicle.fuel.fill=5e-4 -o " + (d / "f.h5"));
+  CHECK(failed.code == 3);
+  CHECK_THAT(failed.out, Catch::Contains("out of fuel") && !Catch::Contains("the turn begins"));
   // A turn inside the run: no such warning.
   CHECK_THAT(sh("check " + kCfg).out, !Catch::Contains("the turn begins"));
 }

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "common.hpp"
 #include "towsim/config/load_model.hpp"
+#include "towsim/run/summary.hpp"
 #include "towsim/config/source.hpp"
 #include "towsim/io/h5_file.hpp"
 #include "towsim/study/trials.hpp"
@@ -61,12 +62,6 @@ void envelope_png(const study::Envelope& e, const std::string& png) {
     throw;
   }
   remove_quietly(csv);
-}
-
-// The start of the turn of a configuration (s), or -1 for a straight tow.
-double turn_start(const Model& m) {
-  if (m.top.type == CableEnd::Type::vehicle) return m.top.vehicle.guidance.turn ? m.top.vehicle.guidance.turn_start : -1;
-  return m.tow.kind == TowPointMotion::Kind::turn ? m.tow.turn_start : -1;
 }
 
 // Case `id` of a study file rebuilt into its model from the study's text as the file records it (for the
@@ -171,7 +166,7 @@ int plot_command(const PlotArgs& a) {
                          std::to_string(ids.front()) + " to " + std::to_string(ids.back()) + ")");
       args.insert(args.end(), {"--case", std::to_string(a.case_id)});
       if (const int k = trials_case_of(a.file, a.case_id); k > 0) args.insert(args.end(), {"--trials-case", std::to_string(k)});
-      if (const auto m = study_case_model(a.file, a.case_id)) args.insert(args.end(), {"--turn-start", json_number(turn_start(*m))});
+      if (const auto m = study_case_model(a.file, a.case_id)) args.insert(args.end(), {"--turn-start", json_number(configured_turn_start(*m))});
     }
     if (!a.times.empty()) throw UsageError("--times picks cable shapes of a run file; a study file keeps none");
   } else {
@@ -185,7 +180,7 @@ int plot_command(const PlotArgs& a) {
                            a.file + " (" + json_number(shape_t.front()) + " to " + json_number(shape_t.back()) + " s)");
     }
     const Model m = config::load_model(config::Source::from_string(f.read_strings("/config").at(0), a.file), false);
-    args.insert(args.end(), {"--turn-start", json_number(turn_start(m))});
+    args.insert(args.end(), {"--turn-start", json_number(configured_turn_start(m))});
     for (double t : a.times) args.insert(args.end(), {"--time", json_number(t)});
   }
   if (!run_python(postprocess_script("plot.py"), args))

@@ -202,7 +202,8 @@ int run_command(const RunArgs& a) {
     std::cout << "warning: the cable went into compression (smallest link tension " << number_text(sum.extrema[4 * k])
               << " N at t = " << number_text(sum.extrema[4 * k + 1]) << " s): a real cable goes slack there, which the rigid links do not model\n";
   if (!trim_warning.empty()) std::cout << "warning: the trim it started from misses a set point: " << trim_warning << "\n";
-  if (const std::string late = turn_after_end(model); !late.empty()) std::cout << "warning: " << late << "\n";
+  // (a run that failed before the end says why; that it would not have turned either is noise then)
+  if (const std::string late = turn_after_end(model); ok && !late.empty()) std::cout << "warning: " << late << "\n";
   std::cout << "wrote " << out << "\n";
   return r.status.code == RunStatus::Code::ok ? kOk : kDiverged;
 }

@@ -35,17 +35,15 @@ const std::vector<Quantity>& summary_channels() {
   return c;
 }
 
+double configured_turn_start(const Model& m) {
+  if (m.top.type == CableEnd::Type::vehicle) return m.top.vehicle.guidance.turn ? m.top.vehicle.guidance.turn_start : -1.0;
+  return m.tow.kind == TowPointMotion::Kind::turn ? m.tow.turn_start : -1.0;
+}
+
 std::string turn_after_end(const Model& m) {
-  double start = -1.0;
-  std::string key;
-  if (m.top.type == CableEnd::Type::vehicle && m.top.vehicle.guidance.turn) {
-    start = m.top.vehicle.guidance.turn_start;
-    key = "vehicle.guidance.turn.start_s";
-  } else if (m.top.type == CableEnd::Type::prescribed && m.tow.kind == TowPointMotion::Kind::turn) {
-    start = m.tow.turn_start;
-    key = "tow_point.turn.start_s";
-  }
-  if (start < m.sim.duration) return "";
+  const double start = configured_turn_start(m);
+  if (start < m.sim.duration) return "";  // (none: -1)
+  const std::string key = m.top.type == CableEnd::Type::vehicle ? "vehicle.guidance.turn.start_s" : "tow_point.turn.start_s";
   return "the turn begins at " + exact_number_text(start) + " s (" + key + "), not before the run's end at " +
          exact_number_text(m.sim.duration) + " s (simulation.duration_s): the run flies straight and has no turn values";
 }

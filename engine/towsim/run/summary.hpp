@@ -34,6 +34,9 @@ struct CaseSummary {
 
 CaseSummary summarize(const Model& model, const RunResult& run);
 
+/// The start of the configured turn (the one-turn manoeuvre, the prescribed tow point's) [s], or -1 for none.
+double configured_turn_start(const Model& model);
+
 /// A configured turn (the one-turn manoeuvre, the prescribed tow point's) that begins at or after the run's
 /// end: the run flies straight and every turn value is NaN. The warning, naming the keys, or "".
 std::string turn_after_end(const Model& model);
